@@ -1,0 +1,5 @@
+import sys
+
+from singingbot.cli import main
+
+sys.exit(main())

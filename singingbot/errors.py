@@ -1,0 +1,37 @@
+"""Typed exceptions. Every one of them is reported by the CLI as one line with exit code 2."""
+
+
+class SingingBotError(Exception):
+    """Base class: a user-facing problem with input, configuration or environment."""
+
+
+class ConfigError(SingingBotError):
+    """A YAML config is malformed or names something unknown (message names file and key)."""
+
+
+class TrackFormatError(SingingBotError):
+    """A track CSV has missing, extra or misspelt columns or unparsable cells."""
+
+
+class InvalidTrackError(SingingBotError):
+    """Track values are wrong: bad shape, NaN/inf, out of range, non-monotonic time."""
+
+
+class AudioInputError(SingingBotError):
+    """An audio file is missing, empty, corrupt or unusable."""
+
+
+class VideoInputError(SingingBotError):
+    """A video file is missing, empty, corrupt or unusable."""
+
+
+class NoFaceError(SingingBotError):
+    """No face was detected where one is required."""
+
+
+class MissingResourceError(SingingBotError):
+    """A model or file the user must supply is absent (message names file, source and option)."""
+
+
+class RenderBackendError(SingingBotError):
+    """No off-screen OpenGL backend (EGL or OSMesa) could be initialised."""

@@ -1,0 +1,1 @@
+"""Audio and video file input/output shared by sources, sim and metrics."""

@@ -1,0 +1,153 @@
+"""Video reading (streamed, RGB uint8) and H.264 mp4 writing with an optional audio track (PyAV)."""
+
+from collections.abc import Iterator
+from dataclasses import dataclass
+from fractions import Fraction
+from pathlib import Path
+from types import TracebackType
+
+import av
+import numpy as np
+
+from singingbot.errors import VideoInputError
+from singingbot.io.audio import load_audio
+
+
+@dataclass(frozen=True)
+class VideoInfo:
+    """Facts about a video file's first video stream."""
+
+    fps: float
+    n_frames: int
+    width: int
+    height: int
+    has_audio: bool
+
+    @property
+    def duration(self) -> float:
+        return self.n_frames / self.fps
+
+
+def _open(path: Path) -> "av.container.InputContainer":
+    if not path.exists():
+        raise VideoInputError(f"{path}: video file not found")
+    if path.stat().st_size == 0:
+        raise VideoInputError(f"{path}: video file is empty (0 bytes)")
+    try:
+        container = av.open(str(path))
+    except Exception as exc:  # PyAV raises InvalidDataError, ValueError, ...
+        raise VideoInputError(f"{path}: cannot open as video: {exc.__class__.__name__}") from None
+    if not container.streams.video:
+        container.close()
+        raise VideoInputError(f"{path}: no video stream in this file")
+    return container
+
+
+def video_info(path: str | Path) -> VideoInfo:
+    """Frame rate, frame count (from the container, or counted), size and audio presence."""
+    path = Path(path)
+    with _open(path) as container:
+        stream = container.streams.video[0]
+        rate = stream.average_rate or stream.guessed_rate
+        fps = float(rate) if rate else 0.0
+        n = int(stream.frames or 0)
+        if n == 0 and stream.duration and stream.time_base and fps:
+            n = int(round(float(stream.duration * stream.time_base) * fps))
+        info = VideoInfo(fps, n, stream.codec_context.width, stream.codec_context.height, bool(container.streams.audio))
+    if info.fps <= 0:
+        raise VideoInputError(f"{path}: the video stream has no frame rate")
+    return info
+
+
+def iter_frames(path: str | Path) -> Iterator[tuple[float, np.ndarray]]:
+    """Yield ``(time_seconds, rgb)`` for every frame, one at a time; rgb is (H, W, 3) uint8.
+
+    Raises VideoInputError if the stream is corrupt before any frame could be decoded; a stream
+    that breaks later ends the iteration at the last good frame.
+    """
+    path = Path(path)
+    container = _open(path)
+    got_any = False
+    try:
+        stream = container.streams.video[0]
+        stream.thread_type = "AUTO"
+        for frame in container.decode(stream):
+            t = float(frame.time) if frame.time is not None else 0.0
+            got_any = True
+            yield t, frame.to_ndarray(format="rgb24")
+    except av.error.FFmpegError as exc:
+        if not got_any:
+            raise VideoInputError(f"{path}: cannot decode video: {exc.__class__.__name__}") from None
+    finally:
+        container.close()
+    if not got_any:
+        raise VideoInputError(f"{path}: the video holds no decodable frames")
+
+
+class Mp4Writer:
+    """Write RGB frames to an H.264 (yuv420p) mp4, optionally muxing a song as AAC audio.
+
+    Use as a context manager; frames must all have the size given at construction.
+    Width and height must be even (H.264 4:2:0).
+    """
+
+    AUDIO_RATE = 44100
+
+    def __init__(
+        self, path: str | Path, fps: float, width: int, height: int, audio: str | Path | None = None, crf: int = 20
+    ):
+        if width % 2 or height % 2:
+            raise ValueError(f"H.264 needs even frame sizes, got {width}x{height}")
+        self.path = Path(path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._audio = Path(audio) if audio is not None else None
+        self._container = av.open(str(self.path), mode="w")
+        self._video = self._container.add_stream("libx264", rate=Fraction(fps).limit_denominator(1001))
+        self._video.width, self._video.height = width, height
+        self._video.pix_fmt = "yuv420p"
+        self._video.options = {"crf": str(crf), "preset": "veryfast"}
+        self._audio_stream = None
+        if self._audio is not None:  # streams must all exist before the first packet is muxed
+            self._audio_stream = self._container.add_stream("aac", rate=self.AUDIO_RATE)
+            self._audio_stream.layout = "mono"
+        self.frames_written = 0
+
+    def write(self, rgb: np.ndarray) -> None:
+        """Append one (H, W, 3) uint8 frame."""
+        frame = av.VideoFrame.from_ndarray(np.ascontiguousarray(rgb, dtype=np.uint8), format="rgb24")
+        for packet in self._video.encode(frame):
+            self._container.mux(packet)
+        self.frames_written += 1
+
+    def _mux_audio(self) -> None:
+        sr = self.AUDIO_RATE
+        samples = load_audio(self._audio, sr)
+        stream = self._audio_stream
+        chunk = 1024
+        for start in range(0, len(samples), chunk):
+            block = samples[start : start + chunk].astype(np.float32)[None, :]
+            frame = av.AudioFrame.from_ndarray(block, format="fltp", layout="mono")
+            frame.sample_rate = sr
+            frame.pts = start
+            for packet in stream.encode(frame):
+                self._container.mux(packet)
+        for packet in stream.encode(None):
+            self._container.mux(packet)
+
+    def close(self) -> None:
+        for packet in self._video.encode(None):
+            self._container.mux(packet)
+        if self._audio_stream is not None:
+            self._mux_audio()
+        self._container.close()
+
+    def __enter__(self) -> "Mp4Writer":
+        return self
+
+    def __exit__(
+        self, exc_type: type[BaseException] | None, exc: BaseException | None, tb: TracebackType | None
+    ) -> None:
+        if exc_type is None:
+            self.close()
+        else:
+            self._container.close()
