@@ -12,8 +12,8 @@ motors:
   - {name: brow_outer_up_r, group: face, side: right, rest: 0.0, range_deg: [0, 60], max_speed_deg_s: 600}  # raises the outer end of the right brow
   - {name: brow_down_l, group: face, side: left, rest: 0.0, range_deg: [0, 60], max_speed_deg_s: 600}  # pulls the left brow down and in (frown)
   - {name: brow_down_r, group: face, side: right, rest: 0.0, range_deg: [0, 60], max_speed_deg_s: 600}  # pulls the right brow down and in (frown)
-  - {name: upper_lid_l, group: face, side: left, rest: 0.0, range_deg: [0, 80], max_speed_deg_s: 600}  # closes the left upper eyelid (0 open, 1 shut)
-  - {name: upper_lid_r, group: face, side: right, rest: 0.0, range_deg: [0, 80], max_speed_deg_s: 600}  # closes the right upper eyelid (0 open, 1 shut)
+  - {name: upper_lid_l, group: face, side: left, rest: 0.2, range_deg: [0, 80], max_speed_deg_s: 600}  # closes the left upper eyelid (0 wide open, 0.2 relaxed, 1 shut)
+  - {name: upper_lid_r, group: face, side: right, rest: 0.2, range_deg: [0, 80], max_speed_deg_s: 600}  # closes the right upper eyelid (0 wide open, 0.2 relaxed, 1 shut)
   - {name: lower_lid_l, group: face, side: left, rest: 0.0, range_deg: [0, 40], max_speed_deg_s: 600}  # raises the left lower eyelid (squint)
   - {name: lower_lid_r, group: face, side: right, rest: 0.0, range_deg: [0, 40], max_speed_deg_s: 600}  # raises the right lower eyelid (squint)
   - {name: eye_yaw, group: face, side: center, rest: 0.5, range_deg: [-30, 30], max_speed_deg_s: 600}  # turns both eyeballs (0 = subject's right, 1 = left)

@@ -12,21 +12,24 @@ def check_matrix(values: np.ndarray, n_cols: int, what: str, columns: tuple[str,
         raise InvalidTrackError(f"{what}: expected shape (T, {n_cols}), got {values.shape}")
     if values.shape[0] == 0:
         raise InvalidTrackError(f"{what}: the track has no frames")
-    bad = ~np.isfinite(values)
-    if bad.any():
-        row, col = np.argwhere(bad)[0]
+    if not np.isfinite(values).all():
+        row, col = np.argwhere(~np.isfinite(values))[0]
         raise InvalidTrackError(f"{what}: non-finite value {values[row, col]} at frame {row}, column '{columns[col]}'")
     return values
 
 
-def check_unit_range(values: np.ndarray, what: str, columns: tuple[str, ...], tol: float = 1e-6) -> None:
-    """Raise if any value lies outside [0, 1] by more than ``tol``."""
+def check_unit_range(values: np.ndarray, what: str, columns: tuple[str, ...], tol: float = 1e-6) -> np.ndarray:
+    """Raise if any value lies outside [0, 1] by more than ``tol``; return values clipped to [0, 1]."""
+    lo, hi = values.min(), values.max()
+    if lo >= 0 and hi <= 1:
+        return values
     bad = (values < -tol) | (values > 1 + tol)
     if bad.any():
         row, col = np.argwhere(bad)[0]
         raise InvalidTrackError(
             f"{what}: value {values[row, col]:.6g} at frame {row}, column '{columns[col]}' is outside [0, 1]"
         )
+    return np.clip(values, 0.0, 1.0)
 
 
 def check_fps(fps: float, what: str) -> float:

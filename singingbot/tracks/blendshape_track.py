@@ -36,8 +36,7 @@ class BlendshapeTrack:
     def __post_init__(self) -> None:
         self.fps = check_fps(self.fps, "blendshape track")
         self.weights = check_matrix(self.weights, len(ARKIT_NAMES), "blendshape track", ARKIT_NAMES)
-        check_unit_range(self.weights, "blendshape track", ARKIT_NAMES)
-        self.weights = np.clip(self.weights, 0.0, 1.0)
+        self.weights = check_unit_range(self.weights, "blendshape track", ARKIT_NAMES)
         self.head_pose = check_matrix(self.head_pose, 3, "blendshape track head pose", HEAD_POSE_NAMES)
         if self.head_pose.shape[0] != self.weights.shape[0]:
             raise_len("head_pose", self.head_pose.shape[0], self.weights.shape[0])

@@ -29,8 +29,7 @@ class MotorTrack:
     def __post_init__(self) -> None:
         self.fps = check_fps(self.fps, "motor track")
         self.values = check_matrix(self.values, len(MOTOR_NAMES), "motor track", MOTOR_NAMES)
-        check_unit_range(self.values, "motor track", MOTOR_NAMES)
-        self.values = np.clip(self.values, 0.0, 1.0)
+        self.values = check_unit_range(self.values, "motor track", MOTOR_NAMES)
 
     @property
     def n_frames(self) -> int:

@@ -1,0 +1,92 @@
+"""BS2Action: blendshape track -> motor track (the paper's Eq. 3-4, neck map, clip, slew limit)."""
+
+from collections.abc import Mapping
+from pathlib import Path
+
+import numpy as np
+
+from singingbot.mapping.config import MappingConfig, load_mapping_config
+from singingbot.mapping.slew import limit_slew
+from singingbot.robot import MOTOR_INDEX, N_MOTORS
+from singingbot.smoothing import smooth_track
+from singingbot.tracks.blendshape_track import BlendshapeTrack
+from singingbot.tracks.motor_track import MotorTrack
+from singingbot.vocabulary import ARKIT_INDEX, HEAD_POSE_NAMES
+
+
+class BS2Action:
+    """The semantic piecewise mapping of one config, evaluated a whole track at once.
+
+    ``m = m_rest + sum_j Psi_j(beta_j)`` (Eq. 4), where ``beta_j`` is a blendshape weight, or the
+    mean of a pair that shares an actuator; excluded blendshapes contribute 0. The neck motors add
+    ``gain * head angle``, clipped to their limits. The sum is clipped to [0, 1] and then
+    rate-limited per motor (starting from the rest pose), so the output is safe to send to a head.
+    """
+
+    def __init__(self, config: MappingConfig):
+        self.config = config
+        # Rewrite every Psi_j as a sum over its segments, w_jk * clip(beta_j - tau_jk, 0, len_jk):
+        # exact for a piecewise-linear function through (0, 0) that holds past its last anchor,
+        # and it maps a whole track with one gather, one clip and one matrix product.
+        merged = [f for f in config.functions if len(f.inputs) > 1]
+        self._merged_inputs = [np.array([ARKIT_INDEX[n] for n in f.inputs]) for f in merged]
+        column = {f.name: 52 + i for i, f in enumerate(merged)}
+        column.update({f.name: ARKIT_INDEX[f.inputs[0]] for f in config.functions if len(f.inputs) == 1})
+        self._function_col = np.array([column[f.name] for f in config.functions], dtype=int)
+        seg_col, seg_start, seg_len, slopes = [], [], [], []
+        for f in config.functions:
+            w, _ = f.function.segments()
+            knots = f.function.knots
+            seg_col += [column[f.name]] * len(w)
+            seg_start += list(knots[:-1])
+            seg_len += list(np.diff(knots))
+            slopes.append(w)
+        self._seg_col = np.array(seg_col, dtype=int)
+        self._seg_start = np.array(seg_start)
+        self._seg_len = np.array(seg_len)
+        self._slopes = np.vstack([np.zeros((0, N_MOTORS))] + slopes)
+        self._neck = [
+            (MOTOR_INDEX[n.motor], HEAD_POSE_NAMES.index(n.source), n.gain_per_rad, n.limits) for n in config.neck
+        ]
+
+    def _inputs(self, track: BlendshapeTrack) -> np.ndarray:
+        """The 52 weights followed by the pair means of merged functions, shape (T, 52 + P)."""
+        pairs = [track.weights[:, idx].mean(axis=1, keepdims=True) for idx in self._merged_inputs]
+        return np.hstack([track.weights] + pairs) if pairs else track.weights
+
+    def intensities(self, track: BlendshapeTrack) -> np.ndarray:
+        """The mapping inputs ``beta_j`` (pairs averaged), one column per function, shape (T, J)."""
+        return self._inputs(track)[:, self._function_col]
+
+    def unlimited(self, track: BlendshapeTrack) -> np.ndarray:
+        """Eq. 4 plus the neck map and the [0, 1] clip, before slew limiting; shape (T, 32)."""
+        fill = self._inputs(track)[:, self._seg_col] - self._seg_start
+        np.clip(fill, 0.0, self._seg_len, out=fill)  # how far each segment is traversed
+        motors = self.config.rest + fill @ self._slopes
+        for col, src, gain, (lo, hi) in self._neck:
+            motors[:, col] = np.clip(motors[:, col] + gain * track.head_pose[:, src], lo, hi)
+        np.minimum(motors, 1.0, out=motors)
+        return np.maximum(motors, 0.0, out=motors)
+
+    def map(self, track: BlendshapeTrack) -> MotorTrack:
+        """Map a whole track; the result is in [0, 1] and within every motor's slew limit."""
+        robot = self.config.robot
+        values = limit_slew(self.unlimited(track), track.fps, robot.max_slew_per_s, self.config.rest)
+        meta = {"mapping": str(self.config.path), "fps": track.fps}
+        return MotorTrack(values, track.fps, meta)
+
+
+def load_mapping(path: str | Path | None = None) -> BS2Action:
+    """Load a mapping config (default ``configs/bs2action.yaml``) as a ready mapper."""
+    return BS2Action(load_mapping_config(path))
+
+
+def retarget(
+    track: BlendshapeTrack,
+    config: str | Path | BS2Action | None = None,
+    smooth: bool = True,
+    sigmas: Mapping[str, float] | None = None,
+) -> MotorTrack:
+    """Smoothing + BS2Action mapping: the one call other stages use to turn a track into motors."""
+    mapper = config if isinstance(config, BS2Action) else load_mapping(config)
+    return mapper.map(smooth_track(track, sigmas) if smooth else track)

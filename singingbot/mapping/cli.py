@@ -1,0 +1,41 @@
+"""``singingbot map TRACK.csv -o MOTORS.csv``: smoothing + BS2Action on a blendshape track file."""
+
+import argparse
+import sys
+from pathlib import Path
+
+from singingbot.mapping.bs2action import load_mapping
+from singingbot.smoothing import smooth_track
+from singingbot.tracks import read_blendshape_csv, write_motor_csv
+
+
+def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
+    p = subparsers.add_parser(
+        "map",
+        parents=[common],
+        help="blendshape track CSV -> motor track CSV (BS2Action)",
+        description="Smooth a BlendshapeTrack (ours or Live Link Face CSV) and map it to Hobbs motor commands.",
+    )
+    p.add_argument("track", type=Path, help="BlendshapeTrack CSV or Live Link Face CSV")
+    p.add_argument("-o", "--output", type=Path, required=True, help="MotorTrack CSV to write")
+    p.add_argument("--config", type=Path, default=None, help="mapping YAML (default: configs/bs2action.yaml)")
+    p.add_argument("--no-smooth", action="store_true", help="skip the Gaussian smoothing")
+    p.add_argument("--fps", type=float, default=None, help="resample the track to this frame rate first")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    mapper = load_mapping(args.config)
+    track = read_blendshape_csv(args.track)
+    if args.fps:
+        track = track.resampled(args.fps)
+    if not args.no_smooth:
+        track = smooth_track(track)
+    motors = mapper.map(track)
+    write_motor_csv(motors, args.output)
+    if not args.quiet:
+        print(
+            f"mapped {motors.n_frames} frames ({motors.duration:.2f} s at {motors.fps:g} fps) -> {args.output}",
+            file=sys.stderr,
+        )
+    return 0
