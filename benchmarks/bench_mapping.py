@@ -15,7 +15,7 @@ import time  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy.ndimage import gaussian_filter1d  # noqa: E402
 
-from singingbot.mapping import load_mapping  # noqa: E402
+from singingbot.mapping import limit_slew, load_mapping  # noqa: E402
 from singingbot.smoothing import smooth_track  # noqa: E402
 from singingbot.tracks import BlendshapeTrack  # noqa: E402
 
@@ -36,15 +36,31 @@ def white_noise_track(n_frames: int, fps: float, seed: int = 0) -> BlendshapeTra
     return BlendshapeTrack(rng.random((n_frames, 52)), rng.normal(0, 0.3, (n_frames, 3)), fps)
 
 
-def measure(track: BlendshapeTrack, repeats: int) -> float:
-    mapper = load_mapping()
-    mapper.map(smooth_track(track))  # warm-up
+def best_time(func, repeats: int) -> float:
+    func()  # warm-up
     best = float("inf")
     for _ in range(repeats):
         t0 = time.perf_counter()
-        mapper.map(smooth_track(track))
+        func()
         best = min(best, time.perf_counter() - t0)
-    return track.n_frames / best
+    return best
+
+
+def measure(track: BlendshapeTrack, repeats: int) -> dict[str, float]:
+    """Frames/s of each stage and of the whole (smoothing + Eq. 3-4 + neck + clip + slew limit)."""
+    mapper = load_mapping()
+    smoothed = smooth_track(track)
+    unlimited = mapper.unlimited(smoothed)
+    robot = mapper.config.robot
+    times = {
+        "smoothing": best_time(lambda: smooth_track(track), repeats),
+        "Eq. 3-4 + neck + clip": best_time(lambda: mapper.unlimited(smoothed), repeats),
+        "slew limit": best_time(
+            lambda: limit_slew(unlimited, track.fps, robot.max_slew_per_s, mapper.config.rest), repeats
+        ),
+        "all (smooth + map)": best_time(lambda: mapper.map(smooth_track(track)), repeats),
+    }
+    return {name: track.n_frames / t for name, t in times.items()}
 
 
 def main() -> None:
@@ -56,8 +72,9 @@ def main() -> None:
     n = int(args.minutes * 60 * fps)
     print(f"track: {args.minutes:g} min at {fps:g} fps = {n} frames, one core, best of {args.repeats}")
     for name, make in (("singing-like", singing_like_track), ("white noise (worst case)", white_noise_track)):
-        rate = measure(make(n, fps), args.repeats)
-        print(f"  {name:26s} {rate:14,.0f} frames/s  ({rate / fps:,.0f}x real time)")
+        print(f"  {name}:")
+        for stage, rate in measure(make(n, fps), args.repeats).items():
+            print(f"    {stage:24s} {rate:14,.0f} frames/s  ({rate / fps:,.0f}x real time)")
 
 
 if __name__ == "__main__":

@@ -288,3 +288,16 @@ def test_piecewise_linear_holds_past_last_anchor_and_clamps_below_zero():
     np.testing.assert_allclose(got[:, 0], [0.0, 0.0, 0.1, 0.2, 0.35, 0.5, 0.5])
     np.testing.assert_allclose(got[:, 1], [0.0, 0.0, -0.05, -0.1, 0.1, 0.3, 0.3])
     np.testing.assert_allclose(fn.basis(np.array([0.65])), [[0.0, 0.5, 0.5]])
+
+
+@pytest.mark.parametrize("max_rounds", [64, 2])
+def test_parallel_slew_solver_equals_the_sequential_recurrence(max_rounds):
+    from singingbot.mapping.slew import sequential_limit
+
+    rng = np.random.default_rng(7)
+    values = np.vstack([rng.random((300, 4)), np.tile(np.sin(np.arange(200) / 2)[:, None] * 0.5 + 0.5, (1, 4))])
+    steps = np.array([0.02, 0.05, 0.2, 2.0])
+    start = np.array([0.0, 0.5, 1.0, 0.3])
+    out = limit_slew(values, 1.0, steps, start, max_rounds=max_rounds)
+    for m in range(4):
+        np.testing.assert_allclose(out[:, m], sequential_limit(values[:, m], steps[m], start[m]), atol=1e-12)

@@ -28,20 +28,21 @@ class BS2Action:
         # Rewrite every Psi_j as a sum over its segments, w_jk * clip(beta_j - tau_jk, 0, len_jk):
         # exact for a piecewise-linear function through (0, 0) that holds past its last anchor,
         # and it maps a whole track with one gather, one clip and one matrix product.
-        merged = [f for f in config.functions if len(f.inputs) > 1]
-        self._merged_inputs = [np.array([ARKIT_INDEX[n] for n in f.inputs]) for f in merged]
-        column = {f.name: 52 + i for i, f in enumerate(merged)}
-        column.update({f.name: ARKIT_INDEX[f.inputs[0]] for f in config.functions if len(f.inputs) == 1})
-        self._function_col = np.array([column[f.name] for f in config.functions], dtype=int)
-        seg_col, seg_start, seg_len, slopes = [], [], [], []
-        for f in config.functions:
+        self._input_cols = [np.array([ARKIT_INDEX[n] for n in f.inputs]) for f in config.functions]
+        seg_function, seg_start, seg_len, slopes = [], [], [], []
+        for j, f in enumerate(config.functions):
             w, _ = f.function.segments()
-            knots = f.function.knots
-            seg_col += [column[f.name]] * len(w)
-            seg_start += list(knots[:-1])
-            seg_len += list(np.diff(knots))
+            seg_function += [j] * len(w)
+            seg_start += list(f.function.knots[:-1])
+            seg_len += list(np.diff(f.function.knots))
             slopes.append(w)
-        self._seg_col = np.array(seg_col, dtype=int)
+        seg_function = np.array(seg_function, dtype=int)
+        # Each segment reads its function's first input; functions of pairs are then overwritten
+        # with the pair's mean.
+        self._seg_col = np.array([self._input_cols[j][0] for j in seg_function], dtype=int)
+        self._seg_pairs = [
+            (np.flatnonzero(seg_function == j), cols) for j, cols in enumerate(self._input_cols) if len(cols) > 1
+        ]
         self._seg_start = np.array(seg_start)
         self._seg_len = np.array(seg_len)
         self._slopes = np.vstack([np.zeros((0, N_MOTORS))] + slopes)
@@ -49,18 +50,17 @@ class BS2Action:
             (MOTOR_INDEX[n.motor], HEAD_POSE_NAMES.index(n.source), n.gain_per_rad, n.limits) for n in config.neck
         ]
 
-    def _inputs(self, track: BlendshapeTrack) -> np.ndarray:
-        """The 52 weights followed by the pair means of merged functions, shape (T, 52 + P)."""
-        pairs = [track.weights[:, idx].mean(axis=1, keepdims=True) for idx in self._merged_inputs]
-        return np.hstack([track.weights] + pairs) if pairs else track.weights
-
     def intensities(self, track: BlendshapeTrack) -> np.ndarray:
         """The mapping inputs ``beta_j`` (pairs averaged), one column per function, shape (T, J)."""
-        return self._inputs(track)[:, self._function_col]
+        columns = [track.weights[:, cols].mean(axis=1) for cols in self._input_cols]
+        return np.column_stack(columns) if columns else np.zeros((track.n_frames, 0))
 
     def unlimited(self, track: BlendshapeTrack) -> np.ndarray:
         """Eq. 4 plus the neck map and the [0, 1] clip, before slew limiting; shape (T, 32)."""
-        fill = self._inputs(track)[:, self._seg_col] - self._seg_start
+        fill = track.weights[:, self._seg_col]
+        for segments, cols in self._seg_pairs:
+            fill[:, segments] = track.weights[:, cols].mean(axis=1, keepdims=True)
+        fill -= self._seg_start
         np.clip(fill, 0.0, self._seg_len, out=fill)  # how far each segment is traversed
         motors = self.config.rest + fill @ self._slopes
         for col, src, gain, (lo, hi) in self._neck:

@@ -3,15 +3,23 @@
 import numpy as np
 
 _EPS = 1e-12
+MAX_PARALLEL_ROUNDS = 64
 
 
-def limit_slew(values: np.ndarray, fps: float, max_slew_per_s: np.ndarray, start: np.ndarray) -> np.ndarray:
+def limit_slew(
+    values: np.ndarray,
+    fps: float,
+    max_slew_per_s: np.ndarray,
+    start: np.ndarray,
+    max_rounds: int = MAX_PARALLEL_ROUNDS,
+) -> np.ndarray:
     """Limit every motor's change per frame to ``max_slew_per_s / fps``.
 
-    The output follows the input exactly wherever the input is slow enough, and otherwise moves
-    toward it at the maximum rate until it catches up (the response of an ideal rate-limited servo).
-    The head is assumed to be at ``start`` one frame before frame 0, so a track that begins away
-    from rest ramps up instead of jumping.
+    The output is the response of an ideal rate-limited servo,
+    ``out[t] = clip(values[t], out[t-1] - step, out[t-1] + step)``: it follows the input exactly
+    wherever the input is slow enough and otherwise moves toward it at the maximum rate. The head
+    is assumed to be at ``start`` one frame before frame 0, so a track that begins away from rest
+    ramps up instead of jumping.
 
     Parameters
     ----------
@@ -23,6 +31,8 @@ def limit_slew(values: np.ndarray, fps: float, max_slew_per_s: np.ndarray, start
         Largest allowed change per second, in command units.
     start : np.ndarray, shape (M,)
         Command before the first frame (usually the rest pose).
+    max_rounds : int
+        Rounds of the vectorized solver before finishing with the sequential loop (same result).
 
     Returns
     -------
@@ -32,28 +42,33 @@ def limit_slew(values: np.ndarray, fps: float, max_slew_per_s: np.ndarray, start
     values = np.asarray(values, dtype=np.float64)
     steps = np.asarray(max_slew_per_s, dtype=np.float64) / fps
     start = np.asarray(start, dtype=np.float64)
-    jumps = np.abs(np.diff(values, axis=0, prepend=start[None])) > steps + _EPS
     out = values.copy()
-    for m in np.flatnonzero(jumps.any(axis=0)):
-        out[:, m] = _limit_column(values[:, m].tolist(), np.flatnonzero(jumps[:, m]), float(steps[m]), float(start[m]))
+    n_frames = len(values)
+    # The recurrence has one solution; solve it in parallel rounds: recompute only frames whose
+    # equation is violated, then the successors of frames that changed. A rate-limited run of
+    # L frames settles in L rounds; runs longer than max_rounds finish sequentially.
+    jumps = np.abs(np.diff(values, axis=0, prepend=start[None])) > steps + _EPS
+    frames, motors = np.nonzero(jumps)
+    for _ in range(max_rounds):
+        if not len(frames):
+            return out
+        prev = np.where(frames > 0, out[frames - 1, motors], start[motors])
+        new = np.clip(values[frames, motors], prev - steps[motors], prev + steps[motors])
+        changed = new != out[frames, motors]
+        out[frames, motors] = new
+        frames, motors = frames[changed] + 1, motors[changed]
+        inside = frames < n_frames
+        frames, motors = frames[inside], motors[inside]
+    for m in np.unique(motors):
+        out[:, m] = sequential_limit(values[:, m], float(steps[m]), float(start[m]))
     return out
 
 
-def _limit_column(target: list[float], jump_frames: np.ndarray, step: float, start: float) -> list[float]:
-    """Rate-limit one motor; loops (over plain floats) only from each jump until caught up."""
-    out = list(target)
-    n = len(target)
-    caught_up_at = -1
-    for i in jump_frames.tolist():
-        if i <= caught_up_at:
-            continue  # this jump happened while we were still rate-limited from an earlier one
-        prev = out[i - 1] if i > 0 else start
-        while i < n:
-            delta = target[i] - prev
-            if -step - _EPS <= delta <= step + _EPS:
-                break  # caught up: from here the output follows the target again
-            prev = prev + step if delta > 0 else prev - step
-            out[i] = prev
-            i += 1
-        caught_up_at = i
+def sequential_limit(target: np.ndarray, step: float, start: float) -> np.ndarray:
+    """The same recurrence for one motor, frame by frame (reference and fallback), shape (T,)."""
+    out = np.empty(len(target))
+    prev = start
+    for i, x in enumerate(target.tolist()):
+        prev = min(max(x, prev - step), prev + step)
+        out[i] = prev
     return out

@@ -88,7 +88,9 @@ def smooth_track(track: BlendshapeTrack, sigmas: Mapping[str, float] | None = No
     channels = np.ascontiguousarray(track.weights.T)  # (52, T): one contiguous row per channel
     smoothed = np.empty_like(channels)
     for group, cols in _GROUP_COLUMNS.items():
-        smoothed[cols] = gaussian_smooth(channels[cols].T, sig[group] * track.fps).T
+        sigma = sig[group] * track.fps
+        rows = channels[cols]
+        smoothed[cols] = gaussian_filter1d(rows, sigma, axis=-1, mode="nearest", truncate=4.0) if sigma > 0 else rows
     weights = smoothed.T
     pose = gaussian_smooth(track.head_pose, sig[HEAD_POSE_GROUP] * track.fps)
     meta = dict(track.metadata, smoothing_sigmas_s=sig)
