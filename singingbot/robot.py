@@ -4,7 +4,7 @@ A motor command is a normalized servo position in [0, 1]; ``range_deg`` maps it 
 angle. The slew limit (normalized units per second) is derived from the servo speed and range.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -56,14 +56,43 @@ class Motor:
         return self.range_deg[0] + command * self.span_deg
 
 
+LATENCY_GROUPS: tuple[str, ...] = ("jaw", "lips", "lids", "brows", "eyes", "neck")
+"""Channel groups whose command-to-perception lag is measured and compensated separately."""
+
+
+def latency_group(motor_name: str) -> str:
+    """The latency group a motor belongs to (by its name)."""
+    if motor_name.startswith("jaw_"):
+        return "jaw"
+    if motor_name.startswith(("upper_lid", "lower_lid")):
+        return "lids"
+    if motor_name.startswith("brow_"):
+        return "brows"
+    if motor_name.startswith("eye_"):
+        return "eyes"
+    if motor_name.startswith("neck_"):
+        return "neck"
+    return "lips"  # lips, mouth corners, pucker, cheeks, nose
+
+
 @dataclass(frozen=True)
 class RobotConfig:
-    """All 32 motors in column order, plus the slew safety factor."""
+    """All 32 motors in column order, the slew safety factor and the measured latencies.
+
+    ``latency_s`` maps a group of :data:`LATENCY_GROUPS` to the lag in seconds from a motor command
+    to the face reading it (measured by ``singingbot latency``); missing groups have no lag.
+    """
 
     name: str
     motors: tuple[Motor, ...]
     slew_safety: float
     path: Path
+    latency_s: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def motor_latency_s(self) -> np.ndarray:
+        """Per-motor lag in seconds, shape (32,), from each motor's latency group."""
+        return np.array([self.latency_s.get(latency_group(m.name), 0.0) for m in self.motors])
 
     @property
     def rest(self) -> np.ndarray:
@@ -125,4 +154,14 @@ def load_robot_config(path: str | Path | None = None) -> RobotConfig:
         if speed <= 0:
             raise ConfigError(f"{path}: key '{key}.max_speed_deg_s': expected a positive number, got {speed}")
         motors.append(Motor(entry["name"], group, side, rest, (lo, hi), speed))
-    return RobotConfig(str(doc.get("name", path.stem)), tuple(motors), safety, path)
+    latency = require_mapping(doc.get("latency_s", {}) or {}, path, "latency_s")
+    for group, lag in latency.items():
+        if group not in LATENCY_GROUPS:
+            raise ConfigError(
+                f"{path}: key 'latency_s.{group}': unknown group; expected one of {', '.join(LATENCY_GROUPS)}"
+            )
+        lag = require_number(lag, path, f"latency_s.{group}")
+        if not 0 <= lag <= 1:
+            raise ConfigError(f"{path}: key 'latency_s.{group}': expected seconds in [0, 1], got {lag}")
+        latency[group] = lag
+    return RobotConfig(str(doc.get("name", path.stem)), tuple(motors), safety, path, latency)

@@ -301,3 +301,21 @@ def test_parallel_slew_solver_equals_the_sequential_recurrence(max_rounds):
     out = limit_slew(values, 1.0, steps, start, max_rounds=max_rounds)
     for m in range(4):
         np.testing.assert_allclose(out[:, m], sequential_limit(values[:, m], steps[m], start[m]), atol=1e-12)
+
+
+def test_written_config_reads_back_identically(tmp_path):
+    from singingbot.mapping.writer import write_mapping_config
+
+    original = load_mapping_config()
+    out = write_mapping_config(original, tmp_path / "sub" / "copy.yaml", "round trip")
+    back = load_mapping_config(out)
+    assert [f.name for f in back.functions] == [f.name for f in original.functions]
+    assert [f.inputs for f in back.functions] == [f.inputs for f in original.functions]
+    for a, b in zip(original.functions, back.functions, strict=True):
+        np.testing.assert_allclose(b.function.intensities, a.function.intensities)
+        np.testing.assert_allclose(b.function.deltas, a.function.deltas, atol=1e-4)
+    np.testing.assert_allclose(back.rest, original.rest)
+    assert back.excluded == original.excluded
+    assert [(n.motor, n.source, n.limits) for n in back.neck] == [(n.motor, n.source, n.limits) for n in original.neck]
+    np.testing.assert_allclose([n.gain_per_rad for n in back.neck], [n.gain_per_rad for n in original.neck])
+    assert "{intensity: 0.5, pose: {" in out.read_text()

@@ -1,0 +1,91 @@
+"""``singingbot calibrate`` (anchor search) and ``singingbot latency`` (step-response lag), on the sim."""
+
+import argparse
+import sys
+from pathlib import Path
+
+
+def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
+    p = subparsers.add_parser(
+        "calibrate",
+        parents=[common],
+        help="search each mapping anchor's pose so the perceived robot face reads as its blendshape",
+        description="Closed-loop calibration of BS2Action anchors on the simulated head (MuJoCo + MediaPipe).",
+    )
+    p.add_argument("--config", type=Path, default=None, help="mapping to start from (default configs/bs2action.yaml)")
+    p.add_argument("-o", "--output", type=Path, required=True, help="calibrated mapping YAML to write")
+    p.add_argument("--work-dir", type=Path, default=None, help="resumable state, images, report (default: OUTPUT.d/)")
+    p.add_argument("--budget", type=int, default=30, help="face readings per anchor (default 30)")
+    p.add_argument("--only", default=None, help="comma-separated mapping functions to calibrate (default: all)")
+    p.add_argument("--size", type=int, default=256, help="render size in pixels (default 256)")
+    p.add_argument("--settle", type=float, default=0.4, help="seconds of physics per pose (default 0.4)")
+    p.set_defaults(func=run_calibrate)
+
+    q = subparsers.add_parser(
+        "latency",
+        parents=[common],
+        help="measure command -> perceived-face lag per channel group from step responses in the sim",
+    )
+    q.add_argument("--config", type=Path, default=None, help="mapping whose anchors give the step poses")
+    q.add_argument("--write", type=Path, default=None, help="store the lags as latency_s in this robot config")
+    q.add_argument("--size", type=int, default=256)
+    q.add_argument("--fps", type=float, default=30.0)
+    q.set_defaults(func=run_latency)
+
+
+def run_calibrate(args: argparse.Namespace) -> int:
+    from singingbot.calibration.calibrate import calibrate, summarize, write_report
+    from singingbot.calibration.perception import SimPerception
+    from singingbot.mapping.config import load_mapping_config
+    from singingbot.mapping.writer import write_mapping_config
+    from singingbot.sim import SimHobbs
+    from singingbot.sources.face_extractor import FaceExtractor
+
+    config = load_mapping_config(args.config)
+    work = args.work_dir or args.output.with_suffix(".d")
+    only = [s.strip() for s in args.only.split(",")] if args.only else None
+    sim = SimHobbs(size=args.size)
+    sim.connect()
+    try:
+        with FaceExtractor() as extractor:
+            calibrated, results = calibrate(
+                config, SimPerception(sim, extractor, args.settle), work, args.budget, only, args.quiet
+            )
+    finally:
+        sim.disconnect()
+    write_mapping_config(calibrated, args.output, f"calibrated from {config.path.name} on the MuJoCo head")
+    write_report(results, work / "report.md")
+    s = summarize(results)
+    if not args.quiet:
+        print(
+            f"calibrated {s['anchors']} anchors: mean |achieved - target| {s['mae_before']:.3f} -> {s['mae_after']:.3f}; "
+            f"wrote {args.output} and {work / 'report.md'}",
+            file=sys.stderr,
+        )
+    return 0
+
+
+def run_latency(args: argparse.Namespace) -> int:
+    from singingbot.calibration.latency import PROBES, step_response, write_latency
+    from singingbot.calibration.perception import ExtractorClock
+    from singingbot.mapping.config import load_mapping_config
+    from singingbot.sim import SimHobbs
+    from singingbot.sources.face_extractor import FaceExtractor
+
+    config = load_mapping_config(args.config)
+    sim = SimHobbs(size=args.size, fps=args.fps)
+    sim.connect()
+    lags = {}
+    try:
+        with FaceExtractor() as extractor:
+            clock = ExtractorClock(extractor, step_ms=max(1, int(round(1000 / args.fps))))
+            for group in PROBES:
+                response = step_response(sim, clock, config, group)
+                lags[group] = round(max(0.0, response.lag_s), 4)
+                print(f"{group:6s} lag {response.lag_frames:5.2f} frames = {response.lag_s * 1000:6.1f} ms")
+    finally:
+        sim.disconnect()
+    if args.write:
+        write_latency(args.write, lags)
+        print(f"wrote latency_s to {args.write}", file=sys.stderr)
+    return 0

@@ -1,0 +1,118 @@
+"""What calibration looks through: a face that takes a motor command and is read by the extractor.
+
+:class:`Perception` is the interface. :class:`SimPerception` is the MuJoCo testbench (the tested
+backend). :class:`CameraPerception` is the same loop for a physical head: any robot object with the
+LeRobot-style ``send_action`` and any camera with ``read() -> RGB uint8``.
+"""
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any, Protocol
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Reading:
+    """One perceived face: ARKit weights (52,) in [0, 1] and the image they were read from."""
+
+    weights: np.ndarray
+    image: np.ndarray
+
+
+class Perception(Protocol):
+    """A face that can be posed and read."""
+
+    def observe(self, command: np.ndarray) -> Reading | None:
+        """Hold ``command`` (32,) in [0, 1] until settled, capture, read; None if no face was found."""
+        ...
+
+
+class ExtractorClock:
+    """Feeds strictly increasing timestamps to a VIDEO-mode extractor over independent images."""
+
+    def __init__(self, extractor: Any, step_ms: int = 1000):
+        """``step_ms``: time between readings as the extractor sees it (strictly increasing stamps)."""
+        self.extractor = extractor
+        self.step_ms = step_ms
+        self.now_ms = 0
+
+    def read(self, image: np.ndarray) -> np.ndarray | None:
+        self.now_ms += self.step_ms
+        obs = self.extractor.detect(image, self.now_ms)
+        return None if obs is None else obs.weights
+
+
+class SimPerception:
+    """The simulated Hobbs head, rendered off-screen and read by the blendshape extractor.
+
+    Parameters
+    ----------
+    sim : object with ``settle(command, seconds)`` and ``get_observation()["image"]``
+        Usually a connected :class:`singingbot.sim.SimHobbs`.
+    extractor : object with ``detect(rgb, timestamp_ms)``
+        Usually an open :class:`singingbot.sources.face_extractor.FaceExtractor`.
+    settle_s : float
+        Seconds of physics per pose before the capture.
+    """
+
+    def __init__(self, sim: Any, extractor: Any, settle_s: float = 0.4):
+        self.sim = sim
+        self.clock = ExtractorClock(extractor)
+        self.settle_s = settle_s
+
+    def observe(self, command: np.ndarray) -> Reading | None:
+        self.sim.settle(np.clip(command, 0.0, 1.0), seconds=self.settle_s)
+        image = self.sim.get_observation()["image"]
+        weights = self.clock.read(image)
+        return None if weights is None else Reading(weights, image)
+
+
+class CameraPerception:
+    """A physical head filmed by a camera (not run here: there is no hardware on this machine).
+
+    Parameters
+    ----------
+    robot : object with ``send_action(command)``
+        A connected real head (LeRobot-style interface). Commands should already be slew-safe:
+        calibration moves in small steps from the previous pose, see :meth:`observe`.
+    camera : object with ``read() -> (H, W, 3) uint8``
+    extractor : object with ``detect(rgb, timestamp_ms)``
+    settle_s : float
+        Wall-clock seconds to wait for the servos and skin to settle before capturing.
+    max_step : float
+        Largest command change sent at once; bigger moves are split into steps (servo safety).
+    sleep : callable
+        ``time.sleep`` by default; injectable for tests.
+    """
+
+    def __init__(
+        self,
+        robot: Any,
+        camera: Any,
+        extractor: Any,
+        settle_s: float = 0.6,
+        max_step: float = 0.1,
+        sleep: Callable[[float], None] = time.sleep,
+    ):
+        self.robot = robot
+        self.camera = camera
+        self.clock = ExtractorClock(extractor)
+        self.settle_s = settle_s
+        self.max_step = max_step
+        self.sleep = sleep
+        self._last: np.ndarray | None = None
+
+    def observe(self, command: np.ndarray) -> Reading | None:
+        target = np.clip(np.asarray(command, dtype=np.float64), 0.0, 1.0)
+        start = target if self._last is None else self._last
+        n_steps = max(1, int(np.ceil(np.abs(target - start).max() / self.max_step)))
+        for k in range(1, n_steps + 1):
+            self.robot.send_action(start + (target - start) * k / n_steps)
+            self.sleep(0.05)
+        self._last = target
+        self.sleep(self.settle_s)
+        image = self.camera.read()
+        weights = self.clock.read(image)
+        return None if weights is None else Reading(weights, image)

@@ -1,0 +1,176 @@
+import numpy as np
+import pytest
+
+from singingbot.calibration import CameraPerception, Reading, anchor_targets, calibrate, summarize, write_report
+from singingbot.errors import NoFaceError
+from singingbot.mapping import load_mapping_config
+from singingbot.mapping.writer import write_mapping_config
+from singingbot.robot import MOTOR_INDEX
+from singingbot.vocabulary import ARKIT_INDEX
+
+J, LL, LR = MOTOR_INDEX["jaw_open"], MOTOR_INDEX["lower_lip_depress_l"], MOTOR_INDEX["lower_lip_depress_r"]
+
+
+class LinearFace:
+    """A face whose reading is a known function of the command: jaw reads at 0.6 gain, and the
+    lower-lip motors leak into jawOpen (0.2) and mouthFunnel (0.5) - a side effect to avoid."""
+
+    def __init__(self, face_at_rest: bool = True):
+        self.calls = 0
+        self.face_at_rest = face_at_rest
+
+    def observe(self, command):
+        self.calls += 1
+        if not self.face_at_rest and command[J] < 0.01:
+            return None
+        w = np.zeros(52)
+        lip = (command[LL] + command[LR]) / 2
+        w[ARKIT_INDEX["jawOpen"]] = 0.6 * command[J] + 0.2 * lip
+        w[ARKIT_INDEX["mouthFunnel"]] = 0.5 * lip
+        return Reading(np.clip(w, 0, 1), np.zeros((8, 8, 3), np.uint8))
+
+
+def test_targets_cover_every_anchor_and_move_only_semantic_motors():
+    cfg = load_mapping_config()
+    targets = anchor_targets(cfg)
+    assert len(targets) == sum(len(f.function.intensities) for f in cfg.functions)
+    jaw = [t for t in targets if t.function == "jawOpen"]
+    assert [t.intensity for t in jaw] == [0.15, 0.5, 1.0]
+    assert J in jaw[0].motors and MOTOR_INDEX["brow_down_l"] not in jaw[0].motors
+    assert jaw[1].start[J] == pytest.approx(0.55)
+
+
+def test_calibration_reaches_the_target_and_reduces_side_effects(tmp_path):
+    cfg = load_mapping_config()
+    face = LinearFace()
+    calibrated, results = calibrate(cfg, face, tmp_path, budget=40, functions=["jawOpen"], quiet=True)
+    by_key = {r.key: r for r in results}
+    mid = by_key["jawOpen@0.5"]
+    assert mid.achieved_before == pytest.approx(0.6 * 0.55 + 0.2 * 0.15, abs=1e-4)
+    assert mid.error_after < 0.02 < mid.error_before
+    assert mid.side_effect_after <= mid.side_effect_before
+    assert mid.pose_after["jaw_open"] == pytest.approx(0.8, abs=0.03)  # the jaw does the work, not the lips
+    # jawOpen = 1.0 is out of reach (0.8 at most, and only with the lips' side effect): closer, not there.
+    top = by_key["jawOpen@1"]
+    assert top.achieved_before < top.achieved_after < 0.8
+    s = summarize(results)
+    assert s["mae_after"] < s["mae_before"]
+    # The calibrated anchor is in the returned config and survives a write/read round trip.
+    out = write_mapping_config(calibrated, tmp_path / "calibrated.yaml", "test")
+    back = load_mapping_config(out)
+    fn = next(f for f in back.functions if f.name == "jawOpen").function
+    assert back.rest[J] + fn.deltas[1, J] == pytest.approx(mid.pose_after["jaw_open"], abs=1e-4)
+    write_report(results, tmp_path / "report.md")
+    assert "| jawOpen@0.5 | 0.50 |" in (tmp_path / "report.md").read_text()
+    assert (tmp_path / "images" / "jawOpen@0.5_after.png").exists()
+
+
+def test_calibration_resumes_without_searching_again(tmp_path):
+    cfg = load_mapping_config()
+    first = LinearFace()
+    _, results = calibrate(cfg, first, tmp_path, budget=20, functions=["jawOpen"], quiet=True)
+    again = LinearFace()
+    _, resumed = calibrate(cfg, again, tmp_path, budget=20, functions=["jawOpen"], quiet=True)
+    assert again.calls == 1  # only the rest pose is read again
+    assert resumed == results
+    assert first.calls > 3 * 3
+
+
+def test_no_face_at_rest_is_a_clear_error(tmp_path):
+    with pytest.raises(NoFaceError, match="calibration: no face found at the rest pose"):
+        calibrate(load_mapping_config(), LinearFace(face_at_rest=False), tmp_path, quiet=True)
+
+
+def test_camera_perception_moves_in_safe_steps_and_reads_the_camera():
+    sent, slept = [], []
+
+    class Robot:
+        def send_action(self, command):
+            sent.append(np.array(command))
+
+    class Camera:
+        def read(self):
+            return np.full((4, 4, 3), 7, np.uint8)
+
+    class Extractor:
+        def __init__(self):
+            self.stamps = []
+
+        def detect(self, rgb, timestamp_ms):
+            self.stamps.append(timestamp_ms)
+            return type("Obs", (), {"weights": np.full(52, rgb[0, 0, 0] / 100)})()
+
+    extractor = Extractor()
+    cam = CameraPerception(Robot(), Camera(), extractor, settle_s=0.5, max_step=0.1, sleep=slept.append)
+    first = cam.observe(np.zeros(32))
+    target = np.zeros(32)
+    target[J] = 0.35
+    reading = cam.observe(target)
+    assert reading.weights[0] == pytest.approx(0.07) and first is not None
+    moves = np.array(sent[1:])
+    assert len(moves) == 4 and np.all(np.abs(np.diff(np.vstack([np.zeros(32), moves]), axis=0)) <= 0.1 + 1e-12)
+    np.testing.assert_allclose(moves[-1], target)
+    assert slept.count(0.5) == 2 and extractor.stamps == sorted(set(extractor.stamps))
+
+
+def test_compass_search_finds_a_bounded_quadratic_minimum():
+    from singingbot.calibration.search import compass_search
+
+    calls = []
+
+    def cost(x):
+        calls.append(x)
+        return float((x[0] - 0.3) ** 2 + (x[1] - 1.4) ** 2)  # x[1]'s optimum lies outside [0, 1]
+
+    x, fx = compass_search(cost, np.array([0.9, 0.2]), budget=200)
+    np.testing.assert_allclose(x, [0.3, 1.0], atol=0.01)
+    assert fx == pytest.approx(0.16, abs=1e-3)
+    assert len(calls) <= 200 and all(np.all((c >= 0) & (c <= 1)) for c in calls)
+    _, _ = compass_search(cost, np.array([0.9, 0.2]), budget=5)
+    assert len(calls) <= 205
+
+
+@pytest.mark.parametrize("delay", [0, 2, 5])
+def test_half_rise_lag_of_delayed_steps_and_ramps(delay):
+    from singingbot.calibration.latency import half_rise_lag
+
+    commanded = np.tile(np.r_[np.zeros(20), np.ones(20)], 3)
+    delayed = np.r_[np.zeros(delay), commanded[: len(commanded) - delay]]
+    assert half_rise_lag(commanded, 0.1 + 0.6 * delayed) == pytest.approx(delay)
+    # a 4-frame linear ramp after the delay reaches half-way 1.5 frames later than a step would
+    ramp = np.convolve(delayed, np.ones(4) / 4)[: len(delayed)]
+    assert half_rise_lag(commanded, ramp) == pytest.approx(delay + 1.5)
+
+
+def test_write_latency_keeps_comments(tmp_path):
+    from singingbot.calibration.latency import write_latency
+    from singingbot.paths import configs_dir
+    from singingbot.robot import load_robot_config
+
+    path = tmp_path / "hobbs.yaml"
+    path.write_text((configs_dir() / "hobbs.yaml").read_text())
+    write_latency(path, {"jaw": 0.05, "lips": 0.0667})
+    write_latency(path, {"jaw": 0.04, "lids": 0.02})
+    robot = load_robot_config(path)
+    assert robot.latency_s == {"jaw": 0.04, "lids": 0.02}
+    assert robot.motor_latency_s[MOTOR_INDEX["jaw_open"]] == pytest.approx(0.04)
+    assert robot.motor_latency_s[MOTOR_INDEX["brow_down_l"]] == 0.0
+    assert path.read_text().count("latency_s:") == 1 and "# Hobbs:" in path.read_text()
+
+
+def test_compensation_advances_commands_and_keeps_them_safe():
+    from dataclasses import replace
+
+    from singingbot.mapping.latency import compensate_latency
+    from singingbot.robot import load_robot_config
+    from singingbot.tracks import MotorTrack
+
+    robot = replace(load_robot_config(), latency_s={"jaw": 0.1})
+    values = np.tile(robot.rest, (60, 1))
+    values[:, J] = np.clip((np.arange(60) - 20) * 0.05, 0, 1)  # ramp starting at frame 20
+    out = compensate_latency(MotorTrack(values, 30.0), robot)
+    np.testing.assert_allclose(out.values[10:40, J], values[13:43, J], atol=1e-9)  # 0.1 s = 3 frames earlier
+    np.testing.assert_allclose(np.delete(out.values, J, axis=1), np.delete(values, J, axis=1))
+    steps = np.abs(np.diff(np.vstack([robot.rest, out.values]), axis=0))
+    assert np.all(steps <= robot.max_slew_per_s / 30.0 + 1e-9)
+    assert compensate_latency(MotorTrack(values, 30.0), load_robot_config()).values is not None
