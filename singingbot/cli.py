@@ -11,7 +11,16 @@ from collections.abc import Callable, Sequence
 
 from singingbot.errors import SingingBotError
 
-COMMAND_MODULES: tuple[str, ...] = ("singingbot.mapping.cli",)
+COMMAND_MODULES: tuple[str, ...] = (
+    "singingbot.mapping.cli",
+    "singingbot.sources.cli",
+    "singingbot.songs.cli",
+    "singingbot.baselines.cli",
+    "singingbot.dataset.cli",
+    "singingbot.metrics.cli",
+    "singingbot.calibration.cli",
+    "singingbot.sim.cli",
+)
 
 
 def common_options() -> argparse.ArgumentParser:

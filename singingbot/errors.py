@@ -35,3 +35,7 @@ class MissingResourceError(SingingBotError):
 
 class RenderBackendError(SingingBotError):
     """No off-screen OpenGL backend (EGL or OSMesa) could be initialised."""
+
+
+class SongInputError(SingingBotError):
+    """A song specification (lyrics, melody, language, style) is malformed or unsupported."""

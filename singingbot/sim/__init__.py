@@ -1,0 +1,12 @@
+"""The MuJoCo Hobbs testbench: model generation, the SimHobbs robot interface, playback to video.
+
+- :class:`SimHobbs`: LeRobot-style ``connect / send_action / get_observation / disconnect / settle``.
+- :func:`play`: MotorTrack + song -> robot.mp4 (and optional CSVs, rerun recording, tracking report).
+- ``python -m singingbot.sim play ...``: the command line (:mod:`singingbot.sim.cli`).
+- :mod:`singingbot.sim.model_builder`: generates ``models/hobbs.xml`` (run ``python models/build_hobbs.py``).
+"""
+
+from singingbot.sim.hobbs import SimHobbs
+from singingbot.sim.play import PlayResult, play
+
+__all__ = ["PlayResult", "SimHobbs", "play"]

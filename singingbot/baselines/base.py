@@ -1,0 +1,120 @@
+"""Common frame for the paper's baselines: BlendshapeTrack -> MotorTrack through the same post-processing as ours.
+
+Every baseline predicts raw motor vectors from per-frame blendshape features; :meth:`Baseline.map` then applies
+exactly what BS2Action applies: the Gaussian smoothing of the input track (``singingbot.smoothing.smooth_track``),
+the [0, 1] clip and the per-motor slew limit (``singingbot.mapping.limit_slew`` with the robot's
+``max_slew_per_s``, starting from rest). Models save to a single ``.npz`` (arrays + a JSON ``meta`` string, loaded
+with ``allow_pickle=False``).
+"""
+
+import json
+from abc import ABC, abstractmethod
+from pathlib import Path
+from typing import ClassVar
+
+import numpy as np
+
+from singingbot.dataset.pairs import PairedData, features_of
+from singingbot.errors import ConfigError, MissingResourceError
+from singingbot.mapping import limit_slew
+from singingbot.robot import N_MOTORS, load_robot_config
+from singingbot.smoothing import smooth_track
+from singingbot.tracks import BlendshapeTrack, MotorTrack
+
+FORMAT_VERSION = 1
+
+
+class Baseline(ABC):
+    """A learned BlendshapeTrack -> MotorTrack map.
+
+    Parameters
+    ----------
+    include_head_pose : bool
+        Use head pose (radians) next to the 52 ARKit weights as features (55 dims); otherwise 52.
+    """
+
+    kind: ClassVar[str] = ""
+
+    def __init__(self, include_head_pose: bool = True):
+        self.include_head_pose = include_head_pose
+        self.report: dict = {}
+
+    # -- to implement -------------------------------------------------------------------------------------------
+    @abstractmethod
+    def fit(self, data: PairedData) -> dict:
+        """Train on the detected pairs of ``data``; returns a report (also kept in ``self.report``)."""
+
+    @abstractmethod
+    def predict_values(self, features: np.ndarray, fps: float) -> np.ndarray:
+        """Raw motor vectors (T, 32) for features (T, F), before clip and slew limit."""
+
+    @abstractmethod
+    def _arrays(self) -> dict[str, np.ndarray]:
+        """Learned state as named arrays (saved in the npz)."""
+
+    @abstractmethod
+    def _params(self) -> dict:
+        """Constructor parameters (saved as JSON)."""
+
+    @classmethod
+    @abstractmethod
+    def _restore(cls, params: dict, arrays: dict[str, np.ndarray]) -> "Baseline":
+        """Rebuild a fitted model from :meth:`_params` and :meth:`_arrays`."""
+
+    # -- shared -------------------------------------------------------------------------------------------------
+    def _training_set(self, data: PairedData) -> tuple[np.ndarray, np.ndarray]:
+        d = data.only_detected()
+        if len(d) == 0:
+            raise ConfigError("paired data: no sample with a detected face; cannot train a baseline")
+        return d.features(self.include_head_pose), d.motors
+
+    def map(self, track: BlendshapeTrack, smooth: bool = True, sigmas: dict | None = None) -> MotorTrack:
+        """Predict a motor track: smoothing (as ours), prediction, clip to [0, 1], slew limit from rest."""
+        src = smooth_track(track, sigmas) if smooth else track
+        feats = features_of(src.weights, src.head_pose, self.include_head_pose)
+        raw = np.asarray(self.predict_values(feats, src.fps), dtype=np.float64)
+        if raw.shape != (src.n_frames, N_MOTORS):
+            raise AssertionError(f"{self.kind}: predicted shape {raw.shape}, expected {(src.n_frames, N_MOTORS)}")
+        robot = load_robot_config()
+        values = limit_slew(np.clip(raw, 0.0, 1.0), src.fps, robot.max_slew_per_s, robot.rest)
+        values = np.clip(values, 0.0, 1.0)
+        return MotorTrack(values, src.fps, {"baseline": self.kind, "smooth": smooth, "fps": src.fps})
+
+    __call__ = map
+
+    def save(self, path: str | Path) -> Path:
+        """Write the fitted model to ``path`` (``.npz``); returns the path written."""
+        path = Path(path)
+        if path.suffix != ".npz":
+            path = path.with_suffix(".npz")
+        path.parent.mkdir(parents=True, exist_ok=True)
+        meta = {"kind": self.kind, "format": FORMAT_VERSION, "params": self._params(), "report": self.report}
+        tmp = path.with_name(path.name + ".tmp.npz")
+        np.savez(tmp, meta=np.array(json.dumps(meta)), **self._arrays())
+        tmp.replace(path)
+        return path
+
+
+def load_baseline(path: str | Path) -> Baseline:
+    """Load any saved baseline (the class is chosen by the file's ``kind``); no retraining."""
+    from singingbot.baselines.registry import BASELINES
+
+    path = Path(path)
+    if not path.is_file():
+        raise MissingResourceError(f"{path}: baseline model not found (train one with `singingbot baselines train`)")
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            arrays = {k: z[k] for k in z.files}
+    except (OSError, ValueError) as exc:
+        raise ConfigError(f"{path}: not a readable baseline npz ({exc})") from None
+    if "meta" not in arrays:
+        raise ConfigError(f"{path}: key 'meta' missing; expected a file written by Baseline.save")
+    meta = json.loads(str(arrays.pop("meta")))
+    kind = meta.get("kind")
+    if kind not in BASELINES:
+        raise ConfigError(f"{path}: key 'kind' is {kind!r}; expected one of {', '.join(BASELINES)}")
+    if meta.get("format") != FORMAT_VERSION:
+        raise ConfigError(f"{path}: key 'format' is {meta.get('format')!r}; expected {FORMAT_VERSION}")
+    model = BASELINES[kind]._restore(meta.get("params", {}), arrays)
+    model.report = meta.get("report", {})
+    return model

@@ -1,0 +1,52 @@
+"""``singingbot baselines``: train the paper's baselines on paired data, or run one on a blendshape track."""
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from singingbot.baselines.registry import BASELINES
+
+
+def _csv(text: str) -> tuple[str, ...]:
+    return tuple(t.strip() for t in text.split(",") if t.strip())
+
+
+def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
+    p = subparsers.add_parser("baselines", parents=[common], help="train / run the RT, NNR and Zhu et al. baselines")
+    sub = p.add_subparsers(dest="action", required=True, metavar="ACTION")
+    t = sub.add_parser("train", parents=[common], help="fit baselines on a pairs.npz and save them")
+    t.add_argument("--pairs", type=Path, required=True, help="paired data from `singingbot dataset`")
+    t.add_argument("-o", "--out", type=Path, required=True, help="folder for <method>.npz models and report.json")
+    t.add_argument("--methods", type=_csv, default=tuple(BASELINES), help="comma list of rt,nnr,zhu")
+    t.add_argument("--seed", type=int, default=0)
+    t.set_defaults(func=run_train)
+    m = sub.add_parser("map", parents=[common], help="blendshape CSV -> motor CSV with a saved baseline")
+    m.add_argument("--model", type=Path, required=True)
+    m.add_argument("track", type=Path, help="blendshape CSV (ours or Live Link Face)")
+    m.add_argument("-o", "--out", type=Path, required=True, help="motor CSV")
+    m.add_argument("--no-smooth", action="store_true", help="skip the Gaussian smoothing (ablation)")
+    m.set_defaults(func=run_map)
+
+
+def run_train(args: argparse.Namespace) -> int:
+    from singingbot.baselines.train import train_baselines
+    from singingbot.dataset.pairs import load_pairs
+
+    data = load_pairs(args.pairs)
+    reports = train_baselines(data, args.out, args.methods, args.seed)
+    (args.out / "report.json").write_text(json.dumps(reports, indent=1) + "\n", encoding="utf-8")
+    if not args.quiet:
+        for name, rep in reports.items():
+            extra = f", val RMSE {rep['val_rmse']:.4f}" if rep.get("val_rmse") is not None else ""
+            print(f"{name}: {rep['n_train']} training pairs{extra} -> {rep['path']}", file=sys.stderr)
+    return 0
+
+
+def run_map(args: argparse.Namespace) -> int:
+    from singingbot.baselines.base import load_baseline
+    from singingbot.tracks import read_blendshape_csv, write_motor_csv
+
+    model = load_baseline(args.model)
+    write_motor_csv(model.map(read_blendshape_csv(args.track), smooth=not args.no_smooth), args.out)
+    return 0

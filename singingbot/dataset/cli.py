@@ -1,0 +1,56 @@
+"""``singingbot dataset``: random motor commands -> settled sim -> rendered face -> blendshapes, as pairs.npz."""
+
+import argparse
+import functools
+import sys
+from pathlib import Path
+
+
+def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
+    p = subparsers.add_parser(
+        "dataset", parents=[common], help="collect (motor, blendshape) pairs from the sim for the baselines"
+    )
+    p.add_argument("--n", type=int, default=10000, help="number of pairs (default 10000)")
+    p.add_argument("-o", "--out", type=Path, required=True, help="output .npz (chunks go to <stem>.chunks/)")
+    p.add_argument("--workers", type=int, default=2, help="worker processes, one sim + extractor each (default 2)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--resume", action="store_true", help="keep finished chunks of an interrupted run")
+    p.add_argument("--chunk-size", type=int, default=100, help="pairs per chunk file (default 100)")
+    p.add_argument("--settle", type=float, default=0.5, help="seconds each command is held (default 0.5)")
+    p.add_argument("--size", type=int, default=256, help="render size in pixels (default 256)")
+    p.add_argument("--executor", choices=("process", "ray"), default="process")
+    p.add_argument("--fake", action="store_true", help="use the built-in fake sim/extractor (dry run, tests)")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from singingbot.dataset.runner import build_dataset
+
+    if args.fake:
+        from singingbot.dataset.fake import FakeRig
+
+        factory = functools.partial(FakeRig)
+    else:
+        from singingbot.dataset.rig import SimRig
+
+        factory = functools.partial(SimRig, size=args.size)
+    data = build_dataset(
+        args.n,
+        args.out,
+        factory,
+        args.workers,
+        args.seed,
+        args.resume,
+        args.chunk_size,
+        args.settle,
+        args.executor,
+        args.quiet,
+    )
+    if not args.quiet:
+        m = data.meta
+        print(
+            f"wrote {args.out}: {len(data)} pairs, {data.n_detected} with a face, {len(data) - data.n_detected} without; "
+            f"{m['chunks_computed']} chunk(s) computed, {m['chunks_resumed']} resumed; wall {m['wall_seconds']:.1f} s",
+            file=sys.stderr,
+        )
+    return 0

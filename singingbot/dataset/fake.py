@@ -1,0 +1,76 @@
+"""A tiny deterministic stand-in for SimHobbs + FaceExtractor (tests, dry runs: ``singingbot dataset --fake``).
+
+The fake sim "renders" the command into a 4x8 image (one motor per pixel, 8-bit), the fake extractor decodes it
+and reports blendshapes ``clip(decoded @ MIX, 0, 1)`` with a fixed seeded mixing matrix, head pose from the three
+neck motors, and **no face** whenever the first motor's command exceeds ``no_face_above``. It enforces the real
+extractor's rule that timestamps increase strictly, and can be told to crash after a number of samples per
+process (env ``SINGINGBOT_FAKE_FAIL_AFTER``, to test resuming; an env var so the chunk plan stays the same).
+"""
+
+import os
+
+import numpy as np
+
+from singingbot.dataset.pairs import N_BLENDSHAPES
+from singingbot.robot import MOTOR_INDEX, N_MOTORS, NECK_MOTORS
+
+MIX = np.random.default_rng(12345).uniform(0.0, 2.0 / N_MOTORS * 1.5, size=(N_MOTORS, N_BLENDSHAPES))
+_NECK = [MOTOR_INDEX[m] for m in NECK_MOTORS][:3]
+
+
+class _Face:
+    def __init__(self, weights: np.ndarray, head_pose: np.ndarray, confidence: float):
+        self.weights, self.head_pose, self.confidence = weights, head_pose, confidence
+
+
+class FakeSim:
+    def __init__(self, fail_after: int | None = None):
+        self.cmd = np.zeros(N_MOTORS)
+        self.samples = 0
+        self.fail_after = fail_after
+
+    def settle(self, cmd: np.ndarray, seconds: float = 0.5) -> None:
+        if self.fail_after is not None and self.samples >= self.fail_after:
+            raise RuntimeError(f"fake sim: simulated crash after {self.samples} samples")
+        self.cmd = np.clip(np.asarray(cmd, dtype=np.float64), 0.0, 1.0)
+        self.samples += 1
+
+    def get_observation(self) -> dict:
+        img = np.zeros((4, 8, 3), np.uint8)
+        img[..., 0] = np.round(self.cmd * 255).astype(np.uint8).reshape(4, 8)
+        return {"motor_positions": self.cmd.copy(), "image": img}
+
+
+class FakeExtractor:
+    def __init__(self, no_face_above: float = 0.9):
+        self.no_face_above = no_face_above
+        self.last_ms: int | None = None
+
+    def detect(self, rgb: np.ndarray, timestamp_ms: int) -> _Face | None:
+        if self.last_ms is not None and timestamp_ms <= self.last_ms:
+            raise ValueError(f"timestamp {timestamp_ms} ms does not increase after {self.last_ms} ms")
+        self.last_ms = timestamp_ms
+        decoded = rgb[..., 0].reshape(-1).astype(np.float64) / 255.0
+        if decoded[0] > self.no_face_above:
+            return None
+        weights = np.clip(decoded @ MIX, 0.0, 1.0)
+        head = (decoded[_NECK] - 0.5) * 0.6  # +-0.3 rad
+        return _Face(weights, head, 0.99)
+
+
+class FakeRig:
+    """Fake sim + extractor with the :class:`~singingbot.dataset.rig.SimRig` interface."""
+
+    def __init__(self, no_face_above: float = 0.9):
+        env = os.environ.get("SINGINGBOT_FAKE_FAIL_AFTER")
+        self.sim = FakeSim(int(env) if env else None)
+        self.extractor = FakeExtractor(no_face_above)
+        self.clock_ms = [0]
+        self.resets = 0
+
+    def reset(self) -> None:
+        self.sim.cmd = np.zeros(N_MOTORS)
+        self.resets += 1
+
+    def close(self) -> None:
+        pass

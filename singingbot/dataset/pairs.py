@@ -1,0 +1,160 @@
+"""Paired (motor command, perceived blendshapes) data: the container, its npz file and feature matrices.
+
+File layout (``np.savez``, no pickled objects):
+
+- ``motors`` (N, 32) float64 in [0, 1]: commands held until the sim settled, MOTOR_NAMES order.
+- ``weights`` (N, 52) float64 in [0, 1]: ARKit blendshapes read from the rendered face (0 where none found).
+- ``head_pose`` (N, 3) float64, radians: pitch, yaw, roll read from the render (0 where none found).
+- ``detected`` (N,) bool: whether the extractor found a face.
+- ``confidence`` (N,) float64 in [0, 1].
+- ``achieved`` (N, 32) float64 in [0, 1], optional: motor positions the sim reached (normalized).
+- ``seed`` () int64 and ``meta`` () str (JSON: sim size, settle seconds, chunking, timings).
+"""
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from singingbot.errors import TrackFormatError
+from singingbot.robot import N_MOTORS
+from singingbot.vocabulary import ARKIT_NAMES
+
+N_BLENDSHAPES = len(ARKIT_NAMES)
+FEATURE_DIM = N_BLENDSHAPES + 3
+
+
+@dataclass
+class PairedData:
+    """N (motor vector, blendshape vector) pairs; see the module docstring for shapes and units."""
+
+    motors: np.ndarray
+    weights: np.ndarray
+    head_pose: np.ndarray
+    detected: np.ndarray
+    confidence: np.ndarray
+    seed: int = 0
+    meta: dict = field(default_factory=dict)
+    achieved: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        self.motors = np.asarray(self.motors, dtype=np.float64).reshape(-1, N_MOTORS)
+        n = len(self.motors)
+        self.weights = np.asarray(self.weights, dtype=np.float64).reshape(n, N_BLENDSHAPES)
+        self.head_pose = np.asarray(self.head_pose, dtype=np.float64).reshape(n, 3)
+        self.detected = np.asarray(self.detected, dtype=bool).reshape(n)
+        self.confidence = np.asarray(self.confidence, dtype=np.float64).reshape(n)
+        if self.achieved is not None:
+            self.achieved = np.asarray(self.achieved, dtype=np.float64).reshape(n, N_MOTORS)
+
+    def __len__(self) -> int:
+        return len(self.motors)
+
+    @property
+    def n_detected(self) -> int:
+        return int(self.detected.sum())
+
+    def features(self, include_head_pose: bool = True) -> np.ndarray:
+        """Blendshape-space features: weights (N, 52), plus head pose in radians -> (N, 55)."""
+        return features_of(self.weights, self.head_pose, include_head_pose)
+
+    def only_detected(self) -> "PairedData":
+        """The pairs where a face was found (what the baselines train on)."""
+        d = self.detected
+        ach = None if self.achieved is None else self.achieved[d]
+        return PairedData(
+            self.motors[d],
+            self.weights[d],
+            self.head_pose[d],
+            d[d],
+            self.confidence[d],
+            self.seed,
+            dict(self.meta),
+            ach,
+        )
+
+    @classmethod
+    def concatenate(cls, parts: list["PairedData"], seed: int = 0, meta: dict | None = None) -> "PairedData":
+        if not parts:
+            return cls(
+                np.zeros((0, N_MOTORS)),
+                np.zeros((0, N_BLENDSHAPES)),
+                np.zeros((0, 3)),
+                np.zeros(0, bool),
+                np.zeros(0),
+                seed,
+                meta or {},
+            )
+        ach = None if any(p.achieved is None for p in parts) else np.concatenate([p.achieved for p in parts])
+        return cls(
+            np.concatenate([p.motors for p in parts]),
+            np.concatenate([p.weights for p in parts]),
+            np.concatenate([p.head_pose for p in parts]),
+            np.concatenate([p.detected for p in parts]),
+            np.concatenate([p.confidence for p in parts]),
+            seed,
+            meta or {},
+            ach,
+        )
+
+
+def features_of(weights: np.ndarray, head_pose: np.ndarray, include_head_pose: bool = True) -> np.ndarray:
+    """Stack ARKit weights (T, 52) and head pose (T, 3, radians) into the baselines' feature matrix."""
+    w = np.asarray(weights, dtype=np.float64)
+    return np.hstack([w, np.asarray(head_pose, dtype=np.float64)]) if include_head_pose else w.copy()
+
+
+def save_pairs(data: PairedData, path: str | Path) -> None:
+    """Write ``data`` to ``path`` (npz) atomically: a partial file never replaces a good one."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp.npz")
+    extra = {} if data.achieved is None else {"achieved": data.achieved}
+    np.savez(
+        tmp,
+        **extra,
+        motors=data.motors,
+        weights=data.weights,
+        head_pose=data.head_pose,
+        detected=data.detected,
+        confidence=data.confidence,
+        seed=np.int64(data.seed),
+        meta=np.array(json.dumps(data.meta)),
+    )
+    tmp.replace(path)
+
+
+_KEYS = ("motors", "weights", "head_pose", "detected", "confidence")
+
+
+def load_pairs(path: str | Path) -> PairedData:
+    """Read a pairs npz written by :func:`save_pairs` (raises TrackFormatError naming the file and key)."""
+    path = Path(path)
+    if not path.is_file():
+        raise TrackFormatError(f"{path}: paired-data file not found (make one with `singingbot dataset`)")
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            missing = [k for k in _KEYS if k not in z.files]
+            if missing:
+                raise TrackFormatError(f"{path}: missing array(s) {', '.join(missing)}; expected {', '.join(_KEYS)}")
+            arrays = {k: z[k] for k in _KEYS}
+            achieved = z["achieved"] if "achieved" in z.files else None
+            seed = int(z["seed"]) if "seed" in z.files else 0
+            meta = json.loads(str(z["meta"])) if "meta" in z.files else {}
+    except (OSError, ValueError) as exc:
+        raise TrackFormatError(f"{path}: not a readable npz pairs file ({exc})") from None
+    n = len(arrays["motors"])
+    shapes = {
+        "motors": (n, N_MOTORS),
+        "weights": (n, N_BLENDSHAPES),
+        "head_pose": (n, 3),
+        "detected": (n,),
+        "confidence": (n,),
+    }
+    for k, shape in shapes.items():
+        if arrays[k].shape != shape:
+            raise TrackFormatError(f"{path}: array '{k}' has shape {arrays[k].shape}, expected {shape}")
+    if achieved is not None and achieved.shape != (n, N_MOTORS):
+        raise TrackFormatError(f"{path}: array 'achieved' has shape {achieved.shape}, expected {(n, N_MOTORS)}")
+    return PairedData(**arrays, seed=seed, meta=meta, achieved=achieved)

@@ -1,0 +1,68 @@
+"""A "rig": one sim plus one face extractor, owned by one worker process for its whole life."""
+
+from typing import Any
+
+
+class IndependentFrames:
+    """Reads every frame as the first frame of a new video: re-opens the VIDEO-mode extractor before each detect.
+
+    MediaPipe's VIDEO mode tracks the face from the previous frame's landmarks. Consecutive dataset samples are
+    unrelated random poses, and tracking across them loses the face: on 30 random commands a kept-open extractor
+    found 20 faces, a fresh one per frame 29. Re-opening costs ~0.05 s per sample and makes each reading depend
+    on its own image only.
+    """
+
+    def __init__(self, extractor: Any):
+        self.extractor = extractor
+
+    def detect(self, rgb: Any, timestamp_ms: int) -> Any:
+        self.extractor.close()
+        self.extractor.open()
+        return self.extractor.detect(rgb, timestamp_ms)
+
+    def close(self) -> None:
+        self.extractor.close()
+
+
+class SimRig:
+    """``SimHobbs`` + ``FaceExtractor``, opened together (MUJOCO_GL should be ``egl`` or ``osmesa``).
+
+    :meth:`reset` reconnects the sim (fresh physics state at rest) so every chunk starts from the same state,
+    whichever worker runs it and whatever it ran before.
+
+    Parameters
+    ----------
+    size : int
+        Render size in pixels (square).
+    fps : float
+        Sim frame rate (``settle`` runs ``seconds * fps`` frames).
+    seed : int
+        Sim seed.
+    """
+
+    def __init__(self, size: int = 256, fps: float = 30.0, seed: int = 0):
+        from singingbot.sim import SimHobbs
+        from singingbot.sources.face_extractor import FaceExtractor
+
+        self.sim: Any = SimHobbs(size=size, fps=fps, seed=seed)
+        self.sim.connect()
+        self.extractor: Any = IndependentFrames(FaceExtractor().open())
+        self.clock_ms = [0]
+
+    def reset(self) -> None:
+        self.sim.disconnect()
+        self.sim.connect()
+
+    def close(self) -> None:
+        self.extractor.close()
+        self.sim.disconnect()
+
+
+def describe(factory: Any) -> str:
+    """A stable text naming a rig factory (stored in the chunk plan so a resume uses the same rig)."""
+    func = getattr(factory, "func", factory)
+    args = getattr(factory, "args", ())
+    kwargs = getattr(factory, "keywords", {}) or {}
+    name = f"{getattr(func, '__module__', '?')}.{getattr(func, '__qualname__', repr(func))}"
+    parts = [repr(a) for a in args] + [f"{k}={v!r}" for k, v in sorted(kwargs.items())]
+    return f"{name}({', '.join(parts)})"

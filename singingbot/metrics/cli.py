@@ -1,0 +1,71 @@
+"""``singingbot eval ROBOT.mp4 --audio SONG.wav``: LSE-D/LSE-C, envelope sync, EDR and fidelity of a robot video."""
+
+import argparse
+import json
+from pathlib import Path
+
+from singingbot.errors import SingingBotError
+from singingbot.metrics.resources import HSEMOTION_ENV, SYNCNET_ENV
+
+
+def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
+    """Add the ``eval`` subcommand."""
+    p = subparsers.add_parser(
+        "eval",
+        parents=[common],
+        help="score a robot video: LSE-D/LSE-C, weight-free sync, EDR, retargeting fidelity",
+        description="Score a robot video against its song: LSE-D/LSE-C (SyncNet, user-supplied weights), a "
+        "weight-free lip-sync score, Emotion Dynamic Range and, with --track, closed-loop retargeting fidelity.",
+    )
+    p.add_argument("video", type=Path, help="robot performance video (mp4)")
+    p.add_argument("--audio", type=Path, required=True, help="the song (vocal) the video performs")
+    p.add_argument("--track", type=Path, help="driving blendshape CSV (enables closed-loop fidelity)")
+    p.add_argument("--json", type=Path, help="write the results as JSON here")
+    p.add_argument("--plot", type=Path, help="write the EDR valence-arousal plot (PNG) here")
+    p.add_argument("--syncnet-weights", type=Path, help=f"syncnet_v2.model (default ${SYNCNET_ENV})")
+    p.add_argument("--emotion-model", type=Path, help=f"HSEmotion *_va_mtl.onnx (default ${HSEMOTION_ENV}; else fer)")
+    p.set_defaults(func=run)
+
+    c = subparsers.add_parser(
+        "eval-plot",
+        parents=[common],
+        help="plot several eval JSON files' valence-arousal points and EDR hulls in one PNG (paper Fig. 3)",
+    )
+    c.add_argument("json_files", type=Path, nargs="+", help="outputs of singingbot eval --json")
+    c.add_argument("-o", "--output", type=Path, required=True, help="PNG to write")
+    c.add_argument("--labels", nargs="+", help="one name per JSON file (default: file names)")
+    c.set_defaults(func=run_compare)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Evaluate, print the table, write JSON/PNG if asked."""
+    from singingbot.metrics.evaluator import evaluate
+    from singingbot.metrics.report import format_report
+
+    res = evaluate(
+        args.video,
+        args.audio,
+        track=args.track,
+        syncnet_weights=args.syncnet_weights,
+        emotion_model=args.emotion_model,
+        plot=args.plot,
+        quiet=args.quiet,
+    )
+    if args.json is not None:
+        try:
+            args.json.parent.mkdir(parents=True, exist_ok=True)
+            args.json.write_text(json.dumps(res.to_dict(), indent=2) + "\n")
+        except OSError as exc:
+            raise SingingBotError(f"{args.json}: cannot write JSON ({exc.strerror})") from None
+    print(format_report(res))
+    return 0
+
+
+def run_compare(args: argparse.Namespace) -> int:
+    """Write the comparison PNG and print each method's EDR."""
+    from singingbot.metrics.compare_plot import compare_plot
+
+    for label, edr in compare_plot(args.json_files, args.output, args.labels).items():
+        print(f"{label}\tEDR {edr:.4f}")
+    print(f"wrote {args.output}")
+    return 0

@@ -1,0 +1,108 @@
+"""``python -m singingbot.sim play SONG.wav [--video V | --track T.csv | --motors M.csv] -o robot.mp4``.
+
+Also registered as ``singingbot play``. With only a song, the audio-only driver makes the face track.
+"""
+
+import argparse
+import sys
+from pathlib import Path
+
+from singingbot.errors import ConfigError
+from singingbot.tracks import BlendshapeTrack, MotorTrack, read_blendshape_csv, read_motor_csv
+
+
+def _size(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an even number of pixels, got {text!r}") from None
+    if value < 16 or value > 1024 or value % 2:
+        raise argparse.ArgumentTypeError(f"expected an even number of pixels in [16, 1024], got {value}")
+    return value
+
+
+def _fps(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected frames per second, got {text!r}") from None
+    if not 1 <= value <= 120:
+        raise argparse.ArgumentTypeError(f"expected frames per second in [1, 120], got {value}")
+    return value
+
+
+def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
+    p = subparsers.add_parser(
+        "play",
+        parents=[common],
+        help="drive the simulated robot head from a song and write robot.mp4",
+        description="Drive the MuJoCo Hobbs head and render an H.264 mp4 with the song as its audio track. "
+        "The face track comes from --motors (played as is), --track (BlendshapeTrack CSV, retargeted), "
+        "--video (face video, extracted and retargeted) or, with none of them, the audio-only driver.",
+    )
+    p.add_argument("song", type=Path, help="the song (wav, flac, mp3, ...)")
+    src = p.add_mutually_exclusive_group()
+    src.add_argument("--video", type=Path, help="a face video (avatar) to extract blendshapes from")
+    src.add_argument("--track", type=Path, help="a BlendshapeTrack CSV (ours or Live Link Face)")
+    src.add_argument("--motors", type=Path, help="a MotorTrack CSV to play directly")
+    p.add_argument("-o", "--output", type=Path, required=True, help="robot video to write (.mp4)")
+    p.add_argument("--motors-out", type=Path, help="write the commanded MotorTrack CSV here")
+    p.add_argument("--achieved-out", type=Path, help="write the achieved MotorTrack CSV here and print a report")
+    p.add_argument("--rrd", type=Path, help="write a rerun recording here")
+    p.add_argument("--spawn", action="store_true", help="also open the rerun viewer (needs a display)")
+    p.add_argument("--size", type=_size, default=256, help="frame size in pixels (default 256)")
+    p.add_argument("--fps", type=_fps, default=30.0, help="output frame rate (default 30)")
+    p.add_argument("--mapping", type=Path, default=None, help="BS2Action YAML (default configs/bs2action.yaml)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the audio-only driver and the sim (default 0)")
+    p.set_defaults(func=run)
+
+
+def source_tracks(args: argparse.Namespace) -> tuple[MotorTrack, BlendshapeTrack | None]:
+    """The command track (and the blendshape track behind it, if any) for the chosen source."""
+    if args.motors is not None:
+        return read_motor_csv(args.motors), None
+    from singingbot.mapping import retarget
+
+    if args.track is not None:
+        track = read_blendshape_csv(args.track)
+    elif args.video is not None:
+        from singingbot.sources import extract_video
+
+        track = extract_video(args.video, quiet=args.quiet)
+    else:
+        from singingbot.sources import drive_audio
+
+        track = drive_audio(args.song, fps=args.fps, seed=args.seed, quiet=args.quiet)
+    track = track.resampled(args.fps)
+    return retarget(track, config=args.mapping), track
+
+
+def run(args: argparse.Namespace) -> int:
+    from singingbot.sim.play import play
+
+    if args.output.suffix.lower() != ".mp4":
+        raise ConfigError(f"{args.output}: -o/--output: expected a .mp4 file name")
+    motors, track = source_tracks(args)
+    result = play(
+        args.song,
+        motors,
+        args.output,
+        size=args.size,
+        fps=args.fps,
+        motors_out=args.motors_out,
+        achieved_out=args.achieved_out,
+        rrd=args.rrd,
+        spawn=args.spawn,
+        blendshapes=track,
+        seed=args.seed,
+        quiet=args.quiet,
+    )
+    if not args.quiet:
+        print(
+            f"played {result.n_frames} frames ({result.achieved.duration:.2f} s at {result.achieved.fps:g} fps, "
+            f"{args.size} px) in {result.seconds['total']:.1f} s ({result.realtime_factor:.2f}x real time) -> {args.output}",
+            file=sys.stderr,
+        )
+        if args.achieved_out is not None:
+            print(result.report.format(), file=sys.stderr)
+    return 0

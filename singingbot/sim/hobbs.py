@@ -1,0 +1,203 @@
+"""SimHobbs: the MuJoCo Hobbs head behind a LeRobot-style robot interface.
+
+One :meth:`SimHobbs.send_action` advances one video frame (1/fps s) of physics in fixed substeps. Each
+servo behaves like a hobby servo: its internal set-point moves towards the command at no more than the
+servo's rated speed (``max_speed_deg_s`` in ``configs/hobbs.yaml``), and a position loop with a torque limit
+(the MJCF position actuator) drives the horn towards the set-point.
+"""
+
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from singingbot.errors import InvalidTrackError, MissingResourceError
+from singingbot.paths import models_dir
+from singingbot.robot import MOTOR_NAMES, N_MOTORS, RobotConfig, load_robot_config
+
+MODEL_FILE = "hobbs.xml"
+BASE_TIMESTEP = 1.0 / 120.0
+
+
+def substeps_for(fps: float, base_dt: float = BASE_TIMESTEP) -> tuple[int, float]:
+    """Physics substeps per frame and the timestep (s) that divides one frame exactly, never above ``base_dt``."""
+    n = max(1, int(np.ceil((1.0 / fps) / base_dt - 1e-9)))
+    return n, 1.0 / (fps * n)
+
+
+def load_model(path: str | Path | None = None) -> mujoco.MjModel:
+    """Compile ``models/hobbs.xml`` (or ``path``)."""
+    path = Path(path) if path is not None else models_dir() / MODEL_FILE
+    if not path.is_file():
+        raise MissingResourceError(f"{path}: Hobbs model not found; regenerate it with python models/build_hobbs.py")
+    try:
+        return mujoco.MjModel.from_xml_path(str(path))
+    except ValueError as exc:
+        first = str(exc).strip().splitlines()[0] if str(exc).strip() else "compile error"
+        raise MissingResourceError(f"{path}: MuJoCo cannot compile the model: {first}") from None
+
+
+class SimHobbs:
+    """Simulated Hobbs head.
+
+    Parameters
+    ----------
+    size : int
+        Rendered frame size in pixels (square, even).
+    fps : float
+        Frame rate of :meth:`send_action` calls; physics runs ``substeps`` steps per frame.
+    seed : int
+        Seed of the (optional) servo read-out noise; the physics itself is deterministic.
+    render : bool
+        Create an off-screen renderer (False: physics only, ``image`` is absent from observations).
+    model_path, robot_config : optional overrides of ``models/hobbs.xml`` and ``configs/hobbs.yaml``.
+    sensor_noise : float
+        Standard deviation (normalized units) of noise added to ``motor_positions``; 0 by default.
+    """
+
+    def __init__(
+        self,
+        size: int = 256,
+        fps: float = 30.0,
+        seed: int = 0,
+        render: bool = True,
+        model_path: str | Path | None = None,
+        robot_config: str | Path | None = None,
+        sensor_noise: float = 0.0,
+    ):
+        if size <= 0 or size % 2:
+            raise ValueError(f"size must be a positive even number of pixels, got {size}")
+        if not fps > 0:
+            raise ValueError(f"fps must be positive, got {fps}")
+        self.size, self.fps, self.seed, self.sensor_noise = int(size), float(fps), int(seed), float(sensor_noise)
+        self._want_render = render
+        self._model_path, self._robot_path = model_path, robot_config
+        self.substeps, self.timestep = substeps_for(self.fps)
+        self.model: mujoco.MjModel | None = None
+        self.data: mujoco.MjData | None = None
+        self.renderer = None
+        self.robot: RobotConfig | None = None
+        self.frame = 0
+
+    # ------------------------------------------------------------------ lifecycle
+    @property
+    def is_connected(self) -> bool:
+        return self.model is not None
+
+    def connect(self) -> None:
+        """Load the model, create the renderer and settle the face at its rest pose."""
+        self.robot = load_robot_config(self._robot_path)
+        self.model = load_model(self._model_path)
+        self.model.opt.timestep = self.timestep
+        self.data = mujoco.MjData(self.model)
+        m = self.model
+        ids = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in MOTOR_NAMES]
+        if min(ids) < 0 or m.nu != N_MOTORS:
+            missing = [n for n, i in zip(MOTOR_NAMES, ids, strict=True) if i < 0]
+            raise MissingResourceError(f"model lacks actuators {', '.join(missing) or '(count differs)'}")
+        self._act = np.array(ids)
+        self._qadr = np.array([m.jnt_qposadr[m.actuator_trnid[i, 0]] for i in ids])
+        self._lo = np.array([np.deg2rad(mo.range_deg[0]) for mo in self.robot.motors])
+        self._hi = np.array([np.deg2rad(mo.range_deg[1]) for mo in self.robot.motors])
+        self._max_step = np.deg2rad([mo.max_speed_deg_s for mo in self.robot.motors]) * self.timestep
+        self._rng = np.random.default_rng(self.seed)
+        rest = self.robot.rest
+        self._setpoint = self._to_rad(rest)
+        self._target = self._setpoint.copy()
+        self.data.ctrl[self._act] = self._setpoint
+        self.data.qpos[self._qadr] = self._setpoint
+        mujoco.mj_forward(m, self.data)
+        if self._want_render:
+            from singingbot.sim.render import OffscreenRenderer
+
+            self.renderer = OffscreenRenderer(m, self.size)
+        self.settle(rest, seconds=0.5)
+        self.frame = 0
+
+    def disconnect(self) -> None:
+        """Release the renderer and the model."""
+        if self.renderer is not None:
+            self.renderer.close()
+            self.renderer = None
+        self.model = self.data = None
+
+    def __enter__(self) -> "SimHobbs":
+        self.connect()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.disconnect()
+
+    # ------------------------------------------------------------------ commands
+    def _to_rad(self, cmd: np.ndarray) -> np.ndarray:
+        return self._lo + np.asarray(cmd, dtype=float) * (self._hi - self._lo)
+
+    def _check(self, cmd: np.ndarray) -> np.ndarray:
+        if not self.is_connected:
+            raise RuntimeError("SimHobbs is not connected; call connect() first")
+        cmd = np.asarray(cmd, dtype=float)
+        if cmd.shape != (N_MOTORS,):
+            raise InvalidTrackError(f"motor command: expected shape ({N_MOTORS},), got {cmd.shape}")
+        if not np.isfinite(cmd).all():
+            raise InvalidTrackError("motor command: contains NaN or infinite values")
+        if cmd.min() < -1e-9 or cmd.max() > 1 + 1e-9:
+            bad = MOTOR_NAMES[int(np.argmax(np.abs(cmd - 0.5)))]
+            raise InvalidTrackError(f"motor command: {bad} is outside [0, 1]")
+        return np.clip(cmd, 0.0, 1.0)
+
+    def send_action(self, cmd: np.ndarray) -> np.ndarray:
+        """Command all 32 servos (normalized, MOTOR_NAMES order) and advance one frame of physics.
+
+        Returns the command actually sent (clipped to [0, 1]).
+        """
+        cmd = self._check(cmd)
+        self._target = self._to_rad(cmd)
+        m, d = self.model, self.data
+        for _ in range(self.substeps):
+            self._setpoint += np.clip(self._target - self._setpoint, -self._max_step, self._max_step)
+            d.ctrl[self._act] = self._setpoint
+            mujoco.mj_step(m, d)
+        self.frame += 1
+        return cmd
+
+    def settle(self, cmd: np.ndarray, seconds: float = 0.5) -> None:
+        """Hold ``cmd`` for ``seconds`` of physics (the servos reach it at their rated speed)."""
+        cmd = self._check(cmd)
+        for _ in range(max(1, int(round(seconds * self.fps)))):
+            self.send_action(cmd)
+
+    # ------------------------------------------------------------------ read-out
+    def motor_positions(self) -> np.ndarray:
+        """Achieved servo horn positions, normalized to each servo's range, shape (32,), clipped to [0, 1]."""
+        q = self.data.qpos[self._qadr]
+        pos = (q - self._lo) / (self._hi - self._lo)
+        if self.sensor_noise > 0:
+            pos = pos + self._rng.normal(0.0, self.sensor_noise, pos.shape)
+        return np.clip(pos, 0.0, 1.0)
+
+    def render(self) -> np.ndarray:
+        """The current frame, (size, size, 3) uint8."""
+        if self.renderer is None:
+            raise RuntimeError("SimHobbs was created with render=False")
+        return self.renderer.render(self.data)
+
+    def get_observation(self) -> dict[str, np.ndarray]:
+        """``{"motor_positions": (32,) achieved, normalized, "image": (size, size, 3) uint8}``."""
+        obs = {"motor_positions": self.motor_positions()}
+        if self.renderer is not None:
+            obs["image"] = self.render()
+        return obs
+
+    def warnings(self) -> dict[str, int]:
+        """MuJoCo warning counters that are non-zero, by name (e.g. ``{"mjWARN_INERTIA": 3}``)."""
+        out = {}
+        for i, w in enumerate(self.data.warning):
+            if w.number:
+                out[mujoco.mjtWarning(i).name] = int(w.number)
+        return out
+
+    def torque_saturated(self) -> np.ndarray:
+        """(32,) bool: servos whose output torque is at (>= 98% of) their limit right now."""
+        m, d = self.model, self.data
+        limit = np.abs(m.actuator_forcerange[self._act, 1])
+        return np.abs(d.actuator_force[self._act]) >= 0.98 * limit

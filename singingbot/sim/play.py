@@ -1,0 +1,124 @@
+"""Play a MotorTrack on the simulated Hobbs: physics, off-screen render, H.264 mp4 with the song as audio."""
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from singingbot.io.audio import audio_info
+from singingbot.io.video import Mp4Writer
+from singingbot.progress import progress
+from singingbot.sim.hobbs import SimHobbs
+from singingbot.sim.report import TrackingReport, tracking_report
+from singingbot.tracks import BlendshapeTrack, MotorTrack, write_motor_csv
+
+
+@dataclass
+class PlayResult:
+    """What a run produced.
+
+    Attributes
+    ----------
+    achieved : MotorTrack of the achieved (normalized) servo positions, one row per frame
+    report : TrackingReport of achieved versus command
+    seconds : wall-clock seconds per stage: ``physics``, ``render``, ``encode``, ``log`` (rerun), ``total``
+    n_frames : int
+    """
+
+    achieved: MotorTrack
+    report: TrackingReport
+    seconds: dict[str, float] = field(default_factory=dict)
+    n_frames: int = 0
+
+    @property
+    def realtime_factor(self) -> float:
+        """Simulated seconds per wall-clock second (> 1 is faster than real time)."""
+        return self.achieved.duration / self.seconds["total"] if self.seconds.get("total") else float("nan")
+
+
+def play(
+    song: str | Path,
+    motors: MotorTrack,
+    out_mp4: str | Path,
+    size: int = 256,
+    fps: float | None = None,
+    motors_out: str | Path | None = None,
+    achieved_out: str | Path | None = None,
+    rrd: str | Path | None = None,
+    spawn: bool = False,
+    blendshapes: BlendshapeTrack | None = None,
+    seed: int = 0,
+    quiet: bool = False,
+    settle_seconds: float = 0.5,
+) -> PlayResult:
+    """Drive the simulated head with ``motors`` and write ``out_mp4`` with ``song`` muxed as audio.
+
+    Parameters
+    ----------
+    song : path of the song (any format :mod:`singingbot.io.audio` reads)
+    motors : the command track; resampled to ``fps`` if that is given and differs
+    out_mp4 : output video (H.264, yuv420p, ``size`` x ``size``, AAC audio)
+    size : frame size in pixels (even)
+    fps : output frame rate; default the track's
+    motors_out, achieved_out : optional CSVs of the commanded and the achieved MotorTrack
+    rrd : optional rerun recording (commands, achieved positions, frames, audio, blendshapes)
+    spawn : also open the rerun viewer (needs a display)
+    blendshapes : the BlendshapeTrack that produced ``motors``, logged to the rerun recording
+    seed : SimHobbs seed
+    quiet : no progress bar
+    settle_seconds : the head moves to the first command for this long before recording starts
+    """
+    audio_info(song)  # fail early on a missing or broken song
+    if fps is not None and abs(fps - motors.fps) > 1e-9:
+        motors = motors.resampled(fps)
+    fps = motors.fps
+    n = motors.n_frames
+    achieved = np.empty((n, motors.values.shape[1]))
+    saturated = np.zeros((n, motors.values.shape[1]), dtype=bool)
+    timing = {"physics": 0.0, "render": 0.0, "encode": 0.0, "log": 0.0}
+    recorder = None
+    if rrd is not None or spawn:
+        from singingbot.viz.rerun_log import RerunRecorder
+
+        recorder = RerunRecorder(rrd, spawn=spawn)
+    t_start = time.perf_counter()
+    with SimHobbs(size=size, fps=fps, seed=seed) as sim:
+        sim.settle(motors.values[0], settle_seconds)
+        with Mp4Writer(out_mp4, fps, size, size, audio=song) as writer:
+            for i in progress(range(n), total=n, desc="play", quiet=quiet):
+                t0 = time.perf_counter()
+                sim.send_action(motors.values[i])
+                achieved[i] = sim.motor_positions()
+                saturated[i] = sim.torque_saturated()
+                t1 = time.perf_counter()
+                frame = sim.render()
+                t2 = time.perf_counter()
+                writer.write(frame)
+                t3 = time.perf_counter()
+                if recorder is not None:
+                    recorder.log_frame(i, i / fps, frame)
+                t4 = time.perf_counter()
+                timing["physics"] += t1 - t0
+                timing["render"] += t2 - t1
+                timing["encode"] += t3 - t2
+                timing["log"] += t4 - t3
+            t_close = time.perf_counter()
+        timing["encode"] += time.perf_counter() - t_close  # flushing the encoder and muxing the audio
+    achieved_track = MotorTrack(achieved, fps, {"source": "SimHobbs achieved positions"})
+    report = tracking_report(motors.values, achieved, saturated)
+    if recorder is not None:
+        t0 = time.perf_counter()
+        recorder.log_motors("command", motors)
+        recorder.log_motors("achieved", achieved_track)
+        if blendshapes is not None:
+            recorder.log_blendshapes(blendshapes)
+        recorder.log_audio(song, fps)
+        recorder.close()
+        timing["log"] += time.perf_counter() - t0
+    if motors_out is not None:
+        write_motor_csv(motors, motors_out)
+    if achieved_out is not None:
+        write_motor_csv(achieved_track, achieved_out)
+    timing["total"] = time.perf_counter() - t_start
+    return PlayResult(achieved_track, report, timing, n)

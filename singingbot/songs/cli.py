@@ -1,0 +1,43 @@
+"""``singingbot songs``: build the benchmark song corpus offline."""
+
+import argparse
+import sys
+from pathlib import Path
+
+from singingbot.songs.lyrics import LYRICS
+from singingbot.songs.styles import BENCHMARK_STYLES
+
+
+def _csv(text: str) -> tuple[str, ...]:
+    return tuple(t.strip() for t in text.split(",") if t.strip())
+
+
+def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
+    p = subparsers.add_parser(
+        "songs", parents=[common], help="generate a sung clip corpus (Festival / espeak-ng + WORLD) with a manifest"
+    )
+    p.add_argument("--n", type=int, default=40, help="number of clips (default 40)")
+    p.add_argument("-o", "--out", type=Path, required=True, help="output folder (WAVs + manifest.json/.csv)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--languages", type=_csv, default=tuple(LYRICS), help=f"comma list (default {','.join(LYRICS)})")
+    p.add_argument(
+        "--styles", type=_csv, default=BENCHMARK_STYLES, help="comma list (default tender,joyful,sad,powerful)"
+    )
+    p.add_argument("--sample-rate", type=int, default=16000)
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from singingbot.songs.corpus import build_corpus
+
+    rows = build_corpus(args.n, args.out, args.seed, args.languages, args.styles, args.sample_rate, args.quiet)
+    if not args.quiet:
+        total = sum(r["duration"] for r in rows)
+        langs = sorted({r["language"] for r in rows})
+        styles = sorted({r["style"] for r in rows})
+        print(
+            f"wrote {len(rows)} clips ({total:.1f} s) to {args.out}: languages {','.join(langs)}; styles "
+            f"{','.join(styles)}; manifest.json/.csv",
+            file=sys.stderr,
+        )
+    return 0

@@ -1,0 +1,185 @@
+"""The audio-only singing driver: a song -> a singing face (BlendshapeTrack), on a CPU, without network.
+
+Designed for singing rather than speech (long sustained vowels, vibrato, high notes, accompaniment
+bleed): levels are relative to the song's own loud level, vowel shape is held through consonants and
+sustained notes, pitch tracking covers 70-1000 Hz, and vibrato drives expression instead of the jaw.
+
+Pipeline (modules of this package):
+
+1. :mod:`.features`: 100 Hz level, periodicity/f0, LPC formants F1/F2, spectral shape, flux,
+   streamed block by block (memory bounded; an hour of audio keeps ~25 MB of features).
+2. :mod:`.visemes`: activity -> jawOpen with attack 25 ms / release 70 ms; vowel posteriors over
+   /a e i o u/ -> mouthFunnel / mouthPucker / mouthStretch / mouthSmile / mouthLowerDown; brief lip
+   closures (mouthClose / mouthPress / mouthRoll) at bilabial-like dips.
+3. :mod:`singingbot.sources.lyrics_alignment` (only with ``lyrics``): pocketsphinx forced alignment;
+   aligned vowels replace 80 % of the acoustic vowel guess, aligned P/B/M force full closures and F/V
+   tuck the lower lip; acoustic closures are then kept at 30 % strength.
+4. :mod:`.prosody`: pitch height, loudness and vibrato -> brows and eye opening.
+5. :mod:`.blinks`, :mod:`.head_motion`: seeded blinks and small phrase-driven head motion.
+6. :mod:`.emotion`: the ``emotion`` style's expression bias and gains.
+
+Curves are computed at 100 Hz and brought to ``fps`` by averaging over each output frame's interval
+and sampling at the frame time. Output frame k is at ``k / fps`` s; there are ``round(duration * fps)``
+frames (at least 1).
+
+Silence: if the whole file stays below -60 dBFS the result is the rest face (all weights 0, head still,
+no blinks) and ``metadata["silent"]`` is True. Stereo is averaged to mono and any sample rate is
+resampled to 16 kHz (:mod:`singingbot.io.audio`); an 8 kHz file has no energy above 4 kHz, so its lip
+closures rely on level dips alone.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+from scipy.ndimage import uniform_filter1d
+
+from singingbot.errors import AudioInputError, ConfigError
+from singingbot.io.audio import audio_info, iter_audio_blocks
+from singingbot.progress import progress
+from singingbot.sources.audio_driver.blinks import blink_curve, blink_times
+from singingbot.sources.audio_driver.emotion import bias_weights, get_style
+from singingbot.sources.audio_driver.features import FRAME_RATE, SR, Features, analyze
+from singingbot.sources.audio_driver.head_motion import head_motion
+from singingbot.sources.audio_driver.prosody import upper_face
+from singingbot.sources.audio_driver.visemes import VOWELS, activity, closures, mouth_curves, reference_level
+from singingbot.sources.audio_driver.visemes import vowel_posteriors as acoustic_vowels
+from singingbot.tracks import BlendshapeTrack
+from singingbot.vocabulary import ARKIT_INDEX, ARKIT_NAMES
+
+__all__ = ["drive_audio", "SILENCE_DB"]
+
+SILENCE_DB = -60.0
+"""Files whose loudest 10 ms frame stays below this level (dBFS) give the rest face."""
+BLOCK_SECONDS = 30.0
+LYRIC_WEIGHT = 0.8
+
+
+def _to_rate(curve: np.ndarray, fps: float, n_out: int) -> np.ndarray:
+    """100 Hz curve -> ``n_out`` samples at ``fps`` (mean over each output interval, then sampled)."""
+    width = max(1, int(round(FRAME_RATE / fps)))
+    smooth = uniform_filter1d(curve, size=width, mode="nearest") if width > 1 else curve
+    return np.interp(np.arange(n_out) / fps, np.arange(len(curve)) / FRAME_RATE, smooth)
+
+
+def _lyrics_curves(
+    song: Path, lyrics: str, feat: Features, post: np.ndarray, clos: np.ndarray, quiet: bool
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, dict]:
+    from singingbot.sources.lyrics_alignment import align_lyrics, phone_targets, read_lyrics
+
+    phones, unknown = align_lyrics(song, read_lyrics(lyrics))
+    meta = {"lyrics_phones": len(phones), "lyrics_unknown_words": unknown}
+    if unknown and not quiet:
+        print(f"{song}: lyrics words not in the dictionary, skipped: {' '.join(unknown[:10])}", file=sys.stderr)
+    if not phones:
+        meta["lyrics_alignment"] = "failed (no phones aligned); audio-only visemes used"
+        if not quiet:
+            print(f"{song}: lyrics alignment failed; using the audio alone", file=sys.stderr)
+        return post, clos, np.zeros(feat.n_frames), meta
+    mix, has_vowel, lyric_closure, labio = phone_targets(phones, feat.n_frames, FRAME_RATE, VOWELS)
+    mix = uniform_filter1d(mix, size=5, axis=0, mode="nearest")
+    blend = np.where(has_vowel[:, None], LYRIC_WEIGHT * mix + (1 - LYRIC_WEIGHT) * post, post)
+    blend /= blend.sum(axis=1, keepdims=True)
+    pulse = uniform_filter1d(lyric_closure, size=5, mode="nearest")
+    meta["lyrics_alignment"] = "ok"
+    return blend, np.maximum(0.3 * clos, pulse), uniform_filter1d(labio, size=5, mode="nearest"), meta
+
+
+def drive_audio(
+    song: str | Path,
+    fps: float = 30.0,
+    seed: int = 0,
+    emotion: str = "neutral",
+    lyrics: str | None = None,
+    quiet: bool = False,
+) -> BlendshapeTrack:
+    """Make a singing face from a song.
+
+    Parameters
+    ----------
+    song : str or Path
+        Any audio file soundfile or PyAV reads; stereo is mixed down, any rate is resampled.
+    fps : float
+        Output frame rate.
+    seed : int
+        Seed for the blink process and head sway; same inputs and seed give identical tracks.
+    emotion : {"neutral", "happy", "sad", "tender", "powerful"}
+        Expression style (:mod:`.emotion`).
+    lyrics : str, optional
+        Lyrics text or a path to a text file; enables pocketsphinx forced alignment.
+    quiet : bool
+        No progress bar or warnings on stderr.
+
+    Returns
+    -------
+    BlendshapeTrack
+        ``round(duration * fps)`` frames; weights in [0, 1], head pose (radians, |angle| <= 0.15).
+        ``metadata``: ``source``, ``source_kind`` ("audio"), ``driver``, ``seed``, ``emotion``, ``silent``,
+        ``reference_level_db``, ``blinks`` (count), and lyrics fields when ``lyrics`` was given.
+
+    Raises
+    ------
+    AudioInputError
+        Missing, empty, corrupt or non-finite audio.
+    ConfigError
+        Unknown emotion, or lyrics with no dictionary word.
+    """
+    path = Path(song)
+    style = get_style(emotion)
+    if not np.isfinite(fps) or fps <= 0:
+        raise ConfigError(f"fps must be a positive number, got {fps}")
+    info = audio_info(path)
+    if info.frames == 0:
+        raise AudioInputError(f"{path}: audio has no samples")
+    n_blocks = int(np.ceil(info.duration / BLOCK_SECONDS))
+    blocks = progress(
+        iter_audio_blocks(path, SR, BLOCK_SECONDS), total=n_blocks, desc="drive", quiet=quiet, unit="block"
+    )
+    feat = analyze(blocks)
+    n_out = max(1, int(round(info.duration * fps)))
+    meta = {
+        "source": str(path),
+        "source_kind": "audio",
+        "driver": "singingbot audio-only singing driver",
+        "seed": int(seed),
+        "emotion": emotion,
+        "fps": fps,
+    }
+    peak = float(feat.level_db.max()) if feat.n_frames else -np.inf
+    if peak < SILENCE_DB:
+        meta.update(silent=True, reference_level_db=peak, blinks=0)
+        track = BlendshapeTrack.rest(n_out, fps)
+        track.metadata = meta
+        return track
+    ref = reference_level(feat)
+    act = activity(feat, ref)
+    post = acoustic_vowels(feat)
+    clos = closures(feat, act)
+    labio = np.zeros(feat.n_frames)
+    if lyrics:
+        post, clos, labio, lyric_meta = _lyrics_curves(path, lyrics, feat, post, clos, quiet)
+        meta.update(lyric_meta)
+    curves = mouth_curves(act, post, clos, style.jaw_gain, feat.f1)
+    curves["mouthRollLower"] = np.maximum(curves["mouthRollLower"], 0.5 * labio)
+    curves["mouthUpperUpLeft"] = curves.get("mouthUpperUpLeft", 0.0) + 0.15 * labio
+    curves["mouthUpperUpRight"] = curves.get("mouthUpperUpRight", 0.0) + 0.15 * labio
+    upper, prosody = upper_face(feat, act, style.brow_gain)
+
+    weights = np.zeros((n_out, len(ARKIT_NAMES)))
+    for name, curve in {**curves, **upper}.items():
+        weights[:, ARKIT_INDEX[name]] += _to_rate(np.broadcast_to(curve, act.shape), fps, n_out)
+    act_out = _to_rate(act, fps, n_out)
+    weights += bias_weights(style, act_out)
+
+    rng_blink = np.random.default_rng([int(seed), 1])
+    rng_head = np.random.default_rng([int(seed), 2])
+    blinks = blink_times(info.duration, act, rng_blink)
+    blink = blink_curve(blinks, n_out, fps)
+    for side in ("Left", "Right"):
+        weights[:, ARKIT_INDEX[f"eyeBlink{side}"]] = np.maximum(weights[:, ARKIT_INDEX[f"eyeBlink{side}"]], blink)
+        weights[:, ARKIT_INDEX[f"eyeWide{side}"]] *= 1 - blink
+    pose = head_motion(act_out, _to_rate(prosody["pitch_semitones"], fps, n_out), fps, rng_head)
+    meta.update(silent=False, reference_level_db=round(ref, 2), blinks=len(blinks))
+    return BlendshapeTrack(np.clip(weights, 0.0, 1.0), pose, fps, None, meta)

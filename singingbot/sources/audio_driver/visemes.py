@@ -1,0 +1,178 @@
+"""Mouth from audio: jaw opening from voicing and loudness, lip shape from vowel quality, lip closures.
+
+All functions work on the 100 Hz feature frames of :mod:`.features`.
+
+- **Activity** (how much the singer is singing, [0, 1]): the level relative to the song's own loud
+  level (95th percentile of voiced frames) over a 36 dB range, gated by periodicity. Levels are relative
+  to the song, so a quiet recording drives the face as much as a loud one; accompaniment bleed that is
+  much quieter than the voice stays below the range.
+- **Vowel posteriors**: a soft nearest-prototype classifier on (log F1, log F2) over the five vowels
+  :data:`VOWELS`; prototypes are textbook adult averages, checked against our own Festival-synthesized
+  sung vowels (tests/test_sources_driver.py). Unvoiced frames and frames without formants get the
+  previous voiced posterior (lip shape holds through consonants).
+- **Jaw**: ``activity * openness`` through an asymmetric one-pole follower (attack 25 ms, release 70 ms:
+  the jaw closes more slowly than it opens), shifted 30 ms earlier (articulators lead the sound).
+  ``openness`` averages the vowel class's jaw scale (:data:`JAW_SCALE`) and F1 (F1 rises as the jaw
+  opens: 250 Hz -> 0.2, 800 Hz -> 1), so sonorant consonants (low F1) open the jaw less than vowels.
+- **Lip closures**: syllable-boundary dips of the level envelope (>= 8 dB below the peaks on both sides
+  within 200 ms), weighted by how bilabial the dip sounds (low spectral centroid and little energy above
+  4 kHz: /m/, /b/, /p/ closure; /s/, /f/ and bursts are high), give a brief 60 ms closure pulse.
+"""
+
+import numpy as np
+from scipy.ndimage import maximum_filter1d, uniform_filter1d
+
+from singingbot.sources.audio_driver.features import FRAME_RATE, Features
+
+VOWELS: tuple[str, ...] = ("a", "e", "i", "o", "u")
+VOWEL_FORMANTS: dict[str, tuple[float, float]] = {
+    "a": (750.0, 1200.0),
+    "e": (500.0, 1800.0),
+    "i": (320.0, 2250.0),
+    "o": (520.0, 900.0),
+    "u": (350.0, 1050.0),
+}
+"""Prototype (F1, F2) in Hz per vowel class."""
+_LOG_SIGMA = np.array([0.22, 0.22])
+
+JAW_SCALE: dict[str, float] = {"a": 1.0, "e": 0.6, "i": 0.35, "o": 0.7, "u": 0.35}
+"""jawOpen at full activity per vowel."""
+
+LIP_SHAPES: dict[str, dict[str, float]] = {
+    "a": {"mouthLowerDownLeft": 0.35, "mouthLowerDownRight": 0.35, "mouthFunnel": 0.05},
+    "e": {"mouthStretchLeft": 0.3, "mouthStretchRight": 0.3, "mouthSmileLeft": 0.2, "mouthSmileRight": 0.2,
+          "mouthUpperUpLeft": 0.1, "mouthUpperUpRight": 0.1},
+    "i": {"mouthStretchLeft": 0.5, "mouthStretchRight": 0.5, "mouthSmileLeft": 0.4, "mouthSmileRight": 0.4},
+    "o": {"mouthFunnel": 0.6, "mouthPucker": 0.3},
+    "u": {"mouthPucker": 0.8, "mouthFunnel": 0.35},
+}  # fmt: skip
+"""Lip blendshapes at full activity per vowel (channels not listed are 0)."""
+
+CLOSURE_SHAPE: dict[str, float] = {
+    "mouthClose": 0.25,
+    "mouthPressLeft": 0.5,
+    "mouthPressRight": 0.5,
+    "mouthRollLower": 0.3,
+    "mouthRollUpper": 0.2,
+}
+"""Lip blendshapes at a full closure; the jaw is also pulled shut by the same amount."""
+
+LEVEL_RANGE_DB = 36.0
+ATTACK_S, RELEASE_S = 0.025, 0.070
+CLOSURE_DIP_DB = 8.0
+CLOSURE_WIDTH_S = 0.06
+JAW_LEAD_S = 0.03
+
+
+def reference_level(feat: Features) -> float:
+    """The song's loud level (dB): 95th percentile over voiced frames, else over all frames."""
+    voiced = feat.voiced
+    pool = feat.level_db[voiced] if voiced.sum() >= 10 else feat.level_db
+    return float(np.percentile(pool, 95)) if len(pool) else -120.0
+
+
+def activity(feat: Features, ref_db: float) -> np.ndarray:
+    """Singing activity in [0, 1] per frame (see module docstring)."""
+    loud = np.clip((feat.level_db - (ref_db - LEVEL_RANGE_DB)) / LEVEL_RANGE_DB, 0.0, 1.0)
+    gate = np.clip((feat.periodicity - 0.3) / 0.3, 0.0, 1.0)
+    # unvoiced but loud frames (fricatives, breathy onsets) open the mouth a little
+    return np.maximum(loud * gate, 0.1 * loud * (1 - gate))
+
+
+def vowel_posteriors(feat: Features) -> np.ndarray:
+    """Soft vowel class per frame, shape (T, 5) in :data:`VOWELS` order, rows sum to 1."""
+    protos = np.log(np.array([VOWEL_FORMANTS[v] for v in VOWELS]))
+    obs = np.log(np.stack([feat.f1, feat.f2], axis=1))
+    d2 = (((obs[:, None, :] - protos[None, :, :]) / _LOG_SIGMA) ** 2).sum(axis=2)
+    ok = np.isfinite(d2).all(axis=1)
+    post = np.full((feat.n_frames, len(VOWELS)), 1.0 / len(VOWELS))
+    if ok.any():
+        z = -0.5 * d2[ok]
+        z -= z.max(axis=1, keepdims=True)
+        e = np.exp(z)
+        post[ok] = e / e.sum(axis=1, keepdims=True)
+    # hold the last voiced posterior through gaps; smooth over 50 ms so single-frame errors vanish
+    idx = np.where(ok, np.arange(feat.n_frames), -1)
+    np.maximum.accumulate(idx, out=idx)
+    held = np.where((idx >= 0)[:, None], post[np.maximum(idx, 0)], post)
+    return uniform_filter1d(held, size=5, axis=0, mode="nearest")
+
+
+def follow(target: np.ndarray, attack_s: float = ATTACK_S, release_s: float = RELEASE_S) -> np.ndarray:
+    """Asymmetric one-pole envelope follower at :data:`FRAME_RATE` (rise with attack, fall with release)."""
+    a_up = 1 - np.exp(-1 / (attack_s * FRAME_RATE))
+    a_dn = 1 - np.exp(-1 / (release_s * FRAME_RATE))
+    out = np.empty_like(target)
+    y = 0.0
+    for i, x in enumerate(target.tolist()):
+        y += (a_up if x > y else a_dn) * (x - y)
+        out[i] = y
+    return out
+
+
+def closures(feat: Features, act: np.ndarray) -> np.ndarray:
+    """Closure strength per frame in [0, 1] (brief pulses at bilabial-like dips; see module docstring)."""
+    level = uniform_filter1d(feat.level_db, size=3, mode="nearest")
+    half = int(0.2 * FRAME_RATE)
+    n = len(level)
+    if n < 3:
+        return np.zeros(n)
+    left = maximum_filter1d(level, size=half + 1, origin=half // 2, mode="nearest")
+    right = maximum_filter1d(level, size=half + 1, origin=-(half // 2), mode="nearest")
+    depth = np.minimum(left, right) - level
+    is_min = np.zeros(n, dtype=bool)
+    is_min[1:-1] = (level[1:-1] <= level[:-2]) & (level[1:-1] < level[2:])
+    # only between sung parts: both sides must be active
+    around = np.minimum(
+        maximum_filter1d(act, size=half + 1, origin=half // 2, mode="nearest"),
+        maximum_filter1d(act, size=half + 1, origin=-(half // 2), mode="nearest"),
+    )
+    labial = np.clip(1.0 - feat.hf_ratio / 0.15, 0.0, 1.0) * np.clip((1500.0 - feat.centroid) / 1000.0, 0.0, 1.0)
+    strength = np.clip((depth - CLOSURE_DIP_DB) / 10.0 + 0.5, 0.0, 1.0) * labial * np.clip(around / 0.4, 0.0, 1.0)
+    peaks = np.flatnonzero(is_min & (depth >= CLOSURE_DIP_DB) & (strength > 0.05))
+    out = np.zeros(n)
+    width = CLOSURE_WIDTH_S * FRAME_RATE / 2.355  # Gaussian sigma from the FWHM
+    reach = int(np.ceil(3 * width))
+    offsets = np.arange(-reach, reach + 1)
+    kernel = np.exp(-0.5 * (offsets / width) ** 2)
+    for p in peaks:
+        lo, hi = max(0, p - reach), min(n, p + reach + 1)
+        out[lo:hi] = np.maximum(out[lo:hi], strength[p] * kernel[lo - p + reach : hi - p + reach])
+    return out
+
+
+def openness_from_f1(f1: np.ndarray, fallback: np.ndarray) -> np.ndarray:
+    """Jaw openness in [0, 1] from F1 (F1 rises as the jaw opens): 250 Hz -> 0.2, 800 Hz -> 1.
+
+    Frames without F1 use ``fallback``.
+    """
+    return np.where(np.isfinite(f1), np.clip(0.2 + 0.8 * (np.nan_to_num(f1) - 250.0) / 550.0, 0.2, 1.0), fallback)
+
+
+def lead(curve: np.ndarray, seconds: float) -> np.ndarray:
+    """Shift a curve earlier by ``seconds`` (articulators move before the sound they make); end held."""
+    k = int(round(seconds * FRAME_RATE))
+    if k <= 0 or len(curve) <= k:
+        return curve
+    return np.concatenate([curve[k:], np.repeat(curve[-1:], k)])
+
+
+def mouth_curves(
+    act: np.ndarray, post: np.ndarray, closure: np.ndarray, jaw_gain: float = 1.0, f1: np.ndarray | None = None
+) -> dict[str, np.ndarray]:
+    """Mouth blendshape curves (name -> (T,) in [0, 1]) from activity, vowel posteriors and closures."""
+    out: dict[str, np.ndarray] = {}
+    jaw_scale = post @ np.array([JAW_SCALE[v] for v in VOWELS])
+    if f1 is not None:
+        jaw_scale = 0.5 * jaw_scale + 0.5 * openness_from_f1(f1, jaw_scale)
+    jaw = follow(np.clip(act * jaw_scale * jaw_gain, 0.0, 1.0)) * (1 - 0.9 * closure)
+    out["jawOpen"] = lead(jaw, JAW_LEAD_S)
+    shape_amount = follow(np.sqrt(np.clip(act, 0.0, 1.0)), 0.04, 0.15)
+    for k, vowel in enumerate(VOWELS):
+        for name, value in LIP_SHAPES[vowel].items():
+            out[name] = out.get(name, 0.0) + value * post[:, k] * shape_amount
+    for name, value in CLOSURE_SHAPE.items():
+        out[name] = np.maximum(out.get(name, 0.0), value * closure)
+    for name in ("mouthFunnel", "mouthPucker", "mouthLowerDownLeft", "mouthLowerDownRight"):
+        out[name] = out[name] * (1 - 0.8 * closure)
+    return {k: np.clip(v, 0.0, 1.0) for k, v in out.items()}

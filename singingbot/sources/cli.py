@@ -1,0 +1,101 @@
+"""``singingbot extract``, ``singingbot drive`` and ``singingbot avatar``: the driving-source subcommands."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from singingbot.tracks import write_blendshape_csv
+
+EMOTIONS = ("neutral", "happy", "sad", "tender", "powerful")
+
+
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not 1.0 <= value <= 240.0:
+        raise argparse.ArgumentTypeError(f"expected a frame rate in [1, 240], got {value}")
+    return value
+
+
+def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
+    """Add the ``extract``, ``drive`` and ``avatar`` subcommands."""
+    p = subparsers.add_parser(
+        "extract",
+        parents=[common],
+        help="face video -> blendshape track CSV (MediaPipe)",
+        description="Read a face video (any fps, size, rotation) and write a blendshape track CSV with "
+        "head pose relative to the clip's median pose and a per-frame confidence column.",
+    )
+    p.add_argument("video", type=Path, help="input video (mp4, mov, mkv, ...)")
+    p.add_argument("-o", "--output", type=Path, required=True, help="output track CSV")
+    p.add_argument("--fps", type=_positive_float, default=30.0, help="output frame rate (default 30)")
+    p.set_defaults(func=_run_extract)
+
+    d = subparsers.add_parser(
+        "drive",
+        parents=[common],
+        help="song -> singing blendshape track CSV from the audio alone (CPU)",
+        description="Audio-only singing driver: jaw from voicing and loudness, lip shapes from vowel "
+        "quality, lip closures at consonant onsets, brows and eyes from prosody, blinks and head motion. "
+        "Silent audio gives a resting face.",
+    )
+    d.add_argument("song", type=Path, help="input audio (wav, flac, mp3, m4a, ...)")
+    d.add_argument("-o", "--output", type=Path, required=True, help="output track CSV")
+    d.add_argument("--fps", type=_positive_float, default=30.0, help="output frame rate (default 30)")
+    d.add_argument("--seed", type=int, default=0, help="seed for blinks and head motion (default 0)")
+    d.add_argument("--emotion", choices=EMOTIONS, default="neutral", help="expression style (default neutral)")
+    d.add_argument("--lyrics", default=None, help="lyrics text, or a path to a text file, for forced alignment")
+    d.set_defaults(func=_run_drive)
+
+    a = subparsers.add_parser(
+        "avatar",
+        parents=[common],
+        help="song + portrait -> singing avatar video with a local Hallo3 checkout (GPU)",
+        description="Run a local Hallo3 checkout's inference script on a 16 kHz copy of the song, a "
+        "portrait and a prompt; print the output video path.",
+    )
+    a.add_argument("song", type=Path, help="input audio (the vocal)")
+    a.add_argument("--portrait", type=Path, required=True, help="reference portrait image")
+    a.add_argument("--prompt", required=True, help="text prompt describing the singer")
+    a.add_argument("-o", "--output", type=Path, required=True, help="output mp4")
+    a.add_argument("--hallo3-dir", type=Path, default=None, help="Hallo3 checkout (default: $SINGINGBOT_HALLO3_DIR)")
+    a.set_defaults(func=_run_avatar)
+
+
+def _run_extract(args: argparse.Namespace) -> int:
+    from singingbot.sources.video_source import extract_video
+
+    track = extract_video(args.video, fps=args.fps, quiet=args.quiet)
+    write_blendshape_csv(track, args.output)
+    if not args.quiet:
+        m = track.metadata
+        print(
+            f"{args.output}: {track.n_frames} frames at {track.fps:g} fps, face in {m['frames_detected']} of "
+            f"{m['frames_detected'] + m['frames_without_face']} frames examined, {len(m['long_gaps'])} long gap(s)",
+            file=sys.stderr,
+        )
+    return 0
+
+
+def _run_drive(args: argparse.Namespace) -> int:
+    from singingbot.sources.audio_driver import drive_audio
+
+    track = drive_audio(
+        args.song, fps=args.fps, seed=args.seed, emotion=args.emotion, lyrics=args.lyrics, quiet=args.quiet
+    )
+    write_blendshape_csv(track, args.output)
+    if not args.quiet:
+        print(f"{args.output}: {track.n_frames} frames at {track.fps:g} fps ({track.duration:.1f} s)", file=sys.stderr)
+    return 0
+
+
+def _run_avatar(args: argparse.Namespace) -> int:
+    from singingbot.sources.hallo3 import run_hallo3
+
+    out = run_hallo3(args.song, args.portrait, args.prompt, args.output, hallo3_dir=args.hallo3_dir, quiet=args.quiet)
+    print(out)
+    return 0

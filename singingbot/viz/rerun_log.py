@@ -1,0 +1,96 @@
+"""Write a rerun recording (.rrd) of a robot run: motor traces, frames, audio and blendshapes on one timeline.
+
+Entity layout (timeline ``time`` in seconds, plus ``frame`` as a sequence):
+
+- ``motors/command/<motor>`` and ``motors/achieved/<motor>``: scalars in [0, 1],
+- ``blendshapes/<arkit name>`` and ``head_pose/<name>`` (radians), when a BlendshapeTrack drove the run,
+- ``robot/frame``: the rendered frames (JPEG-compressed),
+- ``audio/song``: the song as an audio asset starting at t = 0, and ``audio/envelope`` (RMS per frame).
+"""
+
+import os
+import sys
+from pathlib import Path
+
+import numpy as np
+import rerun as rr
+
+from singingbot.io.audio import load_audio
+from singingbot.robot import MOTOR_NAMES
+from singingbot.tracks import BlendshapeTrack, MotorTrack
+from singingbot.vocabulary import ARKIT_NAMES, HEAD_POSE_NAMES
+
+APP_ID = "singingbot"
+
+
+def display_available() -> bool:
+    """True if a graphical display seems to exist (X11 or Wayland)."""
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
+class RerunRecorder:
+    """Accumulate one run and write it to ``path`` (and optionally a spawned viewer).
+
+    Parameters
+    ----------
+    path : Path or None
+        Output ``.rrd`` file.
+    spawn : bool
+        Also open the rerun viewer; only where a display exists (otherwise a message on stderr).
+    jpeg_quality : int
+        Quality of the logged frames.
+    """
+
+    def __init__(self, path: str | Path | None, spawn: bool = False, jpeg_quality: int = 80):
+        self.path = Path(path) if path is not None else None
+        self.rec = rr.RecordingStream(APP_ID)
+        self.jpeg_quality = jpeg_quality
+        if spawn:
+            if display_available():
+                self.rec.spawn()
+            else:
+                print("rerun: --spawn needs a display (DISPLAY/WAYLAND_DISPLAY unset); writing the .rrd only", file=sys.stderr)
+        if self.path is not None:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            self.rec.save(str(self.path))
+
+    def log_frame(self, index: int, t: float, rgb: np.ndarray) -> None:
+        """One rendered frame at time ``t`` seconds."""
+        self.rec.set_time("frame", sequence=index)
+        self.rec.set_time("time", duration=t)
+        self.rec.log("robot/frame", rr.Image(rgb).compress(jpeg_quality=self.jpeg_quality))
+
+    def _columns(self, entity: str, times: np.ndarray, values: np.ndarray) -> None:
+        idx = [rr.TimeColumn("time", duration=times), rr.TimeColumn("frame", sequence=np.arange(len(times)))]
+        self.rec.send_columns(entity, indexes=idx, columns=rr.Scalars.columns(scalars=values))
+
+    def log_motors(self, kind: str, track: MotorTrack) -> None:
+        """All 32 traces of ``track`` under ``motors/<kind>/``."""
+        for j, name in enumerate(MOTOR_NAMES):
+            self._columns(f"motors/{kind}/{name}", track.times, track.values[:, j])
+
+    def log_blendshapes(self, track: BlendshapeTrack) -> None:
+        """The 52 ARKit weights and head pose of the driving track."""
+        for j, name in enumerate(ARKIT_NAMES):
+            self._columns(f"blendshapes/{name}", track.times, track.weights[:, j])
+        for j, name in enumerate(HEAD_POSE_NAMES):
+            self._columns(f"head_pose/{name}", track.times, track.head_pose[:, j])
+
+    def log_audio(self, song: str | Path, fps: float) -> None:
+        """The song file (playable in the viewer) and its per-frame RMS envelope."""
+        song = Path(song)
+        self.rec.set_time("time", duration=0.0)
+        self.rec.set_time("frame", sequence=0)
+        self.rec.log("audio/song", rr.AssetAudio(path=song), static=False)
+        sr = 16000
+        x = load_audio(song, sr)
+        hop = max(1, int(round(sr / fps)))
+        n = len(x) // hop
+        if n:
+            env = np.sqrt((x[: n * hop].reshape(n, hop).astype(np.float64) ** 2).mean(axis=1))
+            self._columns("audio/envelope", np.arange(n) / fps, env)
+
+    def close(self) -> None:
+        """Flush and finish the recording."""
+        self.rec.flush()
+        self.rec.disconnect()

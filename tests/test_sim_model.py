@@ -1,0 +1,170 @@
+"""The Hobbs MJCF in the Menagerie manner: up to date, well-formed, stable under random and square-wave commands."""
+
+import numpy as np
+import pytest
+
+mujoco = pytest.importorskip("mujoco")
+
+from singingbot.errors import InvalidTrackError, MissingResourceError  # noqa: E402
+from singingbot.paths import models_dir  # noqa: E402
+from singingbot.robot import MOTOR_INDEX, MOTOR_NAMES, NECK_MOTORS, load_robot_config  # noqa: E402
+from singingbot.sim import canonical_mesh  # noqa: E402
+from singingbot.sim.hobbs import SimHobbs, load_model, substeps_for  # noqa: E402
+from singingbot.sim.model_builder import TEXTURE_FILE, build_mjcf, build_parts  # noqa: E402
+from singingbot.sim.texture import paint_skin  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def parts():
+    return build_parts()
+
+
+def test_committed_xml_matches_generator(parts):
+    committed = (models_dir() / "hobbs.xml").read_text()
+    assert committed == build_mjcf(parts), "models/hobbs.xml is stale: run python models/build_hobbs.py"
+
+
+def test_committed_texture_matches_generator(parts, tmp_path):
+    from PIL import Image
+
+    committed = np.asarray(Image.open(models_dir() / TEXTURE_FILE).convert("RGB"))
+    assert np.array_equal(committed, np.asarray(paint_skin(parts.mesh.uv)))
+
+
+def test_canonical_mesh_shape_and_symmetry():
+    mesh = canonical_mesh.load_canonical_mesh()
+    assert mesh.vertices.shape == (468, 3) and mesh.triangles.shape == (898, 3)
+    # centimetre-scale human face, in metres: about 15.5 cm ear to ear, 17.7 cm forehead to chin
+    width = np.ptp(mesh.vertices[:, 0])
+    height = np.ptp(mesh.vertices[:, 1])
+    assert 0.15 < width < 0.16 and 0.17 < height < 0.18
+    assert mesh.vertices[152, 1] < mesh.vertices[13, 1] < mesh.vertices[1, 1] < mesh.vertices[10, 1]  # chin<lip<nose<forehead
+
+
+def test_task_checksum_mismatch_is_a_clear_error(tmp_path):
+    fake = tmp_path / "face_landmarker.task"
+    fake.write_bytes(b"not a task bundle")
+    with pytest.raises(MissingResourceError, match=r"face_landmarker.task: sha256 [0-9a-f]{16}\.\.\. differs"):
+        canonical_mesh.verified_task_bytes(fake)
+
+
+def test_openings_cut_for_eyes_and_mouth(parts):
+    # 898 canonical triangles; 18 close the mouth and 14 close each eye
+    assert len(parts.layout.triangles) == 898 - 18 - 2 * 14
+
+
+def test_actuators_are_the_motor_names_with_config_ranges():
+    m = load_model()
+    robot = load_robot_config()
+    assert tuple(mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, i) for i in range(m.nu)) == MOTOR_NAMES
+    for i, motor in enumerate(robot.motors):
+        assert np.allclose(m.actuator_ctrlrange[i], np.deg2rad(motor.range_deg), atol=1e-6), motor.name
+        assert m.actuator_forcerange[i, 1] > 0 and m.actuator_gainprm[i, 0] > 0
+    neck = [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, m.actuator_trnid[MOTOR_INDEX[n], 0]) for n in NECK_MOTORS]
+    assert neck == list(NECK_MOTORS)
+    assert m.nflex == 1 and m.flex_dim[0] == 2 and m.flex_vertnum[0] == 468
+
+
+def test_every_face_motor_moves_skin_through_a_linkage():
+    m = load_model()
+    eq_horns = {mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, m.eq_obj2id[k]) for k in range(m.neq)}
+    for name in MOTOR_NAMES:
+        if name not in NECK_MOTORS:
+            assert f"{name}_horn" in eq_horns, f"{name} drives no linkage"
+
+
+def test_substeps_divide_the_frame():
+    assert substeps_for(30.0) == (4, pytest.approx(1 / 120))
+    n, dt = substeps_for(25.0)
+    assert n == 5 and n * dt == pytest.approx(1 / 25)
+
+
+def _kinetic_energy(m, d):
+    mv = np.zeros(m.nv)
+    mujoco.mj_mulM(m, d, mv, d.qvel)
+    return 0.5 * float(d.qvel @ mv)
+
+
+def _run(sim, commands, hold_seconds=1.0):
+    """Play ``commands`` then hold the last one; return (kinetic energy per frame, energy at the end of the hold)."""
+    energy = []
+    for cmd in commands:
+        sim.send_action(cmd)
+        assert np.isfinite(sim.data.qpos).all() and np.isfinite(sim.data.qvel).all()
+        energy.append(_kinetic_energy(sim.model, sim.data))
+    sim.settle(commands[-1], hold_seconds)
+    return np.array(energy), _kinetic_energy(sim.model, sim.data)
+
+
+# A 3.5 kg head swung at the neck servos' 240 deg/s plus the face mechanism holds a few joules at most;
+# a numerical blow-up grows without bound and does not die out when the commands stop.
+ENERGY_BOUND_J = 20.0
+SETTLED_J = 1e-3
+
+
+def test_random_commands_with_noise_are_stable():
+    rng = np.random.default_rng(7)
+    with SimHobbs(render=False, fps=30.0) as sim:
+        targets = rng.random((4, 32))  # a new random pose every 0.5 s ...
+        cmds = np.repeat(targets, 15, axis=0)
+        cmds = np.clip(cmds + rng.normal(0, 0.05, cmds.shape), 0, 1)  # ... with noise on every motor, every frame
+        energy, settled = _run(sim, cmds)
+        assert sim.warnings() == {}
+    assert energy.max() < ENERGY_BOUND_J, f"kinetic energy blew up: {energy.max():.3g} J"
+    assert settled < SETTLED_J, f"still moving after a 1 s hold: {settled:.3g} J"
+
+
+def test_jaw_square_wave_8hz_is_stable():
+    robot = load_robot_config()
+    fps = 120.0  # a true 8 Hz square wave needs frames shorter than its half period
+    t = np.arange(int(2.0 * fps)) / fps
+    cmds = np.repeat(robot.rest[None], len(t), axis=0)
+    cmds[:, MOTOR_INDEX["jaw_open"]] = np.where(np.sin(2 * np.pi * 8 * t) >= 0, 1.0, 0.0)
+    with SimHobbs(render=False, fps=fps) as sim:
+        energy, settled = _run(sim, cmds)
+        assert sim.warnings() == {}
+        pos = []
+        for cmd in cmds[:60]:
+            sim.send_action(cmd)
+            pos.append(sim.motor_positions()[MOTOR_INDEX["jaw_open"]])
+    assert energy.max() < ENERGY_BOUND_J and settled < SETTLED_J
+    # the jaw servo (400 deg/s over 90 deg, torque-limited) cannot follow 8 Hz fully, but it must swing
+    # at 8 Hz: a visible amplitude and the spectral peak at the drive frequency
+    pos = np.asarray(pos) - np.mean(pos)
+    assert 0.05 < np.ptp(pos) < 0.3
+    freqs = np.fft.rfftfreq(len(pos), 1 / fps)
+    assert freqs[np.argmax(np.abs(np.fft.rfft(pos))[1:]) + 1] == pytest.approx(8.0, abs=2.0)
+
+
+def test_servo_reaches_a_held_command_and_respects_its_speed():
+    robot = load_robot_config()
+    j = MOTOR_INDEX["mouth_corner_pull_l"]
+    with SimHobbs(render=False) as sim:
+        cmd = robot.rest.copy()
+        cmd[j] = 1.0
+        sim.send_action(cmd)
+        first = sim.motor_positions()[j]
+        sim.settle(cmd, 0.5)
+        final = sim.motor_positions()[j]
+    m = robot.motor("mouth_corner_pull_l")
+    max_first = m.max_speed_deg_s / m.span_deg / 30.0  # normalized travel in one frame at rated speed
+    assert first <= max_first + 1e-6
+    assert final == pytest.approx(1.0, abs=0.05)
+
+
+def test_send_action_rejects_bad_commands():
+    with SimHobbs(render=False) as sim:
+        with pytest.raises(InvalidTrackError, match=r"motor command: expected shape \(32,\), got \(31,\)"):
+            sim.send_action(np.zeros(31))
+        bad = sim.robot.rest.copy()
+        bad[MOTOR_INDEX["jaw_open"]] = 1.5
+        with pytest.raises(InvalidTrackError, match="motor command: jaw_open is outside \\[0, 1\\]"):
+            sim.send_action(bad)
+        bad[MOTOR_INDEX["jaw_open"]] = np.nan
+        with pytest.raises(InvalidTrackError, match="motor command: contains NaN or infinite values"):
+            sim.send_action(bad)
+
+
+def test_missing_model_file_is_a_clear_error(tmp_path):
+    with pytest.raises(MissingResourceError, match="Hobbs model not found; regenerate it with python models/build_hobbs.py"):
+        load_model(tmp_path / "nope.xml")

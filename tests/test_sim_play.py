@@ -1,0 +1,132 @@
+"""`python -m singingbot.sim play`: video with audio, CSVs, rerun recording, tracking report, errors."""
+
+import os
+import re
+
+import numpy as np
+import pytest
+
+pytest.importorskip("mujoco")
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+from singingbot.io.audio import write_wav  # noqa: E402
+from singingbot.io.video import iter_frames, video_info  # noqa: E402
+from singingbot.robot import MOTOR_INDEX, load_robot_config  # noqa: E402
+from singingbot.sim.__main__ import main  # noqa: E402
+from singingbot.sim.report import best_lag, tracking_report  # noqa: E402
+from singingbot.tracks import BlendshapeTrack, MotorTrack, read_motor_csv, write_blendshape_csv, write_motor_csv  # noqa: E402
+from singingbot.vocabulary import ARKIT_INDEX  # noqa: E402
+
+FPS = 30.0
+
+
+@pytest.fixture()
+def song(tmp_path):
+    sr = 16000
+    t = np.arange(int(1.6 * sr)) / sr
+    path = tmp_path / "song.wav"
+    write_wav(path, (0.3 * np.sin(2 * np.pi * 330 * t)).astype(np.float32), sr)
+    return path
+
+
+def jaw_track(seconds: float = 1.5) -> MotorTrack:
+    rest = load_robot_config().rest
+    n = int(seconds * FPS)
+    values = np.repeat(rest[None], n, axis=0)
+    t = np.arange(n) / FPS
+    values[:, MOTOR_INDEX["jaw_open"]] = 0.35 - 0.35 * np.cos(2 * np.pi * 1.5 * t)
+    return MotorTrack(values, FPS)
+
+
+def test_play_motors_writes_video_audio_csvs_and_rrd(tmp_path, song, capsys):
+    motors = jaw_track()
+    write_motor_csv(motors, tmp_path / "m.csv")
+    out = tmp_path / "robot.mp4"
+    argv = [
+        "play", str(song), "--motors", str(tmp_path / "m.csv"), "-o", str(out), "--size", "96",
+        "--motors-out", str(tmp_path / "cmd.csv"), "--achieved-out", str(tmp_path / "ach.csv"),
+        "--rrd", str(tmp_path / "trace.rrd"),
+    ]  # fmt: skip
+    assert main(argv) == 0
+    info = video_info(out)
+    assert (info.width, info.height, info.fps, info.n_frames, info.has_audio) == (96, 96, FPS, motors.n_frames, True)
+    cmd = read_motor_csv(tmp_path / "cmd.csv")
+    assert np.allclose(cmd.values, motors.values, atol=1e-6)
+    ach = read_motor_csv(tmp_path / "ach.csv")
+    assert ach.n_frames == motors.n_frames
+    j = MOTOR_INDEX["jaw_open"]
+    # the jaw follows the 1.5 Hz command closely and a few frames late
+    assert np.corrcoef(ach.values[5:, j], motors.values[5:, j])[0, 1] > 0.95
+    assert np.abs(ach.values[:, MOTOR_INDEX["brow_down_l"]] - motors.values[:, MOTOR_INDEX["brow_down_l"]]).max() < 0.02
+    err = capsys.readouterr().err
+    assert re.search(r"played 45 frames \(1\.50 s at 30 fps, 96 px\)", err)
+    assert "sim-to-command: mean RMS error" in err and "jaw_open" in err
+    # the rerun recording holds every motor trace (command and achieved), the frames and the audio
+    import rerun.chunk as rrc
+
+    summary = str(rrc.RrdReader(tmp_path / "trace.rrd").store().summary())
+    for entity, rows in [("/motors/command/jaw_open", 45), ("/motors/achieved/neck_roll", 45), ("/robot/frame", 45)]:
+        assert re.search(rf"{re.escape(entity)} rows={rows}\b", summary), entity
+    assert "/audio/song rows=1" in summary
+    # frames really move: the mouth region of the first and the widest-open frame differ
+    frames = [f for _, f in iter_frames(out)]
+    k = int(np.argmax(motors.values[:, j]))
+    assert np.abs(frames[k].astype(float) - frames[0].astype(float)).mean() > 0.5
+
+
+def test_play_track_goes_through_the_mapping(tmp_path, song):
+    n = int(1.0 * FPS)
+    w = np.zeros((n, 52))
+    w[:, ARKIT_INDEX["jawOpen"]] = np.linspace(0, 0.8, n)
+    write_blendshape_csv(BlendshapeTrack(w, np.zeros((n, 3)), FPS), tmp_path / "t.csv")
+    argv = ["play", str(song), "--track", str(tmp_path / "t.csv"), "-o", str(tmp_path / "r.mp4"), "--size", "64",
+            "--motors-out", str(tmp_path / "cmd.csv"), "--quiet"]  # fmt: skip
+    assert main(argv) == 0
+    cmd = read_motor_csv(tmp_path / "cmd.csv")
+    assert cmd.n_frames == n
+    assert cmd.values[-1, MOTOR_INDEX["jaw_open"]] > cmd.values[0, MOTOR_INDEX["jaw_open"]] + 0.2
+
+
+def test_missing_song_is_one_line_and_exit_2(tmp_path, capsys):
+    write_motor_csv(jaw_track(0.2), tmp_path / "m.csv")
+    code = main(["play", str(tmp_path / "nope.wav"), "--motors", str(tmp_path / "m.csv"), "-o", str(tmp_path / "r.mp4")])
+    err = capsys.readouterr().err.strip()
+    assert code == 2
+    assert err == f"singingbot.sim play: error: {tmp_path / 'nope.wav'}: audio file not found"
+
+
+def test_output_must_be_mp4(tmp_path, song, capsys):
+    write_motor_csv(jaw_track(0.2), tmp_path / "m.csv")
+    code = main(["play", str(song), "--motors", str(tmp_path / "m.csv"), "-o", str(tmp_path / "r.avi")])
+    assert code == 2
+    assert capsys.readouterr().err.strip().endswith("r.avi: -o/--output: expected a .mp4 file name")
+
+
+def test_sources_are_exclusive_and_size_checked(tmp_path, song):
+    with pytest.raises(SystemExit) as exc:
+        main(["play", str(song), "--motors", "a.csv", "--track", "b.csv", "-o", "r.mp4"])
+    assert exc.value.code == 2
+    with pytest.raises(SystemExit) as exc:
+        main(["play", str(song), "--motors", "a.csv", "-o", "r.mp4", "--size", "255"])
+    assert exc.value.code == 2
+
+
+def test_best_lag_recovers_a_known_delay():
+    t = np.arange(200) / FPS
+    command = np.sin(2 * np.pi * 0.7 * t) + 0.3 * np.sin(2 * np.pi * 2.1 * t)
+    for lag in (0, 2, 5):
+        achieved = np.concatenate([np.full(lag, command[0]), command[: len(command) - lag]])
+        assert best_lag(command, achieved) == lag
+    assert best_lag(np.zeros(50), np.zeros(50)) == -1
+
+
+def test_tracking_report_numbers():
+    command = np.zeros((10, 32))
+    achieved = command.copy()
+    achieved[:, 0] = 0.1
+    sat = np.zeros((10, 32), bool)
+    sat[:3, 1] = True
+    rep = tracking_report(command, achieved, sat)
+    assert rep.rms_error[0] == pytest.approx(0.1) and rep.rms_error[1] == 0
+    assert rep.saturation[1] == pytest.approx(0.3)
+    assert "brow_inner_up_l" in rep.format()

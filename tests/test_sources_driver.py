@@ -1,0 +1,351 @@
+"""Audio-only singing driver: analytic signals, synthesized singing, bad inputs, determinism, emotion."""
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import soundfile as sf
+
+from singingbot.cli import main as cli_main
+from singingbot.errors import AudioInputError, ConfigError
+from singingbot.sources import drive_audio
+from singingbot.sources.audio_driver.blinks import blink_curve, blink_profile, blink_times
+from singingbot.sources.audio_driver.features import analyze
+from singingbot.sources.audio_driver.prosody import pitch_semitones, vibrato_extent
+from singingbot.sources.audio_driver.visemes import follow, vowel_posteriors
+from singingbot.tracks import read_blendshape_csv
+
+SR = 16000
+FORMANTS = {"a": (750, 1200, 2600), "i": (300, 2300, 3000), "u": (330, 850, 2300)}
+
+
+def synth_vowel(vowel: str, f0: float, seconds: float, sr: int = SR, vibrato_cents: float = 0.0) -> np.ndarray:
+    """Source-filter vowel: a glottal-like pulse train (with optional 5.5 Hz vibrato) through 3 resonators."""
+    from scipy.signal import lfilter
+
+    t = np.arange(int(seconds * sr)) / sr
+    f = f0 * 2 ** (vibrato_cents / 1200 * np.sin(2 * np.pi * 5.5 * t))
+    phase = np.cumsum(f) / sr
+    src = np.diff(np.floor(phase), prepend=0.0)  # one impulse per period
+    src = lfilter([1.0], [1.0, -0.95], src)  # spectral tilt
+    y = src
+    for fc, bw in zip(FORMANTS[vowel], (80, 100, 150), strict=True):
+        r = np.exp(-np.pi * bw / sr)
+        y = lfilter([1 - r], [1, -2 * r * np.cos(2 * np.pi * fc / sr), r * r], y)
+    y = y / np.abs(y).max() * 0.5
+    ramp = np.minimum(1, np.minimum(t, t[-1] - t) / 0.03)
+    return (y * ramp).astype(np.float32)
+
+
+def write(path: Path, x: np.ndarray, sr: int = SR) -> Path:
+    sf.write(str(path), x, sr, subtype="PCM_16")
+    return path
+
+
+@pytest.fixture(scope="module")
+def vowel_song(tmp_path_factory) -> tuple[Path, dict]:
+    """/a/ /i/ /u/ /a/ sung at 220-440 Hz with vibrato, 0.3 s pauses; returns the file and vowel spans."""
+    parts, spans, t = [], {}, 0.0
+    for k, (v, f0) in enumerate([("a", 220), ("i", 330), ("u", 262), ("a", 440)]):
+        parts.append(np.zeros(int(0.3 * SR), np.float32))
+        t += 0.3
+        parts.append(synth_vowel(v, f0, 1.2, vibrato_cents=40))
+        spans[f"{v}{k}"] = (t + 0.15, t + 1.05)
+        t += 1.2
+    parts.append(np.zeros(int(0.3 * SR), np.float32))
+    return write(tmp_path_factory.mktemp("vowels") / "vowels.wav", np.concatenate(parts)), spans
+
+
+def means(track, span, names):
+    a, b = (int(round(s * track.fps)) for s in span)
+    return {n: float(track.channel(n)[a:b].mean()) for n in names}
+
+
+# --- analytic building blocks -------------------------------------------------------------------------------
+
+
+def test_pitch_tracking_of_sung_vowels():
+    for f0 in (110.0, 262.0, 523.0, 880.0):
+        feat = analyze([synth_vowel("a", f0, 1.0)])
+        mid = feat.f0[20:80]
+        assert np.isfinite(mid).all()
+        np.testing.assert_allclose(np.median(mid), f0, rtol=0.01)
+
+
+def test_formants_of_synthetic_vowels():
+    for vowel, (f1, f2, _) in FORMANTS.items():
+        feat = analyze([synth_vowel(vowel, 140.0, 1.0)])
+        assert np.nanmedian(feat.f1[20:80]) == pytest.approx(f1, rel=0.15)
+        assert np.nanmedian(feat.f2[20:80]) == pytest.approx(f2, rel=0.15)
+        post = vowel_posteriors(feat)[20:80].mean(axis=0)
+        assert "aeiou"[int(np.argmax(post))] == vowel
+
+
+def test_vibrato_extent_is_measured():
+    feat = analyze([synth_vowel("a", 262.0, 2.0, vibrato_cents=50.0)])
+    vib = vibrato_extent(pitch_semitones(feat), feat.voiced)
+    assert np.median(vib[60:140]) == pytest.approx(50.0, rel=0.25)
+    flat = analyze([synth_vowel("a", 262.0, 2.0)])
+    assert np.median(vibrato_extent(pitch_semitones(flat), flat.voiced)[60:140]) < 5.0
+
+
+def test_follow_attack_and_release():
+    step = np.r_[np.zeros(10), np.ones(50), np.zeros(50)]
+    y = follow(step, attack_s=0.025, release_s=0.07)
+    # one time constant after the step the follower has covered 1 - 1/e of it (100 Hz frames)
+    assert y[10 + 2] == pytest.approx(1 - np.exp(-3 / 2.5), abs=0.01)
+    assert y[60 + 6] == pytest.approx(y[59] * np.exp(-7 / 7), abs=0.01)
+
+
+def test_blink_process():
+    prof = blink_profile(100.0)
+    assert prof.max() == pytest.approx(1.0, abs=0.01) and len(prof) == 27
+    rng = np.random.default_rng(3)
+    times = blink_times(600.0, np.zeros(60000), rng)
+    assert 600 / 3.5 * 0.8 < len(times) < 600 / 3.5 * 1.2
+    assert np.diff(times).min() >= 0.8
+    curve = blink_curve(np.array([1.0]), 90, 30.0)
+    assert curve.max() > 0.9 and np.count_nonzero(curve) <= 9
+
+
+# --- the driver on sung vowels ------------------------------------------------------------------------------
+
+
+def test_sung_vowels_give_different_mouth_shapes(vowel_song):
+    path, spans = vowel_song
+    track = drive_audio(path, quiet=True)
+    names = ["jawOpen", "mouthFunnel", "mouthPucker", "mouthStretchLeft", "mouthSmileLeft"]
+    m = {k: means(track, s, names) for k, s in spans.items()}
+    for a in ("a0", "a3"):
+        assert m[a]["jawOpen"] > max(m["i1"]["jawOpen"], m["u2"]["jawOpen"]) + 0.2
+    assert m["i1"]["mouthStretchLeft"] > max(m["a0"]["mouthStretchLeft"], m["u2"]["mouthStretchLeft"]) + 0.2
+    assert m["i1"]["mouthSmileLeft"] > max(m["a0"]["mouthSmileLeft"], m["u2"]["mouthSmileLeft"]) + 0.15
+    assert m["u2"]["mouthPucker"] > max(m["a0"]["mouthPucker"], m["i1"]["mouthPucker"]) + 0.3
+    # pauses: mouth back near rest
+    assert track.channel("jawOpen")[: int(0.2 * 30)].max() < 0.05
+
+
+def test_high_notes_raise_brows(vowel_song):
+    path, spans = vowel_song
+    track = drive_audio(path, quiet=True)
+    brow = {k: means(track, s, ["browInnerUp"])["browInnerUp"] for k, s in spans.items()}
+    assert brow["a3"] > brow["a0"] + 0.2  # 440 Hz vs 220 Hz
+
+
+def test_closure_at_a_bilabial_like_gap_not_at_a_fricative(tmp_path):
+    rng = np.random.default_rng(0)
+    v = synth_vowel("a", 200.0, 0.5)
+    hiss = rng.standard_normal(int(0.08 * SR)).astype(np.float32)
+    from scipy.signal import butter, sosfilt
+
+    s_noise = sosfilt(butter(4, 4500, "highpass", fs=SR, output="sos"), hiss).astype(np.float32) * 0.3
+    murmur = synth_vowel("u", 200.0, 0.08) * 0.02  # a quiet, low, voiced closure like /m/ or /b/
+    bilabial = write(tmp_path / "ama.wav", np.concatenate([v, murmur, v]))
+    fricative = write(tmp_path / "asa.wav", np.concatenate([v, s_noise, v]))
+    mid = slice(int(0.45 * 30), int(0.65 * 30))
+    press_b = drive_audio(bilabial, quiet=True).channel("mouthPressLeft")[mid].max()
+    press_f = drive_audio(fricative, quiet=True).channel("mouthPressLeft")[mid].max()
+    assert press_b > 0.3
+    assert press_f < 0.05
+
+
+# --- determinism and options --------------------------------------------------------------------------------
+
+
+def test_deterministic_with_seed(vowel_song):
+    path, _ = vowel_song
+    a = drive_audio(path, seed=7, quiet=True)
+    b = drive_audio(path, seed=7, quiet=True)
+    c = drive_audio(path, seed=8, quiet=True)
+    np.testing.assert_array_equal(a.weights, b.weights)
+    np.testing.assert_array_equal(a.head_pose, b.head_pose)
+    assert not np.array_equal(a.head_pose, c.head_pose)
+    assert np.abs(a.head_pose).max() <= 0.15
+    assert a.metadata["seed"] == 7 and a.metadata["source_kind"] == "audio"
+
+
+def test_emotion_biases_expression(vowel_song):
+    path, _ = vowel_song
+    t = {e: drive_audio(path, emotion=e, quiet=True) for e in ("neutral", "happy", "sad", "powerful")}
+    smile = {e: tr.channel("mouthSmileLeft").mean() for e, tr in t.items()}
+    inner = {e: tr.channel("browInnerUp").mean() for e, tr in t.items()}
+    assert smile["happy"] > smile["neutral"] + 0.15
+    assert inner["sad"] > inner["neutral"] + 0.15
+    assert t["powerful"].channel("jawOpen").max() > t["neutral"].channel("jawOpen").max()
+    assert t["powerful"].channel("browDownLeft").mean() > 0.1
+    with pytest.raises(ConfigError, match="emotion 'angry' is not known; choose one of neutral, happy"):
+        drive_audio(path, emotion="angry")
+
+
+def test_cli_drive_writes_a_track(vowel_song, tmp_path):
+    path, _ = vowel_song
+    out = tmp_path / "t.csv"
+    assert cli_main(["drive", str(path), "-o", str(out), "--fps", "25", "--seed", "1", "-q"]) == 0
+    track = read_blendshape_csv(out)
+    assert track.fps == pytest.approx(25.0)
+    assert track.n_frames == round(sf.info(str(path)).duration * 25)
+    direct = drive_audio(path, fps=25, seed=1, quiet=True)
+    np.testing.assert_allclose(track.weights, direct.weights, atol=1e-6)
+
+
+# --- input handling -----------------------------------------------------------------------------------------
+
+
+def test_silent_audio_is_rest_face(tmp_path):
+    path = write(tmp_path / "silence.wav", np.zeros(SR * 2, np.float32))
+    track = drive_audio(path, quiet=True)
+    assert track.n_frames == 60 and track.metadata["silent"] is True
+    assert np.all(track.weights == 0) and np.all(track.head_pose == 0)
+
+
+def test_stereo_and_sample_rates(tmp_path, vowel_song):
+    from scipy.signal import resample_poly
+
+    path, _ = vowel_song
+    x, _ = sf.read(str(path), dtype="float32")
+    ref = drive_audio(path, quiet=True)
+    stereo = tmp_path / "stereo.wav"
+    sf.write(str(stereo), np.stack([x, x], axis=1), SR, subtype="PCM_16")
+    np.testing.assert_allclose(drive_audio(stereo, quiet=True).weights, ref.weights, atol=1e-9)
+    for sr, up, down in ((8000, 1, 2), (96000, 6, 1)):
+        other = write(tmp_path / f"x{sr}.wav", resample_poly(x, up, down).astype(np.float32), sr)
+        track = drive_audio(other, quiet=True)
+        assert track.n_frames == ref.n_frames
+        assert np.corrcoef(track.channel("jawOpen"), ref.channel("jawOpen"))[0, 1] > 0.95
+        assert np.corrcoef(track.channel("mouthPucker"), ref.channel("mouthPucker"))[0, 1] > 0.9
+
+
+def test_bad_audio_one_line_errors(tmp_path, capsys):
+    empty = tmp_path / "empty.wav"
+    empty.write_bytes(b"")
+    with pytest.raises(AudioInputError, match=r"empty.wav: audio file is empty \(0 bytes\)"):
+        drive_audio(empty)
+    no_samples = write(tmp_path / "nosamples.wav", np.zeros(0, np.float32))
+    with pytest.raises(AudioInputError, match="nosamples.wav: audio has no samples"):
+        drive_audio(no_samples)
+    corrupt = tmp_path / "corrupt.wav"
+    corrupt.write_bytes(b"RIFF" + bytes(range(256)) * 8)
+    assert cli_main(["drive", str(corrupt), "-o", str(tmp_path / "x.csv")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("singingbot drive: error: ") and "corrupt.wav: cannot decode audio" in err
+    assert len(err.splitlines()) == 1
+    assert cli_main(["drive", str(tmp_path / "absent.wav"), "-o", str(tmp_path / "x.csv")]) == 2
+    assert "absent.wav: audio file not found" in capsys.readouterr().err
+
+
+HOUR_SCRIPT = r"""
+import resource, sys, numpy as np, soundfile as sf
+path, out = sys.argv[1], sys.argv[2]
+sr = 8000
+t = np.arange(sr * 60) / sr
+minute = (0.3 * np.sin(2 * np.pi * 220 * t) * (np.sin(2 * np.pi * 0.5 * t) > 0)).astype(np.float32)
+with sf.SoundFile(path, "w", sr, 1, "PCM_16") as f:
+    for _ in range(60):
+        f.write(minute)
+from singingbot.sources import drive_audio
+from singingbot.tracks import write_blendshape_csv
+track = drive_audio(path, quiet=True)
+write_blendshape_csv(track, out)
+print(track.n_frames, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss // 1024)
+"""
+
+
+@pytest.mark.slow
+def test_one_hour_file_is_streamed_with_bounded_memory(tmp_path):
+    res = subprocess.run(
+        [sys.executable, "-c", HOUR_SCRIPT, str(tmp_path / "hour.wav"), str(tmp_path / "hour.csv")],
+        capture_output=True,
+        text=True,
+        timeout=900,
+    )
+    assert res.returncode == 0, res.stderr[-2000:]
+    n_frames, max_rss_mb = (int(v) for v in res.stdout.split())
+    assert n_frames == 3600 * 30
+    # measured 352 MB (features, 100 Hz curves, the 108000 x 52 track and its CSV); decoding the whole
+    # file with load_audio instead peaks at 764 MB
+    assert max_rss_mb < 500, f"peak RSS {max_rss_mb} MB"
+
+
+# --- lyrics -------------------------------------------------------------------------------------------------
+
+
+@pytest.mark.skipif(shutil.which("text2wave") is None, reason="Festival text2wave is not installed")
+def test_lyrics_alignment_on_festival_singing(tmp_path):
+    pytest.importorskip("pocketsphinx", reason="pip install pocketsphinx==5.1.1 for --lyrics")
+    song = tmp_path / "song.xml"
+    notes = [("ah", "C4"), ("me", "E4"), ("be", "G4"), ("who", "E4")]
+    body = "".join(f'<DURATION BEATS="1.2"><PITCH NOTE="{n}">{w}</PITCH></DURATION>' for w, n in notes)
+    song.write_text(
+        '<?xml version="1.0"?><!DOCTYPE SINGING PUBLIC "-//SINGING//DTD SINGING mark up//EN" "Singing.v0_1.dtd" []>'
+        f'<SINGING BPM="60">{body}</SINGING>'
+    )
+    wav = tmp_path / "song.wav"
+    subprocess.run(["text2wave", "-mode", "singing", str(song), "-o", str(wav)], check=True, capture_output=True)
+    lyrics = tmp_path / "lyrics.txt"
+    lyrics.write_text("ah me be who xqzzy")
+    from singingbot.sources.lyrics_alignment import align_lyrics
+
+    phones, unknown = align_lyrics(wav, "ah me be who xqzzy")
+    assert unknown == ["xqzzy"]
+    assert [p.phone for p in phones if p.phone in ("M", "B")] == ["M", "B"]
+    track = drive_audio(wav, lyrics=str(lyrics), quiet=True)
+    assert track.metadata["lyrics_alignment"] == "ok" and track.metadata["lyrics_unknown_words"] == ["xqzzy"]
+    press = track.channel("mouthPressLeft")
+    for p in phones:
+        if p.phone in ("M", "B"):
+            a, b = int(p.start * 30), int(np.ceil(p.end * 30)) + 1
+            assert press[a:b].max() > 0.4, p
+    with pytest.raises(ConfigError, match="none of the 2 word"):
+        drive_audio(wav, lyrics="xqzzy qqqxz", quiet=True)
+
+
+FESTIVAL_SONG = """<?xml version="1.0"?>
+<!DOCTYPE SINGING PUBLIC "-//SINGING//DTD SINGING mark up//EN" "Singing.v0_1.dtd" []>
+<SINGING BPM="60">
+<DURATION BEATS="1.5"><PITCH NOTE="C5">ah</PITCH></DURATION><REST BEATS="0.5"></REST>
+<DURATION BEATS="1.5"><PITCH NOTE="E5">he</PITCH></DURATION><REST BEATS="0.5"></REST>
+<DURATION BEATS="1.5"><PITCH NOTE="G5">who</PITCH></DURATION><REST BEATS="0.5"></REST>
+</SINGING>
+"""
+
+
+@pytest.mark.skipif(shutil.which("text2wave") is None, reason="Festival text2wave is not installed")
+def test_festival_sung_melody_vowels(tmp_path):
+    """Festival (kal voice) sings ah / he / who at 262 / 330 / 392 Hz; channel means per vowel differ."""
+    xml = tmp_path / "song.xml"
+    xml.write_text(FESTIVAL_SONG)
+    wav = tmp_path / "song.wav"
+    subprocess.run(["text2wave", "-mode", "singing", str(xml), "-o", str(wav)], check=True, capture_output=True)
+    track = drive_audio(wav, quiet=True)
+    feat = analyze([sf.read(str(wav), dtype="float32")[0]])
+    on = feat.level_db > feat.level_db.max() - 25
+    edges = np.flatnonzero(np.diff(np.r_[0, on.astype(int), 0]))
+    spans = [(a / 100 + 0.15, b / 100 - 0.1) for a, b in zip(edges[::2], edges[1::2], strict=True) if b - a > 50]
+    assert len(spans) == 3
+    names = ["jawOpen", "mouthFunnel", "mouthPucker", "mouthStretchLeft", "mouthSmileLeft"]
+    m = dict(zip("aiu", (means(track, s, names) for s in spans), strict=True))
+    for v, row in m.items():
+        print(v, {k: round(x, 2) for k, x in row.items()})
+    assert m["a"]["jawOpen"] > max(m["i"]["jawOpen"], m["u"]["jawOpen"]) + 0.25
+    assert m["i"]["mouthStretchLeft"] > max(m["a"]["mouthStretchLeft"], m["u"]["mouthStretchLeft"]) + 0.2
+    assert m["u"]["mouthPucker"] > max(m["a"]["mouthPucker"], m["i"]["mouthPucker"]) + 0.2
+
+
+def test_accompaniment_bleed_does_not_move_the_mouth(tmp_path, vowel_song):
+    """A sustained chord 20 dB below the voice (playing through the pauses too) changes little."""
+    path, spans = vowel_song
+    x, _ = sf.read(str(path), dtype="float32")
+    t = np.arange(len(x)) / SR
+    chord = sum(np.sin(2 * np.pi * f * t) for f in (110.0, 138.6, 164.8, 220.0)).astype(np.float32)
+    chord *= 0.1 * np.sqrt(np.mean(x[x != 0] ** 2)) / np.sqrt(np.mean(chord**2))
+    mixed = write(tmp_path / "mixed.wav", x + chord)
+    clean, noisy = drive_audio(path, quiet=True), drive_audio(mixed, quiet=True)
+    assert np.corrcoef(clean.channel("jawOpen"), noisy.channel("jawOpen"))[0, 1] > 0.9
+    pause = slice(0, int(0.25 * 30))  # chord only
+    assert noisy.channel("jawOpen")[pause].max() < 0.15
+    u = means(noisy, spans["u2"], ["mouthPucker"])["mouthPucker"]
+    a = means(noisy, spans["a0"], ["mouthPucker"])["mouthPucker"]
+    assert u > a + 0.3
