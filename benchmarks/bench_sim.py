@@ -4,6 +4,7 @@ Usage: MUJOCO_GL=egl python benchmarks/bench_sim.py [--seconds 30] [--sizes 256 
 
 The command track moves all 32 actuators (smooth random walks within each servo's range and slew
 limit), so the numbers hold for a fully active face. Prints one line per size; nothing is asserted.
+The machine's load average is printed too: on a shared machine other processes slow every stage.
 """
 
 import argparse
@@ -54,17 +55,21 @@ def main() -> int:
             song = Path(tmp) / "tone.wav"
             write_wav(song, (0.2 * np.sin(2 * np.pi * 220 * t)).astype(np.float32), sr)
         track = busy_track(args.seconds, args.fps)
-        print(f"bench_sim: {track.duration:.0f} s track at {args.fps:g} fps, all 32 actuators moving, "
-              f"{os.cpu_count()} CPUs, MUJOCO_GL={os.environ['MUJOCO_GL']}")
+        print(
+            f"bench_sim: {track.duration:.0f} s track at {args.fps:g} fps, all 32 actuators moving, "
+            f"{os.cpu_count()} CPUs, MUJOCO_GL={os.environ['MUJOCO_GL']}"
+        )
         for size in args.sizes:
             result = play(song, track, Path(tmp) / f"robot_{size}.mp4", size=size, quiet=True)
             s = result.seconds
             per = {k: 1000 * s[k] / result.n_frames for k in ("physics", "render", "encode")}
-            other = s["total"] - s["physics"] - s["render"] - s["encode"]
+            wall = 1000 * s["total"] / result.n_frames
             print(
-                f"  {size:4d} px: {result.realtime_factor:.2f}x real time ({s['total']:.1f} s wall) | per frame: "
-                f"physics {per['physics']:.1f} ms, render {per['render']:.1f} ms, encode {per['encode']:.1f} ms, "
-                f"setup+other {other:.1f} s total | tracking RMS {result.report.rms_error.mean():.3f}"
+                f"  {size:4d} px: {result.realtime_factor:.2f}x real time ({s['total']:.1f} s wall, {wall:.1f} ms/frame "
+                f"incl. setup) | busy per frame (overlapped in 3 threads): physics {per['physics']:.1f} ms "
+                f"({result.n_frames and 1000 * s['physics'] / result.n_frames / 4:.2f} ms/step), render {per['render']:.1f} ms, "
+                f"encode {per['encode']:.1f} ms | tracking RMS {result.report.rms_error.mean():.3f} | "
+                f"load average {os.getloadavg()[0]:.1f}"
             )
     peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(f"  peak memory (max RSS): {peak_mb:.0f} MB")

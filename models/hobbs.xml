@@ -3,10 +3,10 @@
      Skin: 468 vertices (220 free), 852 triangles. -->
 <mujoco model="hobbs">
   <compiler angle="radian" inertiafromgeom="false" autolimits="true"/>
-  <option timestep="0.008333333" integrator="discrete" solver="Newton" gravity="0 -9.81 0" iterations="60" ls_iterations="10"/>
+  <option timestep="0.008333333" integrator="discrete" solver="Newton" gravity="0 -9.81 0" iterations="100" ls_iterations="10"/>
   <visual>
     <global offwidth="1024" offheight="1024" fovy="30"/>
-    <quality shadowsize="1024" offsamples="4"/>
+    <quality shadowsize="1024" offsamples="0"/>
     <headlight ambient="0.42 0.42 0.42" diffuse="0.35 0.35 0.35" specular="0.05 0.05 0.05"/>
     <map znear="0.05" zfar="20"/>
   </visual>

@@ -49,7 +49,9 @@ def demo_track() -> BlendshapeTrack:
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("-o", "--output", type=Path, default=Path(__file__).resolve().parents[1] / "assets" / "demo_track.csv")
+    parser.add_argument(
+        "-o", "--output", type=Path, default=Path(__file__).resolve().parents[1] / "assets" / "demo_track.csv"
+    )
     args = parser.parse_args()
     write_blendshape_csv(demo_track(), args.output)
     print(f"wrote {args.output}")

@@ -38,7 +38,9 @@ def test_canonical_mesh_shape_and_symmetry():
     width = np.ptp(mesh.vertices[:, 0])
     height = np.ptp(mesh.vertices[:, 1])
     assert 0.15 < width < 0.16 and 0.17 < height < 0.18
-    assert mesh.vertices[152, 1] < mesh.vertices[13, 1] < mesh.vertices[1, 1] < mesh.vertices[10, 1]  # chin<lip<nose<forehead
+    assert (
+        mesh.vertices[152, 1] < mesh.vertices[13, 1] < mesh.vertices[1, 1] < mesh.vertices[10, 1]
+    )  # chin<lip<nose<forehead
 
 
 def test_task_checksum_mismatch_is_a_clear_error(tmp_path):
@@ -131,7 +133,9 @@ def test_jaw_square_wave_8hz_is_stable():
     # the jaw servo (400 deg/s over 90 deg, torque-limited) cannot follow 8 Hz fully, but it must swing
     # at 8 Hz: a visible amplitude and the spectral peak at the drive frequency
     pos = np.asarray(pos) - np.mean(pos)
-    assert 0.05 < np.ptp(pos) < 0.3
+    jaw = robot.motor("jaw_open")
+    slew_swing = jaw.max_speed_deg_s / 16.0 / jaw.span_deg  # the most the set-point can travel in a half period
+    assert 0.05 < np.ptp(pos) < 1.5 * slew_swing
     freqs = np.fft.rfftfreq(len(pos), 1 / fps)
     assert freqs[np.argmax(np.abs(np.fft.rfft(pos))[1:]) + 1] == pytest.approx(8.0, abs=2.0)
 
@@ -166,5 +170,64 @@ def test_send_action_rejects_bad_commands():
 
 
 def test_missing_model_file_is_a_clear_error(tmp_path):
-    with pytest.raises(MissingResourceError, match="Hobbs model not found; regenerate it with python models/build_hobbs.py"):
+    with pytest.raises(
+        MissingResourceError, match="Hobbs model not found; regenerate it with python models/build_hobbs.py"
+    ):
         load_model(tmp_path / "nope.xml")
+
+
+@pytest.mark.parametrize(
+    ("motor", "body", "axis", "component", "sign"),
+    [
+        ("eye_yaw", "eye_l", 2, 0, +1),  # 1 = eyes turn to the subject's left (+x)
+        ("eye_pitch", "eye_r", 2, 1, +1),  # 1 = eyes look up (+y)
+        ("neck_yaw", "head_mount", 2, 0, +1),  # 1 = face turns to the subject's left
+        ("neck_pitch", "head_mount", 2, 1, -1),  # 1 = nod down
+        ("neck_roll", "head_mount", 1, 0, +1),  # 1 = top of the head tilts to the subject's left
+    ],
+)
+def test_bidirectional_motor_directions(motor, body, axis, component, sign):
+    """Command 1 moves the named body's local axis (column of its rotation) the way hobbs.yaml says."""
+    robot = load_robot_config()
+    with SimHobbs(render=False) as sim:
+        cmd = robot.rest.copy()
+        cmd[MOTOR_INDEX[motor]] = 1.0
+        sim.settle(cmd, 0.6)
+        bid = mujoco.mj_name2id(sim.model, mujoco.mjtObj.mjOBJ_BODY, body)
+        direction = sim.data.xmat[bid].reshape(3, 3)[:, axis]
+    assert sign * direction[component] > 0.2
+
+
+def test_render_backend_error_lists_every_attempt(monkeypatch):
+    from singingbot.errors import RenderBackendError
+    from singingbot.sim import render
+
+    monkeypatch.setattr(render, "_chosen", None)
+    monkeypatch.delenv("MUJOCO_GL", raising=False)
+    monkeypatch.setattr(render.sys, "modules", {k: v for k, v in render.sys.modules.items() if k != "OpenGL"})
+    monkeypatch.setattr(render, "_probe", lambda backend: f"cannot open {backend} display")
+    with pytest.raises(
+        RenderBackendError,
+        match=r"no off-screen OpenGL backend works \(egl: cannot open egl display; osmesa: cannot open osmesa display\)",
+    ):
+        render.select_backend()
+
+
+def test_simulation_is_deterministic():
+    rng = np.random.default_rng(3)
+    cmds = np.clip(load_robot_config().rest + rng.normal(0, 0.2, (20, 32)), 0, 1)
+    runs = []
+    for _ in range(2):
+        with SimHobbs(render=False, seed=5) as sim:
+            for cmd in cmds:
+                sim.send_action(cmd)
+            runs.append((sim.data.qpos.copy(), sim.motor_positions()))
+    assert np.array_equal(runs[0][0], runs[1][0]) and np.array_equal(runs[0][1], runs[1][1])
+
+
+def test_sensor_noise_is_seeded():
+    def read(seed):
+        with SimHobbs(render=False, seed=seed, sensor_noise=0.01) as sim:
+            return sim.motor_positions()
+
+    assert np.array_equal(read(1), read(1)) and not np.array_equal(read(1), read(2))

@@ -64,10 +64,14 @@ def test_play_motors_writes_video_audio_csvs_and_rrd(tmp_path, song, capsys):
     # the rerun recording holds every motor trace (command and achieved), the frames and the audio
     import rerun.chunk as rrc
 
-    summary = str(rrc.RrdReader(tmp_path / "trace.rrd").store().summary())
-    for entity, rows in [("/motors/command/jaw_open", 45), ("/motors/achieved/neck_roll", 45), ("/robot/frame", 45)]:
-        assert re.search(rf"{re.escape(entity)} rows={rows}\b", summary), entity
-    assert "/audio/song rows=1" in summary
+    rows: dict[str, int] = {}
+    for line in str(rrc.RrdReader(tmp_path / "trace.rrd").store().summary()).splitlines():
+        m = re.match(r"(\S+) rows=(\d+)", line)
+        if m:  # one line per chunk: add them up per entity
+            rows[m.group(1)] = rows.get(m.group(1), 0) + int(m.group(2))
+    for entity in ("/motors/command/jaw_open", "/motors/achieved/neck_roll", "/robot/frame"):
+        assert rows.get(entity) == 45, (entity, rows.get(entity))
+    assert rows.get("/audio/song") == 1 and rows.get("/audio/envelope", 0) >= 45
     # frames really move: the mouth region of the first and the widest-open frame differ
     frames = [f for _, f in iter_frames(out)]
     k = int(np.argmax(motors.values[:, j]))
@@ -89,7 +93,9 @@ def test_play_track_goes_through_the_mapping(tmp_path, song):
 
 def test_missing_song_is_one_line_and_exit_2(tmp_path, capsys):
     write_motor_csv(jaw_track(0.2), tmp_path / "m.csv")
-    code = main(["play", str(tmp_path / "nope.wav"), "--motors", str(tmp_path / "m.csv"), "-o", str(tmp_path / "r.mp4")])
+    code = main(
+        ["play", str(tmp_path / "nope.wav"), "--motors", str(tmp_path / "m.csv"), "-o", str(tmp_path / "r.mp4")]
+    )
     err = capsys.readouterr().err.strip()
     assert code == 2
     assert err == f"singingbot.sim play: error: {tmp_path / 'nope.wav'}: audio file not found"
@@ -130,3 +136,52 @@ def test_tracking_report_numbers():
     assert rep.rms_error[0] == pytest.approx(0.1) and rep.rms_error[1] == 0
     assert rep.saturation[1] == pytest.approx(0.3)
     assert "brow_inner_up_l" in rep.format()
+
+
+def test_spawn_without_display_says_so_and_still_writes(tmp_path, monkeypatch, capsys):
+    from singingbot.viz.rerun_log import RerunRecorder
+
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    rec = RerunRecorder(tmp_path / "t.rrd", spawn=True)
+    rec.log_motors("command", jaw_track(0.2))
+    rec.close()
+    assert "rerun: --spawn needs a display" in capsys.readouterr().err
+    assert (tmp_path / "t.rrd").read_bytes()[:4] == b"RRF2"
+
+
+def test_singingbot_cli_has_play():
+    from singingbot.cli import build_parser
+
+    args = build_parser().parse_args(["play", "song.wav", "--motors", "m.csv", "-o", "r.mp4"])
+    assert args.func.__module__ == "singingbot.sim.cli" and args.size == 256 and args.fps == 30.0
+
+
+def test_play_video_source_closes_the_loop(tmp_path, song):
+    """A robot video played back as the --video source: the second robot opens its jaw when the first did."""
+    pytest.importorskip("mediapipe")
+    motors = jaw_track(1.5)
+    write_motor_csv(motors, tmp_path / "m.csv")
+    first = tmp_path / "first.mp4"
+    assert main(["play", str(song), "--motors", str(tmp_path / "m.csv"), "-o", str(first), "--quiet"]) == 0
+    argv = ["play", str(song), "--video", str(first), "-o", str(tmp_path / "second.mp4"), "--size", "64",
+            "--motors-out", str(tmp_path / "cmd2.csv"), "--quiet"]  # fmt: skip
+    assert main(argv) == 0
+    cmd2 = read_motor_csv(tmp_path / "cmd2.csv").values[:, MOTOR_INDEX["jaw_open"]]
+    j = motors.values[: len(cmd2), MOTOR_INDEX["jaw_open"]]
+    assert np.corrcoef(cmd2, j)[0, 1] > 0.6
+
+
+def test_song_only_uses_the_audio_driver(tmp_path):
+    """No --video/--track/--motors: the audio-only driver sings; the jaw opens on the voiced bursts."""
+    pytest.importorskip("singingbot.sources.audio_driver")
+    sr = 16000
+    t = np.arange(2 * sr) / sr
+    voiced = np.sin(2 * np.pi * 2 * t) > 0  # 2 Hz bursts of a 220 Hz tone
+    write_wav(tmp_path / "s.wav", (0.3 * np.sin(2 * np.pi * 220 * t) * voiced).astype(np.float32), sr)
+    argv = ["play", str(tmp_path / "s.wav"), "-o", str(tmp_path / "r.mp4"), "--size", "64",
+            "--motors-out", str(tmp_path / "m.csv"), "--quiet"]  # fmt: skip
+    assert main(argv) == 0
+    jaw = read_motor_csv(tmp_path / "m.csv").values[:, MOTOR_INDEX["jaw_open"]]
+    assert len(jaw) == 60 and jaw.max() - jaw.min() > 0.1
+    assert video_info(tmp_path / "r.mp4").has_audio

@@ -102,6 +102,8 @@ def test_unsupported_inputs_name_the_problem():
         synthesize("la", mel, language="xx")
     with pytest.raises(SongInputError, match="engine 'festival' sings English only, not 'de'"):
         synthesize("la", mel, language="de", engine="festival")
+    with pytest.raises(SongInputError, match=r"sample rate 100 Hz: expected 8000-48000"):
+        synthesize("la", mel, language="es", sample_rate=100)
     with pytest.raises(SongInputError, match="outside 50-1200 Hz"):
         synthesize("la", Melody.parse("C8:1"), language="es", engine="espeak")
 

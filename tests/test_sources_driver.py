@@ -237,7 +237,19 @@ def test_bad_audio_one_line_errors(tmp_path, capsys):
 
 
 HOUR_SCRIPT = r"""
-import resource, sys, numpy as np, soundfile as sf
+import sys
+
+import numpy as np
+import soundfile as sf
+
+
+def peak_rss_mb():
+    # VmHWM belongs to this process image (ru_maxrss would include the parent's RSS at fork time)
+    for line in open("/proc/self/status"):
+        if line.startswith("VmHWM:"):
+            return int(line.split()[1]) // 1024
+
+
 path, out = sys.argv[1], sys.argv[2]
 sr = 8000
 t = np.arange(sr * 60) / sr
@@ -249,7 +261,7 @@ from singingbot.sources import drive_audio
 from singingbot.tracks import write_blendshape_csv
 track = drive_audio(path, quiet=True)
 write_blendshape_csv(track, out)
-print(track.n_frames, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss // 1024)
+print(track.n_frames, peak_rss_mb())
 """
 
 
@@ -264,7 +276,7 @@ def test_one_hour_file_is_streamed_with_bounded_memory(tmp_path):
     assert res.returncode == 0, res.stderr[-2000:]
     n_frames, max_rss_mb = (int(v) for v in res.stdout.split())
     assert n_frames == 3600 * 30
-    # measured 352 MB (features, 100 Hz curves, the 108000 x 52 track and its CSV); decoding the whole
+    # measured 359 MB (features, 100 Hz curves, the 108000 x 52 track and its CSV); decoding the whole
     # file with load_audio instead peaks at 764 MB
     assert max_rss_mb < 500, f"peak RSS {max_rss_mb} MB"
 
@@ -349,3 +361,71 @@ def test_accompaniment_bleed_does_not_move_the_mouth(tmp_path, vowel_song):
     u = means(noisy, spans["u2"], ["mouthPucker"])["mouthPucker"]
     a = means(noisy, spans["a0"], ["mouthPucker"])["mouthPucker"]
     assert u > a + 0.3
+
+
+def test_lyrics_refused_for_very_long_files(tmp_path):
+    long = write(tmp_path / "long.wav", np.zeros(1000 * 60 * 21, np.float32), sr=1000)  # 21 min, tiny file
+    with pytest.raises(
+        ConfigError, match=r"long.wav: --lyrics alignment handles up to 20 min of audio, this file is 21.0"
+    ):
+        drive_audio(long, lyrics="la la la")
+
+
+def test_blinks_prefer_pauses():
+    from singingbot.sources.audio_driver.features import FRAME_RATE
+
+    # 600 s of singing with a 0.5 s breath every 4 s: pauses are 12.5 % of the time
+    t = np.arange(int(600 * FRAME_RATE)) / FRAME_RATE
+    act = np.where((t % 4.0) < 3.5, 0.9, 0.0)
+    times = blink_times(600.0, act, np.random.default_rng(0))
+    in_pause = np.mean((times % 4.0) >= 3.5)
+    # chance: 12.5 %; candidates within 0.6 s of a pause (42 % of them) move there with p = 0.7 -> ~30 %
+    assert in_pause > 0.25, in_pause
+
+
+def test_head_motion_follows_phrasing():
+    from singingbot.sources.audio_driver.head_motion import head_motion
+
+    fps = 30.0
+    t = np.arange(int(60 * fps)) / fps
+    act = np.where((t % 6.0) < 3.0, 0.9, 0.0)  # 3 s phrases, 3 s rests
+    pose = head_motion(act, np.zeros_like(act), fps, np.random.default_rng(0))
+    assert np.abs(pose).max() <= 0.15
+    assert np.corrcoef(pose[:, 0], act)[0, 1] > 0.8  # nods down while singing
+    singing, resting = (t % 6.0) < 3.0, (t % 6.0) >= 3.0
+    assert pose[singing, 0].mean() > pose[resting, 0].mean() + 0.03
+    still = head_motion(np.zeros_like(act), np.zeros_like(act), fps, np.random.default_rng(0))
+    assert np.std(still[:, 1]) < 0.5 * np.std(pose[:, 1])  # a silent singer sways less
+
+
+@pytest.mark.parametrize("emotion", ["neutral", "happy", "sad", "tender", "powerful"])
+def test_every_emotion_gives_a_valid_track(emotion, vowel_song):
+    path, _ = vowel_song
+    track = drive_audio(path, emotion=emotion, quiet=True)
+    assert track.weights.min() >= 0.0 and track.weights.max() <= 1.0
+    assert track.metadata["emotion"] == emotion
+
+
+def test_vibrato_moves_brows_not_jaw(tmp_path):
+    def sustained(vib):
+        x = np.concatenate(
+            [np.zeros(4000, np.float32), synth_vowel("a", 262, 3.0, vibrato_cents=vib), np.zeros(4000, np.float32)]
+        )
+        track = drive_audio(write(tmp_path / f"v{vib}.wav", x), fps=100, quiet=True)
+        return track.channel("jawOpen")[80:250], track.channel("browInnerUp")[80:250]
+
+    jaw0, brow0 = sustained(0)
+    jaw1, brow1 = sustained(100)
+    assert np.ptp(jaw0) < 0.01 and np.ptp(jaw1) < 0.05  # measured 0.001 and 0.034
+    assert abs(jaw1.mean() - jaw0.mean()) < 0.06
+    assert brow0.mean() < 0.02 and brow1.mean() > 0.15  # measured 0.0 and 0.23
+
+
+def test_dc_offset_is_not_sound(tmp_path, vowel_song):
+    dc = write(tmp_path / "dc.wav", np.full(SR, 0.5, np.float32))
+    assert drive_audio(dc, quiet=True).metadata["silent"] is True
+    path, _ = vowel_song
+    x, _ = sf.read(str(path), dtype="float32")
+    shifted = write(tmp_path / "shifted.wav", x * 0.8 + 0.15)
+    ref, got = drive_audio(path, quiet=True), drive_audio(shifted, quiet=True)
+    np.testing.assert_allclose(got.channel("jawOpen"), ref.channel("jawOpen"), atol=0.03)

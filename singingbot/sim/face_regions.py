@@ -175,7 +175,11 @@ def _buffer_regions(owner: list[str | None], triangles: np.ndarray) -> None:
             oa, ob = owner[a], owner[b]
             if oa is None or ob is None or oa == ob:
                 continue
-            if {oa, ob} == {"jaw", "head"} or oa.startswith(("upper_lid", "lower_lid")) or ob.startswith(("upper_lid", "lower_lid")):
+            if (
+                {oa, ob} == {"jaw", "head"}
+                or oa.startswith(("upper_lid", "lower_lid"))
+                or ob.startswith(("upper_lid", "lower_lid"))
+            ):
                 continue  # the jaw meets the skull only at the outer ring; lids meet it at the eye corners
             loser = a if rank(oa) <= rank(ob) else b
             if loser not in keep:

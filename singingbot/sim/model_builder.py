@@ -41,8 +41,9 @@ STAGE_MASS = 0.02
 STAGE_INERTIA = 1e-5
 LINK_SOLREF = "0.004 1"
 LINK_SOLIMP = "0.999 0.9999 0.001 0.5 2"
-"""Linkage equality constraints: stiff (4 ms, stable under the discrete integrator) with impedance near 1,
-so the skin load stretches them by well under a millimetre."""
+"""Linkage equality constraints: stiff (4 ms time constant, stable under the discrete integrator) with
+impedance near 1. They still give a little under load: the mouth corner, pulling against the most skin,
+reaches ~80% of its travel at full command; brows, cheeks and jaw reach 97-99%."""
 SKIN_YOUNG = 3e4
 """Pa; soft silicone (Ecoflex-00-30-like). The notes measured E = 3e4, 1e5 and 1e6 stable."""
 
@@ -117,44 +118,84 @@ def effector_chains(layout: FaceLayout, vertices: np.ndarray) -> list[Chain]:
     for s, sx in (("l", 1.0), ("r", -1.0)):
         c = layout.eye_center[s]
         chains += [
-            Chain(f"brow_in_{s}", "head", centroid(f"brow_in_{s}"), [
-                Stage(f"brow_inner_up_{s}", "slide", _unit((0, 1, 0.15)), 0.012),
-                Stage(f"brow_down_{s}", "slide", _unit((-sx * 0.45, -1, 0)), 0.007),
-            ]),
-            Chain(f"brow_out_{s}", "head", centroid(f"brow_out_{s}"), [
-                Stage(f"brow_outer_up_{s}", "slide", _unit((0, 1, 0.1)), 0.010),
-                Stage(f"brow_down_{s}", "slide", _unit((0, -1, 0)), 0.004),
-            ]),
-            Chain(f"eye_{s}", "head", c, [
-                Stage("eye_yaw", "hinge", (0, 1, 0), _deg(60)),
-                Stage("eye_pitch", "hinge", (-1, 0, 0), _deg(40)),
-            ]),
+            Chain(
+                f"brow_in_{s}",
+                "head",
+                centroid(f"brow_in_{s}"),
+                [
+                    Stage(f"brow_inner_up_{s}", "slide", _unit((0, 1, 0.15)), 0.012),
+                    Stage(f"brow_down_{s}", "slide", _unit((-sx * 0.45, -1, 0)), 0.007),
+                ],
+            ),
+            Chain(
+                f"brow_out_{s}",
+                "head",
+                centroid(f"brow_out_{s}"),
+                [
+                    Stage(f"brow_outer_up_{s}", "slide", _unit((0, 1, 0.1)), 0.010),
+                    Stage(f"brow_down_{s}", "slide", _unit((0, -1, 0)), 0.004),
+                ],
+            ),
+            Chain(
+                f"eye_{s}",
+                "head",
+                c,
+                [
+                    Stage("eye_yaw", "hinge", (0, 1, 0), _deg(60)),
+                    Stage("eye_pitch", "hinge", (-1, 0, 0), _deg(40)),
+                ],
+            ),
             Chain(f"upper_lid_{s}", "head", c, [Stage(f"upper_lid_{s}", "hinge", (1, 0, 0), _deg(34))]),
             Chain(f"lower_lid_{s}", "head", c, [Stage(f"lower_lid_{s}", "hinge", (-1, 0, 0), _deg(14))]),
-            Chain(f"cheek_{s}", "head", centroid(f"cheek_{s}"), [
-                Stage(f"cheek_raise_{s}", "slide", _unit((sx * 0.15, 0.94, 0.3)), 0.008),
-            ]),
-            Chain(f"nose_{s}", "head", centroid(f"nose_{s}"), [
-                Stage("nose_sneer", "slide", _unit((sx * 0.25, 1, 0.15)), 0.004),
-            ]),
-            Chain(f"upper_lip_{s}", "head", centroid(f"upper_lip_{s}"), [
-                Stage(f"upper_lip_raise_{s}", "slide", _unit((0, 1, 0.25)), 0.006),
-                Stage("lip_pucker", "slide", _unit((-sx * 0.3, 0, 1)), 0.007),
-            ]),
-            Chain(f"corner_{s}", "head", centroid(f"corner_{s}"), [
-                Stage(f"mouth_corner_pull_{s}", "slide", _unit((sx * 0.6, 0.75, -0.3)), 0.013),
-                Stage(f"mouth_corner_depress_{s}", "slide", _unit((sx * 0.1, -1, 0)), 0.007),
-                Stage(f"mouth_stretch_{s}", "slide", _unit((sx, -0.1, -0.3)), 0.008),
-                Stage("lip_pucker", "slide", _unit((-sx * 0.8, 0, 0.6)), 0.008),
-            ]),
+            Chain(
+                f"cheek_{s}",
+                "head",
+                centroid(f"cheek_{s}"),
+                [
+                    Stage(f"cheek_raise_{s}", "slide", _unit((sx * 0.15, 0.94, 0.3)), 0.008),
+                ],
+            ),
+            Chain(
+                f"nose_{s}",
+                "head",
+                centroid(f"nose_{s}"),
+                [
+                    Stage("nose_sneer", "slide", _unit((sx * 0.25, 1, 0.15)), 0.004),
+                ],
+            ),
+            Chain(
+                f"upper_lip_{s}",
+                "head",
+                centroid(f"upper_lip_{s}"),
+                [
+                    Stage(f"upper_lip_raise_{s}", "slide", _unit((0, 1, 0.25)), 0.006),
+                    Stage("lip_pucker", "slide", _unit((-sx * 0.3, 0, 1)), 0.007),
+                ],
+            ),
+            Chain(
+                f"corner_{s}",
+                "head",
+                centroid(f"corner_{s}"),
+                [
+                    Stage(f"mouth_corner_pull_{s}", "slide", _unit((sx * 0.6, 0.75, -0.3)), 0.013),
+                    Stage(f"mouth_corner_depress_{s}", "slide", _unit((sx * 0.1, -1, 0)), 0.007),
+                    Stage(f"mouth_stretch_{s}", "slide", _unit((sx, -0.1, -0.3)), 0.008),
+                    Stage("lip_pucker", "slide", _unit((-sx * 0.8, 0, 0.6)), 0.008),
+                ],
+            ),
         ]
     chains += [
         Chain("upper_lip_c", "head", centroid("upper_lip_c"), [Stage("lip_pucker", "slide", (0, 0, 1), 0.008)]),
-        Chain("jaw", "head", JAW_PIVOT, [
-            Stage("jaw_forward", "slide", (0, 0, 1), 0.005),
-            Stage("jaw_lateral", "slide", (1, 0, 0), 0.010),
-            Stage("jaw_open", "hinge", (1, 0, 0), _deg(24)),
-        ]),
+        Chain(
+            "jaw",
+            "head",
+            JAW_PIVOT,
+            [
+                Stage("jaw_forward", "slide", (0, 0, 1), 0.005),
+                Stage("jaw_lateral", "slide", (1, 0, 0), 0.010),
+                Stage("jaw_open", "hinge", (1, 0, 0), _deg(24)),
+            ],
+        ),
         Chain("lower_lip_c", "jaw", centroid("lower_lip_c"), [Stage("lip_pucker", "slide", (0, 0, 1), 0.008)]),
     ]
     for s, sx in (("l", 1.0), ("r", -1.0)):
@@ -174,7 +215,9 @@ def sphere_patch(radius: float, elev: tuple[float, float], azim: tuple[float, fl
     """
     th = np.linspace(elev[0], elev[1], n)
     ph = np.linspace(azim[0], azim[1], 2 * n)
-    verts = [(radius * np.cos(t) * np.sin(p), radius * np.sin(t), radius * np.cos(t) * np.cos(p)) for t in th for p in ph]
+    verts = [
+        (radius * np.cos(t) * np.sin(p), radius * np.sin(t), radius * np.cos(t) * np.cos(p)) for t in th for p in ph
+    ]
     faces = []
     w = len(ph)
     for i in range(n - 1):
@@ -206,12 +249,19 @@ def teeth_arch(front_z: float, y: tuple[float, float], half_width: float, depth:
         tf2, tb2, bf2, bb2 = b, b + 1, b + 2, b + 3
         faces += [(tf, bf, bf2), (tf, bf2, tf2), (tb, tb2, bb2), (tb, bb2, bb)]
         faces += [(tf, tf2, tb2), (tf, tb2, tb), (bf, bb, bb2), (bf, bb2, bf2)]
-    faces += [(0, 1, 3), (0, 3, 2), (4 * (n - 1), 4 * (n - 1) + 2, 4 * (n - 1) + 3), (4 * (n - 1), 4 * (n - 1) + 3, 4 * (n - 1) + 1)]
+    faces += [
+        (0, 1, 3),
+        (0, 3, 2),
+        (4 * (n - 1), 4 * (n - 1) + 2, 4 * (n - 1) + 3),
+        (4 * (n - 1), 4 * (n - 1) + 3, 4 * (n - 1) + 1),
+    ]
     return verts, np.array(faces)
 
 
 def _fmt(a: np.ndarray, digits: int = 5) -> str:
-    return " ".join(f"{x:.{digits}f}".rstrip("0").rstrip(".") if "." in f"{x:.{digits}f}" else f"{x}" for x in np.ravel(a))
+    return " ".join(
+        f"{x:.{digits}f}".rstrip("0").rstrip(".") if "." in f"{x:.{digits}f}" else f"{x}" for x in np.ravel(a)
+    )
 
 
 def _v(a: np.ndarray | tuple) -> str:
@@ -294,7 +344,9 @@ def _chain_body_xml(
         lines.append(f'{ind}<body name="{body}" pos="{_v(pos)}" gravcomp="1">')
         lines.append(f'{ind}  <inertial pos="0 0 0" mass="{mass:g}" diaginertia="{_v([inertia] * 3)}"/>')
         lines.append(f'{ind}  <joint name="{jname}" type="{st.kind}" axis="{_v(st.axis)}"/>')
-        eq.append(f'    <joint name="link_{jname}" joint1="{jname}" joint2="{_horn_name(st.motor)}" polycoef="0 {ratio:.6g} 0 0 0" solref="{LINK_SOLREF}" solimp="{LINK_SOLIMP}"/>')
+        eq.append(
+            f'    <joint name="link_{jname}" joint1="{jname}" joint2="{_horn_name(st.motor)}" polycoef="0 {ratio:.6g} 0 0 0" solref="{LINK_SOLREF}" solimp="{LINK_SOLIMP}"/>'
+        )
         pos = np.zeros(3)
     ind = indent + "  " * len(chain.stages)
     lines += [ind + g for g in geoms]
@@ -337,14 +389,20 @@ def build_mjcf(parts: ModelParts) -> str:
         elev = np.arctan2(up[:, 1], np.hypot(up[:, 2], up[:, 0]))
         rad = float(np.linalg.norm(v[list(EYE_UPPER[s])] - c, axis=1).min()) - 0.0006
         pv, pf = sphere_patch(rad, (float(elev.max()) - _deg(4), _deg(80)), (-_deg(70), _deg(70)))
-        assets.append(f'    <mesh name="lid_{s}" vertex="{_fmt(pv)}" face="{" ".join(map(str, pf.ravel()))}" inertia="shell"/>')
+        assets.append(
+            f'    <mesh name="lid_{s}" vertex="{_fmt(pv)}" face="{" ".join(map(str, pf.ravel()))}" inertia="shell"/>'
+        )
         geoms_by_body[f"upper_lid_{s}"].append(f'<geom name="lid_{s}" type="mesh" mesh="lid_{s}" material="lid"/>')
     # Teeth, tongue, mouth cavity.
     tv, tf = teeth_arch(0.0468, (-0.0372, -0.0436), 0.0175, 0.0055)
-    assets.append(f'    <mesh name="teeth_upper" vertex="{_fmt(tv)}" face="{" ".join(map(str, tf.ravel()))}" inertia="shell"/>')
+    assets.append(
+        f'    <mesh name="teeth_upper" vertex="{_fmt(tv)}" face="{" ".join(map(str, tf.ravel()))}" inertia="shell"/>'
+    )
     jaw = world_pos("jaw")
     lv, lf = teeth_arch(0.0455, (-0.0445, -0.0500), 0.0165, 0.0055)
-    assets.append(f'    <mesh name="teeth_lower" vertex="{_fmt(lv - jaw)}" face="{" ".join(map(str, lf.ravel()))}" inertia="shell"/>')
+    assets.append(
+        f'    <mesh name="teeth_lower" vertex="{_fmt(lv - jaw)}" face="{" ".join(map(str, lf.ravel()))}" inertia="shell"/>'
+    )
     geoms_by_body["jaw"] += [
         '<geom name="teeth_lower" type="mesh" mesh="teeth_lower" material="teeth"/>',
         f'<geom name="cavity_lower" type="ellipsoid" size="0.025 0.014 0.016" pos="{_v(np.array([0, -0.052, 0.029]) - jaw)}" material="cavity"/>',
@@ -352,7 +410,9 @@ def build_mjcf(parts: ModelParts) -> str:
     ]
     ring = v[list(FACE_OVAL)]
     sv, sf = head_shell(ring)
-    assets.append(f'    <mesh name="cranium" vertex="{_fmt(sv)}" face="{" ".join(map(str, sf.ravel()))}" inertia="shell"/>')
+    assets.append(
+        f'    <mesh name="cranium" vertex="{_fmt(sv)}" face="{" ".join(map(str, sf.ravel()))}" inertia="shell"/>'
+    )
     ear_x = float(np.abs(ring[:, 0]).max()) - 0.001
     head_geoms = [
         '<geom name="cranium" type="mesh" mesh="cranium" material="skull"/>',
@@ -436,10 +496,10 @@ def build_mjcf(parts: ModelParts) -> str:
      Skin: {len(v)} vertices ({n_free} free), {len(layout.triangles)} triangles. -->
 <mujoco model="hobbs">
   <compiler angle="radian" inertiafromgeom="false" autolimits="true"/>
-  <option timestep="{TIMESTEP:.9f}" integrator="discrete" solver="Newton" gravity="0 -9.81 0" iterations="60" ls_iterations="10"/>
+  <option timestep="{TIMESTEP:.9f}" integrator="discrete" solver="Newton" gravity="0 -9.81 0" iterations="100" ls_iterations="10"/>
   <visual>
     <global offwidth="1024" offheight="1024" fovy="30"/>
-    <quality shadowsize="1024" offsamples="4"/>
+    <quality shadowsize="1024" offsamples="0"/>
     <headlight ambient="0.42 0.42 0.42" diffuse="0.35 0.35 0.35" specular="0.05 0.05 0.05"/>
     <map znear="0.05" zfar="20"/>
   </visual>

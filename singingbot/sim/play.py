@@ -1,6 +1,8 @@
 """Play a MotorTrack on the simulated Hobbs: physics, off-screen render, H.264 mp4 with the song as audio."""
 
 import time
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -22,7 +24,9 @@ class PlayResult:
     ----------
     achieved : MotorTrack of the achieved (normalized) servo positions, one row per frame
     report : TrackingReport of achieved versus command
-    seconds : wall-clock seconds per stage: ``physics``, ``render``, ``encode``, ``log`` (rerun), ``total``
+    seconds : busy seconds per stage: ``physics``, ``render``, ``encode``, ``log`` (rerun); and wall-clock
+        ``total``. Physics and encoding run in worker threads overlapping the render, so the stages can
+        add up to more than ``total``.
     n_frames : int
     """
 
@@ -83,27 +87,43 @@ def play(
 
         recorder = RerunRecorder(rrd, spawn=spawn)
     t_start = time.perf_counter()
-    with SimHobbs(size=size, fps=fps, seed=seed) as sim:
+    with SimHobbs(size=size, fps=fps, seed=seed) as sim, ThreadPoolExecutor(max_workers=2) as pool:
         sim.settle(motors.values[0], settle_seconds)
         with Mp4Writer(out_mp4, fps, size, size, audio=song) as writer:
-            for i in progress(range(n), total=n, desc="play", quiet=quiet):
+            # Three-stage pipeline: while the GL thread rasterises frame i, a worker steps the physics of
+            # frame i + 1 and another encodes frame i - 1 (MuJoCo and libx264 release the GIL).
+            busy = {"physics": 0.0, "encode": 0.0}
+
+            def timed(stage: str, func: Callable[..., object], *args: object) -> object:
                 t0 = time.perf_counter()
-                sim.send_action(motors.values[i])
+                out = func(*args)
+                busy[stage] += time.perf_counter() - t0
+                return out
+
+            physics = pool.submit(timed, "physics", sim.send_action, motors.values[0])
+            encoding = None
+            for i in progress(range(n), total=n, desc="play", quiet=quiet):
+                physics.result()
                 achieved[i] = sim.motor_positions()
                 saturated[i] = sim.torque_saturated()
+                t0 = time.perf_counter()
+                sim.renderer.update_scene(sim.data)
+                if i + 1 < n:
+                    physics = pool.submit(timed, "physics", sim.send_action, motors.values[i + 1])
+                frame = sim.renderer.draw()
                 t1 = time.perf_counter()
-                frame = sim.render()
+                if encoding is not None:
+                    encoding.result()
+                encoding = pool.submit(timed, "encode", writer.write, frame)
                 t2 = time.perf_counter()
-                writer.write(frame)
-                t3 = time.perf_counter()
                 if recorder is not None:
                     recorder.log_frame(i, i / fps, frame)
-                t4 = time.perf_counter()
-                timing["physics"] += t1 - t0
-                timing["render"] += t2 - t1
-                timing["encode"] += t3 - t2
-                timing["log"] += t4 - t3
+                timing["render"] += t1 - t0
+                timing["log"] += time.perf_counter() - t2
+            if encoding is not None:
+                encoding.result()
             t_close = time.perf_counter()
+        timing["physics"], timing["encode"] = busy["physics"], busy["encode"]
         timing["encode"] += time.perf_counter() - t_close  # flushing the encoder and muxing the audio
     achieved_track = MotorTrack(achieved, fps, {"source": "SimHobbs achieved positions"})
     report = tracking_report(motors.values, achieved, saturated)

@@ -118,9 +118,17 @@ class OffscreenRenderer:
 
     def render(self, data: mujoco.MjData) -> np.ndarray:
         """Return the current frame, shape (size, size, 3) uint8 (a new array)."""
+        self.update_scene(data)
+        return self.draw()
+
+    def update_scene(self, data: mujoco.MjData) -> None:
+        """Copy the visual state out of ``data`` (fast); after this ``data`` may change before :meth:`draw`."""
         mujoco.mjv_updateScene(self.model, data, self._opt, None, self._cam, mujoco.mjtCatBit.mjCAT_ALL, self._scene)
         if self._mount >= 0:
             self._apply_head_pose(data.xmat[self._mount].reshape(3, 3), data.xpos[self._mount])
+
+    def draw(self) -> np.ndarray:
+        """Rasterise the scene captured by :meth:`update_scene`; returns (size, size, 3) uint8 (a new array)."""
         mujoco.mjr_render(self._rect, self._scene, self._con)
         mujoco.mjr_readPixels(self._rgb, None, self._rect, self._con)
         return np.flipud(self._rgb).copy()

@@ -78,6 +78,8 @@ def synthesize(
         Length ``round((performed duration + 0.15 s) * sample_rate)``.
     sample_rate : int
     """
+    if not 8000 <= int(sample_rate) <= 48000:
+        raise SongInputError(f"sample rate {sample_rate} Hz: expected 8000-48000")
     st = get_style(style)
     check_alignment(lyrics, melody)
     eng = choose_engine(language, engine)

@@ -213,9 +213,10 @@ class FaceExtractor:
         self._last_ms = timestamp_ms
         import mediapipe as mp
 
-        rgb = np.ascontiguousarray(rgb, dtype=np.uint8)
-        if rgb.ndim != 3 or rgb.shape[2] != 3:
-            raise ValueError(f"expected an (H, W, 3) RGB frame, got shape {rgb.shape}")
+        rgb = np.asarray(rgb)
+        if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
+            raise ValueError(f"expected an (H, W, 3) uint8 RGB frame, got {rgb.dtype} of shape {rgb.shape}")
+        rgb = np.ascontiguousarray(rgb)
         image = mp.Image(image_format=mp.ImageFormat.SRGB, data=rgb)
         result = self._landmarker.detect_for_video(image, timestamp_ms)
         if not result.face_landmarks or not result.face_blendshapes:

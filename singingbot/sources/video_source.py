@@ -2,9 +2,9 @@
 
 Steps:
 
-1. Frames are decoded one at a time (:func:`singingbot.io.video.iter_frames`); a display-rotation
-   (portrait phone video) is undone so faces are upright. Memory stays bounded: only a few floats per
-   frame are kept, never the frames.
+1. Frames are decoded one at a time (:func:`singingbot.io.video.iter_frames`) in a background thread
+   at most 4 frames ahead of the detector; a display-rotation (portrait phone video) is undone so faces
+   are upright. Memory stays bounded: only a few floats per frame are kept, never the frames.
 2. Only source frames nearest to an output frame time go through the detector (a 60 fps video at
    30 fps output runs MediaPipe on every other frame); slower sources are linearly interpolated up.
 3. Head pose is made relative to the clip's median pose (see :mod:`singingbot.sources.head_pose`).

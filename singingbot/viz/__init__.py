@@ -1,0 +1,1 @@
+"""Visualisation: rerun recordings of robot runs (:mod:`singingbot.viz.rerun_log`)."""

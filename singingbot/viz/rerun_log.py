@@ -49,7 +49,10 @@ class RerunRecorder:
             if display_available():
                 self.rec.spawn()
             else:
-                print("rerun: --spawn needs a display (DISPLAY/WAYLAND_DISPLAY unset); writing the .rrd only", file=sys.stderr)
+                print(
+                    "rerun: --spawn needs a display (DISPLAY/WAYLAND_DISPLAY unset); writing the .rrd only",
+                    file=sys.stderr,
+                )
         if self.path is not None:
             self.path.parent.mkdir(parents=True, exist_ok=True)
             self.rec.save(str(self.path))

@@ -55,6 +55,8 @@ SILENCE_DB = -60.0
 """Files whose loudest 10 ms frame stays below this level (dBFS) give the rest face."""
 BLOCK_SECONDS = 30.0
 LYRIC_WEIGHT = 0.8
+MAX_LYRICS_SECONDS = 20 * 60.0
+"""Longest file ``lyrics`` alignment is run on (pocketsphinx aligns one utterance in memory)."""
 
 
 def _to_rate(curve: np.ndarray, fps: float, n_out: int) -> np.ndarray:
@@ -124,7 +126,7 @@ def drive_audio(
     AudioInputError
         Missing, empty, corrupt or non-finite audio.
     ConfigError
-        Unknown emotion, or lyrics with no dictionary word.
+        Unknown emotion, lyrics with no dictionary word, or lyrics for a file over 20 min.
     """
     path = Path(song)
     style = get_style(emotion)
@@ -133,6 +135,11 @@ def drive_audio(
     info = audio_info(path)
     if info.frames == 0:
         raise AudioInputError(f"{path}: audio has no samples")
+    if lyrics and info.duration > MAX_LYRICS_SECONDS:
+        raise ConfigError(
+            f"{path}: --lyrics alignment handles up to {MAX_LYRICS_SECONDS / 60:.0f} min of audio, this file is "
+            f"{info.duration / 60:.1f} min; split it or drive it without lyrics"
+        )
     n_blocks = int(np.ceil(info.duration / BLOCK_SECONDS))
     blocks = progress(
         iter_audio_blocks(path, SR, BLOCK_SECONDS), total=n_blocks, desc="drive", quiet=quiet, unit="block"

@@ -1,7 +1,7 @@
 """Frame-level acoustic features of a song at 100 frames per second, computed block by block.
 
-Every frame is a 32 ms Hann window (512 samples at 16 kHz) every 10 ms; frame ``i`` is centred on
-``i / 100`` seconds. Per frame:
+Every frame is a 32 ms Hann window (512 samples at 16 kHz) every 10 ms, its mean (DC offset) removed;
+frame ``i`` is centred on ``i / 100`` seconds. Per frame:
 
 - ``level_db``: windowed RMS level, dB re full scale (a 0 dBFS sine gives about -3 dB);
 - ``periodicity``: peak of the window-corrected normalized autocorrelation for lags of 1/1000 .. 1/70 s
@@ -107,7 +107,7 @@ def _formants(power: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 def analyze_frames(frames: np.ndarray, prev_bands: np.ndarray | None = None) -> tuple[dict, np.ndarray]:
     """Features of a batch of frames (N, WIN) float; returns (dict of (N,) arrays, last band levels)."""
-    x = frames * _WINDOW
+    x = (frames - frames.mean(axis=1, keepdims=True)) * _WINDOW  # a DC offset is not sound
     spec = np.fft.rfft(x, NFFT)
     power = spec.real**2 + spec.imag**2
     energy = np.mean(x**2, axis=1) / _WIN_POWER
@@ -159,15 +159,19 @@ def analyze_frames(frames: np.ndarray, prev_bands: np.ndarray | None = None) -> 
 def analyze(blocks: Iterable[np.ndarray]) -> Features:
     """Stream mono 16 kHz blocks through :func:`analyze_frames`; frame i is centred on i / 100 s.
 
-    The signal is padded with half a window of zeros at each end, so a file of ``n`` samples gives
-    ``n // 160 + 1`` frames.
+    The signal is padded with half a window at each end (its first / last sample repeated), so a file
+    of ``n`` samples gives ``n // 160 + 1`` frames.
     """
-    carry = np.zeros(WIN // 2)
+    carry: np.ndarray | None = None
     parts: list[dict] = []
     prev_bands = None
     n_samples = 0
     for block in blocks:
         block = np.asarray(block, dtype=np.float64)
+        if len(block) == 0:
+            continue
+        if carry is None:  # pad with the first sample, so a DC offset does not start with a step
+            carry = np.full(WIN // 2, block[0])
         n_samples += len(block)
         buf = np.concatenate([carry, block])
         n = (len(buf) - WIN) // HOP + 1 if len(buf) >= WIN else 0
@@ -180,7 +184,9 @@ def analyze(blocks: Iterable[np.ndarray]) -> Features:
             carry = buf
     n_total = n_samples // HOP + 1
     done = sum(len(p["level_db"]) for p in parts)
-    tail = np.concatenate([carry, np.zeros(WIN)])
+    if carry is None:
+        carry = np.zeros(WIN // 2)
+    tail = np.concatenate([carry, np.full(WIN, carry[-1] if len(carry) else 0.0)])
     need = n_total - done
     if need > 0:
         idx = np.arange(WIN)[None, :] + HOP * np.arange(need)[:, None]
