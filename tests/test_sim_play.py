@@ -185,3 +185,20 @@ def test_song_only_uses_the_audio_driver(tmp_path):
     jaw = read_motor_csv(tmp_path / "m.csv").values[:, MOTOR_INDEX["jaw_open"]]
     assert len(jaw) == 60 and jaw.max() - jaw.min() > 0.1
     assert video_info(tmp_path / "r.mp4").has_audio
+
+
+def test_bundled_demo_track_matches_its_script():
+    import importlib.util
+
+    from singingbot.paths import assets_dir, project_root
+    from singingbot.tracks import read_blendshape_csv
+
+    spec = importlib.util.spec_from_file_location("make_demo_track", project_root() / "scripts" / "make_demo_track.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    fresh = mod.demo_track()
+    bundled = read_blendshape_csv(assets_dir() / "demo_track.csv")
+    assert bundled.fps == fresh.fps and bundled.n_frames == fresh.n_frames == 270
+    assert np.allclose(bundled.weights, fresh.weights, atol=1e-5)
+    assert np.allclose(bundled.head_pose, fresh.head_pose, atol=1e-5)
+    assert fresh.weights[:, ARKIT_INDEX["jawOpen"]].max() > 0.6 and fresh.head_pose[:, 1].max() > 0.3
