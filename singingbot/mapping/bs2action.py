@@ -6,6 +6,7 @@ from pathlib import Path
 import numpy as np
 
 from singingbot.mapping.config import MappingConfig, load_mapping_config
+from singingbot.mapping.latency import compensate_latency as shift_for_latency
 from singingbot.mapping.slew import limit_slew
 from singingbot.robot import MOTOR_INDEX, N_MOTORS
 from singingbot.smoothing import smooth_track
@@ -86,7 +87,16 @@ def retarget(
     config: str | Path | BS2Action | None = None,
     smooth: bool = True,
     sigmas: Mapping[str, float] | None = None,
+    compensate_latency: bool = True,
 ) -> MotorTrack:
-    """Smoothing + BS2Action mapping: the one call other stages use to turn a track into motors."""
+    """Smoothing + BS2Action mapping (+ latency compensation): the one call other stages use.
+
+    With ``compensate_latency`` (default) each motor's commands are sent earlier by the lag that
+    ``singingbot latency`` measured for its group and stored as ``latency_s`` in the robot config
+    (no shift where none was measured), so the face, not the command, lines up with the song.
+    """
     mapper = config if isinstance(config, BS2Action) else load_mapping(config)
-    return mapper.map(smooth_track(track, sigmas) if smooth else track)
+    motors = mapper.map(smooth_track(track, sigmas) if smooth else track)
+    if compensate_latency:
+        motors = shift_for_latency(motors, mapper.config.robot, mapper.config.rest)
+    return motors

@@ -4,8 +4,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from singingbot.mapping.bs2action import load_mapping
-from singingbot.smoothing import smooth_track
+from singingbot.mapping.bs2action import load_mapping, retarget
 from singingbot.tracks import read_blendshape_csv, write_motor_csv
 
 
@@ -21,6 +20,11 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     p.add_argument("--config", type=Path, default=None, help="mapping YAML (default: configs/bs2action.yaml)")
     p.add_argument("--no-smooth", action="store_true", help="skip the Gaussian smoothing")
     p.add_argument("--fps", type=float, default=None, help="resample the track to this frame rate first")
+    p.add_argument(
+        "--no-latency-compensation",
+        action="store_true",
+        help="do not send commands earlier by the robot config's measured latency_s",
+    )
     p.set_defaults(func=run)
 
 
@@ -29,9 +33,7 @@ def run(args: argparse.Namespace) -> int:
     track = read_blendshape_csv(args.track)
     if args.fps:
         track = track.resampled(args.fps)
-    if not args.no_smooth:
-        track = smooth_track(track)
-    motors = mapper.map(track)
+    motors = retarget(track, mapper, smooth=not args.no_smooth, compensate_latency=not args.no_latency_compensation)
     write_motor_csv(motors, args.output)
     if not args.quiet:
         print(

@@ -54,6 +54,11 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     p.add_argument("--fps", type=_fps, default=30.0, help="output frame rate (default 30)")
     p.add_argument("--mapping", type=Path, default=None, help="BS2Action YAML (default configs/bs2action.yaml)")
     p.add_argument("--seed", type=int, default=0, help="seed of the audio-only driver and the sim (default 0)")
+    p.add_argument(
+        "--no-latency-compensation",
+        action="store_true",
+        help="do not send commands earlier by the robot's measured latency (--motors are always played as is)",
+    )
     p.set_defaults(func=run)
 
 
@@ -74,7 +79,7 @@ def source_tracks(args: argparse.Namespace) -> tuple[MotorTrack, BlendshapeTrack
 
         track = drive_audio(args.song, fps=args.fps, seed=args.seed, quiet=args.quiet)
     track = track.resampled(args.fps)
-    return retarget(track, config=args.mapping), track
+    return retarget(track, config=args.mapping, compensate_latency=not args.no_latency_compensation), track
 
 
 def run(args: argparse.Namespace) -> int:
