@@ -5,7 +5,7 @@ from singingbot.calibration import CameraPerception, Reading, anchor_targets, ca
 from singingbot.errors import NoFaceError
 from singingbot.mapping import load_mapping_config
 from singingbot.mapping.writer import write_mapping_config
-from singingbot.robot import MOTOR_INDEX
+from singingbot.robot import MOTOR_INDEX, MOTOR_NAMES
 from singingbot.vocabulary import ARKIT_INDEX
 
 J, LL, LR = MOTOR_INDEX["jaw_open"], MOTOR_INDEX["lower_lip_depress_l"], MOTOR_INDEX["lower_lip_depress_r"]
@@ -32,12 +32,35 @@ class LinearFace:
 
 def test_targets_cover_every_anchor_and_move_only_semantic_motors():
     cfg = load_mapping_config()
+    singles = anchor_targets(cfg, pair_sides=False)
+    assert len(singles) == sum(len(f.function.intensities) for f in cfg.functions)
     targets = anchor_targets(cfg)
-    assert len(targets) == sum(len(f.function.intensities) for f in cfg.functions)
-    jaw = [t for t in targets if t.function == "jawOpen"]
+    covered = [(name, t.anchor) for t in targets for name in t.functions]
+    assert sorted(covered) == sorted((f.name, k) for f in cfg.functions for k in range(len(f.function.intensities)))
+    jaw = [t for t in targets if t.functions == ("jawOpen",)]
     assert [t.intensity for t in jaw] == [0.15, 0.5, 1.0]
     assert J in jaw[0].motors and MOTOR_INDEX["brow_down_l"] not in jaw[0].motors
     assert jaw[1].start[J] == pytest.approx(0.55)
+
+
+def test_left_right_pairs_are_calibrated_together_and_split_back():
+    from singingbot.calibration.calibrate import AnchorResult, apply_results
+
+    cfg = load_mapping_config()
+    (smile,) = [t for t in anchor_targets(cfg, ["mouthSmile"]) if t.anchor == 1]
+    assert smile.key == "mouthSmile[L+R]@1" and smile.inputs == ("mouthSmileLeft", "mouthSmileRight")
+    pull_l, pull_r = MOTOR_INDEX["mouth_corner_pull_l"], MOTOR_INDEX["mouth_corner_pull_r"]
+    assert {pull_l, pull_r} <= set(smile.motors.tolist())
+    assert smile.start[pull_l] == smile.start[pull_r] == pytest.approx(1.0)
+    pose = {MOTOR_NAMES[m]: 0.6 for m in smile.motors}
+    result = AnchorResult(smile.key, smile.functions, 1, 1.0, 0.4, 0.7, 0.1, 0.1, {}, pose)
+    out = {f.name: f.function for f in apply_results(cfg, [smile], [result]).functions}
+    assert out["mouthSmileLeft"].deltas[1, pull_l] == pytest.approx(0.6 - cfg.rest[pull_l])
+    assert out["mouthSmileLeft"].deltas[1, pull_r] == 0.0
+    assert out["mouthSmileRight"].deltas[1, pull_r] == pytest.approx(0.6 - cfg.rest[pull_r])
+    np.testing.assert_allclose(
+        out["mouthSmileLeft"].deltas[0], next(f for f in cfg.functions if f.name == "mouthSmileLeft").function.deltas[0]
+    )
 
 
 def test_calibration_reaches_the_target_and_reduces_side_effects(tmp_path):
@@ -56,6 +79,9 @@ def test_calibration_reaches_the_target_and_reduces_side_effects(tmp_path):
     s = summarize(results)
     assert s["mae_after"] < s["mae_before"]
     # The calibrated anchor is in the returned config and survives a write/read round trip.
+    jaw_fn = next(f for f in calibrated.functions if f.name == "jawOpen").function
+    np.testing.assert_allclose(jaw_fn.intensities[:2], [0.15, 0.5])  # reached: unchanged
+    assert jaw_fn.intensities[2] == pytest.approx(top.achieved_after)  # unreachable: moved to what it reads
     out = write_mapping_config(calibrated, tmp_path / "calibrated.yaml", "test")
     back = load_mapping_config(out)
     fn = next(f for f in back.functions if f.name == "jawOpen").function
@@ -140,6 +166,9 @@ def test_half_rise_lag_of_delayed_steps_and_ramps(delay):
     # a 4-frame linear ramp after the delay reaches half-way 1.5 frames later than a step would
     ramp = np.convolve(delayed, np.ones(4) / 4)[: len(delayed)]
     assert half_rise_lag(commanded, ramp) == pytest.approx(delay + 1.5)
+    # measured against a reference that ramps the same way, only the delay remains
+    reference = np.convolve(commanded, np.ones(4) / 4)[: len(commanded)]
+    assert half_rise_lag(commanded, ramp, reference) == pytest.approx(delay)
 
 
 def test_write_latency_keeps_comments(tmp_path):

@@ -24,7 +24,8 @@ class AnchorResult:
     """Before/after figures of one anchor (JSON-serializable)."""
 
     key: str
-    function: str
+    functions: tuple[str, ...]
+    anchor: int
     intensity: float
     achieved_before: float | None
     achieved_after: float | None
@@ -64,6 +65,7 @@ def calibrate(
     budget: int = 40,
     functions: list[str] | None = None,
     quiet: bool = False,
+    move_unreachable: bool = True,
 ) -> tuple[MappingConfig, list[AnchorResult]]:
     """Search every anchor's pose so that the perceived face reads as its blendshape at its intensity.
 
@@ -79,7 +81,9 @@ def calibrate(
     budget : int
         Face readings per anchor.
     functions : list of str, optional
-        Only these mapping functions (default: all).
+        Only these mapping functions or Left/Right pair stems, e.g. ``mouthSmile`` (default: all).
+    move_unreachable : bool
+        Move anchors the face cannot reach to the intensity it does reach (see :func:`reanchor`).
 
     Returns
     -------
@@ -104,7 +108,7 @@ def calibrate(
     for target in progress(targets, total=len(targets), desc="calibrate", quiet=quiet, unit="anchor"):
         done = state.get("anchors", {}).get(target.key)
         if done is not None:
-            results[target.key] = AnchorResult(**done)
+            results[target.key] = AnchorResult(**dict(done, functions=tuple(done["functions"])))
             continue
         before, after = search_anchor(perception, target, rest_reading.weights, budget)
         result = _result(target, before, after)
@@ -117,13 +121,15 @@ def calibrate(
         tmp.write_text(json.dumps(state, indent=1))
         tmp.replace(state_path)  # atomic: an interrupted run never leaves a half-written state
     ordered = [results[t.key] for t in targets]
-    return apply_results(config, targets, ordered), ordered
+    calibrated = apply_results(config, targets, ordered)
+    return (reanchor(calibrated, targets, ordered) if move_unreachable else calibrated), ordered
 
 
 def _result(target: AnchorTarget, before: Evaluation, after: Evaluation) -> AnchorResult:
     return AnchorResult(
         key=target.key,
-        function=target.function,
+        functions=target.functions,
+        anchor=target.anchor,
         intensity=target.intensity,
         achieved_before=_nan_to_none(before.achieved),
         achieved_after=_nan_to_none(after.achieved),
@@ -135,23 +141,63 @@ def _result(target: AnchorTarget, before: Evaluation, after: Evaluation) -> Anch
 
 
 def apply_results(config: MappingConfig, targets: list[AnchorTarget], results: list[AnchorResult]) -> MappingConfig:
-    """A copy of ``config`` whose anchors use the calibrated poses."""
-    poses = {r.key: r.pose_after for r in results}
+    """A copy of ``config`` whose anchors use the calibrated poses.
+
+    A motor that two functions of a pair both move gets half of its offset in each.
+    """
+    deltas = {f.name: f.function.deltas.copy() for f in config.functions}
+    by_key = {r.key: r for r in results}
+    for t in targets:
+        r = by_key.get(t.key)
+        if r is None:
+            continue
+        for m, owners in zip(t.motors, t.owners, strict=True):
+            offset = r.pose_after[MOTOR_NAMES[m]] - config.rest[m]
+            for name in owners:
+                deltas[name][t.anchor, m] = offset / len(owners)
+    functions = tuple(
+        MappingFunction(f.name, f.inputs, PiecewiseLinear(f.function.intensities, deltas[f.name]))
+        for f in config.functions
+    )
+    return replace(config, functions=functions)
+
+
+REACH_TOLERANCE = 0.05
+
+
+def reanchor(config: MappingConfig, targets: list[AnchorTarget], results: list[AnchorResult]) -> MappingConfig:
+    """Move unreachable anchors to the intensity their best pose really reads as.
+
+    When the best pose of an anchor at intensity ``tau`` reads only ``a < tau - 0.05`` (the face
+    cannot show more), the anchor moves to intensity ``max(a, previous anchor + 0.01)`` with that
+    pose, so the robot reaches its strongest expression when the driving face reads ``a`` and holds
+    it above, instead of reaching only ``a * a / tau`` there. Anchors that read at or above their
+    target keep their intensity. A pair's two functions move together.
+    """
+    by_key = {r.key: r for r in results}
+    new_tau = {f.name: f.function.intensities.copy() for f in config.functions}
+    for t in sorted(targets, key=lambda t: t.anchor):
+        r = by_key.get(t.key)
+        if r is None or r.achieved_after is None or r.achieved_after >= t.intensity - REACH_TOLERANCE:
+            continue
+        for name in t.functions:
+            tau = new_tau[name]
+            floor = tau[t.anchor - 1] + 0.01 if t.anchor > 0 else 0.01
+            tau[t.anchor] = min(max(r.achieved_after, floor), tau[t.anchor])
+            for k in range(t.anchor + 1, len(tau)):  # keep later anchors strictly above
+                tau[k] = max(tau[k], tau[k - 1] + 0.01)
     functions = []
     for f in config.functions:
-        deltas = f.function.deltas.copy()
-        for t in targets:
-            if t.function == f.name and t.key in poses:
-                for motor, value in poses[t.key].items():
-                    m = MOTOR_NAMES.index(motor)
-                    deltas[t.anchor, m] = value - config.rest[m]
-        functions.append(MappingFunction(f.name, f.inputs, PiecewiseLinear(f.function.intensities, deltas)))
+        tau = np.minimum(new_tau[f.name], 1.0)
+        if np.any(np.diff(tau) <= 0):  # squeezed against 1.0: keep the original anchors
+            tau = f.function.intensities
+        functions.append(MappingFunction(f.name, f.inputs, PiecewiseLinear(tau, f.function.deltas)))
     return replace(config, functions=tuple(functions))
 
 
 def summarize(results: list[AnchorResult], channels: tuple[str, ...] | None = None) -> dict[str, float | None]:
     """Mean absolute error of achieved vs target intensity, before and after, over the given functions."""
-    chosen = [r for r in results if channels is None or r.function in channels]
+    chosen = [r for r in results if channels is None or set(r.functions) & set(channels)]
 
     def mae(values: list[float | None]) -> float | None:
         vals = [v for v in values if v is not None]
@@ -165,12 +211,15 @@ def summarize(results: list[AnchorResult], channels: tuple[str, ...] | None = No
     }
 
 
-def write_report(results: list[AnchorResult], path: str | Path) -> None:
-    """A Markdown table of every anchor (target, achieved before/after, side effect before/after)."""
+def write_report(results: list[AnchorResult], path: str | Path, calibrated: MappingConfig | None = None) -> None:
+    """A Markdown table of every anchor: target, achieved before/after, largest side effect
+    before/after and, given the calibrated config, the intensity the anchor sits at now."""
     lines = [
-        "| anchor | target | before | after | abs error before | abs error after | side effect before | side effect after |",
-        "|---|---|---|---|---|---|---|---|",
+        "| anchor | target | before | after | abs error before | abs error after | side effect before "
+        "| side effect after | anchor now at |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
+    now = {f.name: f.function.intensities for f in calibrated.functions} if calibrated is not None else {}
 
     def fmt(x: float | None) -> str:
         return "no face" if x is None else f"{x:.3f}"
@@ -178,7 +227,8 @@ def write_report(results: list[AnchorResult], path: str | Path) -> None:
     for r in results:
         lines.append(
             f"| {r.key} | {r.intensity:.2f} | {fmt(r.achieved_before)} | {fmt(r.achieved_after)} | "
-            f"{fmt(r.error_before)} | {fmt(r.error_after)} | {fmt(r.side_effect_before)} | {fmt(r.side_effect_after)} |"
+            f"{fmt(r.error_before)} | {fmt(r.error_after)} | {fmt(r.side_effect_before)} | {fmt(r.side_effect_after)} "
+            f"| {fmt(float(now[r.functions[0]][r.anchor])) if now else '-'} |"
         )
     s = summarize(results)
     lines.append("")

@@ -54,7 +54,7 @@ def run_calibrate(args: argparse.Namespace) -> int:
     finally:
         sim.disconnect()
     write_mapping_config(calibrated, args.output, f"calibrated from {config.path.name} on the MuJoCo head")
-    write_report(results, work / "report.md")
+    write_report(results, work / "report.md", calibrated)
     s = summarize(results)
     if not args.quiet:
         print(

@@ -10,6 +10,7 @@ import numpy as np
 from singingbot.calibration.perception import ExtractorClock
 from singingbot.errors import ConfigError, NoFaceError
 from singingbot.mapping.config import MappingConfig
+from singingbot.mapping.slew import limit_slew
 from singingbot.vocabulary import ARKIT_INDEX
 
 PROBES: dict[str, tuple[str, ...]] = {
@@ -19,6 +20,8 @@ PROBES: dict[str, tuple[str, ...]] = {
     "brows": ("browInnerUp",),
 }
 """Latency group -> mapping functions posed together at their strongest anchor for the step test."""
+LOW_LEVEL, HIGH_LEVEL = 0.25, 0.75
+"""The step test alternates between these fractions of the probe pose (from rest)."""
 
 
 @dataclass(frozen=True)
@@ -47,27 +50,34 @@ def probe_pose(config: MappingConfig, functions: tuple[str, ...]) -> tuple[np.nd
     return np.clip(pose, 0.0, 1.0), np.array(cols)
 
 
-def half_rise_lag(commanded: np.ndarray, perceived: np.ndarray) -> float:
-    """Mean frames from each command edge until the perceived signal has covered half of its step.
+def _half_crossing(signal: np.ndarray, e: int, end: int) -> float | None:
+    """Frames after ``e - 1`` at which ``signal`` covers half of its step over [e - 1, end - 1]."""
+    before, after = signal[e - 1], signal[end - 1]
+    if abs(after - before) < 0.05:
+        return None  # no visible step
+    r = (signal[e - 1 : end] - before) / (after - before)  # r[0] = 0 at frame e - 1
+    k = int(np.argmax(r >= 0.5))
+    return k - 1 + (0.5 - r[k - 1]) / (r[k] - r[k - 1])
 
-    Each edge's step is measured from the level just before the edge to the level just before the
-    next edge (the settled response); the crossing is linearly interpolated between frames and
-    counted from where an instant face would cross (half-way between the frame before the edge and
-    the edge frame ``e``, the first frame rendered after the command changed). So an instant face
-    has lag 0 and a pure delay of d frames has lag d.
+
+def half_rise_lag(commanded: np.ndarray, perceived: np.ndarray, reference: np.ndarray | None = None) -> float:
+    """Mean frames by which ``perceived`` covers half of each step later than ``reference`` does.
+
+    ``commanded`` is the 0/1 wave whose edges delimit the steps. Each step is measured from the
+    level just before its edge to the level just before the next edge; crossings are linearly
+    interpolated between frames. ``reference`` defaults to ``commanded`` itself (an ideal step,
+    crossing half-way between the frame before the edge and the edge frame), so an instant face has
+    lag 0 and a pure delay of d frames has lag d. Pass the slew-limited command progress as
+    ``reference`` to leave out the ramp time that the command itself already contains.
     """
+    reference = commanded if reference is None else reference
     edges = np.flatnonzero(np.diff(commanded) != 0) + 1
     bounds = np.r_[edges, len(commanded)]
     lags = []
     for e, end in zip(bounds[:-1], bounds[1:], strict=True):
-        before = perceived[e - 1]
-        after = perceived[end - 1]
-        if abs(after - before) < 0.05:
-            continue  # the face did not visibly follow this step
-        r = (perceived[e - 1 : end] - before) / (after - before)  # r[0] = 0 at frame e - 1
-        k = int(np.argmax(r >= 0.5))
-        crossing = k - 1 + (0.5 - r[k - 1]) / (r[k] - r[k - 1])  # frames after frame e - 1
-        lags.append(crossing - 0.5)  # an instant face crosses half-way at e - 0.5
+        seen, sent = _half_crossing(perceived, e, end), _half_crossing(reference, e, end)
+        if seen is not None and sent is not None:
+            lags.append(seen - sent)
     return float(np.mean(lags)) if lags else float("nan")
 
 
@@ -82,16 +92,25 @@ def step_response(
     pose, cols = probe_pose(config, PROBES[group])
     commanded = np.tile(np.r_[np.zeros(hold_frames), np.ones(hold_frames)], cycles)
     commanded = np.r_[np.zeros(hold_frames), commanded]
-    sim.settle(config.rest, seconds=0.5)
-    perceived = np.empty(len(commanded))
     fps = float(getattr(sim, "fps", 30.0))
-    for t, c in enumerate(commanded):
-        sim.send_action(pose if c else config.rest)
+    # Send the step as the mapping would: rate-limited. Its ramp is in the command already, so the
+    # lag is measured against the command's own progress, not against the ideal step.
+    # Steps between 25 % and 75 % of the pose: the reading is closer to linear there than near
+    # rest (dead zone) or near the top (saturation), which would bias the half-way crossing.
+    level = np.where(commanded > 0, HIGH_LEVEL, LOW_LEVEL)[:, None]
+    targets = config.rest + level * (pose - config.rest)
+    commands = limit_slew(targets, fps, config.robot.max_slew_per_s, config.rest)
+    main = int(np.argmax(np.abs(pose - config.rest)))
+    progress = (commands[:, main] - config.rest[main]) / (pose[main] - config.rest[main])
+    sim.settle(targets[0], seconds=0.5)
+    perceived = np.empty(len(commanded))
+    for t, command in enumerate(commands):
+        sim.send_action(command)
         weights = clock.read(sim.get_observation()["image"])
         if weights is None:
             raise NoFaceError(f"latency: no face found at frame {t} of the {group} step test")
         perceived[t] = weights[cols].mean()
-    return StepResponse(group, commanded, perceived, half_rise_lag(commanded, perceived), fps)
+    return StepResponse(group, commanded, perceived, half_rise_lag(commanded, perceived, progress), fps)
 
 
 def write_latency(robot_path: str | Path, latency_s: dict[str, float]) -> None:

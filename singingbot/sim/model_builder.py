@@ -124,7 +124,7 @@ def effector_chains(layout: FaceLayout, vertices: np.ndarray) -> list[Chain]:
                 centroid(f"brow_in_{s}"),
                 [
                     Stage(f"brow_inner_up_{s}", "slide", _unit((0, 1, 0.15)), 0.012),
-                    Stage(f"brow_down_{s}", "slide", _unit((-sx * 0.45, -1, 0)), 0.007),
+                    Stage(f"brow_down_{s}", "slide", _unit((-sx * 0.45, -1, 0)), 0.018),
                 ],
             ),
             Chain(
@@ -133,7 +133,7 @@ def effector_chains(layout: FaceLayout, vertices: np.ndarray) -> list[Chain]:
                 centroid(f"brow_out_{s}"),
                 [
                     Stage(f"brow_outer_up_{s}", "slide", _unit((0, 1, 0.1)), 0.010),
-                    Stage(f"brow_down_{s}", "slide", _unit((0, -1, 0)), 0.004),
+                    Stage(f"brow_down_{s}", "slide", _unit((0, -1, 0)), 0.010),
                 ],
             ),
             Chain(
@@ -145,14 +145,14 @@ def effector_chains(layout: FaceLayout, vertices: np.ndarray) -> list[Chain]:
                     Stage("eye_pitch", "hinge", (-1, 0, 0), _deg(40)),
                 ],
             ),
-            Chain(f"upper_lid_{s}", "head", c, [Stage(f"upper_lid_{s}", "hinge", (1, 0, 0), _deg(34))]),
+            Chain(f"upper_lid_{s}", "head", c, [Stage(f"upper_lid_{s}", "hinge", (1, 0, 0), _deg(46))]),
             Chain(f"lower_lid_{s}", "head", c, [Stage(f"lower_lid_{s}", "hinge", (-1, 0, 0), _deg(14))]),
             Chain(
                 f"cheek_{s}",
                 "head",
                 centroid(f"cheek_{s}"),
                 [
-                    Stage(f"cheek_raise_{s}", "slide", _unit((sx * 0.15, 0.94, 0.3)), 0.008),
+                    Stage(f"cheek_raise_{s}", "slide", _unit((sx * 0.15, 0.94, 0.3)), 0.012),
                 ],
             ),
             Chain(
@@ -160,7 +160,7 @@ def effector_chains(layout: FaceLayout, vertices: np.ndarray) -> list[Chain]:
                 "head",
                 centroid(f"nose_{s}"),
                 [
-                    Stage("nose_sneer", "slide", _unit((sx * 0.25, 1, 0.15)), 0.004),
+                    Stage("nose_sneer", "slide", _unit((sx * 0.25, 1, 0.15)), 0.015),
                 ],
             ),
             Chain(
@@ -168,7 +168,7 @@ def effector_chains(layout: FaceLayout, vertices: np.ndarray) -> list[Chain]:
                 "head",
                 centroid(f"upper_lip_{s}"),
                 [
-                    Stage(f"upper_lip_raise_{s}", "slide", _unit((0, 1, 0.25)), 0.006),
+                    Stage(f"upper_lip_raise_{s}", "slide", _unit((0, 1, 0.25)), 0.010),
                     Stage("lip_pucker", "slide", _unit((-sx * 0.3, 0, 1)), 0.007),
                 ],
             ),
@@ -177,9 +177,9 @@ def effector_chains(layout: FaceLayout, vertices: np.ndarray) -> list[Chain]:
                 "head",
                 centroid(f"corner_{s}"),
                 [
-                    Stage(f"mouth_corner_pull_{s}", "slide", _unit((sx * 0.6, 0.75, -0.3)), 0.013),
-                    Stage(f"mouth_corner_depress_{s}", "slide", _unit((sx * 0.1, -1, 0)), 0.007),
-                    Stage(f"mouth_stretch_{s}", "slide", _unit((sx, -0.1, -0.3)), 0.008),
+                    Stage(f"mouth_corner_pull_{s}", "slide", _unit((sx * 0.6, 0.75, -0.3)), 0.022),
+                    Stage(f"mouth_corner_depress_{s}", "slide", _unit((sx * 0.1, -1, 0)), 0.012),
+                    Stage(f"mouth_stretch_{s}", "slide", _unit((sx, -0.45, -0.2)), 0.016),
                     Stage("lip_pucker", "slide", _unit((-sx * 0.8, 0, 0.6)), 0.008),
                 ],
             ),
@@ -193,7 +193,7 @@ def effector_chains(layout: FaceLayout, vertices: np.ndarray) -> list[Chain]:
             [
                 Stage("jaw_forward", "slide", (0, 0, 1), 0.005),
                 Stage("jaw_lateral", "slide", (1, 0, 0), 0.010),
-                Stage("jaw_open", "hinge", (1, 0, 0), _deg(24)),
+                Stage("jaw_open", "hinge", (1, 0, 0), _deg(34)),
             ],
         ),
         Chain("lower_lip_c", "jaw", centroid("lower_lip_c"), [Stage("lip_pucker", "slide", (0, 0, 1), 0.008)]),

@@ -1,0 +1,65 @@
+"""Closed-loop fidelity on the sim: hand-made vs calibrated mapping, without vs with latency compensation.
+
+For each variant the driving track (default ``assets/demo_track.csv``: jaw, smile, blink, brow,
+head turn) is mapped, played on the MuJoCo head, read back by the same extractor, and compared per
+channel (Pearson r at the best lag, and that lag in frames: the robot's latency as perceived).
+
+Run: ``MUJOCO_GL=egl python benchmarks/closed_loop.py [--calibrated configs/bs2action_calibrated.yaml]``
+"""
+
+import argparse
+import json
+import tempfile
+from pathlib import Path
+
+from singingbot.mapping import load_mapping, retarget
+from singingbot.metrics import evaluate
+from singingbot.paths import assets_dir
+from singingbot.sim import play
+from singingbot.tracks import read_blendshape_csv
+
+CHANNELS = ("jawOpen", "mouthSmileLeft", "mouthSmileRight", "eyeBlinkLeft", "eyeBlinkRight", "browInnerUp")
+
+
+def fidelity(track, config, compensate: bool, song: Path, work: Path, name: str) -> dict:
+    motors = retarget(track, load_mapping(config), compensate_latency=compensate)
+    video = work / f"{name}.mp4"
+    play(song, motors, video, size=256, quiet=True)
+    result = evaluate(video, song, track=track, metrics=("fidelity",)).to_dict()
+    return result["fidelity"]
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--track", type=Path, default=assets_dir() / "demo_track.csv")
+    parser.add_argument("--song", type=Path, default=assets_dir() / "default_song.wav")
+    parser.add_argument("--calibrated", type=Path, default=None, help="a calibrated mapping to compare")
+    parser.add_argument("--json", type=Path, default=None, help="also write the figures here")
+    args = parser.parse_args()
+    track = read_blendshape_csv(args.track)
+    variants = [("hand-made, no compensation", None, False), ("hand-made, latency compensated", None, True)]
+    if args.calibrated:
+        variants += [
+            ("calibrated, no compensation", args.calibrated, False),
+            ("calibrated, compensated", args.calibrated, True),
+        ]
+    table = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for i, (name, config, compensate) in enumerate(variants):
+            table[name] = fidelity(track, config, compensate, args.song, Path(tmp), f"v{i}")
+    header = "| variant | " + " | ".join(f"{c} r (lag)" for c in CHANNELS) + " | mean r |"
+    print(header)
+    print("|---" * (len(CHANNELS) + 2) + "|")
+    for name, fid in table.items():
+        cells = []
+        for c in CHANNELS:
+            ch = fid["channels"].get(c, {})
+            cells.append("undefined" if ch.get("r") is None else f"{ch['r']:.3f} ({ch['lag_frames']:+d})")
+        mean = fid.get("mean_r")
+        print(f"| {name} | " + " | ".join(cells) + (f" | {mean:.3f} |" if mean is not None else " | - |"))
+    if args.json:
+        args.json.write_text(json.dumps(table, indent=1))
+
+
+if __name__ == "__main__":
+    main()
