@@ -203,3 +203,15 @@ def test_compensation_advances_commands_and_keeps_them_safe():
     steps = np.abs(np.diff(np.vstack([robot.rest, out.values]), axis=0))
     assert np.all(steps <= robot.max_slew_per_s / 30.0 + 1e-9)
     assert compensate_latency(MotorTrack(values, 30.0), load_robot_config()).values is not None
+
+
+def test_reanchor_moves_only_partly_reachable_anchors():
+    from singingbot.calibration.calibrate import AnchorResult, reanchor
+
+    cfg = load_mapping_config()
+    targets = [t for t in anchor_targets(cfg, ["jawOpen", "mouthPucker"])]
+    reads = {"jawOpen@0.15": 0.16, "jawOpen@0.5": 0.3, "jawOpen@1": 0.62, "mouthPucker@1": 0.2}
+    results = [AnchorResult(t.key, t.functions, t.anchor, t.intensity, None, reads[t.key], None, None, {}, {}) for t in targets]
+    out = {f.name: f.function.intensities for f in reanchor(cfg, targets, results).functions}
+    np.testing.assert_allclose(out["jawOpen"], [0.15, 0.3, 0.62])  # 0.3 >= half of 0.5: moved
+    np.testing.assert_allclose(out["mouthPucker"], [1.0])  # 0.2 < half of 1.0: the face cannot show it, kept

@@ -163,6 +163,7 @@ def apply_results(config: MappingConfig, targets: list[AnchorTarget], results: l
 
 
 REACH_TOLERANCE = 0.05
+REANCHOR_MIN_FRACTION = 0.5
 
 
 def reanchor(config: MappingConfig, targets: list[AnchorTarget], results: list[AnchorResult]) -> MappingConfig:
@@ -172,13 +173,17 @@ def reanchor(config: MappingConfig, targets: list[AnchorTarget], results: list[A
     cannot show more), the anchor moves to intensity ``max(a, previous anchor + 0.01)`` with that
     pose, so the robot reaches its strongest expression when the driving face reads ``a`` and holds
     it above, instead of reaching only ``a * a / tau`` there. Anchors that read at or above their
-    target keep their intensity. A pair's two functions move together.
+    target keep their intensity, and so do anchors whose best reading is below half their target
+    (``a < 0.5 tau``): the face cannot really show that blendshape, and moving the anchor that low
+    would turn a faint input into the full pose. A pair's two functions move together.
     """
     by_key = {r.key: r for r in results}
     new_tau = {f.name: f.function.intensities.copy() for f in config.functions}
     for t in sorted(targets, key=lambda t: t.anchor):
         r = by_key.get(t.key)
         if r is None or r.achieved_after is None or r.achieved_after >= t.intensity - REACH_TOLERANCE:
+            continue
+        if r.achieved_after < REANCHOR_MIN_FRACTION * t.intensity:
             continue
         for name in t.functions:
             tau = new_tau[name]

@@ -33,6 +33,12 @@ FACE_OVAL = (
 )  # fmt: skip
 NOSTRIL = {"r": (79, 166, 75, 60, 20, 238, 239, 241, 125, 44), "l": (309, 392, 305, 290, 250, 458, 459, 461, 354, 274)}
 
+LIP_PAIRS = ((13, 14), (82, 87), (81, 178), (80, 88), (191, 95), (312, 317), (311, 402), (310, 318), (415, 324))
+"""(upper, lower) inner-lip vertices facing each other across the mouth opening."""
+LIP_CLOSE = 0.3
+"""Fraction of the canonical lip gap (5.5 mm at the centre) that each inner lip moves towards the other in the
+rest shape: the canonical mouth is parted and shows the teeth, which MediaPipe reads as jawOpen ~0.15."""
+
 _LEFT_SEEDS = {
     "brow_in": (336, 296, 285, 295),
     "brow_out": (300, 293, 276, 283),
@@ -65,6 +71,16 @@ def mirror_index(vertices: np.ndarray) -> np.ndarray:
     mirrored = vertices * np.array([-1.0, 1.0, 1.0])
     d = np.linalg.norm(vertices[None, :, :] - mirrored[:, None, :], axis=2)
     return np.argmin(d, axis=1)
+
+
+def close_lips(vertices: np.ndarray, fraction: float = LIP_CLOSE) -> np.ndarray:
+    """A copy of ``vertices`` (468, 3) with the inner lips moved ``fraction`` of their gap towards each other."""
+    v = vertices.copy()
+    for a, b in LIP_PAIRS:
+        gap = vertices[a] - vertices[b]
+        v[a] -= fraction * gap
+        v[b] += fraction * gap
+    return v
 
 
 def cut_openings(triangles: np.ndarray) -> np.ndarray:

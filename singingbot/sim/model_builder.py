@@ -15,14 +15,14 @@ This module is the source of truth for the model; ``models/build_hobbs.py`` runs
   with a fixed ratio, so one servo moves a region of skin.
 """
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
 
 from singingbot.robot import MOTOR_NAMES, NECK_MOTORS, RobotConfig, load_robot_config
 from singingbot.sim.canonical_mesh import CanonicalMesh, load_canonical_mesh
-from singingbot.sim.face_regions import EYE_UPPER, FACE_OVAL, FaceLayout, build_layout
+from singingbot.sim.face_regions import EYE_UPPER, FACE_OVAL, FaceLayout, build_layout, close_lips
 from singingbot.sim.texture import write_skin_texture
 
 TIMESTEP = 1.0 / 120.0
@@ -44,6 +44,10 @@ LINK_SOLIMP = "0.999 0.9999 0.001 0.5 2"
 """Linkage equality constraints: stiff (4 ms time constant, stable under the discrete integrator) with
 impedance near 1. They still give a little under load: the mouth corner, pulling against the most skin,
 reaches ~80% of its travel at full command; brows, cheeks and jaw reach 97-99%."""
+LASH_WIDTH = float(np.deg2rad(7.0))
+"""rad of lid edge covered by the dark lash band (on the lid shell, so it moves with the lid)."""
+LASH_LIFT = 0.0002
+"""m the lash band sits outside the lid shell (still under the skin)."""
 SKIN_YOUNG = 3e4
 """Pa; soft silicone (Ecoflex-00-30-like). The notes measured E = 3e4, 1e5 and 1e6 stable."""
 
@@ -179,13 +183,22 @@ def effector_chains(layout: FaceLayout, vertices: np.ndarray) -> list[Chain]:
                 [
                     Stage(f"mouth_corner_pull_{s}", "slide", _unit((sx * 0.6, 0.75, -0.3)), 0.022),
                     Stage(f"mouth_corner_depress_{s}", "slide", _unit((sx * 0.1, -1, 0)), 0.012),
-                    Stage(f"mouth_stretch_{s}", "slide", _unit((sx, -0.45, -0.2)), 0.016),
+                    Stage(f"mouth_stretch_{s}", "slide", _unit((sx, -0.2, -0.3)), 0.020),
                     Stage("lip_pucker", "slide", _unit((-sx * 0.8, 0, 0.6)), 0.008),
                 ],
             ),
         ]
     chains += [
-        Chain("upper_lip_c", "head", centroid("upper_lip_c"), [Stage("lip_pucker", "slide", (0, 0, 1), 0.008)]),
+        Chain(
+            "upper_lip_c",
+            "head",
+            centroid("upper_lip_c"),
+            [
+                Stage("lip_pucker", "slide", (0, 0, 1), 0.008),
+                Stage("upper_lip_raise_l", "slide", _unit((0, 1, 0.25)), 0.005),
+                Stage("upper_lip_raise_r", "slide", _unit((0, 1, 0.25)), 0.005),
+            ],
+        ),
         Chain(
             "jaw",
             "head",
@@ -196,7 +209,16 @@ def effector_chains(layout: FaceLayout, vertices: np.ndarray) -> list[Chain]:
                 Stage("jaw_open", "hinge", (1, 0, 0), _deg(34)),
             ],
         ),
-        Chain("lower_lip_c", "jaw", centroid("lower_lip_c"), [Stage("lip_pucker", "slide", (0, 0, 1), 0.008)]),
+        Chain(
+            "lower_lip_c",
+            "jaw",
+            centroid("lower_lip_c"),
+            [
+                Stage("lip_pucker", "slide", (0, 0, 1), 0.008),
+                Stage("lower_lip_depress_l", "slide", _unit((0, -1, 0.15)), 0.003),
+                Stage("lower_lip_depress_r", "slide", _unit((0, -1, 0.15)), 0.003),
+            ],
+        ),
     ]
     for s, sx in (("l", 1.0), ("r", -1.0)):
         chains.append(Chain(f"lower_lip_{s}", "jaw", centroid(f"lower_lip_{s}"), [
@@ -358,6 +380,7 @@ def _chain_body_xml(
 def build_parts(robot: RobotConfig | None = None, mesh: CanonicalMesh | None = None) -> ModelParts:
     robot = robot or load_robot_config()
     mesh = mesh or load_canonical_mesh()
+    mesh = replace(mesh, vertices=close_lips(mesh.vertices))
     layout = build_layout(mesh)
     return ModelParts(mesh, layout, robot, effector_chains(layout, mesh.vertices))
 
@@ -388,11 +411,20 @@ def build_mjcf(parts: ModelParts) -> str:
         up = v[list(EYE_UPPER[s][1:-1])] - c
         elev = np.arctan2(up[:, 1], np.hypot(up[:, 2], up[:, 0]))
         rad = float(np.linalg.norm(v[list(EYE_UPPER[s])] - c, axis=1).min()) - 0.0006
-        pv, pf = sphere_patch(rad, (float(elev.max()) - _deg(4), _deg(80)), (-_deg(70), _deg(70)))
+        lid_edge = float(elev.max()) - _deg(4)
+        pv, pf = sphere_patch(rad, (lid_edge, _deg(80)), (-_deg(70), _deg(70)))
         assets.append(
             f'    <mesh name="lid_{s}" vertex="{_fmt(pv)}" face="{" ".join(map(str, pf.ravel()))}" inertia="shell"/>'
         )
-        geoms_by_body[f"upper_lid_{s}"].append(f'<geom name="lid_{s}" type="mesh" mesh="lid_{s}" material="lid"/>')
+        # the lash line: a dark band along the lid's free edge, so a shut eye shows one dark line
+        bv, bf = sphere_patch(rad + LASH_LIFT, (lid_edge, lid_edge + LASH_WIDTH), (-_deg(62), _deg(62)), n=3)
+        assets.append(
+            f'    <mesh name="lash_{s}" vertex="{_fmt(bv)}" face="{" ".join(map(str, bf.ravel()))}" inertia="shell"/>'
+        )
+        geoms_by_body[f"upper_lid_{s}"] += [
+            f'<geom name="lid_{s}" type="mesh" mesh="lid_{s}" material="lid"/>',
+            f'<geom name="lash_{s}" type="mesh" mesh="lash_{s}" material="lash"/>',
+        ]
     # Teeth, tongue, mouth cavity.
     tv, tf = teeth_arch(0.0468, (-0.0372, -0.0436), 0.0175, 0.0055)
     assets.append(
@@ -515,6 +547,7 @@ def build_mjcf(parts: ModelParts) -> str:
     <material name="hair" rgba="0.16 0.11 0.08 1" specular="0.05"/>
     <material name="sclera" rgba="0.95 0.94 0.92 1" specular="0.5" shininess="0.8"/>
     <material name="iris" rgba="0.30 0.20 0.12 1" specular="0.3"/>
+    <material name="lash" rgba="0.10 0.07 0.06 1" specular="0"/>
     <material name="pupil" rgba="0.02 0.02 0.02 1" specular="0.6"/>
     <material name="teeth" rgba="0.95 0.93 0.86 1" specular="0.3"/>
     <material name="cavity" rgba="0.20 0.04 0.05 1" specular="0"/>

@@ -16,6 +16,9 @@ LIP_INNER_RGB = (140, 52, 60)
 BROW_RGB = (62, 40, 28)
 LINER_RGB = (40, 26, 22)
 BLUSH_RGB = (214, 140, 130)
+BROW_DROP = (4.0, 8.0)
+"""How far the painted brows sit below the canonical brow landmarks, (outer end, inner end), in texture
+pixels at 512 px (~24 px per cm of face): the canonical brows read as half raised to MediaPipe."""
 
 
 def paint_skin(uv: np.ndarray, size: int = 512) -> Image.Image:
@@ -53,8 +56,11 @@ def paint_skin(uv: np.ndarray, size: int = 512) -> Image.Image:
     inner = pts(fr.LIP_INNER)
     fd.line(inner + inner[:1], fill=LIP_INNER_RGB, width=max(2, size // 128))
     md.line(inner + inner[:1], fill=255, width=max(2, size // 128))
+    drop = np.linspace(BROW_DROP[0], BROW_DROP[1], len(fr.BROW_UPPER["l"])) * size / 512
     for s in ("l", "r"):
-        brow = pts(fr.BROW_UPPER[s]) + pts(tuple(reversed(fr.BROW_LOWER[s])))
+        upper_b = [(x, y + d) for (x, y), d in zip(pts(fr.BROW_UPPER[s]), drop, strict=True)]
+        lower_b = [(x, y + d) for (x, y), d in zip(pts(fr.BROW_LOWER[s]), drop, strict=True)]
+        brow = upper_b + list(reversed(lower_b))
         fd.polygon(brow, fill=BROW_RGB)
         md.polygon(brow, fill=255)
         upper = pts(fr.EYE_UPPER[s])

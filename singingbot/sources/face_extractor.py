@@ -32,6 +32,7 @@ from typing import Any
 import numpy as np
 
 from singingbot.errors import MissingResourceError
+from singingbot.native_logs import silence_native_stderr
 from singingbot.sources.head_pose import head_pose_from_matrix
 from singingbot.vocabulary import reorder
 
@@ -145,6 +146,7 @@ class FaceExtractor:
         self._landmarker: Any = None
         self._detector: Any = None
         self._last_ms: int | None = None
+        self._warmed_up = False
 
     def open(self) -> FaceExtractor:
         """Create the MediaPipe graphs (done by ``__enter__``)."""
@@ -152,6 +154,13 @@ class FaceExtractor:
 
         mode = vision.RunningMode.VIDEO
         c = self.min_confidence
+        with silence_native_stderr():
+            self._open_tasks(vision, BaseOptions, mode, c)
+        self._last_ms = None
+        self._warmed_up = False
+        return self
+
+    def _open_tasks(self, vision: Any, BaseOptions: Any, mode: Any, c: float) -> None:  # noqa: N803
         self._landmarker = vision.FaceLandmarker.create_from_options(
             vision.FaceLandmarkerOptions(
                 base_options=BaseOptions(model_asset_path=str(self.model_path)),
@@ -173,14 +182,13 @@ class FaceExtractor:
                 min_detection_confidence=0.2,
             )
         )
-        self._last_ms = None
-        return self
 
     def close(self) -> None:
         """Release the MediaPipe graphs."""
-        for task in (self._landmarker, self._detector):
-            if task is not None:
-                task.close()
+        with silence_native_stderr():
+            for task in (self._landmarker, self._detector):
+                if task is not None:
+                    task.close()
         self._landmarker = self._detector = None
 
     def __enter__(self) -> FaceExtractor:
@@ -218,6 +226,14 @@ class FaceExtractor:
             raise ValueError(f"expected an (H, W, 3) uint8 RGB frame, got {rgb.dtype} of shape {rgb.shape}")
         rgb = np.ascontiguousarray(rgb)
         image = mp.Image(image_format=mp.ImageFormat.SRGB, data=rgb)
+        if self._warmed_up:
+            return self._detect(image, rgb, timestamp_ms)
+        with silence_native_stderr():  # each task's first inference logs a LiteRT alignment warning
+            observation = self._detect(image, rgb, timestamp_ms)
+            self._warmed_up = observation is not None  # until both tasks have run once
+        return observation
+
+    def _detect(self, image: Any, rgb: np.ndarray, timestamp_ms: int) -> FaceObservation | None:
         result = self._landmarker.detect_for_video(image, timestamp_ms)
         if not result.face_landmarks or not result.face_blendshapes:
             self._detector.detect_for_video(image, timestamp_ms)  # keep the detector's clock in step
