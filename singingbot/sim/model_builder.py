@@ -44,10 +44,6 @@ LINK_SOLIMP = "0.999 0.9999 0.001 0.5 2"
 """Linkage equality constraints: stiff (4 ms time constant, stable under the discrete integrator) with
 impedance near 1. They still give a little under load: the mouth corner, pulling against the most skin,
 reaches ~80% of its travel at full command; brows, cheeks and jaw reach 97-99%."""
-LASH_WIDTH = float(np.deg2rad(7.0))
-"""rad of lid edge covered by the dark lash band (on the lid shell, so it moves with the lid)."""
-LASH_LIFT = 0.0002
-"""m the lash band sits outside the lid shell (still under the skin)."""
 SKIN_YOUNG = 3e4
 """Pa; soft silicone (Ecoflex-00-30-like). The notes measured E = 3e4, 1e5 and 1e6 stable."""
 
@@ -416,15 +412,7 @@ def build_mjcf(parts: ModelParts) -> str:
         assets.append(
             f'    <mesh name="lid_{s}" vertex="{_fmt(pv)}" face="{" ".join(map(str, pf.ravel()))}" inertia="shell"/>'
         )
-        # the lash line: a dark band along the lid's free edge, so a shut eye shows one dark line
-        bv, bf = sphere_patch(rad + LASH_LIFT, (lid_edge, lid_edge + LASH_WIDTH), (-_deg(62), _deg(62)), n=3)
-        assets.append(
-            f'    <mesh name="lash_{s}" vertex="{_fmt(bv)}" face="{" ".join(map(str, bf.ravel()))}" inertia="shell"/>'
-        )
-        geoms_by_body[f"upper_lid_{s}"] += [
-            f'<geom name="lid_{s}" type="mesh" mesh="lid_{s}" material="lid"/>',
-            f'<geom name="lash_{s}" type="mesh" mesh="lash_{s}" material="lash"/>',
-        ]
+        geoms_by_body[f"upper_lid_{s}"].append(f'<geom name="lid_{s}" type="mesh" mesh="lid_{s}" material="lid"/>')
     # Teeth, tongue, mouth cavity.
     tv, tf = teeth_arch(0.0468, (-0.0372, -0.0436), 0.0175, 0.0055)
     assets.append(
@@ -547,7 +535,6 @@ def build_mjcf(parts: ModelParts) -> str:
     <material name="hair" rgba="0.16 0.11 0.08 1" specular="0.05"/>
     <material name="sclera" rgba="0.95 0.94 0.92 1" specular="0.5" shininess="0.8"/>
     <material name="iris" rgba="0.30 0.20 0.12 1" specular="0.3"/>
-    <material name="lash" rgba="0.10 0.07 0.06 1" specular="0"/>
     <material name="pupil" rgba="0.02 0.02 0.02 1" specular="0.6"/>
     <material name="teeth" rgba="0.95 0.93 0.86 1" specular="0.3"/>
     <material name="cavity" rgba="0.20 0.04 0.05 1" specular="0"/>
