@@ -112,7 +112,7 @@ def test_mediapipe_reads_the_expression(observations, pose, channels):
     for ch in channels:
         rise = ob.weights[ARKIT_INDEX[ch]] - rest.weights[ARKIT_INDEX[ch]]
         print(f"{pose}: {ch} {rest.weights[ARKIT_INDEX[ch]]:.2f} -> {ob.weights[ARKIT_INDEX[ch]]:.2f}")
-        assert rise >= 0.25, f"{pose}: {ch} rose only {rise:.2f} from rest"
+        assert rise >= 0.4, f"{pose}: {ch} rose only {rise:.2f} from rest"
 
 
 def test_neck_turn_reads_as_head_yaw(observations):

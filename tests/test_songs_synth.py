@@ -139,4 +139,6 @@ def test_default_song_regenerates_identically(tmp_path):
     )
     new, _ = sf.read(str(out), dtype="int16")
     old, _ = sf.read(str(ROOT / "assets" / "default_song.wav"), dtype="int16")
-    assert np.array_equal(new, old)
+    assert new.shape == old.shape
+    # identical here; 2 LSB of slack for another numpy/scipy build's float rounding
+    assert np.max(np.abs(new.astype(int) - old.astype(int))) <= 2

@@ -1,27 +1,8 @@
 """A "rig": one sim plus one face extractor, owned by one worker process for its whole life."""
 
-import contextlib
-import os
-import sys
-from collections.abc import Iterator
 from typing import Any
 
-NATIVE_LOG_ENV = "SINGINGBOT_NATIVE_LOG"
-
-
-@contextlib.contextmanager
-def native_stderr_to(path: str) -> Iterator[None]:
-    """Send what native code writes to file descriptor 2 (MediaPipe/LiteRT INFO lines) to ``path`` meanwhile."""
-    sys.stderr.flush()
-    saved = os.dup(2)
-    fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_APPEND, 0o644)
-    try:
-        os.dup2(fd, 2)
-        yield
-    finally:
-        os.dup2(saved, 2)
-        os.close(saved)
-        os.close(fd)
+from singingbot.native_logs import silence_native_stderr
 
 
 class IndependentFrames:
@@ -30,22 +11,21 @@ class IndependentFrames:
     MediaPipe's VIDEO mode tracks the face from the previous frame's landmarks. Consecutive dataset samples are
     unrelated random poses, and tracking across them loses the face: on 30 random commands a kept-open extractor
     found 20 faces, a fresh one per frame 29. Re-opening costs ~0.05 s per sample and makes each reading depend
-    on its own image only. Each re-open makes MediaPipe print ~8 native INFO/WARNING lines; they go to the file
-    named by ``$SINGINGBOT_NATIVE_LOG`` (default: discarded) instead of the terminal.
+    on its own image only. Each re-open makes MediaPipe print ~8 native INFO/WARNING lines; they are silenced
+    (``singingbot.native_logs``; ``SINGINGBOT_NATIVE_LOGS=1`` shows them).
     """
 
     def __init__(self, extractor: Any):
         self.extractor = extractor
-        self.log_path = os.environ.get(NATIVE_LOG_ENV) or os.devnull
 
     def detect(self, rgb: Any, timestamp_ms: int) -> Any:
-        with native_stderr_to(self.log_path):
+        with silence_native_stderr():
             self.extractor.close()
             self.extractor.open()
             return self.extractor.detect(rgb, timestamp_ms)
 
     def close(self) -> None:
-        with native_stderr_to(self.log_path):
+        with silence_native_stderr():
             self.extractor.close()
 
 
@@ -71,7 +51,7 @@ class SimRig:
 
         self.sim: Any = SimHobbs(size=size, fps=fps, seed=seed)
         self.sim.connect()
-        with native_stderr_to(os.environ.get(NATIVE_LOG_ENV) or os.devnull):
+        with silence_native_stderr():
             self.extractor: Any = IndependentFrames(FaceExtractor().open())
         self.clock_ms = [0]
 

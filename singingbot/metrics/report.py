@@ -25,7 +25,9 @@ def format_report(res: EvalResult) -> str:
         rows += [
             (
                 "envelope sync r (not LSE)",
-                f"{s.correlation:.3f} at offset {s.offset:+d} frames (peak - median {s.confidence:.3f})",
+                ("n/a" if s.correlation_at_zero is None else f"{s.correlation_at_zero:.3f}")
+                + f" in sync (offset 0); best {s.correlation:.3f} at offset {s.offset:+d} "
+                f"frames (peak - median {s.confidence:.3f})",
             )
         ]
     else:

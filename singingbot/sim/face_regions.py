@@ -33,8 +33,12 @@ FACE_OVAL = (
 )  # fmt: skip
 NOSTRIL = {"r": (79, 166, 75, 60, 20, 238, 239, 241, 125, 44), "l": (309, 392, 305, 290, 250, 458, 459, 461, 354, 274)}
 
-LIP_PAIRS = ((13, 14), (82, 87), (81, 178), (80, 88), (191, 95), (312, 317), (311, 402), (310, 318), (415, 324))
-"""(upper, lower) inner-lip vertices facing each other across the mouth opening."""
+LIP_PAIRS = {
+    (13, 14): 1.0, (82, 87): 1.0, (312, 317): 1.0, (81, 178): 0.8, (311, 402): 0.8,
+    (80, 88): 0.5, (310, 318): 0.5, (191, 95): 0.2, (415, 324): 0.2,
+}  # fmt: skip
+"""(upper, lower) inner-lip vertices facing each other across the mouth opening -> share of the closing they
+get (tapered towards the corners: sliver triangles at the corners make the skin too stiff when the jaw opens)."""
 LIP_CLOSE = 0.3
 """Fraction of the canonical lip gap (5.5 mm at the centre) that each inner lip moves towards the other in the
 rest shape: the canonical mouth is parted and shows the teeth, which MediaPipe reads as jawOpen ~0.15."""
@@ -76,10 +80,10 @@ def mirror_index(vertices: np.ndarray) -> np.ndarray:
 def close_lips(vertices: np.ndarray, fraction: float = LIP_CLOSE) -> np.ndarray:
     """A copy of ``vertices`` (468, 3) with the inner lips moved ``fraction`` of their gap towards each other."""
     v = vertices.copy()
-    for a, b in LIP_PAIRS:
+    for (a, b), share in LIP_PAIRS.items():
         gap = vertices[a] - vertices[b]
-        v[a] -= fraction * gap
-        v[b] += fraction * gap
+        v[a] -= fraction * share * gap
+        v[b] += fraction * share * gap
     return v
 
 

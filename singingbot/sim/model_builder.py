@@ -124,7 +124,7 @@ def effector_chains(layout: FaceLayout, vertices: np.ndarray) -> list[Chain]:
                 centroid(f"brow_in_{s}"),
                 [
                     Stage(f"brow_inner_up_{s}", "slide", _unit((0, 1, 0.15)), 0.012),
-                    Stage(f"brow_down_{s}", "slide", _unit((-sx * 0.45, -1, 0)), 0.018),
+                    Stage(f"brow_down_{s}", "slide", _unit((-sx * 0.9, -1, 0.1)), 0.018),
                 ],
             ),
             Chain(
@@ -145,7 +145,7 @@ def effector_chains(layout: FaceLayout, vertices: np.ndarray) -> list[Chain]:
                     Stage("eye_pitch", "hinge", (-1, 0, 0), _deg(40)),
                 ],
             ),
-            Chain(f"upper_lid_{s}", "head", c, [Stage(f"upper_lid_{s}", "hinge", (1, 0, 0), _deg(46))]),
+            Chain(f"upper_lid_{s}", "head", c, [Stage(f"upper_lid_{s}", "hinge", (1, 0, 0), _deg(40))]),
             Chain(f"lower_lid_{s}", "head", c, [Stage(f"lower_lid_{s}", "hinge", (-1, 0, 0), _deg(14))]),
             Chain(
                 f"cheek_{s}",
@@ -179,8 +179,8 @@ def effector_chains(layout: FaceLayout, vertices: np.ndarray) -> list[Chain]:
                 [
                     Stage(f"mouth_corner_pull_{s}", "slide", _unit((sx * 0.6, 0.75, -0.3)), 0.022),
                     Stage(f"mouth_corner_depress_{s}", "slide", _unit((sx * 0.1, -1, 0)), 0.012),
-                    Stage(f"mouth_stretch_{s}", "slide", _unit((sx, -0.2, -0.3)), 0.020),
-                    Stage("lip_pucker", "slide", _unit((-sx * 0.8, 0, 0.6)), 0.008),
+                    Stage(f"mouth_stretch_{s}", "slide", _unit((sx, -0.2, -0.3)), 0.022),
+                    Stage("lip_pucker", "slide", _unit((-sx * 0.8, 0, 0.6)), 0.013),
                 ],
             ),
         ]
@@ -536,7 +536,7 @@ def build_mjcf(parts: ModelParts) -> str:
     <material name="sclera" rgba="0.95 0.94 0.92 1" specular="0.5" shininess="0.8"/>
     <material name="iris" rgba="0.30 0.20 0.12 1" specular="0.3"/>
     <material name="pupil" rgba="0.02 0.02 0.02 1" specular="0.6"/>
-    <material name="teeth" rgba="0.95 0.93 0.86 1" specular="0.3"/>
+    <material name="teeth" rgba="0.78 0.75 0.68 1" specular="0.1"/>
     <material name="cavity" rgba="0.20 0.04 0.05 1" specular="0"/>
     <material name="socket" rgba="0.62 0.40 0.36 1" specular="0"/>
     <material name="tongue" rgba="0.62 0.25 0.27 1" specular="0.1"/>
