@@ -3,7 +3,7 @@ VENV ?= .venv
 PY := $(VENV)/bin/python
 export MUJOCO_GL ?= egl
 
-.PHONY: setup demo test lint bench clean
+.PHONY: setup demo test lint bench table1-quick clean
 
 setup: $(VENV)/.installed
 
@@ -25,6 +25,12 @@ lint: setup
 
 bench: setup
 	$(PY) benchmarks/bench_mapping.py
+	$(PY) benchmarks/bench_sim.py
+	$(PY) benchmarks/bench_sources.py
+	$(PY) benchmarks/bench_metrics.py
+
+table1-quick: setup
+	$(PY) benchmarks/table1.py --quick
 
 clean:
 	rm -rf out .pytest_cache

@@ -105,14 +105,24 @@ def test_every_pose_is_detected_as_a_face(observations):
         ("smile", ("mouthSmileLeft", "mouthSmileRight")),
         ("blink", ("eyeBlinkLeft", "eyeBlinkRight")),
         ("brow_raise", ("browInnerUp",)),
+        ("stretch", ("mouthStretchLeft", "mouthStretchRight")),
+        ("brow_down", ("browDownLeft", "browDownRight")),
     ],
 )
 def test_mediapipe_reads_the_expression(observations, pose, channels):
     rest, ob = observations["rest"], observations[pose]
+    need = {"stretch": 0.3, "brow_down": 0.2}.get(pose, 0.4)  # measured: jaw 0.52, smile 0.72, blink 0.48, brow 0.81
     for ch in channels:
         rise = ob.weights[ARKIT_INDEX[ch]] - rest.weights[ARKIT_INDEX[ch]]
         print(f"{pose}: {ch} {rest.weights[ARKIT_INDEX[ch]]:.2f} -> {ob.weights[ARKIT_INDEX[ch]]:.2f}")
-        assert rise >= 0.4, f"{pose}: {ch} rose only {rise:.2f} from rest"
+        assert rise >= need, f"{pose}: {ch} rose only {rise:.2f} from rest"
+
+
+def test_neutral_face_reads_neutral(observations):
+    """The neutral brows and closed lips read as neutral (the canonical brows read half raised, the parted
+    canonical lips as a slightly open jaw)."""
+    rest = observations["rest"].weights
+    assert rest[ARKIT_INDEX["browInnerUp"]] <= 0.3 and rest[ARKIT_INDEX["jawOpen"]] <= 0.12
 
 
 def test_neck_turn_reads_as_head_yaw(observations):

@@ -4,6 +4,8 @@ import argparse
 import sys
 from pathlib import Path
 
+from singingbot.cli_types import frame_rate
+
 
 def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
     p = subparsers.add_parser(
@@ -29,7 +31,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     q.add_argument("--config", type=Path, default=None, help="mapping whose anchors give the step poses")
     q.add_argument("--write", type=Path, default=None, help="store the lags as latency_s in this robot config")
     q.add_argument("--size", type=int, default=256)
-    q.add_argument("--fps", type=float, default=30.0)
+    q.add_argument("--fps", type=frame_rate, default=30.0)
     q.set_defaults(func=run_latency)
 
 

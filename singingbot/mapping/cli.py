@@ -4,6 +4,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from singingbot.cli_types import frame_rate
 from singingbot.mapping.bs2action import load_mapping, retarget
 from singingbot.tracks import read_blendshape_csv, write_motor_csv
 
@@ -19,7 +20,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     p.add_argument("-o", "--output", type=Path, required=True, help="MotorTrack CSV to write")
     p.add_argument("--config", type=Path, default=None, help="mapping YAML (default: configs/bs2action.yaml)")
     p.add_argument("--no-smooth", action="store_true", help="skip the Gaussian smoothing")
-    p.add_argument("--fps", type=float, default=None, help="resample the track to this frame rate first")
+    p.add_argument("--fps", type=frame_rate, default=None, help="resample the track to this frame rate first")
     p.add_argument(
         "--no-latency-compensation",
         action="store_true",

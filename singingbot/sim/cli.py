@@ -7,6 +7,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from singingbot.cli_types import frame_rate
 from singingbot.errors import ConfigError
 from singingbot.tracks import BlendshapeTrack, MotorTrack, read_blendshape_csv, read_motor_csv
 
@@ -18,16 +19,6 @@ def _size(text: str) -> int:
         raise argparse.ArgumentTypeError(f"expected an even number of pixels, got {text!r}") from None
     if value < 16 or value > 1024 or value % 2:
         raise argparse.ArgumentTypeError(f"expected an even number of pixels in [16, 1024], got {value}")
-    return value
-
-
-def _fps(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected frames per second, got {text!r}") from None
-    if not 1 <= value <= 120:
-        raise argparse.ArgumentTypeError(f"expected frames per second in [1, 120], got {value}")
     return value
 
 
@@ -51,7 +42,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     p.add_argument("--rrd", type=Path, help="write a rerun recording here")
     p.add_argument("--spawn", action="store_true", help="also open the rerun viewer (needs a display)")
     p.add_argument("--size", type=_size, default=256, help="frame size in pixels (default 256)")
-    p.add_argument("--fps", type=_fps, default=30.0, help="output frame rate (default 30)")
+    p.add_argument("--fps", type=frame_rate, default=30.0, help="output frame rate (default 30)")
     p.add_argument("--mapping", type=Path, default=None, help="BS2Action YAML (default configs/bs2action.yaml)")
     p.add_argument("--seed", type=int, default=0, help="seed of the audio-only driver and the sim (default 0)")
     p.add_argument(

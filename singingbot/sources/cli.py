@@ -6,19 +6,10 @@ import argparse
 import sys
 from pathlib import Path
 
+from singingbot.cli_types import frame_rate
 from singingbot.tracks import write_blendshape_csv
 
 EMOTIONS = ("neutral", "happy", "sad", "tender", "powerful")
-
-
-def _positive_float(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not 1.0 <= value <= 240.0:
-        raise argparse.ArgumentTypeError(f"expected a frame rate in [1, 240], got {value}")
-    return value
 
 
 def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
@@ -32,7 +23,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     )
     p.add_argument("video", type=Path, help="input video (mp4, mov, mkv, ...)")
     p.add_argument("-o", "--output", type=Path, required=True, help="output track CSV")
-    p.add_argument("--fps", type=_positive_float, default=30.0, help="output frame rate (default 30)")
+    p.add_argument("--fps", type=frame_rate, default=30.0, help="output frame rate (default 30)")
     p.set_defaults(func=_run_extract)
 
     d = subparsers.add_parser(
@@ -45,7 +36,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     )
     d.add_argument("song", type=Path, help="input audio (wav, flac, mp3, m4a, ...)")
     d.add_argument("-o", "--output", type=Path, required=True, help="output track CSV")
-    d.add_argument("--fps", type=_positive_float, default=30.0, help="output frame rate (default 30)")
+    d.add_argument("--fps", type=frame_rate, default=30.0, help="output frame rate (default 30)")
     d.add_argument("--seed", type=int, default=0, help="seed for blinks and head motion (default 0)")
     d.add_argument("--emotion", choices=EMOTIONS, default="neutral", help="expression style (default neutral)")
     d.add_argument("--lyrics", default=None, help="lyrics text, or a path to a text file, for forced alignment")

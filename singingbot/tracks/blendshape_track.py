@@ -5,12 +5,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from singingbot.errors import InvalidTrackError
+from singingbot.tracks._timeline import UniformTimeline
 from singingbot.tracks._validate import check_fps, check_matrix, check_unit_range, resample_linear
 from singingbot.vocabulary import ARKIT_INDEX, ARKIT_NAMES, HEAD_POSE_NAMES
 
 
 @dataclass
-class BlendshapeTrack:
+class BlendshapeTrack(UniformTimeline):
     """Face expression over time.
 
     Attributes
@@ -52,16 +53,6 @@ class BlendshapeTrack:
     @property
     def n_frames(self) -> int:
         return self.weights.shape[0]
-
-    @property
-    def duration(self) -> float:
-        """Seconds covered: n_frames / fps."""
-        return self.n_frames / self.fps
-
-    @property
-    def times(self) -> np.ndarray:
-        """Frame times in seconds, shape (T,)."""
-        return np.arange(self.n_frames) / self.fps
 
     def channel(self, name: str) -> np.ndarray:
         """One blendshape's weights over time, shape (T,)."""

@@ -5,11 +5,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from singingbot.robot import MOTOR_INDEX, MOTOR_NAMES
+from singingbot.tracks._timeline import UniformTimeline
 from singingbot.tracks._validate import check_fps, check_matrix, check_unit_range, resample_linear
 
 
 @dataclass
-class MotorTrack:
+class MotorTrack(UniformTimeline):
     """Motor commands over time.
 
     Attributes
@@ -34,14 +35,6 @@ class MotorTrack:
     @property
     def n_frames(self) -> int:
         return self.values.shape[0]
-
-    @property
-    def duration(self) -> float:
-        return self.n_frames / self.fps
-
-    @property
-    def times(self) -> np.ndarray:
-        return np.arange(self.n_frames) / self.fps
 
     def motor(self, name: str) -> np.ndarray:
         """One motor's commands over time, shape (T,)."""
