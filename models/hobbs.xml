@@ -43,13 +43,13 @@
     </body>
     <body name="neck_yaw_link" pos="0 -0.09 -0.04">
       <inertial pos="0 0 0" mass="0.1" diaginertia="1e-4 1e-4 1e-4"/>
-      <joint name="neck_yaw" type="hinge" axis="0 1 0" range="-1.047198 1.047198" armature="0.02" damping="0.005"/>
+      <joint name="neck_yaw" type="hinge" axis="0 1 0" range="-1.047198 1.047198" armature="0.02" damping="0.02"/>
       <body name="neck_pitch_link">
         <inertial pos="0 0 0" mass="0.1" diaginertia="1e-4 1e-4 1e-4"/>
-        <joint name="neck_pitch" type="hinge" axis="1 0 0" range="-0.523599 0.523599" armature="0.02" damping="0.005"/>
+        <joint name="neck_pitch" type="hinge" axis="1 0 0" range="-0.523599 0.523599" armature="0.02" damping="0.02"/>
         <body name="head_mount">
           <inertial pos="0 0.1 0.03" mass="3.5" diaginertia="0.02 0.018 0.016"/>
-          <joint name="neck_roll" type="hinge" axis="0 0 -1" range="-0.436332 0.436332" armature="0.02" damping="0.005"/>
+          <joint name="neck_roll" type="hinge" axis="0 0 -1" range="-0.436332 0.436332" armature="0.02" damping="0.02"/>
           <site name="head_mount" pos="0 0 0"/>
         </body>
       </body>
@@ -66,119 +66,119 @@
       <geom name="socket_r" type="sphere" size="0.01475" pos="-0.0316 0.02643 0.01875" material="socket"/>
       <body name="brow_inner_up_l_horn" pos="0.02005 0.04695 0.0209">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="brow_inner_up_l_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.0004" damping="0.005"/>
+        <joint name="brow_inner_up_l_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.002" damping="0.02"/>
       </body>
       <body name="brow_inner_up_r_horn" pos="-0.02005 0.04695 0.0209">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="brow_inner_up_r_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.0004" damping="0.005"/>
+        <joint name="brow_inner_up_r_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.002" damping="0.02"/>
       </body>
       <body name="brow_outer_up_l_horn" pos="0.05137 0.0431 0.00499">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="brow_outer_up_l_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.0004" damping="0.005"/>
+        <joint name="brow_outer_up_l_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.002" damping="0.02"/>
       </body>
       <body name="brow_outer_up_r_horn" pos="-0.05137 0.0431 0.00499">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="brow_outer_up_r_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.0004" damping="0.005"/>
+        <joint name="brow_outer_up_r_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.002" damping="0.02"/>
       </body>
       <body name="brow_down_l_horn" pos="0.02005 0.04695 0.0209">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="brow_down_l_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.0004" damping="0.005"/>
+        <joint name="brow_down_l_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.002" damping="0.02"/>
       </body>
       <body name="brow_down_r_horn" pos="-0.02005 0.04695 0.0209">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="brow_down_r_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.0004" damping="0.005"/>
+        <joint name="brow_down_r_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.002" damping="0.02"/>
       </body>
       <body name="upper_lid_l_horn" pos="0.0316 0.02643 -0.00594">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="upper_lid_l_horn" type="hinge" axis="1 0 0" range="0.000000 1.396263" ref="0.279253" armature="0.0004" damping="0.005"/>
+        <joint name="upper_lid_l_horn" type="hinge" axis="1 0 0" range="0.000000 1.396263" ref="0.279253" armature="0.002" damping="0.02"/>
       </body>
       <body name="upper_lid_r_horn" pos="-0.0316 0.02643 -0.00594">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="upper_lid_r_horn" type="hinge" axis="1 0 0" range="0.000000 1.396263" ref="0.279253" armature="0.0004" damping="0.005"/>
+        <joint name="upper_lid_r_horn" type="hinge" axis="1 0 0" range="0.000000 1.396263" ref="0.279253" armature="0.002" damping="0.02"/>
       </body>
       <body name="lower_lid_l_horn" pos="0.0316 0.02643 -0.00594">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="lower_lid_l_horn" type="hinge" axis="1 0 0" range="0.000000 0.698132" ref="0.000000" armature="0.0004" damping="0.005"/>
+        <joint name="lower_lid_l_horn" type="hinge" axis="1 0 0" range="0.000000 0.698132" ref="0.000000" armature="0.002" damping="0.02"/>
       </body>
       <body name="lower_lid_r_horn" pos="-0.0316 0.02643 -0.00594">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="lower_lid_r_horn" type="hinge" axis="1 0 0" range="0.000000 0.698132" ref="0.000000" armature="0.0004" damping="0.005"/>
+        <joint name="lower_lid_r_horn" type="hinge" axis="1 0 0" range="0.000000 0.698132" ref="0.000000" armature="0.002" damping="0.02"/>
       </body>
       <body name="eye_yaw_horn" pos="0.0316 0.02643 -0.00594">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="eye_yaw_horn" type="hinge" axis="1 0 0" range="-0.523599 0.523599" ref="0.000000" armature="0.0004" damping="0.005"/>
+        <joint name="eye_yaw_horn" type="hinge" axis="1 0 0" range="-0.523599 0.523599" ref="0.000000" armature="0.002" damping="0.02"/>
       </body>
       <body name="eye_pitch_horn" pos="0.0316 0.02643 -0.00594">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="eye_pitch_horn" type="hinge" axis="1 0 0" range="-0.349066 0.349066" ref="0.000000" armature="0.0004" damping="0.005"/>
+        <joint name="eye_pitch_horn" type="hinge" axis="1 0 0" range="-0.349066 0.349066" ref="0.000000" armature="0.002" damping="0.02"/>
       </body>
       <body name="cheek_raise_l_horn" pos="0.03955 0.00154 0.00776">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="cheek_raise_l_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.0004" damping="0.005"/>
+        <joint name="cheek_raise_l_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.002" damping="0.02"/>
       </body>
       <body name="cheek_raise_r_horn" pos="-0.03955 0.00154 0.00776">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="cheek_raise_r_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.0004" damping="0.005"/>
+        <joint name="cheek_raise_r_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.002" damping="0.02"/>
       </body>
       <body name="nose_sneer_horn" pos="0.01517 -0.01196 0.02497">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="nose_sneer_horn" type="hinge" axis="1 0 0" range="0.000000 0.785398" ref="0.000000" armature="0.0004" damping="0.005"/>
+        <joint name="nose_sneer_horn" type="hinge" axis="1 0 0" range="0.000000 0.785398" ref="0.000000" armature="0.002" damping="0.02"/>
       </body>
       <body name="upper_lip_raise_l_horn" pos="0.01217 -0.03841 0.02269">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="upper_lip_raise_l_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.0004" damping="0.005"/>
+        <joint name="upper_lip_raise_l_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.002" damping="0.02"/>
       </body>
       <body name="upper_lip_raise_r_horn" pos="-0.01217 -0.03841 0.02269">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="upper_lip_raise_r_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.0004" damping="0.005"/>
+        <joint name="upper_lip_raise_r_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.002" damping="0.02"/>
       </body>
       <body name="lower_lip_depress_l_horn" pos="0 -0.04877 0.02504">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="lower_lip_depress_l_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.0004" damping="0.005"/>
+        <joint name="lower_lip_depress_l_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.002" damping="0.02"/>
       </body>
       <body name="lower_lip_depress_r_horn" pos="0 -0.04877 0.02504">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="lower_lip_depress_r_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.0004" damping="0.005"/>
+        <joint name="lower_lip_depress_r_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.002" damping="0.02"/>
       </body>
       <body name="mouth_corner_pull_l_horn" pos="0.02194 -0.043 0.01368">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="mouth_corner_pull_l_horn" type="hinge" axis="1 0 0" range="0.000000 1.221730" ref="0.000000" armature="0.0004" damping="0.005"/>
+        <joint name="mouth_corner_pull_l_horn" type="hinge" axis="1 0 0" range="0.000000 1.221730" ref="0.000000" armature="0.002" damping="0.02"/>
       </body>
       <body name="mouth_corner_pull_r_horn" pos="-0.02194 -0.043 0.01368">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="mouth_corner_pull_r_horn" type="hinge" axis="1 0 0" range="0.000000 1.221730" ref="0.000000" armature="0.0004" damping="0.005"/>
+        <joint name="mouth_corner_pull_r_horn" type="hinge" axis="1 0 0" range="0.000000 1.221730" ref="0.000000" armature="0.002" damping="0.02"/>
       </body>
       <body name="mouth_corner_depress_l_horn" pos="0.02194 -0.043 0.01368">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="mouth_corner_depress_l_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.0004" damping="0.005"/>
+        <joint name="mouth_corner_depress_l_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.002" damping="0.02"/>
       </body>
       <body name="mouth_corner_depress_r_horn" pos="-0.02194 -0.043 0.01368">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="mouth_corner_depress_r_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.0004" damping="0.005"/>
+        <joint name="mouth_corner_depress_r_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.002" damping="0.02"/>
       </body>
       <body name="mouth_stretch_l_horn" pos="0.02194 -0.043 0.01368">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="mouth_stretch_l_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.0004" damping="0.005"/>
+        <joint name="mouth_stretch_l_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.002" damping="0.02"/>
       </body>
       <body name="mouth_stretch_r_horn" pos="-0.02194 -0.043 0.01368">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="mouth_stretch_r_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.0004" damping="0.005"/>
+        <joint name="mouth_stretch_r_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.002" damping="0.02"/>
       </body>
       <body name="lip_pucker_horn" pos="0.01217 -0.03841 0.02269">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="lip_pucker_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.0004" damping="0.005"/>
+        <joint name="lip_pucker_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.002" damping="0.02"/>
       </body>
       <body name="jaw_open_horn" pos="0 -0.012 -0.056">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="jaw_open_horn" type="hinge" axis="1 0 0" range="0.000000 1.570796" ref="0.000000" armature="0.001" damping="0.005"/>
+        <joint name="jaw_open_horn" type="hinge" axis="1 0 0" range="0.000000 1.570796" ref="0.000000" armature="0.005" damping="0.02"/>
       </body>
       <body name="jaw_lateral_horn" pos="0 -0.012 -0.056">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="jaw_lateral_horn" type="hinge" axis="1 0 0" range="-0.523599 0.523599" ref="0.000000" armature="0.001" damping="0.005"/>
+        <joint name="jaw_lateral_horn" type="hinge" axis="1 0 0" range="-0.523599 0.523599" ref="0.000000" armature="0.005" damping="0.02"/>
       </body>
       <body name="jaw_forward_horn" pos="0 -0.012 -0.056">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="jaw_forward_horn" type="hinge" axis="1 0 0" range="0.000000 0.698132" ref="0.000000" armature="0.001" damping="0.005"/>
+        <joint name="jaw_forward_horn" type="hinge" axis="1 0 0" range="0.000000 0.698132" ref="0.000000" armature="0.005" damping="0.02"/>
       </body>
       <body name="brow_in_l__0" pos="0.02005 0.04695 0.0509" gravcomp="1">
         <inertial pos="0 0 0" mass="0.02" diaginertia="0.00001 0.00001 0.00001"/>
@@ -237,7 +237,7 @@
         <joint name="corner_l__mouth_corner_pull_l" type="slide" axis="0.59628 0.74536 -0.29814"/>
         <body name="corner_l__1" pos="0 0 0" gravcomp="1">
           <inertial pos="0 0 0" mass="0.02" diaginertia="0.00001 0.00001 0.00001"/>
-          <joint name="corner_l__mouth_corner_depress_l" type="slide" axis="0.0995 -0.99504 0"/>
+          <joint name="corner_l__mouth_corner_depress_l" type="slide" axis="0.6247 -0.78087 0"/>
           <body name="corner_l__2" pos="0 0 0" gravcomp="1">
             <inertial pos="0 0 0" mass="0.02" diaginertia="0.00001 0.00001 0.00001"/>
             <joint name="corner_l__mouth_stretch_l" type="slide" axis="0.94072 -0.18814 -0.28222"/>
@@ -305,7 +305,7 @@
         <joint name="corner_r__mouth_corner_pull_r" type="slide" axis="-0.59628 0.74536 -0.29814"/>
         <body name="corner_r__1" pos="0 0 0" gravcomp="1">
           <inertial pos="0 0 0" mass="0.02" diaginertia="0.00001 0.00001 0.00001"/>
-          <joint name="corner_r__mouth_corner_depress_r" type="slide" axis="-0.0995 -0.99504 0"/>
+          <joint name="corner_r__mouth_corner_depress_r" type="slide" axis="-0.6247 -0.78087 0"/>
           <body name="corner_r__2" pos="0 0 0" gravcomp="1">
             <inertial pos="0 0 0" mass="0.02" diaginertia="0.00001 0.00001 0.00001"/>
             <joint name="corner_r__mouth_stretch_r" type="slide" axis="-0.94072 -0.18814 -0.28222"/>
@@ -1308,7 +1308,7 @@
     <joint name="link_lower_lip_r__lip_pucker" joint1="lower_lip_r__lip_pucker" joint2="lip_pucker_horn" polycoef="0 0.00668451 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_jaw__jaw_forward" joint1="jaw__jaw_forward" joint2="jaw_forward_horn" polycoef="0 0.00716197 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_jaw__jaw_lateral" joint1="jaw__jaw_lateral" joint2="jaw_lateral_horn" polycoef="0 0.0095493 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
-    <joint name="link_jaw__jaw_open" joint1="jaw__jaw_open" joint2="jaw_open_horn" polycoef="0 0.377778 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
+    <joint name="link_jaw__jaw_open" joint1="jaw__jaw_open" joint2="jaw_open_horn" polycoef="0 0.311111 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
   </equality>
   <actuator>
     <position name="brow_inner_up_l" joint="brow_inner_up_l_horn" kp="19" dampratio="1" ctrlrange="0.000000 1.047198" forcerange="-1 1"/>

@@ -231,3 +231,16 @@ def test_sensor_noise_is_seeded():
             return sim.motor_positions()
 
     assert np.array_equal(read(1), read(1)) and not np.array_equal(read(1), read(2))
+
+
+def test_close_lips_narrows_the_mouth_gap_and_moves_nothing_else():
+    from singingbot.sim.face_regions import LIP_CLOSE, LIP_PAIRS, close_lips
+
+    v = canonical_mesh.load_canonical_mesh().vertices
+    closed = close_lips(v)
+    moved = np.flatnonzero(np.abs(closed - v).max(axis=1) > 0)
+    assert set(moved.tolist()) == {i for pair in LIP_PAIRS for i in pair}
+    for (a, b), share in LIP_PAIRS.items():  # each pair's gap shrinks by 2 x fraction x share, along the gap
+        assert np.allclose(closed[a] - closed[b], (v[a] - v[b]) * (1 - 2 * LIP_CLOSE * share))
+    # the centre gap (5.5 mm in the canonical mesh) is now under 3 mm, and the lips still do not touch
+    assert 0.001 < np.linalg.norm(closed[13] - closed[14]) < 0.003

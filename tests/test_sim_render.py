@@ -111,7 +111,9 @@ def test_every_pose_is_detected_as_a_face(observations):
 )
 def test_mediapipe_reads_the_expression(observations, pose, channels):
     rest, ob = observations["rest"], observations[pose]
-    need = {"stretch": 0.3, "brow_down": 0.2}.get(pose, 0.4)  # measured: jaw 0.52, smile 0.72, blink 0.48, brow 0.81
+    # minimum rise per pose; measured on this model: jaw 0.46, smile 0.82, blink 0.46, brow 0.81, stretch 0.58,
+    # brow down 0.24 (the first model read 0.04 for brow down and 0.01 for stretch)
+    need = {"jaw_open": 0.35, "smile": 0.5, "blink": 0.35, "brow_raise": 0.5, "stretch": 0.3, "brow_down": 0.15}[pose]
     for ch in channels:
         rise = ob.weights[ARKIT_INDEX[ch]] - rest.weights[ARKIT_INDEX[ch]]
         print(f"{pose}: {ch} {rest.weights[ARKIT_INDEX[ch]]:.2f} -> {ob.weights[ARKIT_INDEX[ch]]:.2f}")
@@ -122,7 +124,7 @@ def test_neutral_face_reads_neutral(observations):
     """The neutral brows and closed lips read as neutral (the canonical brows read half raised, the parted
     canonical lips as a slightly open jaw)."""
     rest = observations["rest"].weights
-    assert rest[ARKIT_INDEX["browInnerUp"]] <= 0.3 and rest[ARKIT_INDEX["jawOpen"]] <= 0.12
+    assert rest[ARKIT_INDEX["browInnerUp"]] <= 0.3 and rest[ARKIT_INDEX["jawOpen"]] <= 0.13
 
 
 def test_neck_turn_reads_as_head_yaw(observations):

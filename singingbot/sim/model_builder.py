@@ -34,7 +34,7 @@ EFFECTOR_MASS = 0.5
 """kg per effector body (linkage + carrier plate). Lighter carriers make the flex M+K solve ill-conditioned
 (MuJoCo warns about singular inertia); gravity on them is compensated (gravcomp) as by counter springs."""
 EFFECTOR_INERTIA = 1e-3
-GEAR_DAMPING = 0.005
+GEAR_DAMPING = 0.02
 """N m s/rad of viscous friction in each servo gearbox (the servo's own damping is the actuator's kv)."""
 STAGE_MASS = 0.02
 """kg of the intermediate stages of a serial linkage (they carry no skin)."""
@@ -59,8 +59,10 @@ class ServoClass:
 
 SERVOS = {
     # kp = stall torque / 3 deg of horn error, as a stiff hobby-servo position loop
-    "face": ServoClass(kp=19.0, torque=1.0, armature=4e-4),  # ~10 kg cm standard hobby servo (MG996R class)
-    "jaw": ServoClass(kp=115.0, torque=6.0, armature=1e-3),  # ~60 kg cm high-torque servo (DS5160 class)
+    # armature = the gearbox's reflected rotor inertia (rotor ~2e-7 kg m^2 x ratio^2, ratio ~100-300); with
+    # less the stiff position loop (sqrt(kp / armature) x dt > 1.5) chatters bang-bang at the torque limit
+    "face": ServoClass(kp=19.0, torque=1.0, armature=2e-3),  # ~10 kg cm standard hobby servo (MG996R class)
+    "jaw": ServoClass(kp=115.0, torque=6.0, armature=5e-3),  # ~60 kg cm high-torque servo (DS5160 class)
     "neck": ServoClass(kp=190.0, torque=10.0, armature=0.02),  # ~100 kg cm high-torque servo
 }
 
@@ -178,7 +180,7 @@ def effector_chains(layout: FaceLayout, vertices: np.ndarray) -> list[Chain]:
                 centroid(f"corner_{s}"),
                 [
                     Stage(f"mouth_corner_pull_{s}", "slide", _unit((sx * 0.6, 0.75, -0.3)), 0.022),
-                    Stage(f"mouth_corner_depress_{s}", "slide", _unit((sx * 0.1, -1, 0)), 0.012),
+                    Stage(f"mouth_corner_depress_{s}", "slide", _unit((sx * 0.8, -1, 0)), 0.012),
                     Stage(f"mouth_stretch_{s}", "slide", _unit((sx, -0.2, -0.3)), 0.022),
                     Stage("lip_pucker", "slide", _unit((-sx * 0.8, 0, 0.6)), 0.013),
                 ],
@@ -202,7 +204,7 @@ def effector_chains(layout: FaceLayout, vertices: np.ndarray) -> list[Chain]:
             [
                 Stage("jaw_forward", "slide", (0, 0, 1), 0.005),
                 Stage("jaw_lateral", "slide", (1, 0, 0), 0.010),
-                Stage("jaw_open", "hinge", (1, 0, 0), _deg(34)),
+                Stage("jaw_open", "hinge", (1, 0, 0), _deg(28)),
             ],
         ),
         Chain(

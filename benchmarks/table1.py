@@ -1,0 +1,549 @@
+"""The paper's Table I, Table III and style study, reproduced in the MuJoCo sim (issue 6, items 4-5).
+
+Every method drives the simulated head on every clip of the song corpus; each performance is scored
+in-process by ``singingbot.metrics.evaluate`` (what ``singingbot eval`` runs). Rows of Table I: RT, NNR,
+Zhu et al. (``singingbot.baselines``, trained on sim pairs from ``singingbot.dataset``), Ours audio-driven
+(``drive_audio`` -> ``retarget``), Ours avatar-driven (``extract_video`` of ``--avatars DIR/<clip>.mp4``;
+"needs avatar videos" without them) and one row per ``--mapping NAME=PATH``. All audio-driven rows share
+the same ``drive_audio(clip, fps=30, seed, emotion="neutral")`` track, so they differ only in the
+blendshape -> motor step; that track is also the reference for closed-loop fidelity. Ours goes through
+``retarget`` (smoothing, mapping, slew limit, the robot's measured latency compensation); the baselines
+through ``Baseline.map`` (same smoothing, clip and slew limit, no latency compensation).
+
+Outputs in ``--out`` (default ``out/table1/``): ``table1.md``, ``table1.json``, ``plots/`` (VA hulls per
+method for two clips, VA hulls per style for one clip, motor traces per method for one clip), and the
+cache: ``runs/<method>/<clip>.{csv,mp4,json}`` (a run is reused when its JSON's key -- method, model and
+song hashes, sim model hash, metric options -- matches), ``data/sim-<hash>/`` (paired data chunks and
+baseline models, per sim model version), ``corpus*/`` (the songs). Interrupt at any time and rerun the
+same command to resume.
+
+Quick check (4 clips, one per style, languages rotating; 500 pairs; Zhu 60 epochs; < 10 min on 2 cores)::
+
+    MUJOCO_GL=egl python benchmarks/table1.py --quick
+
+Full run (40 clips, 10,000 pairs, Zhu up to 300 epochs; > 40 min here, resumable)::
+
+    MUJOCO_GL=egl nice -n 19 python benchmarks/table1.py --out out/table1
+
+Options: ``--avatars DIR``, ``--mapping calibrated=configs/bs2action_calibrated.yaml`` (repeatable),
+``--syncnet-weights syncnet_v2.model`` (LSE-D/LSE-C), ``--emotion-model <HSEmotion VA onnx>``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime as dt
+import functools
+import os
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+from singingbot.benchmarking import (  # noqa: E402
+    PAPER_TABLE1,
+    check_ordering,
+    file_sha256,
+    format_ordering,
+    load_cached,
+    markdown_table,
+    run_key,
+    save_result,
+    summarize_row,
+    va_centroid,
+    write_json,
+)
+from singingbot.benchmarking.aggregate import extract, stat  # noqa: E402
+from singingbot.benchmarking.paper import PAPER_AUDIO_DRIVEN, PAPER_TABLE3  # noqa: E402
+from singingbot.benchmarking.report import fmt_mean_std, markdown_grid, short_reason  # noqa: E402
+from singingbot.benchmarking.selection import spread_indices  # noqa: E402
+from singingbot.errors import ConfigError, SingingBotError  # noqa: E402
+from singingbot.paths import configs_dir, models_dir, project_root  # noqa: E402
+from singingbot.progress import progress  # noqa: E402
+from singingbot.tracks import BlendshapeTrack, MotorTrack  # noqa: E402
+
+N_CORPUS = 40
+STYLES = ("neutral", "happy", "sad", "tender", "powerful")
+TABLE1_COLUMNS = ("lse_d", "lse_c", "sync_r0", "sync_best", "sync_offset", "edr", "fidelity")
+FPS = 30.0
+SIM_MODEL = models_dir() / "hobbs.xml"
+
+
+@dataclass
+class Method:
+    """One row's way from a clip to motor commands."""
+
+    key: str
+    label: str
+    make: Callable[[BlendshapeTrack], MotorTrack]
+    spec: dict[str, Any]
+    emotion: str = "neutral"
+    avatar: bool = False
+    results: dict[str, dict] = field(default_factory=dict)
+
+
+def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--quick", action="store_true", help="4 clips, 500 pairs, Zhu 60 epochs (< 10 min)")
+    p.add_argument("--out", type=Path, default=project_root() / "out" / "table1", help="output + cache folder")
+    p.add_argument("--corpus", type=Path, default=None, help="existing corpus folder with manifest.json")
+    p.add_argument("--n-clips", type=int, default=None, help=f"clips (default {N_CORPUS}; quick 4)")
+    p.add_argument("--pairs", type=Path, default=None, help="existing pairs.npz (default: build it)")
+    p.add_argument("--n-pairs", type=int, default=None, help="pairs to build (default 10000; quick 500)")
+    p.add_argument("--zhu-epochs", type=int, default=None, help="Zhu et al. max epochs (default 300; quick 60)")
+    p.add_argument("--workers", type=int, default=2, help="dataset worker processes (default 2)")
+    p.add_argument("--avatars", type=Path, default=None, help="folder of <clip stem>.mp4 avatar videos")
+    p.add_argument(
+        "--mapping",
+        action="append",
+        default=[],
+        metavar="NAME=PATH",
+        help="extra mapping config as its own row (repeatable)",
+    )
+    p.add_argument("--styles", default=",".join(STYLES), help=f"drive_audio emotions (default {','.join(STYLES)})")
+    p.add_argument("--syncnet-weights", type=Path, default=None, help="syncnet_v2.model for LSE-D/LSE-C")
+    p.add_argument("--emotion-model", type=Path, default=None, help="HSEmotion VA ONNX (else the fer backend)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--size", type=int, default=256, help="render size in pixels")
+    p.add_argument("--quiet", action="store_true")
+    args = p.parse_args(argv)
+    args.n_clips = args.n_clips or (4 if args.quick else N_CORPUS)
+    args.n_pairs = args.n_pairs or (500 if args.quick else 10000)
+    args.zhu_epochs = args.zhu_epochs or (60 if args.quick else 300)
+    args.styles = tuple(s.strip() for s in args.styles.split(",") if s.strip())
+    if "neutral" not in args.styles:
+        args.styles = ("neutral", *args.styles)
+    args.mappings = []
+    for item in args.mapping:
+        name, sep, path = item.partition("=")
+        if not sep or not name.strip() or not path.strip():
+            raise ConfigError(
+                f"--mapping {item!r}: expected NAME=PATH, e.g. calibrated=configs/bs2action_calibrated.yaml"
+            )
+        name, path = name.strip(), path.strip()
+        if not Path(path).is_file():
+            raise ConfigError(f"--mapping {name}: mapping config {path} not found")
+        args.mappings.append((name, Path(path)))
+    return args
+
+
+def log(args: argparse.Namespace, text: str) -> None:
+    if not args.quiet:
+        print(f"[table1] {text}", file=sys.stderr, flush=True)
+
+
+# -- inputs ---------------------------------------------------------------------------------------------------------
+def ensure_corpus(args: argparse.Namespace) -> tuple[Path, list[dict]]:
+    """The clips (manifest rows); sung into ``out/corpus[_quick]`` unless ``--corpus`` is given."""
+    import json
+
+    from singingbot.songs.corpus import corpus_specs, render_clip, write_manifest
+    from singingbot.songs.lyrics import LYRICS
+    from singingbot.songs.styles import BENCHMARK_STYLES
+
+    if args.corpus is not None:
+        folder = args.corpus
+        try:
+            rows = json.loads((folder / "manifest.json").read_text(encoding="utf-8"))["clips"]
+        except (OSError, ValueError, KeyError) as exc:
+            raise ConfigError(f"{folder}/manifest.json: expected a `singingbot songs` manifest ({exc})") from None
+        return folder, rows[: args.n_clips]
+    folder = args.out / ("corpus_quick" if args.quick else f"corpus_{args.n_clips}")
+    specs = corpus_specs(N_CORPUS, args.seed)
+    if args.quick:
+        chosen = [specs[i] for i in spread_indices(args.n_clips, len(LYRICS), len(BENCHMARK_STYLES), N_CORPUS)]
+    else:
+        chosen = specs[: args.n_clips]
+    manifest = folder / "manifest.json"
+    if manifest.is_file():
+        rows = json.loads(manifest.read_text(encoding="utf-8"))["clips"]
+        if [r["index"] for r in rows] == [s.index for s in chosen] and all(
+            (folder / r["file"]).is_file() for r in rows
+        ):
+            return folder, rows
+    folder.mkdir(parents=True, exist_ok=True)
+    rows = [render_clip(s, folder) for s in progress(chosen, len(chosen), "songs", args.quiet, "clip")]
+    write_manifest(rows, folder)
+    return folder, rows
+
+
+def ensure_baselines(args: argparse.Namespace, sim_hash: str) -> tuple[dict[str, Path], dict]:
+    """Paired data (built or given) and the three trained baselines; cached per sim model version."""
+    import json
+
+    from singingbot.baselines import DirectRegression, train_baselines
+    from singingbot.dataset import build_dataset, load_pairs
+
+    data_dir = args.out / "data" / f"sim-{sim_hash[:12]}"
+    if args.pairs is not None:
+        pairs_path, tag = args.pairs, f"given-{(file_sha256(args.pairs) or 'missing')[:12]}"
+    else:
+        pairs_path, tag = data_dir / f"pairs_{args.n_pairs}.npz", f"n{args.n_pairs}"
+    model_dir = data_dir / f"models_{tag}_zhu{args.zhu_epochs}_seed{args.seed}"
+    paths = {k: model_dir / f"{k}.npz" for k in ("rt", "nnr", "zhu")}
+    report_file = model_dir / "report.json"
+    if all(p.is_file() for p in paths.values()) and report_file.is_file():
+        return paths, json.loads(report_file.read_text(encoding="utf-8"))
+    t0 = time.perf_counter()
+    if args.pairs is not None:
+        data = load_pairs(args.pairs)
+    else:
+        from singingbot.dataset.rig import SimRig
+
+        log(args, f"paired data: {args.n_pairs} pairs -> {pairs_path} (resumable chunks)")
+        data = build_dataset(
+            args.n_pairs,
+            pairs_path,
+            functools.partial(SimRig, size=args.size),
+            workers=args.workers,
+            seed=args.seed,
+            resume=True,
+            chunk_size=50 if args.n_pairs <= 1000 else 100,
+            quiet=args.quiet,
+        )
+    t_data = time.perf_counter() - t0
+    reports = train_baselines(data, model_dir, ("rt", "nnr"), args.seed)
+    zhu = DirectRegression(epochs=args.zhu_epochs, seed=args.seed)
+    reports["zhu"] = zhu.fit(data)
+    reports["zhu"]["path"] = str(zhu.save(paths["zhu"]))
+    reports["_data"] = {
+        "pairs": str(pairs_path),
+        "n": len(data),
+        "n_detected": data.n_detected,
+        "seconds": round(t_data, 1),
+        "build_meta": data.meta,
+    }
+    write_json(report_file, reports)
+    return paths, reports
+
+
+# -- methods --------------------------------------------------------------------------------------------------------
+def build_methods(args: argparse.Namespace, baseline_paths: dict[str, Path]) -> dict[str, Method]:
+    from singingbot.baselines import LABELS, load_baseline
+    from singingbot.mapping import load_mapping, retarget
+
+    default_map = configs_dir() / "bs2action.yaml"
+    ours_spec = {
+        "kind": "ours",
+        "mapping": file_sha256(default_map),
+        "robot": file_sha256(configs_dir() / "hobbs.yaml"),
+    }
+    methods: dict[str, Method] = {}
+    for key in ("rt", "nnr", "zhu"):
+        model = load_baseline(baseline_paths[key])
+        spec = {"kind": key, "model": file_sha256(baseline_paths[key])}
+        methods[key] = Method(key, LABELS[key], model.map, spec)
+    mapper = load_mapping(default_map)
+    methods["ours"] = Method("ours", "Ours (audio-driven BS2Action)", lambda t: retarget(t, mapper), ours_spec)
+    methods["ours_avatar"] = Method(
+        "ours_avatar",
+        "Ours (avatar-driven)",
+        lambda t: retarget(t, mapper),
+        {**ours_spec, "source": "avatar"},
+        avatar=True,
+    )
+    for name, path in args.mappings:
+        m = load_mapping(path)
+        spec = {**ours_spec, "mapping": file_sha256(path), "name": name}
+        methods[f"map_{name}"] = Method(
+            f"map_{name}", f"Ours (audio-driven, mapping {name})", functools.partial(retarget, config=m), spec
+        )
+    methods["ours_nosmooth"] = Method(
+        "ours_nosmooth",
+        "Ours (audio-driven) w/o smoothing",
+        lambda t: retarget(t, mapper, smooth=False),
+        {**ours_spec, "smooth": False},
+    )
+    for emo in args.styles:
+        if emo != "neutral":
+            methods[f"style_{emo}"] = Method(
+                f"style_{emo}", f"Ours, --emotion {emo}", lambda t: retarget(t, mapper), ours_spec, emotion=emo
+            )
+    return methods
+
+
+# -- one (method, clip) --------------------------------------------------------------------------------------------
+def driving_track(args: argparse.Namespace, wav: Path, stem: str, method: Method) -> Path | None:
+    """Write (recomputed each run: cheap and never stale) the method's driving track CSV; None if no avatar."""
+    from singingbot.sources import drive_audio, extract_video
+    from singingbot.tracks import write_blendshape_csv
+
+    if method.avatar:
+        video = None if args.avatars is None else args.avatars / f"{stem}.mp4"
+        if video is None or not video.is_file():
+            return None
+        path = args.out / "runs" / "_drivers" / "avatar" / f"{stem}.csv"
+        if not path.is_file() or path.stat().st_mtime < video.stat().st_mtime:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            write_blendshape_csv(extract_video(video, quiet=True), path)
+        return path
+    path = args.out / "runs" / "_drivers" / method.emotion / f"{stem}.csv"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    write_blendshape_csv(drive_audio(wav, fps=FPS, seed=args.seed, emotion=method.emotion, quiet=True), path)
+    return path
+
+
+def run_one(args: argparse.Namespace, method: Method, wav: Path, track_csv: Path, common: dict) -> tuple[dict, bool]:
+    """Map, play and score one clip; returns (result dict, computed?)."""
+    from singingbot.metrics import evaluate
+    from singingbot.sim import play
+    from singingbot.tracks import read_blendshape_csv, write_motor_csv
+
+    stem = wav.stem
+    folder = args.out / "runs" / method.key
+    parts = {"method": method.spec, "emotion": method.emotion, "track": file_sha256(track_csv), **common}
+    sim_hash = file_sha256(SIM_MODEL)
+    cached = load_cached(folder / f"{stem}.json", run_key({**parts, "sim_model": sim_hash}))
+    if cached is not None:
+        return cached, False
+    t0 = time.perf_counter()
+    folder.mkdir(parents=True, exist_ok=True)
+    motors = method.make(read_blendshape_csv(track_csv))
+    write_motor_csv(motors, folder / f"{stem}.csv")
+    for _ in range(3):  # the sim model may be rewritten while we render: render again on the new one
+        play(wav, motors, folder / f"{stem}.mp4", size=args.size, seed=args.seed, quiet=True)
+        after = file_sha256(SIM_MODEL)
+        if after == sim_hash:
+            break
+        sim_hash = after
+    key = run_key({**parts, "sim_model": sim_hash})
+    result = evaluate(
+        folder / f"{stem}.mp4",
+        wav,
+        track=track_csv,
+        syncnet_weights=args.syncnet_weights,
+        emotion_model=args.emotion_model,
+        quiet=True,
+    ).to_dict()
+    info = {"method": method.key, "clip": stem, "sim_model": sim_hash, "seconds": round(time.perf_counter() - t0, 2)}
+    return save_result(folder / f"{stem}.json", result, key, **info), True
+
+
+# -- tables ---------------------------------------------------------------------------------------------------------
+def summarize(methods: dict[str, Method], key: str, label: str | None = None, paper: dict | None = None) -> dict:
+    m = methods[key]
+    status = "needs avatar videos" if m.avatar and not m.results else ""
+    return summarize_row(label or m.label, list(m.results.values()), status, paper)
+
+
+def style_rows(methods: dict[str, Method], styles: tuple[str, ...]) -> list[dict]:
+    rows = []
+    for emo in styles:
+        m = methods["ours" if emo == "neutral" else f"style_{emo}"]
+        results = list(m.results.values())
+        edr = stat([extract(r)["edr"] for r in results])
+        sync = stat([extract(r)["sync_r0"] for r in results])
+        rows.append(
+            {"style": emo, "edr": edr, "sync_r0": sync, "va_centroid": va_centroid(results), "n_clips": len(results)}
+        )
+    return rows
+
+
+def style_markdown(rows: list[dict]) -> str:
+    body = []
+    for r in rows:
+        c = r["va_centroid"]
+        body.append(
+            [
+                r["style"],
+                fmt_mean_std(r["edr"]["mean"], r["edr"]["std"], 4),
+                fmt_mean_std(c["valence"], c["valence_std"], 3),
+                fmt_mean_std(c["arousal"], c["arousal_std"], 3),
+                fmt_mean_std(r["sync_r0"]["mean"], r["sync_r0"]["std"], 3),
+                str(r["n_clips"]),
+            ]
+        )
+    return markdown_grid(["--emotion", "EDR", "valence centroid", "arousal centroid", "env-sync r@0", "clips"], body)
+
+
+def make_plots(
+    args: argparse.Namespace, methods: dict[str, Method], table_keys: list[str], stems: list[str]
+) -> list[str]:
+    from singingbot.benchmarking.plots import plot_motor_traces
+    from singingbot.metrics.compare_plot import compare_plot
+    from singingbot.tracks import read_motor_csv
+
+    plots = args.out / "plots"
+    written, notes = [], []
+
+    def hulls(keys: list[str], stem: str, out: Path) -> None:
+        have = [k for k in keys if stem in methods[k].results and methods[k].results[stem].get("edr_va_points")]
+        if not have:
+            notes.append(f"{out.name}: no VA points for clip {stem}")
+            return
+        jsons = [args.out / "runs" / k / f"{stem}.json" for k in have]
+        try:
+            compare_plot(jsons, out, [methods[k].label for k in have])
+            written.append(str(out))
+        except SingingBotError as exc:
+            notes.append(f"{out.name}: {exc}")
+
+    for stem in stems[:2]:
+        hulls(table_keys, stem, plots / f"va_hulls_{stem}.png")
+    style_keys = ["ours" if e == "neutral" else f"style_{e}" for e in args.styles]
+    hulls(style_keys, stems[0], plots / f"va_hulls_styles_{stems[0]}.png")
+    tracks = {
+        methods[k].label: read_motor_csv(args.out / "runs" / k / f"{stems[0]}.csv")
+        for k in table_keys
+        if stems[0] in methods[k].results
+    }
+    out = plots / f"motor_traces_{stems[0]}.png"
+    plot_motor_traces(tracks, out, title=f"Motor commands per method, {stems[0]}")
+    written.append(str(out))
+    return written + [f"(not drawn) {n}" for n in notes]
+
+
+def header_lines(args, corpus_dir, clips, reports, all_results, sim_hash, wall, counts) -> tuple[list[str], dict]:
+    lse_reasons = {r.get("lse_reason") for r in all_results if r.get("lse_d") is None and r.get("lse_reason")}
+    edr_backends = sorted({r.get("edr_backend") for r in all_results if r.get("edr_backend")})
+    comparable = sorted({bool(r.get("edr_paper_comparable")) for r in all_results if r.get("edr_backend")})
+    sync_names = sorted({(r.get("envelope_sync") or {}).get("name") for r in all_results if r.get("envelope_sync")})
+    data = reports.get("_data", {})
+    zhu = reports.get("zhu", {})
+    sims = sorted({str(r.get("bench", {}).get("sim_model")) for r in all_results})
+    if args.syncnet_weights:
+        lse = f"SyncNet {args.syncnet_weights} (sha256 {str(file_sha256(args.syncnet_weights))[:12]})"
+    else:
+        lse = "unavailable: " + ("; ".join(sorted(lse_reasons)) or "no SyncNet weights given")
+    info = {
+        "date_utc": dt.datetime.now(dt.UTC).strftime("%Y-%m-%d %H:%M UTC"),
+        "mode": "quick" if args.quick else "full",
+        "wall_seconds": round(wall, 1),
+        "runs_computed": counts["computed"],
+        "runs_cached": counts["cached"],
+        "clips": len(clips),
+        "corpus": str(corpus_dir),
+        "languages": sorted({c["language"] for c in clips}),
+        "corpus_styles": sorted({c["style"] for c in clips}),
+        "pairs": data.get("pairs"),
+        "pairs_n": data.get("n"),
+        "pairs_with_face": data.get("n_detected"),
+        "zhu_val_rmse": zhu.get("val_rmse"),
+        "zhu_epochs_max": args.zhu_epochs,
+        "zhu_epochs_run": zhu.get("epochs_run"),
+        "nnr_report": {k: v for k, v in reports.get("nnr", {}).items() if isinstance(v, (int, float, str))},
+        "sim_model_sha256": sim_hash,
+        "sim_models_rendered": sims,
+        "render_px": args.size,
+        "backend_lse": lse,
+        "backend_sync": "; ".join(n for n in sync_names if n) or "unavailable",
+        "backend_edr": ", ".join(edr_backends) or "unavailable",
+        "edr_paper_comparable": comparable == [True],
+        "backend_fidelity": "closed loop: MediaPipe blendshapes re-read from the render vs the driving track, "
+        "mean over channels of Pearson r at the best lag",
+    }
+    zrmse = f"{info['zhu_val_rmse']:.3f}" if info["zhu_val_rmse"] is not None else "n/a"
+    lines = [
+        f"- run {info['date_utc']}, mode {info['mode']}, wall time {info['wall_seconds']:.1f} s measured for this "
+        f"invocation ({counts['computed']} runs computed, {counts['cached']} reused from cache)",
+        f"- clips: {len(clips)} from {corpus_dir} (languages {','.join(info['languages'])}; styles "
+        f"{','.join(info['corpus_styles'])}); driver drive_audio(fps={FPS:g}, seed={args.seed}, emotion=neutral)",
+        f"- paired data: {info['pairs_n']} pairs, {info['pairs_with_face']} with a face ({info['pairs']}); "
+        f"Zhu et al. validation RMSE {zrmse} (max {args.zhu_epochs} epochs, ran {info['zhu_epochs_run']})",
+        f"- sim: models/hobbs.xml sha256 {sim_hash[:12]} at start (paired data + baselines), {args.size} px; "
+        + (
+            f"runs rendered on {len(sims)} model versions ({', '.join(s[:12] for s in sims)}): the file changed "
+            "during or between runs, so rows may mix sim versions"
+            if len(sims) > 1
+            else f"all runs rendered on {', '.join(s[:12] for s in sims) or '-'}"
+        ),
+        f"- LSE-D/LSE-C backend: {lse}",
+        f"- env-sync backend: {info['backend_sync']}; r@0 = correlation at zero offset (the alignment score), "
+        "best r = best correlation over offsets -15..+15 frames at 25 fps, with that offset",
+        f"- EDR backend: {info['backend_edr']} (paper-comparable: {'yes' if info['edr_paper_comparable'] else 'no'})",
+        f"- fidelity: {info['backend_fidelity']}",
+        "- paper columns: Table I of the paper; for the audio-driven row, Table III 'w/o Avatar-driven' "
+        "(EmoTalk blendshapes + piecewise mapping); the paper's 'Ours' is avatar-driven",
+    ]
+    return lines, info
+
+
+def main(argv: list[str] | None = None) -> int:
+    t_start = time.perf_counter()
+    args = parse_args(argv)
+    args.out.mkdir(parents=True, exist_ok=True)
+    sim_hash = file_sha256(SIM_MODEL) or "missing"
+    corpus_dir, clips = ensure_corpus(args)
+    log(args, f"corpus: {len(clips)} clips in {corpus_dir} ({time.perf_counter() - t_start:.1f} s)")
+    baseline_paths, reports = ensure_baselines(args, sim_hash)
+    log(args, f"baselines ready ({time.perf_counter() - t_start:.1f} s)")
+    methods = build_methods(args, baseline_paths)
+    common = {
+        "wav": None,
+        "robot": file_sha256(configs_dir() / "hobbs.yaml"),
+        "size": args.size,
+        "seed": args.seed,
+        "syncnet": file_sha256(args.syncnet_weights),
+        "emotion_model": file_sha256(args.emotion_model),
+    }
+    jobs = [(m, c) for m in methods.values() for c in clips]
+    counts = {"computed": 0, "cached": 0}
+    for method, clip in progress(jobs, len(jobs), "table1 runs", args.quiet, "run"):
+        wav = corpus_dir / clip["file"]
+        track = driving_track(args, wav, wav.stem, method)
+        if track is None:
+            continue
+        result, computed = run_one(args, method, wav, track, {**common, "wav": file_sha256(wav)})
+        method.results[wav.stem] = result
+        counts["computed" if computed else "cached"] += 1
+    log(args, f"runs done ({counts}; {time.perf_counter() - t_start:.1f} s)")
+
+    table_keys = ["rt", "nnr", "zhu", "ours", "ours_avatar", *[f"map_{n}" for n, _ in args.mappings]]
+    paper = {**PAPER_TABLE1, "ours": PAPER_AUDIO_DRIVEN}
+    table1 = {k: summarize(methods, k, paper=paper.get(k)) for k in table_keys}
+    ablation = [
+        summarize(methods, "ours", "Ours audio-driven, with smoothing (paper: w/o Avatar-driven)", PAPER_AUDIO_DRIVEN),
+        summarize(methods, "ours_nosmooth", "Ours audio-driven, w/o smoothing"),
+        summarize(methods, "ours_avatar", "Ours avatar-driven (paper: Ours)", PAPER_TABLE3["Ours"]),
+        summarize_row("w/o Diffusion Prior", [], "not reproducible offline", PAPER_TABLE3["w/o Diffusion Prior"]),
+    ]
+    styles = style_rows(methods, args.styles)
+    checks = check_ordering(table1, "ours", ["rt", "nnr", "zhu"], "rt")
+    if not table1["ours_avatar"]["status"]:
+        checks += [c for c in check_ordering(table1, "ours_avatar", ["rt", "nnr", "zhu"], "rt") if c["claim"] == "best"]
+    stems = [Path(c["file"]).stem for c in clips]
+    plots = make_plots(args, methods, [k for k in table_keys if methods[k].results], stems)
+    all_results = [r for m in methods.values() for r in m.results.values()]
+    wall = time.perf_counter() - t_start
+    lines, info = header_lines(args, corpus_dir, clips, reports, all_results, sim_hash, wall, counts)
+
+    md = ["# Table I analogue: the paper's methods in the MuJoCo sim", "", *lines, ""]
+    md += [markdown_table(list(table1.values()), TABLE1_COLUMNS), ""]
+    md += ["Ordering check (means; the paper: Ours best on sync and EDR, RT worst on sync):", ""]
+    md += [*format_ordering(checks), ""]
+    md += ["## Table III analogue: ablations", "", markdown_table(ablation, TABLE1_COLUMNS), ""]
+    md += ["## Style study: the same clips under each --emotion style (Ours, audio-driven)", ""]
+    md += [style_markdown(styles), ""]
+    md += ["## Plots", "", *[f"- {p}" for p in plots], ""]
+    notes = sorted({short_reason(r) for r in (c["metrics"]["lse_d"]["reason"] for c in table1.values()) if r})
+    if notes:
+        md += [f"LSE-D/LSE-C unavailable: {'; '.join(notes)}.", ""]
+    text = "\n".join(md)
+    (args.out / "table1.md").write_text(text, encoding="utf-8")
+    per_clip = {k: {s: extract(r) for s, r in m.results.items()} for k, m in methods.items()}
+    write_json(
+        args.out / "table1.json",
+        {
+            "header": info,
+            "table1": table1,
+            "ordering": checks,
+            "ablation": ablation,
+            "styles": styles,
+            "plots": plots,
+            "per_clip": per_clip,
+            "baseline_reports": {k: v for k, v in reports.items() if k != "_data"},
+        },
+    )
+    print(text)
+    print(f"wrote {args.out / 'table1.md'} and {args.out / 'table1.json'}; wall time {wall:.1f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    from singingbot.cli import run_guarded
+
+    sys.exit(run_guarded("table1", main, None))

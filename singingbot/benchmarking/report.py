@@ -1,0 +1,97 @@
+"""Markdown and JSON writers for the benchmark tables."""
+
+import json
+import math
+import os
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+from singingbot.benchmarking.aggregate import METRIC_INDEX
+
+PAPER_METRICS = ("lse_d", "lse_c", "edr")
+
+
+def short_reason(reason: str) -> str:
+    """The part of an eval reason before its first colon (``"no SyncNet weights given: ..."`` -> its head)."""
+    return reason.split(":", 1)[0].strip() or "no value"
+
+
+def fmt_mean_std(mean: float | None, std: float | None, decimals: int) -> str:
+    """``"1.234 ± 0.056"``; without ``± ...`` when std is None; ``"-"`` when mean is None."""
+    if mean is None:
+        return "-"
+    text = f"{mean:.{decimals}f}"
+    return text if std is None else f"{text} ± {std:.{decimals}f}"
+
+
+def fmt_cell(cell: Mapping[str, Any], decimals: int, n_clips: int) -> str:
+    """A table cell from ``{"mean", "std", "n", "reason"}``: mean ± std, ``(n=k)`` when some clips lacked the
+    value, ``"unavailable: <reason head>"`` when none had it."""
+    if not cell.get("n"):
+        return f"unavailable: {short_reason(str(cell.get('reason') or ''))}"
+    text = fmt_mean_std(cell.get("mean"), cell.get("std"), decimals)
+    return text if cell["n"] == n_clips else f"{text} (n={cell['n']})"
+
+
+def markdown_grid(header: Sequence[str], body: Sequence[Sequence[str]]) -> str:
+    """A GitHub Markdown table; ``|`` inside cells is escaped."""
+
+    def line(cells: Sequence[str]) -> str:
+        return "| " + " | ".join(str(c).replace("|", "\\|") for c in cells) + " |"
+
+    return "\n".join([line(header), "|" + "---|" * len(header), *(line(r) for r in body)])
+
+
+def markdown_table(rows: Sequence[Mapping], columns: Sequence[str], paper: bool = True) -> str:
+    """Rows from :func:`~singingbot.benchmarking.aggregate.summarize_row` as a Markdown table.
+
+    Parameters
+    ----------
+    rows : sequence of summarized rows
+    columns : metric keys, in order
+    paper : bool
+        Put a "(paper)" column after each metric the paper reports (LSE-D, LSE-C, EDR).
+    """
+    header = ["Method"]
+    for key in columns:
+        m = METRIC_INDEX[key]
+        header.append(f"{m.label} (sim)" if paper and key in PAPER_METRICS else m.label)
+        if paper and key in PAPER_METRICS:
+            header.append(f"{m.label} (paper)")
+    header.append("clips")
+    body = []
+    for row in rows:
+        cells = [row["label"]]
+        for i, key in enumerate(columns):
+            m = METRIC_INDEX[key]
+            if row.get("status"):
+                cells.append(row["status"] if i == 0 else "-")
+            else:
+                cells.append(fmt_cell(row["metrics"][key], m.decimals, row["n_clips"]))
+            if paper and key in PAPER_METRICS:
+                value = row.get("paper", {}).get(key)
+                cells.append("-" if value is None else f"{value:.{m.decimals}f}")
+        cells.append(str(row["n_clips"]))
+        body.append(cells)
+    return markdown_grid(header, body)
+
+
+def _clean(obj: Any) -> Any:
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    if isinstance(obj, Mapping):
+        return {str(k): _clean(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_clean(v) for v in obj]
+    return obj
+
+
+def write_json(path: str | Path, obj: Any) -> Path:
+    """Write ``obj`` as indented JSON atomically (temporary file + rename); NaN/inf become null."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(_clean(obj), indent=1, allow_nan=False, ensure_ascii=False) + "\n", encoding="utf-8")
+    os.replace(tmp, path)
+    return path
