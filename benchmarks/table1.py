@@ -320,6 +320,7 @@ def run_one(args: argparse.Namespace, method: Method, wav: Path, track_csv: Path
         quiet=True,
     ).to_dict()
     info = {"method": method.key, "clip": stem, "sim_model": sim_hash, "seconds": round(time.perf_counter() - t0, 2)}
+    info["key_parts"] = {**parts, "sim_model": sim_hash}
     return save_result(folder / f"{stem}.json", result, key, **info), True
 
 
@@ -370,14 +371,14 @@ def make_plots(
     plots = args.out / "plots"
     written, notes = [], []
 
-    def hulls(keys: list[str], stem: str, out: Path) -> None:
+    def hulls(keys: list[str], stem: str, out: Path, labels: dict[str, str] | None = None) -> None:
         have = [k for k in keys if stem in methods[k].results and methods[k].results[stem].get("edr_va_points")]
         if not have:
             notes.append(f"{out.name}: no VA points for clip {stem}")
             return
         jsons = [args.out / "runs" / k / f"{stem}.json" for k in have]
         try:
-            compare_plot(jsons, out, [methods[k].label for k in have])
+            compare_plot(jsons, out, [(labels or {}).get(k, methods[k].label) for k in have])
             written.append(str(out))
         except SingingBotError as exc:
             notes.append(f"{out.name}: {exc}")
@@ -385,7 +386,8 @@ def make_plots(
     for stem in stems[:2]:
         hulls(table_keys, stem, plots / f"va_hulls_{stem}.png")
     style_keys = ["ours" if e == "neutral" else f"style_{e}" for e in args.styles]
-    hulls(style_keys, stems[0], plots / f"va_hulls_styles_{stems[0]}.png")
+    style_labels = {k: f"--emotion {e}" for k, e in zip(style_keys, args.styles, strict=True)}
+    hulls(style_keys, stems[0], plots / f"va_hulls_styles_{stems[0]}.png", style_labels)
     tracks = {
         methods[k].label: read_motor_csv(args.out / "runs" / k / f"{stems[0]}.csv")
         for k in table_keys

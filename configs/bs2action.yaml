@@ -44,8 +44,8 @@ blendshapes:
   # Funnel is an open, rounded pucker: both lips lifted off each other around a small jaw opening
   # (with the lips only pushed forward MediaPipe reads mouthPucker instead).
   mouthFunnel:
-    - {intensity: 0.5, pose: {lip_pucker: 0.6, jaw_open: 0.08, upper_lip_raise_l: 0.5, upper_lip_raise_r: 0.5, lower_lip_depress_l: 0.5, lower_lip_depress_r: 0.5}}
-    - {intensity: 1.0, pose: {lip_pucker: 1.0, jaw_open: 0.15, upper_lip_raise_l: 1.0, upper_lip_raise_r: 1.0, lower_lip_depress_l: 1.0, lower_lip_depress_r: 1.0}}
+    - {intensity: 0.5, pose: {lip_pucker: 0.6, jaw_open: 0.1, upper_lip_raise_l: 0.5, upper_lip_raise_r: 0.5, lower_lip_depress_l: 0.5, lower_lip_depress_r: 0.5}}
+    - {intensity: 1.0, pose: {lip_pucker: 1.0, jaw_open: 0.2, upper_lip_raise_l: 1.0, upper_lip_raise_r: 1.0, lower_lip_depress_l: 1.0, lower_lip_depress_r: 1.0}}
   mouthPucker:
     - {intensity: 1.0, pose: {lip_pucker: 1.0}}
   mouthLeft:

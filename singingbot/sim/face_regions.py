@@ -70,6 +70,16 @@ class FaceLayout:
     eye_radius: float
 
 
+LID_MIDDLE = 3
+"""Index (into the 7 inner upper-lid contour vertices) of the one whose carrier also holds the lid shell."""
+
+
+def upper_lid_body(side: str, k: int) -> str:
+    """Carrier of the k-th inner upper-lid contour vertex (outer -> inner): one hinge each, so that every
+    vertex closes onto its lower-lid partner (the lower lid is curved; one rigid lid crossed it by 3 mm)."""
+    return f"upper_lid_{side}" if k == LID_MIDDLE else f"upper_lid_{side}{k}"
+
+
 def mirror_index(vertices: np.ndarray) -> np.ndarray:
     """For each vertex, the index of its mirror image across x = 0 (the mesh is symmetric)."""
     mirrored = vertices * np.array([-1.0, 1.0, 1.0])
@@ -122,8 +132,8 @@ def build_layout(mesh: CanonicalMesh, eye_radius: float = 0.0118, clearance: flo
 
     # 1. Exact contours: eye lids, lips.
     for s in ("l", "r"):
-        for i in EYE_UPPER[s][1:-1]:
-            assign(i, f"upper_lid_{s}")
+        for k, i in enumerate(EYE_UPPER[s][1:-1]):
+            assign(i, upper_lid_body(s, k))
         for i in EYE_LOWER[s]:
             assign(i, f"lower_lid_{s}")
         assign(EYE_UPPER[s][0], "head")
@@ -163,6 +173,10 @@ def build_layout(mesh: CanonicalMesh, eye_radius: float = 0.0118, clearance: flo
             assign(i, "head")
     triangles = cut_openings(mesh.triangles)
     _buffer_regions(owner, triangles)
+    for s in ("l", "r"):  # the brow's middle, freed between the inner and outer carriers, gets its own
+        for i in (BROW_UPPER[s][2], BROW_LOWER[s][2]):  # (a free brow middle sags when the lid closes)
+            if owner[i] is None:
+                owner[i] = f"brow_mid_{s}"
     for i in range(n):  # the bony nose stays rigid even next to the sneer carriers
         if owner[i] is None and abs(x[i]) < 0.9 and -1.0 < y[i] < 3.6 and v[i, 2] > 0.055:
             owner[i] = "head"

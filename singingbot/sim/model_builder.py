@@ -22,7 +22,15 @@ import numpy as np
 
 from singingbot.robot import MOTOR_NAMES, NECK_MOTORS, RobotConfig, load_robot_config
 from singingbot.sim.canonical_mesh import CanonicalMesh, load_canonical_mesh
-from singingbot.sim.face_regions import EYE_UPPER, FACE_OVAL, FaceLayout, build_layout, close_lips
+from singingbot.sim.face_regions import (
+    EYE_LOWER,
+    EYE_UPPER,
+    FACE_OVAL,
+    FaceLayout,
+    build_layout,
+    close_lips,
+    upper_lid_body,
+)
 from singingbot.sim.texture import write_skin_texture
 
 TIMESTEP = 1.0 / 120.0
@@ -108,8 +116,29 @@ def _deg(x: float) -> float:
     return float(np.deg2rad(x))
 
 
-def effector_chains(layout: FaceLayout, vertices: np.ndarray) -> list[Chain]:
-    """The linkages: which motors move which skin region, in which direction and how far."""
+LID_OVERLAP = 0.0015
+"""m the shut upper lid passes below its lower-lid partner (no gap; 1.5 mm read as more closed than 0.4 or 3)."""
+
+
+def lid_closing_angles(vertices: np.ndarray, center: np.ndarray, side: str) -> list[float]:
+    """Hinge angle (rad, about +x through the eyeball centre) that brings each inner upper-lid contour vertex
+    (outer -> inner) down onto its lower-lid partner (same index, same x in the canonical mesh)."""
+    angles = []
+    for iu, il in zip(EYE_UPPER[side][1:-1], EYE_LOWER[side], strict=True):
+        u, low = vertices[iu] - center, vertices[il] - center
+        r = np.hypot(u[1], u[2])
+        target = np.clip((low[1] - LID_OVERLAP) / r, -1.0, 1.0)
+        angles.append(float(np.arctan2(u[1], u[2]) - np.arcsin(target)))
+    return angles
+
+
+def effector_chains(layout: FaceLayout, vertices: np.ndarray, robot: RobotConfig | None = None) -> list[Chain]:
+    """The linkages: which motors move which skin region, in which direction and how far.
+
+    ``robot`` (default ``configs/hobbs.yaml``) gives the upper lids' rest command: the canonical mesh is the
+    rest pose, and each lid vertex must close onto its partner at command 1.
+    """
+    robot = robot or load_robot_config()
     owner = np.array([o or "" for o in layout.owner])
 
     def centroid(name: str) -> np.ndarray:
@@ -119,6 +148,21 @@ def effector_chains(layout: FaceLayout, vertices: np.ndarray) -> list[Chain]:
     chains: list[Chain] = []
     for s, sx in (("l", 1.0), ("r", -1.0)):
         c = layout.eye_center[s]
+        # brow_mid follows the mean of the inner and outer carriers (a whiffletree between them)
+        down_in, down_out = np.array(_unit((-sx * 0.9, -1, 0.1))) * 0.018, np.array(_unit((0, -1, 0))) * 0.010
+        down_mid = (down_in + down_out) / 2
+        chains += [
+            Chain(
+                f"brow_mid_{s}",
+                "head",
+                centroid(f"brow_mid_{s}"),
+                [
+                    Stage(f"brow_inner_up_{s}", "slide", _unit((0, 1, 0.15)), 0.006),
+                    Stage(f"brow_outer_up_{s}", "slide", _unit((0, 1, 0.1)), 0.005),
+                    Stage(f"brow_down_{s}", "slide", _unit(tuple(down_mid)), float(np.linalg.norm(down_mid))),
+                ],
+            ),
+        ]
         chains += [
             Chain(
                 f"brow_in_{s}",
@@ -126,7 +170,7 @@ def effector_chains(layout: FaceLayout, vertices: np.ndarray) -> list[Chain]:
                 centroid(f"brow_in_{s}"),
                 [
                     Stage(f"brow_inner_up_{s}", "slide", _unit((0, 1, 0.15)), 0.012),
-                    Stage(f"brow_down_{s}", "slide", _unit((-sx * 0.9, -1, 0.1)), 0.018),
+                    Stage(f"brow_down_{s}", "slide", _unit(tuple(down_in)), 0.018),
                 ],
             ),
             Chain(
@@ -135,7 +179,7 @@ def effector_chains(layout: FaceLayout, vertices: np.ndarray) -> list[Chain]:
                 centroid(f"brow_out_{s}"),
                 [
                     Stage(f"brow_outer_up_{s}", "slide", _unit((0, 1, 0.1)), 0.010),
-                    Stage(f"brow_down_{s}", "slide", _unit((0, -1, 0)), 0.010),
+                    Stage(f"brow_down_{s}", "slide", _unit(tuple(down_out)), 0.010),
                 ],
             ),
             Chain(
@@ -147,7 +191,12 @@ def effector_chains(layout: FaceLayout, vertices: np.ndarray) -> list[Chain]:
                     Stage("eye_pitch", "hinge", (-1, 0, 0), _deg(40)),
                 ],
             ),
-            Chain(f"upper_lid_{s}", "head", c, [Stage(f"upper_lid_{s}", "hinge", (1, 0, 0), _deg(40))]),
+            *[
+                Chain(upper_lid_body(s, k), "head", c, [Stage(f"upper_lid_{s}", "hinge", (1, 0, 0), travel)])
+                for k, travel in enumerate(
+                    np.array(lid_closing_angles(vertices, c, s)) / (1.0 - robot.motor(f"upper_lid_{s}").rest)
+                )
+            ],
             Chain(f"lower_lid_{s}", "head", c, [Stage(f"lower_lid_{s}", "hinge", (-1, 0, 0), _deg(14))]),
             Chain(
                 f"cheek_{s}",
@@ -183,6 +232,9 @@ def effector_chains(layout: FaceLayout, vertices: np.ndarray) -> list[Chain]:
                     Stage(f"mouth_corner_depress_{s}", "slide", _unit((sx * 0.8, -1, 0)), 0.012),
                     Stage(f"mouth_stretch_{s}", "slide", _unit((sx, -0.2, -0.3)), 0.022),
                     Stage("lip_pucker", "slide", _unit((-sx * 0.8, 0, 0.6)), 0.013),
+                    # a second arm on the jaw horn lowers the corners by about a third of the lower lip's drop
+                    # (left on the skull, the corners stayed high over an open jaw, which read as a smile)
+                    Stage("jaw_open", "slide", _unit((0, -1, -0.2)), 0.014),
                 ],
             ),
         ]
@@ -380,7 +432,7 @@ def build_parts(robot: RobotConfig | None = None, mesh: CanonicalMesh | None = N
     mesh = mesh or load_canonical_mesh()
     mesh = replace(mesh, vertices=close_lips(mesh.vertices))
     layout = build_layout(mesh)
-    return ModelParts(mesh, layout, robot, effector_chains(layout, mesh.vertices))
+    return ModelParts(mesh, layout, robot, effector_chains(layout, mesh.vertices, robot))
 
 
 def build_mjcf(parts: ModelParts) -> str:
