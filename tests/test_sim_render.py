@@ -111,9 +111,9 @@ def test_every_pose_is_detected_as_a_face(observations):
 )
 def test_mediapipe_reads_the_expression(observations, pose, channels):
     rest, ob = observations["rest"], observations[pose]
-    # minimum rise per pose; measured on this model: jaw 0.46, smile 0.82, blink 0.46, brow 0.81, stretch 0.58,
-    # brow down 0.24 (the first model read 0.04 for brow down and 0.01 for stretch)
-    need = {"jaw_open": 0.35, "smile": 0.5, "blink": 0.35, "brow_raise": 0.5, "stretch": 0.3, "brow_down": 0.15}[pose]
+    # minimum rise per pose; measured on this model: jaw 0.70, smile 0.85, blink 0.59, brow 0.83, stretch 0.70,
+    # brow down 0.30 (the first model read 0.04 for brow down and 0.01 for stretch)
+    need = {"jaw_open": 0.5, "smile": 0.55, "blink": 0.45, "brow_raise": 0.55, "stretch": 0.35, "brow_down": 0.15}[pose]
     for ch in channels:
         rise = ob.weights[ARKIT_INDEX[ch]] - rest.weights[ARKIT_INDEX[ch]]
         print(f"{pose}: {ch} {rest.weights[ARKIT_INDEX[ch]]:.2f} -> {ob.weights[ARKIT_INDEX[ch]]:.2f}")
