@@ -97,7 +97,7 @@ def test_calibration_resumes_without_searching_again(tmp_path):
     _, results = calibrate(cfg, first, tmp_path, budget=20, functions=["jawOpen"], quiet=True)
     again = LinearFace()
     _, resumed = calibrate(cfg, again, tmp_path, budget=20, functions=["jawOpen"], quiet=True)
-    assert again.calls == 1  # only the rest pose is read again
+    assert again.calls == 3  # only the rest pose is read again (3 readings to let a tracker settle)
     assert resumed == results
     assert first.calls > 3 * 3
 
@@ -211,7 +211,41 @@ def test_reanchor_moves_only_partly_reachable_anchors():
     cfg = load_mapping_config()
     targets = [t for t in anchor_targets(cfg, ["jawOpen", "mouthPucker"])]
     reads = {"jawOpen@0.15": 0.16, "jawOpen@0.5": 0.3, "jawOpen@1": 0.62, "mouthPucker@1": 0.2}
-    results = [AnchorResult(t.key, t.functions, t.anchor, t.intensity, None, reads[t.key], None, None, {}, {}) for t in targets]
+    results = [
+        AnchorResult(t.key, t.functions, t.anchor, t.intensity, None, reads[t.key], None, None, {}, {}) for t in targets
+    ]
     out = {f.name: f.function.intensities for f in reanchor(cfg, targets, results).functions}
     np.testing.assert_allclose(out["jawOpen"], [0.15, 0.3, 0.62])  # 0.3 >= half of 0.5: moved
     np.testing.assert_allclose(out["mouthPucker"], [1.0])  # 0.2 < half of 1.0: the face cannot show it, kept
+
+
+def test_pairs_are_searched_symmetrically():
+    from singingbot.calibration.search import mirrored_groups
+
+    cfg = load_mapping_config()
+    (blink,) = [t for t in anchor_targets(cfg, ["eyeBlink"]) if t.anchor == 0]
+    groups = mirrored_groups(blink)
+    assert len(groups) == 1 and sorted(blink.motors[groups[0]].tolist()) == [
+        MOTOR_INDEX["upper_lid_l"],
+        MOTOR_INDEX["upper_lid_r"],
+    ]
+
+    class Lids:
+        """Each eye reads 0.5 * its lid command; the right lid reads weaker (0.4)."""
+
+        def observe(self, command):
+            w = np.zeros(52)
+            w[ARKIT_INDEX["eyeBlinkLeft"]] = 0.5 * command[MOTOR_INDEX["upper_lid_l"]]
+            w[ARKIT_INDEX["eyeBlinkRight"]] = 0.4 * command[MOTOR_INDEX["upper_lid_r"]]
+            return Reading(w, np.zeros((4, 4, 3), np.uint8))
+
+    _, results = calibrate(cfg, Lids(), tmp_dir(), budget=40, functions=["eyeBlink"], quiet=True)
+    pose = results[0].pose_after
+    assert pose["upper_lid_l"] == pytest.approx(pose["upper_lid_r"])  # moved together, no lopsided blink
+    assert results[0].achieved_after == pytest.approx(0.4, abs=0.03)
+
+
+def tmp_dir():
+    import tempfile
+
+    return tempfile.mkdtemp()

@@ -17,6 +17,7 @@ from singingbot.robot import MOTOR_NAMES
 from singingbot.vocabulary import ARKIT_NAMES
 
 STATE_FILE = "calibration_state.json"
+REST_READINGS = 3
 
 
 @dataclass(frozen=True)
@@ -98,7 +99,9 @@ def calibrate(
     work.mkdir(parents=True, exist_ok=True)
     state_path = work / STATE_FILE
     state: dict = json.loads(state_path.read_text()) if state_path.exists() else {}
-    rest_reading = perception.observe(config.rest)
+    rest_reading = None
+    for _ in range(REST_READINGS):  # let a tracking extractor converge on the neutral face
+        rest_reading = perception.observe(config.rest)
     if rest_reading is None:
         raise NoFaceError("calibration: no face found at the rest pose; check the camera/renderer framing")
     _save_image(work / "images" / "rest.png", rest_reading.image)

@@ -55,17 +55,23 @@ class SimPerception:
         Usually an open :class:`singingbot.sources.face_extractor.FaceExtractor`.
     settle_s : float
         Seconds of physics per pose before the capture.
+    reads : int
+        Readings of the settled image; the last one counts. MediaPipe's VIDEO-mode tracker takes a
+        few frames to converge on a changed face (measured: browInnerUp 0.55, 0.43, 0.42 on one image).
     """
 
-    def __init__(self, sim: Any, extractor: Any, settle_s: float = 0.4):
+    def __init__(self, sim: Any, extractor: Any, settle_s: float = 0.4, reads: int = 2):
         self.sim = sim
         self.clock = ExtractorClock(extractor)
         self.settle_s = settle_s
+        self.reads = max(1, int(reads))
 
     def observe(self, command: np.ndarray) -> Reading | None:
         self.sim.settle(np.clip(command, 0.0, 1.0), seconds=self.settle_s)
         image = self.sim.get_observation()["image"]
-        weights = self.clock.read(image)
+        weights = None
+        for _ in range(self.reads):
+            weights = self.clock.read(image)
         return None if weights is None else Reading(weights, image)
 
 

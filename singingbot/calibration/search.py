@@ -7,11 +7,12 @@ import numpy as np
 
 from singingbot.calibration.perception import Perception, Reading
 from singingbot.calibration.targets import KEY_CHANNELS, AnchorTarget
+from singingbot.robot import MOTOR_NAMES
 from singingbot.vocabulary import ARKIT_INDEX
 
 NO_FACE_COST = 10.0
 SIDE_EFFECT_WEIGHT = 0.5
-STAY_WEIGHT = 0.02
+STAY_WEIGHT = 0.002
 _KEY_COLUMNS = np.array([ARKIT_INDEX[n] for n in KEY_CHANNELS])
 
 
@@ -34,9 +35,10 @@ def side_channels(target: AnchorTarget) -> np.ndarray:
 def evaluate(perception: Perception, target: AnchorTarget, command: np.ndarray, rest_weights: np.ndarray) -> Evaluation:
     """Pose the face, read it, score it.
 
-    ``cost = (achieved - intensity)^2 + 0.5 * sum((side - side_at_rest)^2)``, where ``achieved``
-    is the mean reading of the target's inputs and ``side`` the other key channels; a pose in which
-    no face is found costs 10. The reported side effect is the largest ``|side - side_at_rest|``.
+    ``cost = mean((input - intensity)^2) + 0.5 * sum((side - side_at_rest)^2)`` over the target's
+    inputs (both sides of a pair must read the intensity, not just their mean) and the other key
+    channels; a pose in which no face is found costs 10. ``achieved`` (reported) is the inputs' mean
+    reading, the side effect the largest ``|side - side_at_rest|``.
     """
     reading = perception.observe(command)
     if reading is None:
@@ -44,8 +46,19 @@ def evaluate(perception: Perception, target: AnchorTarget, command: np.ndarray, 
     achieved = float(reading.weights[target.input_columns].mean())
     side = side_channels(target)
     drift = np.abs(reading.weights[side] - rest_weights[side]) if len(side) else np.zeros(1)
-    cost = (achieved - target.intensity) ** 2 + SIDE_EFFECT_WEIGHT * float(np.sum(drift**2))
+    miss = float(np.mean((reading.weights[target.input_columns] - target.intensity) ** 2))
+    cost = miss + SIDE_EFFECT_WEIGHT * float(np.sum(drift**2))
     return Evaluation(command, achieved, float(drift.max()), cost, reading)
+
+
+def mirrored_groups(target: AnchorTarget) -> list[np.ndarray]:
+    """Positions in ``target.motors`` that move together: a pair target ties ``x_l`` to ``x_r``."""
+    names = [MOTOR_NAMES[m] for m in target.motors]
+    groups: dict[str, list[int]] = {}
+    for i, name in enumerate(names):
+        key = name[:-2] if len(target.functions) == 2 and name.endswith(("_l", "_r")) else name
+        groups.setdefault(key, []).append(i)
+    return [np.array(g) for g in groups.values()]
 
 
 def search_anchor(
@@ -65,20 +78,27 @@ def search_anchor(
     Returns
     -------
     (before, after) : the start pose's evaluation and the best one found (never worse than before by
-    the search's objective: the evaluation cost plus ``0.02 * |pose - start pose|^2``).
+    the search's objective: the evaluation cost plus ``0.002 * |pose - start pose|^2``, a tie-breaker).
     """
     before = evaluate(perception, target, target.start, rest_weights)
     best = before
     evaluations = 1
     cache: dict[bytes, float] = {}
 
-    x0 = target.start[target.motors]
+    # Search offsets from the start pose, one per mirrored group (a symmetric pair moves its left
+    # and right motors together), bounded so every motor stays in [0, 1].
+    start = target.start[target.motors]
+    groups = mirrored_groups(target)
+    lower = np.array([-start[g].min() for g in groups])
+    upper = np.array([1.0 - start[g].max() for g in groups])
     best_total = before.cost
 
-    def cost(x: np.ndarray) -> float:
+    def cost(offsets: np.ndarray) -> float:
         # A small pull toward the hand-made pose keeps motors that do not help where they were.
         nonlocal best, best_total, evaluations
-        x = np.clip(x, 0.0, 1.0)
+        x = start.copy()
+        for g, d in zip(groups, offsets, strict=True):
+            x[g] = np.clip(start[g] + d, 0.0, 1.0)
         command = target.start.copy()
         command[target.motors] = x
         key = np.round(command, 4).tobytes()
@@ -88,21 +108,27 @@ def search_anchor(
             return best_total + 1.0  # out of budget: steer the optimizer nowhere new
         evaluations += 1
         ev = evaluate(perception, target, command, rest_weights)
-        total = ev.cost + STAY_WEIGHT * float(np.sum((x - x0) ** 2))
+        total = ev.cost + STAY_WEIGHT * float(np.sum((x - start) ** 2))
         if total < best_total:
             best, best_total = ev, total
         cache[key] = total
         return total
 
     if len(target.motors) and before.cost > 1e-6:
-        compass_search(cost, x0, budget=budget - 1)
+        compass_search(cost, np.zeros(len(groups)), budget=budget - 1, lower=lower, upper=upper)
     return before, best
 
 
 def compass_search(
-    cost: Callable[[np.ndarray], float], x0: np.ndarray, budget: int, step: float = 0.25, min_step: float = 0.01
+    cost: Callable[[np.ndarray], float],
+    x0: np.ndarray,
+    budget: int,
+    step: float = 0.25,
+    min_step: float = 0.01,
+    lower: np.ndarray | None = None,
+    upper: np.ndarray | None = None,
 ) -> tuple[np.ndarray, float]:
-    """Bounded coordinate search on [0, 1]^n.
+    """Bounded coordinate search in the box [lower, upper] (default [0, 1]^n).
 
     Tries ``x +- step`` along each coordinate, keeps any improvement (and doubles the step along a
     direction that keeps improving), halves the step when a full sweep finds nothing, and stops at
@@ -113,7 +139,9 @@ def compass_search(
     -------
     (best x, its cost)
     """
-    x = np.clip(np.asarray(x0, dtype=np.float64), 0.0, 1.0)
+    lower = np.zeros(len(x0)) if lower is None else np.asarray(lower, dtype=np.float64)
+    upper = np.ones(len(x0)) if upper is None else np.asarray(upper, dtype=np.float64)
+    x = np.clip(np.asarray(x0, dtype=np.float64), lower, upper)
     fx = cost(x)
     calls = 1
     while step >= min_step and calls < budget:
@@ -123,7 +151,7 @@ def compass_search(
                 stride = step
                 while calls < budget:
                     y = x.copy()
-                    y[i] = np.clip(x[i] + sign * stride, 0.0, 1.0)
+                    y[i] = np.clip(x[i] + sign * stride, lower[i], upper[i])
                     if y[i] == x[i]:
                         break
                     fy = cost(y)
