@@ -228,7 +228,13 @@ def evaluate(
         driving = track
     elif track is not None:
         driving = read_blendshape_csv(track)
-    result = EvalResult(str(video), str(audio), None if track is None else str(track), info.fps, 0, 0, 0.0)
+    if track is None:
+        track_name = None
+    elif isinstance(track, BlendshapeTrack):
+        track_name = str(track.metadata.get("source", "<in-memory BlendshapeTrack>"))
+    else:
+        track_name = str(track)
+    result = EvalResult(str(video), str(audio), track_name, info.fps, 0, 0, 0.0)
 
     scorer, result.lse_reason = _open_lse(syncnet_weights) if "lse" in metrics else (None, "not requested")
     backend, result.edr_reason = _open_emotion(emotion_model) if "edr" in metrics else (None, "not requested")
