@@ -27,18 +27,11 @@ import numpy as np
 os.environ.setdefault("MUJOCO_GL", "egl")
 os.environ.setdefault("GLOG_minloglevel", "2")
 
+from singingbot.calibration.targets import KEY_CHANNELS  # noqa: E402  (side effects: drift of these from rest)
 from singingbot.mapping import load_mapping_config  # noqa: E402
 from singingbot.sim import SimHobbs  # noqa: E402
 from singingbot.sources.face_extractor import FaceExtractor  # noqa: E402
 from singingbot.vocabulary import ARKIT_INDEX  # noqa: E402
-
-KEY_CHANNELS: tuple[str, ...] = (
-    "jawOpen", "mouthFunnel", "mouthPucker", "mouthSmileLeft", "mouthSmileRight",
-    "mouthStretchLeft", "mouthStretchRight", "eyeBlinkLeft", "eyeBlinkRight", "browInnerUp",
-    "browOuterUpLeft", "browOuterUpRight", "browDownLeft", "browDownRight",
-    "noseSneerLeft", "noseSneerRight",
-)  # fmt: skip
-"""Channels whose drift from rest counts as a side effect."""
 
 PROBES: dict[str, tuple[str, ...]] = {
     "jawOpen": ("jawOpen",),
