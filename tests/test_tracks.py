@@ -158,3 +158,16 @@ def test_live_link_face_layout(tmp_path):
         TrackFormatError, match="Live Link Face CSV is missing column\\(s\\) EyeLookOutLeft, EyeLookUpLeft"
     ):
         read_blendshape_csv(tmp_path / "bad.csv")
+
+
+def test_the_other_track_layout_is_named(tmp_path):
+    write_blendshape_csv(BlendshapeTrack(np.zeros((2, 52)), np.zeros((2, 3)), 30.0), tmp_path / "b.csv")
+    with pytest.raises(TrackFormatError) as err:
+        read_motor_csv(tmp_path / "b.csv")
+    assert (
+        str(err.value)
+        == f"{tmp_path / 'b.csv'}: this is a BlendshapeTrack CSV; expected a MotorTrack CSV ('time,brow_inner_up_l,...')"
+    )
+    write_motor_csv(MotorTrack(np.zeros((2, 32)), 30.0), tmp_path / "m.csv")
+    with pytest.raises(TrackFormatError, match="this is a MotorTrack CSV; expected a BlendshapeTrack CSV"):
+        read_blendshape_csv(tmp_path / "m.csv")

@@ -47,9 +47,18 @@ def _read_rows(path: Path) -> tuple[list[str], list[list[str]]]:
     return header, rows[1:]
 
 
+_LAYOUTS = {"BlendshapeTrack": ("time", ARKIT_NAMES[0]), "MotorTrack": ("time", MOTOR_NAMES[0])}
+
+
 def _check_header(path: Path, header: list[str], expected: tuple[str, ...], optional: tuple[str, ...] = ()) -> None:
     if tuple(header) == expected or tuple(header) == expected + optional:
         return
+    wanted = next(k for k, v in _LAYOUTS.items() if v == expected[:2])
+    for other, start in _LAYOUTS.items():
+        if other != wanted and tuple(header[:2]) == start:
+            raise TrackFormatError(
+                f"{path}: this is a {other} CSV; expected a {wanted} CSV ('{','.join(expected[:2])},...')"
+            )
     missing = [c for c in expected if c not in header]
     extra = [c for c in header if c not in expected and c not in optional]
     parts = []
