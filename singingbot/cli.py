@@ -43,7 +43,10 @@ def run_guarded(prog: str, func: Callable[[argparse.Namespace], int | None], arg
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="singingbot", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(
+        prog="singingbot",
+        description="SingingBot: make a robot face sing (song -> blendshapes -> motors -> MuJoCo head -> metrics).",
+    )
     from singingbot import __version__
 
     parser.add_argument("--version", action="version", version=f"singingbot {__version__}")
