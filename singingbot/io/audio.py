@@ -8,7 +8,7 @@ what silence means for them.
 
 from collections.abc import Iterator
 from dataclasses import dataclass
-from fractions import Fraction
+from math import gcd
 from pathlib import Path
 
 import numpy as np
@@ -80,11 +80,15 @@ def _decode_with_av(path: Path) -> tuple[np.ndarray, int]:
     return np.concatenate(chunks).astype(np.float32), sr
 
 
-def _resample(samples: np.ndarray, sr_in: int, sr_out: int) -> np.ndarray:
+def resample(samples: np.ndarray, sr_in: int, sr_out: int) -> np.ndarray:
+    """Polyphase resampling of mono samples from ``sr_in`` to ``sr_out`` Hz at the exact rate ratio.
+
+    Returns float32, computed in float64.
+    """
     if sr_in == sr_out:
-        return samples
-    ratio = Fraction(sr_out, sr_in).limit_denominator(1000)
-    return resample_poly(samples, ratio.numerator, ratio.denominator).astype(np.float32)
+        return np.asarray(samples, dtype=np.float32)
+    g = gcd(sr_in, sr_out)
+    return resample_poly(np.asarray(samples, dtype=np.float64), sr_out // g, sr_in // g).astype(np.float32)
 
 
 def _finite(path: Path, samples: np.ndarray) -> np.ndarray:
@@ -126,7 +130,7 @@ def load_audio(path: str | Path, sample_rate: int = 16000, max_seconds: float | 
         samples = data.mean(axis=1)
     except (sf.LibsndfileError, RuntimeError, TypeError):
         samples, sr = _decode_with_av(path)
-    return _finite(path, _resample(samples, int(sr), sample_rate))
+    return _finite(path, resample(samples, int(sr), sample_rate))
 
 
 def iter_audio_blocks(path: str | Path, sample_rate: int = 16000, block_seconds: float = 10.0) -> Iterator[np.ndarray]:
@@ -151,7 +155,7 @@ def iter_audio_blocks(path: str | Path, sample_rate: int = 16000, block_seconds:
                 f.seek(lo)
                 n = min(info.frames, start + block + pad) - lo
                 chunk = f.read(n, dtype="float32", always_2d=True).mean(axis=1)
-                res = _resample(chunk, sr, sample_rate)
+                res = resample(chunk, sr, sample_rate)
                 a = int(round((start - lo) * out_per_in))
                 b = int(round((min(start + block, info.frames) - lo) * out_per_in))
                 yield _finite(path, res[a:b])

@@ -1,17 +1,10 @@
 """Small waveform operations for song synthesis: resampling, silence trimming, loudness."""
 
-from math import gcd
-
 import numpy as np
-from scipy.signal import resample_poly
 
+from singingbot.io.audio import resample
 
-def resample(x: np.ndarray, sr_in: int, sr_out: int) -> np.ndarray:
-    """Polyphase resampling of mono float samples from ``sr_in`` to ``sr_out`` Hz."""
-    if sr_in == sr_out:
-        return np.asarray(x, dtype=np.float32)
-    g = gcd(sr_in, sr_out)
-    return resample_poly(np.asarray(x, dtype=np.float64), sr_out // g, sr_in // g).astype(np.float32)
+__all__ = ["frame_rms_db", "resample", "trim_silence"]
 
 
 def frame_rms_db(x: np.ndarray, sr: int, frame_s: float = 0.02) -> np.ndarray:
