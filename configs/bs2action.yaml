@@ -44,8 +44,8 @@ blendshapes:
   # Funnel is an open, rounded pucker: both lips lifted off each other around a small jaw opening
   # (with the lips only pushed forward MediaPipe reads mouthPucker instead).
   mouthFunnel:
-    - {intensity: 0.5, pose: {lip_pucker: 0.6, jaw_open: 0.1, upper_lip_raise_l: 0.5, upper_lip_raise_r: 0.5, lower_lip_depress_l: 0.5, lower_lip_depress_r: 0.5}}
-    - {intensity: 1.0, pose: {lip_pucker: 1.0, jaw_open: 0.2, upper_lip_raise_l: 1.0, upper_lip_raise_r: 1.0, lower_lip_depress_l: 1.0, lower_lip_depress_r: 1.0}}
+    - {intensity: 0.5, pose: {lip_pucker: 0.8, jaw_open: 0.25, upper_lip_raise_l: 0.6, upper_lip_raise_r: 0.6, lower_lip_depress_l: 0.3, lower_lip_depress_r: 0.3}}
+    - {intensity: 1.0, pose: {lip_pucker: 1.0, jaw_open: 0.4, upper_lip_raise_l: 1.0, upper_lip_raise_r: 1.0, lower_lip_depress_l: 0.2, lower_lip_depress_r: 0.2}}
   mouthPucker:
     - {intensity: 1.0, pose: {lip_pucker: 1.0}}
   mouthLeft:
@@ -54,10 +54,10 @@ blendshapes:
     - {intensity: 1.0, pose: {mouth_stretch_r: 0.4, mouth_corner_pull_r: 0.1}}
   mouthSmileLeft:
     - {intensity: 0.5, pose: {mouth_corner_pull_l: 0.45, cheek_raise_l: 0.15}}
-    - {intensity: 1.0, pose: {mouth_corner_pull_l: 1.0, cheek_raise_l: 0.5, lower_lid_l: 0.2}}
+    - {intensity: 1.0, pose: {mouth_corner_pull_l: 1.0, cheek_raise_l: 0.8, upper_lip_raise_l: 0.3, lower_lid_l: 0.2}}
   mouthSmileRight:
     - {intensity: 0.5, pose: {mouth_corner_pull_r: 0.45, cheek_raise_r: 0.15}}
-    - {intensity: 1.0, pose: {mouth_corner_pull_r: 1.0, cheek_raise_r: 0.5, lower_lid_r: 0.2}}
+    - {intensity: 1.0, pose: {mouth_corner_pull_r: 1.0, cheek_raise_r: 0.8, upper_lip_raise_r: 0.3, lower_lid_r: 0.2}}
   mouthFrownLeft:
     - {intensity: 1.0, pose: {mouth_corner_depress_l: 1.0}}
   mouthFrownRight:
@@ -67,9 +67,9 @@ blendshapes:
   mouthDimpleRight:
     - {intensity: 1.0, pose: {mouth_stretch_r: 0.3, mouth_corner_pull_r: 0.15}}
   mouthStretchLeft:
-    - {intensity: 1.0, pose: {mouth_stretch_l: 1.0, lower_lip_depress_l: 0.2}}
+    - {intensity: 1.0, pose: {mouth_stretch_l: 1.0, lower_lip_depress_l: 0.9, mouth_corner_depress_l: 0.3}}
   mouthStretchRight:
-    - {intensity: 1.0, pose: {mouth_stretch_r: 1.0, lower_lip_depress_r: 0.2}}
+    - {intensity: 1.0, pose: {mouth_stretch_r: 1.0, lower_lip_depress_r: 0.9, mouth_corner_depress_r: 0.3}}
   mouthShrugLower:
     - {intensity: 1.0, pose: {jaw_forward: 0.25, lip_pucker: 0.2}}
   mouthShrugUpper:

@@ -126,47 +126,47 @@
       </body>
       <body name="upper_lip_raise_l_horn" pos="0.01217 -0.03841 0.02269">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="upper_lip_raise_l_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.002" damping="0.02"/>
+        <joint name="upper_lip_raise_l_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.005" damping="0.02"/>
       </body>
       <body name="upper_lip_raise_r_horn" pos="-0.01217 -0.03841 0.02269">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="upper_lip_raise_r_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.002" damping="0.02"/>
+        <joint name="upper_lip_raise_r_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.005" damping="0.02"/>
       </body>
       <body name="lower_lip_depress_l_horn" pos="0 -0.04877 0.02504">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="lower_lip_depress_l_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.002" damping="0.02"/>
+        <joint name="lower_lip_depress_l_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.005" damping="0.02"/>
       </body>
       <body name="lower_lip_depress_r_horn" pos="0 -0.04877 0.02504">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="lower_lip_depress_r_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.002" damping="0.02"/>
+        <joint name="lower_lip_depress_r_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.005" damping="0.02"/>
       </body>
       <body name="mouth_corner_pull_l_horn" pos="0.02194 -0.043 0.01368">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="mouth_corner_pull_l_horn" type="hinge" axis="1 0 0" range="0.000000 1.221730" ref="0.000000" armature="0.002" damping="0.02"/>
+        <joint name="mouth_corner_pull_l_horn" type="hinge" axis="1 0 0" range="0.000000 1.221730" ref="0.000000" armature="0.005" damping="0.02"/>
       </body>
       <body name="mouth_corner_pull_r_horn" pos="-0.02194 -0.043 0.01368">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="mouth_corner_pull_r_horn" type="hinge" axis="1 0 0" range="0.000000 1.221730" ref="0.000000" armature="0.002" damping="0.02"/>
+        <joint name="mouth_corner_pull_r_horn" type="hinge" axis="1 0 0" range="0.000000 1.221730" ref="0.000000" armature="0.005" damping="0.02"/>
       </body>
       <body name="mouth_corner_depress_l_horn" pos="0.02194 -0.043 0.01368">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="mouth_corner_depress_l_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.002" damping="0.02"/>
+        <joint name="mouth_corner_depress_l_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.005" damping="0.02"/>
       </body>
       <body name="mouth_corner_depress_r_horn" pos="-0.02194 -0.043 0.01368">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="mouth_corner_depress_r_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.002" damping="0.02"/>
+        <joint name="mouth_corner_depress_r_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.005" damping="0.02"/>
       </body>
       <body name="mouth_stretch_l_horn" pos="0.02194 -0.043 0.01368">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="mouth_stretch_l_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.002" damping="0.02"/>
+        <joint name="mouth_stretch_l_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.005" damping="0.02"/>
       </body>
       <body name="mouth_stretch_r_horn" pos="-0.02194 -0.043 0.01368">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="mouth_stretch_r_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.002" damping="0.02"/>
+        <joint name="mouth_stretch_r_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.005" damping="0.02"/>
       </body>
       <body name="lip_pucker_horn" pos="0.01217 -0.03841 0.02269">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
-        <joint name="lip_pucker_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.002" damping="0.02"/>
+        <joint name="lip_pucker_horn" type="hinge" axis="1 0 0" range="0.000000 1.047198" ref="0.000000" armature="0.005" damping="0.02"/>
       </body>
       <body name="jaw_open_horn" pos="0.02194 -0.043 0.01368">
         <inertial pos="0 0 0" mass="0.003" diaginertia="1e-7 1e-7 1e-7"/>
@@ -188,7 +188,7 @@
           <joint name="brow_mid_l__brow_outer_up_l" type="slide" axis="0 0.99504 0.0995"/>
           <body name="brow_mid_l" pos="0 0 0" gravcomp="1">
             <inertial pos="0 0 0" mass="0.5" diaginertia="0.001 0.001 0.001"/>
-            <joint name="brow_mid_l__brow_down_l" type="slide" axis="-0.45686 -0.88809 0.05076"/>
+            <joint name="brow_mid_l__brow_down_l" type="slide" axis="-0.62772 -0.77732 0.0418"/>
           </body>
         </body>
       </body>
@@ -205,7 +205,7 @@
         <joint name="brow_out_l__brow_outer_up_l" type="slide" axis="0 0.99504 0.0995"/>
         <body name="brow_out_l" pos="0 0 0" gravcomp="1">
           <inertial pos="0 0 0" mass="0.5" diaginertia="0.001 0.001 0.001"/>
-          <joint name="brow_out_l__brow_down_l" type="slide" axis="0 -1 0"/>
+          <joint name="brow_out_l__brow_down_l" type="slide" axis="-0.57346 -0.81923 0"/>
         </body>
       </body>
       <body name="eye_l__0" pos="0.0316 0.02643 0.02406" gravcomp="1">
@@ -265,7 +265,7 @@
         <joint name="upper_lip_l__upper_lip_raise_l" type="slide" axis="0 0.97014 0.24254"/>
         <body name="upper_lip_l" pos="0 0 0" gravcomp="1">
           <inertial pos="0 0 0" mass="0.5" diaginertia="0.001 0.001 0.001"/>
-          <joint name="upper_lip_l__lip_pucker" type="slide" axis="-0.28735 0 0.95783"/>
+          <joint name="upper_lip_l__lip_pucker" type="slide" axis="-0.76822 0 0.64018"/>
         </body>
       </body>
       <body name="corner_l__0" pos="0.02194 -0.043 0.04368" gravcomp="1">
@@ -296,7 +296,7 @@
           <joint name="brow_mid_r__brow_outer_up_r" type="slide" axis="0 0.99504 0.0995"/>
           <body name="brow_mid_r" pos="0 0 0" gravcomp="1">
             <inertial pos="0 0 0" mass="0.5" diaginertia="0.001 0.001 0.001"/>
-            <joint name="brow_mid_r__brow_down_r" type="slide" axis="0.45686 -0.88809 0.05076"/>
+            <joint name="brow_mid_r__brow_down_r" type="slide" axis="0.62772 -0.77732 0.0418"/>
           </body>
         </body>
       </body>
@@ -313,7 +313,7 @@
         <joint name="brow_out_r__brow_outer_up_r" type="slide" axis="0 0.99504 0.0995"/>
         <body name="brow_out_r" pos="0 0 0" gravcomp="1">
           <inertial pos="0 0 0" mass="0.5" diaginertia="0.001 0.001 0.001"/>
-          <joint name="brow_out_r__brow_down_r" type="slide" axis="0 -1 0"/>
+          <joint name="brow_out_r__brow_down_r" type="slide" axis="0.57346 -0.81923 0"/>
         </body>
       </body>
       <body name="eye_r__0" pos="-0.0316 0.02643 0.02406" gravcomp="1">
@@ -373,7 +373,7 @@
         <joint name="upper_lip_r__upper_lip_raise_r" type="slide" axis="0 0.97014 0.24254"/>
         <body name="upper_lip_r" pos="0 0 0" gravcomp="1">
           <inertial pos="0 0 0" mass="0.5" diaginertia="0.001 0.001 0.001"/>
-          <joint name="upper_lip_r__lip_pucker" type="slide" axis="0.28735 0 0.95783"/>
+          <joint name="upper_lip_r__lip_pucker" type="slide" axis="0.76822 0 0.64018"/>
         </body>
       </body>
       <body name="corner_r__0" pos="-0.02194 -0.043 0.04368" gravcomp="1">
@@ -437,7 +437,7 @@
               <joint name="lower_lip_l__lower_lip_depress_l" type="slide" axis="0 -0.98894 0.14834"/>
               <body name="lower_lip_l" pos="0 0 0" gravcomp="1">
                 <inertial pos="0 0 0" mass="0.5" diaginertia="0.001 0.001 0.001"/>
-                <joint name="lower_lip_l__lip_pucker" type="slide" axis="-0.28735 0 0.95783"/>
+                <joint name="lower_lip_l__lip_pucker" type="slide" axis="-0.65094 0.39057 0.65094"/>
               </body>
             </body>
             <body name="lower_lip_r__0" pos="-0.01331 -0.0341 0.07641" gravcomp="1">
@@ -445,7 +445,7 @@
               <joint name="lower_lip_r__lower_lip_depress_r" type="slide" axis="0 -0.98894 0.14834"/>
               <body name="lower_lip_r" pos="0 0 0" gravcomp="1">
                 <inertial pos="0 0 0" mass="0.5" diaginertia="0.001 0.001 0.001"/>
-                <joint name="lower_lip_r__lip_pucker" type="slide" axis="0.28735 0 0.95783"/>
+                <joint name="lower_lip_r__lip_pucker" type="slide" axis="0.65094 0.39057 0.65094"/>
               </body>
             </body>
           </body>
@@ -1329,11 +1329,11 @@
   </deformable>
   <equality>
     <joint name="link_brow_mid_l__brow_inner_up_l" joint1="brow_mid_l__brow_inner_up_l" joint2="brow_inner_up_l_horn" polycoef="0 0.00572958 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
-    <joint name="link_brow_mid_l__brow_outer_up_l" joint1="brow_mid_l__brow_outer_up_l" joint2="brow_outer_up_l_horn" polycoef="0 0.00477465 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
-    <joint name="link_brow_mid_l__brow_down_l" joint1="brow_mid_l__brow_down_l" joint2="brow_down_l_horn" polycoef="0 0.0125497 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
+    <joint name="link_brow_mid_l__brow_outer_up_l" joint1="brow_mid_l__brow_outer_up_l" joint2="brow_outer_up_l_horn" polycoef="0 0.00763944 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
+    <joint name="link_brow_mid_l__brow_down_l" joint1="brow_mid_l__brow_down_l" joint2="brow_down_l_horn" polycoef="0 0.0152406 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_brow_in_l__brow_inner_up_l" joint1="brow_in_l__brow_inner_up_l" joint2="brow_inner_up_l_horn" polycoef="0 0.0114592 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_brow_in_l__brow_down_l" joint1="brow_in_l__brow_down_l" joint2="brow_down_l_horn" polycoef="0 0.0171887 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
-    <joint name="link_brow_out_l__brow_outer_up_l" joint1="brow_out_l__brow_outer_up_l" joint2="brow_outer_up_l_horn" polycoef="0 0.0095493 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
+    <joint name="link_brow_out_l__brow_outer_up_l" joint1="brow_out_l__brow_outer_up_l" joint2="brow_outer_up_l_horn" polycoef="0 0.0152789 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_brow_out_l__brow_down_l" joint1="brow_out_l__brow_down_l" joint2="brow_down_l_horn" polycoef="0 0.0095493 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_eye_l__eye_yaw" joint1="eye_l__eye_yaw" joint2="eye_yaw_horn" polycoef="0 1 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_eye_l__eye_pitch" joint1="eye_l__eye_pitch" joint2="eye_pitch_horn" polycoef="0 1 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
@@ -1348,18 +1348,18 @@
     <joint name="link_cheek_l__cheek_raise_l" joint1="cheek_l__cheek_raise_l" joint2="cheek_raise_l_horn" polycoef="0 0.0114592 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_nose_l__nose_sneer" joint1="nose_l__nose_sneer" joint2="nose_sneer_horn" polycoef="0 0.0190986 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_upper_lip_l__upper_lip_raise_l" joint1="upper_lip_l__upper_lip_raise_l" joint2="upper_lip_raise_l_horn" polycoef="0 0.0095493 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
-    <joint name="link_upper_lip_l__lip_pucker" joint1="upper_lip_l__lip_pucker" joint2="lip_pucker_horn" polycoef="0 0.00668451 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
-    <joint name="link_corner_l__mouth_corner_pull_l" joint1="corner_l__mouth_corner_pull_l" joint2="mouth_corner_pull_l_horn" polycoef="0 0.0180072 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
+    <joint name="link_upper_lip_l__lip_pucker" joint1="upper_lip_l__lip_pucker" joint2="lip_pucker_horn" polycoef="0 0.0105042 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
+    <joint name="link_corner_l__mouth_corner_pull_l" joint1="corner_l__mouth_corner_pull_l" joint2="mouth_corner_pull_l_horn" polycoef="0 0.0229183 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_corner_l__mouth_corner_depress_l" joint1="corner_l__mouth_corner_depress_l" joint2="mouth_corner_depress_l_horn" polycoef="0 0.0114592 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
-    <joint name="link_corner_l__mouth_stretch_l" joint1="corner_l__mouth_stretch_l" joint2="mouth_stretch_l_horn" polycoef="0 0.0210085 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
-    <joint name="link_corner_l__lip_pucker" joint1="corner_l__lip_pucker" joint2="lip_pucker_horn" polycoef="0 0.0124141 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
+    <joint name="link_corner_l__mouth_stretch_l" joint1="corner_l__mouth_stretch_l" joint2="mouth_stretch_l_horn" polycoef="0 0.0286479 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
+    <joint name="link_corner_l__lip_pucker" joint1="corner_l__lip_pucker" joint2="lip_pucker_horn" polycoef="0 0.0171887 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_corner_l__jaw_open" joint1="corner_l__jaw_open" joint2="jaw_open_horn" polycoef="0 0.00891268 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_brow_mid_r__brow_inner_up_r" joint1="brow_mid_r__brow_inner_up_r" joint2="brow_inner_up_r_horn" polycoef="0 0.00572958 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
-    <joint name="link_brow_mid_r__brow_outer_up_r" joint1="brow_mid_r__brow_outer_up_r" joint2="brow_outer_up_r_horn" polycoef="0 0.00477465 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
-    <joint name="link_brow_mid_r__brow_down_r" joint1="brow_mid_r__brow_down_r" joint2="brow_down_r_horn" polycoef="0 0.0125497 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
+    <joint name="link_brow_mid_r__brow_outer_up_r" joint1="brow_mid_r__brow_outer_up_r" joint2="brow_outer_up_r_horn" polycoef="0 0.00763944 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
+    <joint name="link_brow_mid_r__brow_down_r" joint1="brow_mid_r__brow_down_r" joint2="brow_down_r_horn" polycoef="0 0.0152406 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_brow_in_r__brow_inner_up_r" joint1="brow_in_r__brow_inner_up_r" joint2="brow_inner_up_r_horn" polycoef="0 0.0114592 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_brow_in_r__brow_down_r" joint1="brow_in_r__brow_down_r" joint2="brow_down_r_horn" polycoef="0 0.0171887 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
-    <joint name="link_brow_out_r__brow_outer_up_r" joint1="brow_out_r__brow_outer_up_r" joint2="brow_outer_up_r_horn" polycoef="0 0.0095493 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
+    <joint name="link_brow_out_r__brow_outer_up_r" joint1="brow_out_r__brow_outer_up_r" joint2="brow_outer_up_r_horn" polycoef="0 0.0152789 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_brow_out_r__brow_down_r" joint1="brow_out_r__brow_down_r" joint2="brow_down_r_horn" polycoef="0 0.0095493 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_eye_r__eye_yaw" joint1="eye_r__eye_yaw" joint2="eye_yaw_horn" polycoef="0 1 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_eye_r__eye_pitch" joint1="eye_r__eye_pitch" joint2="eye_pitch_horn" polycoef="0 1 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
@@ -1374,11 +1374,11 @@
     <joint name="link_cheek_r__cheek_raise_r" joint1="cheek_r__cheek_raise_r" joint2="cheek_raise_r_horn" polycoef="0 0.0114592 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_nose_r__nose_sneer" joint1="nose_r__nose_sneer" joint2="nose_sneer_horn" polycoef="0 0.0190986 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_upper_lip_r__upper_lip_raise_r" joint1="upper_lip_r__upper_lip_raise_r" joint2="upper_lip_raise_r_horn" polycoef="0 0.0095493 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
-    <joint name="link_upper_lip_r__lip_pucker" joint1="upper_lip_r__lip_pucker" joint2="lip_pucker_horn" polycoef="0 0.00668451 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
-    <joint name="link_corner_r__mouth_corner_pull_r" joint1="corner_r__mouth_corner_pull_r" joint2="mouth_corner_pull_r_horn" polycoef="0 0.0180072 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
+    <joint name="link_upper_lip_r__lip_pucker" joint1="upper_lip_r__lip_pucker" joint2="lip_pucker_horn" polycoef="0 0.0105042 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
+    <joint name="link_corner_r__mouth_corner_pull_r" joint1="corner_r__mouth_corner_pull_r" joint2="mouth_corner_pull_r_horn" polycoef="0 0.0229183 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_corner_r__mouth_corner_depress_r" joint1="corner_r__mouth_corner_depress_r" joint2="mouth_corner_depress_r_horn" polycoef="0 0.0114592 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
-    <joint name="link_corner_r__mouth_stretch_r" joint1="corner_r__mouth_stretch_r" joint2="mouth_stretch_r_horn" polycoef="0 0.0210085 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
-    <joint name="link_corner_r__lip_pucker" joint1="corner_r__lip_pucker" joint2="lip_pucker_horn" polycoef="0 0.0124141 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
+    <joint name="link_corner_r__mouth_stretch_r" joint1="corner_r__mouth_stretch_r" joint2="mouth_stretch_r_horn" polycoef="0 0.0286479 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
+    <joint name="link_corner_r__lip_pucker" joint1="corner_r__lip_pucker" joint2="lip_pucker_horn" polycoef="0 0.0171887 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_corner_r__jaw_open" joint1="corner_r__jaw_open" joint2="jaw_open_horn" polycoef="0 0.00891268 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_upper_lip_c__lip_pucker" joint1="upper_lip_c__lip_pucker" joint2="lip_pucker_horn" polycoef="0 0.00763944 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_upper_lip_c__upper_lip_raise_l" joint1="upper_lip_c__upper_lip_raise_l" joint2="upper_lip_raise_l_horn" polycoef="0 0.00477465 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
@@ -1387,9 +1387,9 @@
     <joint name="link_lower_lip_c__lower_lip_depress_l" joint1="lower_lip_c__lower_lip_depress_l" joint2="lower_lip_depress_l_horn" polycoef="0 0.00286479 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_lower_lip_c__lower_lip_depress_r" joint1="lower_lip_c__lower_lip_depress_r" joint2="lower_lip_depress_r_horn" polycoef="0 0.00286479 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_lower_lip_l__lower_lip_depress_l" joint1="lower_lip_l__lower_lip_depress_l" joint2="lower_lip_depress_l_horn" polycoef="0 0.00572958 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
-    <joint name="link_lower_lip_l__lip_pucker" joint1="lower_lip_l__lip_pucker" joint2="lip_pucker_horn" polycoef="0 0.00668451 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
+    <joint name="link_lower_lip_l__lip_pucker" joint1="lower_lip_l__lip_pucker" joint2="lip_pucker_horn" polycoef="0 0.0095493 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_lower_lip_r__lower_lip_depress_r" joint1="lower_lip_r__lower_lip_depress_r" joint2="lower_lip_depress_r_horn" polycoef="0 0.00572958 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
-    <joint name="link_lower_lip_r__lip_pucker" joint1="lower_lip_r__lip_pucker" joint2="lip_pucker_horn" polycoef="0 0.00668451 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
+    <joint name="link_lower_lip_r__lip_pucker" joint1="lower_lip_r__lip_pucker" joint2="lip_pucker_horn" polycoef="0 0.0095493 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_jaw__jaw_forward" joint1="jaw__jaw_forward" joint2="jaw_forward_horn" polycoef="0 0.00716197 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_jaw__jaw_lateral" joint1="jaw__jaw_lateral" joint2="jaw_lateral_horn" polycoef="0 0.0095493 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_jaw__jaw_open" joint1="jaw__jaw_open" joint2="jaw_open_horn" polycoef="0 0.311111 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
@@ -1410,17 +1410,17 @@
     <position name="cheek_raise_l" joint="cheek_raise_l_horn" kp="19" dampratio="1" ctrlrange="0.000000 1.047198" forcerange="-1 1"/>
     <position name="cheek_raise_r" joint="cheek_raise_r_horn" kp="19" dampratio="1" ctrlrange="0.000000 1.047198" forcerange="-1 1"/>
     <position name="nose_sneer" joint="nose_sneer_horn" kp="19" dampratio="1" ctrlrange="0.000000 0.785398" forcerange="-1 1"/>
-    <position name="upper_lip_raise_l" joint="upper_lip_raise_l_horn" kp="19" dampratio="1" ctrlrange="0.000000 1.047198" forcerange="-1 1"/>
-    <position name="upper_lip_raise_r" joint="upper_lip_raise_r_horn" kp="19" dampratio="1" ctrlrange="0.000000 1.047198" forcerange="-1 1"/>
-    <position name="lower_lip_depress_l" joint="lower_lip_depress_l_horn" kp="19" dampratio="1" ctrlrange="0.000000 1.047198" forcerange="-1 1"/>
-    <position name="lower_lip_depress_r" joint="lower_lip_depress_r_horn" kp="19" dampratio="1" ctrlrange="0.000000 1.047198" forcerange="-1 1"/>
-    <position name="mouth_corner_pull_l" joint="mouth_corner_pull_l_horn" kp="19" dampratio="1" ctrlrange="0.000000 1.221730" forcerange="-1 1"/>
-    <position name="mouth_corner_pull_r" joint="mouth_corner_pull_r_horn" kp="19" dampratio="1" ctrlrange="0.000000 1.221730" forcerange="-1 1"/>
-    <position name="mouth_corner_depress_l" joint="mouth_corner_depress_l_horn" kp="19" dampratio="1" ctrlrange="0.000000 1.047198" forcerange="-1 1"/>
-    <position name="mouth_corner_depress_r" joint="mouth_corner_depress_r_horn" kp="19" dampratio="1" ctrlrange="0.000000 1.047198" forcerange="-1 1"/>
-    <position name="mouth_stretch_l" joint="mouth_stretch_l_horn" kp="19" dampratio="1" ctrlrange="0.000000 1.047198" forcerange="-1 1"/>
-    <position name="mouth_stretch_r" joint="mouth_stretch_r_horn" kp="19" dampratio="1" ctrlrange="0.000000 1.047198" forcerange="-1 1"/>
-    <position name="lip_pucker" joint="lip_pucker_horn" kp="19" dampratio="1" ctrlrange="0.000000 1.047198" forcerange="-1 1"/>
+    <position name="upper_lip_raise_l" joint="upper_lip_raise_l_horn" kp="47.5" dampratio="1" ctrlrange="0.000000 1.047198" forcerange="-2.5 2.5"/>
+    <position name="upper_lip_raise_r" joint="upper_lip_raise_r_horn" kp="47.5" dampratio="1" ctrlrange="0.000000 1.047198" forcerange="-2.5 2.5"/>
+    <position name="lower_lip_depress_l" joint="lower_lip_depress_l_horn" kp="47.5" dampratio="1" ctrlrange="0.000000 1.047198" forcerange="-2.5 2.5"/>
+    <position name="lower_lip_depress_r" joint="lower_lip_depress_r_horn" kp="47.5" dampratio="1" ctrlrange="0.000000 1.047198" forcerange="-2.5 2.5"/>
+    <position name="mouth_corner_pull_l" joint="mouth_corner_pull_l_horn" kp="47.5" dampratio="1" ctrlrange="0.000000 1.221730" forcerange="-2.5 2.5"/>
+    <position name="mouth_corner_pull_r" joint="mouth_corner_pull_r_horn" kp="47.5" dampratio="1" ctrlrange="0.000000 1.221730" forcerange="-2.5 2.5"/>
+    <position name="mouth_corner_depress_l" joint="mouth_corner_depress_l_horn" kp="47.5" dampratio="1" ctrlrange="0.000000 1.047198" forcerange="-2.5 2.5"/>
+    <position name="mouth_corner_depress_r" joint="mouth_corner_depress_r_horn" kp="47.5" dampratio="1" ctrlrange="0.000000 1.047198" forcerange="-2.5 2.5"/>
+    <position name="mouth_stretch_l" joint="mouth_stretch_l_horn" kp="47.5" dampratio="1" ctrlrange="0.000000 1.047198" forcerange="-2.5 2.5"/>
+    <position name="mouth_stretch_r" joint="mouth_stretch_r_horn" kp="47.5" dampratio="1" ctrlrange="0.000000 1.047198" forcerange="-2.5 2.5"/>
+    <position name="lip_pucker" joint="lip_pucker_horn" kp="47.5" dampratio="1" ctrlrange="0.000000 1.047198" forcerange="-2.5 2.5"/>
     <position name="jaw_open" joint="jaw_open_horn" kp="115" dampratio="1" ctrlrange="0.000000 1.570796" forcerange="-6 6"/>
     <position name="jaw_lateral" joint="jaw_lateral_horn" kp="115" dampratio="1" ctrlrange="-0.523599 0.523599" forcerange="-6 6"/>
     <position name="jaw_forward" joint="jaw_forward_horn" kp="115" dampratio="1" ctrlrange="0.000000 0.698132" forcerange="-6 6"/>

@@ -1,3 +1,5 @@
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -72,7 +74,9 @@ def test_calibration_reaches_the_target_and_reduces_side_effects(tmp_path):
     assert mid.achieved_before == pytest.approx(0.6 * 0.55 + 0.2 * 0.15, abs=1e-4)
     assert mid.error_after < 0.02 < mid.error_before
     assert mid.side_effect_after <= mid.side_effect_before
-    assert mid.pose_after["jaw_open"] == pytest.approx(0.8, abs=0.03)  # the jaw does the work, not the lips
+    # optimum: the jaw does all the work (0.6 x 0.833 = 0.5) and the leaking lips go to 0
+    assert mid.pose_after["jaw_open"] == pytest.approx(0.5 / 0.6, abs=0.03)
+    assert mid.pose_after["lower_lip_depress_l"] == mid.pose_after["lower_lip_depress_r"] < 0.05
     # jawOpen = 1.0 is out of reach (0.8 at most, and only with the lips' side effect): closer, not there.
     top = by_key["jawOpen@1"]
     assert top.achieved_before < top.achieved_after < 0.8
@@ -249,3 +253,41 @@ def tmp_dir():
     import tempfile
 
     return tempfile.mkdtemp()
+
+
+def test_midline_channels_move_mirrored_motors_together_and_one_sided_ones_do_not():
+    from singingbot.calibration.search import mirrored_groups
+
+    cfg = load_mapping_config()
+    (jaw,) = [t for t in anchor_targets(cfg, ["jawOpen"]) if t.anchor == 1]
+    groups = [[MOTOR_NAMES[jaw.motors[i]] for i in g] for g in mirrored_groups(jaw)]
+    assert ["lower_lip_depress_l", "lower_lip_depress_r"] in groups and ["jaw_open"] in groups
+    (left,) = [t for t in anchor_targets(cfg, ["mouthSmileLeft"], pair_sides=False) if t.anchor == 1]
+    assert all(len(g) == 1 for g in mirrored_groups(left))
+
+
+class DeadZoneFace:
+    """jawOpen reads 0 until the jaw passes 0.6, then rises linearly to 1 at jaw 1: a hand-made lower
+    anchor below the dead zone gives the compass search nothing to follow."""
+
+    def observe(self, command):
+        w = np.zeros(52)
+        w[ARKIT_INDEX["jawOpen"]] = max(0.0, (command[J] - 0.6) / 0.4)
+        return Reading(w, np.zeros((8, 8, 3), np.uint8))
+
+
+def test_a_flat_start_is_replaced_by_the_strongest_pose_scaled_down():
+    from singingbot.calibration.search import search_anchor
+    from singingbot.calibration.targets import AnchorTarget
+
+    cfg = load_mapping_config()
+    (mid,) = [t for t in anchor_targets(cfg, ["jawOpen"]) if t.anchor == 1]
+    assert mid.alternatives[0][J] == pytest.approx(cfg.rest[J] + 0.5 * (1.0 - cfg.rest[J]))
+    flat, scaled = cfg.rest.copy(), cfg.rest.copy()
+    flat[J], scaled[J] = 0.0, 0.75  # 0.0 +- 0.25 reads nothing: the compass search alone never moves
+    jaw_only = AnchorTarget(("jawOpen",), ("jawOpen",), 1, 0.5, np.array([J]), (("jawOpen",),), flat)
+    _, stuck = search_anchor(DeadZoneFace(), jaw_only, np.zeros(52), budget=30)
+    assert stuck.achieved == 0.0
+    before, after = search_anchor(DeadZoneFace(), replace(jaw_only, alternatives=(scaled,)), np.zeros(52), budget=30)
+    assert before.achieved == 0.0
+    assert after.command[J] == pytest.approx(0.8, abs=0.01) and after.achieved == pytest.approx(0.5, abs=0.03)

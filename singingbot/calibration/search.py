@@ -51,12 +51,21 @@ def evaluate(perception: Perception, target: AnchorTarget, command: np.ndarray, 
     return Evaluation(command, achieved, float(drift.max()), cost, reading)
 
 
+def is_symmetric(target: AnchorTarget) -> bool:
+    """A Left/Right pair posed together, or a midline channel (``jawOpen``, ``mouthFunnel``, ``browInnerUp``)."""
+    return len(target.functions) == 2 or not target.functions[0].endswith(("Left", "Right"))
+
+
 def mirrored_groups(target: AnchorTarget) -> list[np.ndarray]:
-    """Positions in ``target.motors`` that move together: a pair target ties ``x_l`` to ``x_r``."""
+    """Positions in ``target.motors`` that move together: a symmetric target ties ``x_l`` to ``x_r``.
+
+    A one-sided function (``mouthSmileLeft`` calibrated alone) moves each motor on its own.
+    """
     names = [MOTOR_NAMES[m] for m in target.motors]
+    tie = is_symmetric(target)
     groups: dict[str, list[int]] = {}
     for i, name in enumerate(names):
-        key = name[:-2] if len(target.functions) == 2 and name.endswith(("_l", "_r")) else name
+        key = name[:-2] if tie and name.endswith(("_l", "_r")) else name
         groups.setdefault(key, []).append(i)
     return [np.array(g) for g in groups.values()]
 
@@ -78,20 +87,32 @@ def search_anchor(
     Returns
     -------
     (before, after) : the start pose's evaluation and the best one found (never worse than before by
-    the search's objective: the evaluation cost plus ``0.002 * |pose - start pose|^2``, a tie-breaker).
+    the search's objective: the evaluation cost plus ``0.002 * |pose - search origin|^2``, a
+    tie-breaker; the origin is the start pose or the better of ``target.alternatives``).
     """
     before = evaluate(perception, target, target.start, rest_weights)
     best = before
     evaluations = 1
     cache: dict[bytes, float] = {}
 
+    # A lower anchor whose hand-made pose reads nothing (a flat start: every compass step reads nothing
+    # too) may start instead from the strongest anchor's pose scaled down to its intensity.
+    origin = target.start
+    for alternative in target.alternatives:
+        if evaluations >= budget - 1 or before.cost <= 1e-6:
+            break
+        ev = evaluate(perception, target, alternative, rest_weights)
+        evaluations += 1
+        if ev.cost < best.cost:
+            best, origin = ev, alternative
+
     # Search offsets from the start pose, one per mirrored group (a symmetric pair moves its left
     # and right motors together), bounded so every motor stays in [0, 1].
-    start = target.start[target.motors]
+    start = origin[target.motors]
     groups = mirrored_groups(target)
     lower = np.array([-start[g].min() for g in groups])
     upper = np.array([1.0 - start[g].max() for g in groups])
-    best_total = before.cost
+    best_total = best.cost
 
     def cost(offsets: np.ndarray) -> float:
         # A small pull toward the hand-made pose keeps motors that do not help where they were.
@@ -99,7 +120,7 @@ def search_anchor(
         x = start.copy()
         for g, d in zip(groups, offsets, strict=True):
             x[g] = np.clip(start[g] + d, 0.0, 1.0)
-        command = target.start.copy()
+        command = origin.copy()
         command[target.motors] = x
         key = np.round(command, 4).tobytes()
         if key in cache:
@@ -114,7 +135,7 @@ def search_anchor(
         cache[key] = total
         return total
 
-    if len(target.motors) and before.cost > 1e-6:
+    if len(target.motors) and best.cost > 1e-6:
         compass_search(cost, np.zeros(len(groups)), budget=budget - 1, lower=lower, upper=upper)
     return before, best
 

@@ -42,6 +42,9 @@ class AnchorTarget:
         For each entry of ``motors``, the functions that move it (its delta is shared between them).
     start : np.ndarray, shape (32,)
         The current pose (rest + the functions' deltas at this anchor), where the search starts.
+    alternatives : tuple of np.ndarray, shape (32,) each
+        Other starting poses tried first (the better one is searched from): for an anchor below the
+        strongest, rest + (intensity / strongest intensity) x the strongest anchor's delta.
     """
 
     functions: tuple[str, ...]
@@ -51,6 +54,7 @@ class AnchorTarget:
     motors: np.ndarray
     owners: tuple[tuple[str, ...], ...]
     start: np.ndarray
+    alternatives: tuple[np.ndarray, ...] = ()
 
     @property
     def name(self) -> str:
@@ -105,7 +109,13 @@ def anchor_targets(
         moved = sorted(set(np.concatenate([_moved(f) for f in group]).tolist()))
         owners = tuple(tuple(f.name for f in group if m in set(_moved(f).tolist())) for m in moved)
         inputs = tuple(n for f in group for n in f.inputs)
-        for k, beta in enumerate(group[0].function.intensities):
+        betas = group[0].function.intensities
+        strongest = np.clip(config.rest + sum(f.function.deltas[-1] for f in group), 0.0, 1.0)
+        for k, beta in enumerate(betas):
             start = np.clip(config.rest + sum(f.function.deltas[k] for f in group), 0.0, 1.0)
-            targets.append(AnchorTarget(names, inputs, k, float(beta), np.array(moved, dtype=int), owners, start))
+            scaled = config.rest + (beta / betas[-1]) * (strongest - config.rest)
+            alternatives = (scaled,) if k < len(betas) - 1 and not np.allclose(scaled, start) else ()
+            targets.append(
+                AnchorTarget(names, inputs, k, float(beta), np.array(moved, dtype=int), owners, start, alternatives)
+            )
     return targets

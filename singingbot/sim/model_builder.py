@@ -70,6 +70,7 @@ SERVOS = {
     # armature = the gearbox's reflected rotor inertia (rotor ~2e-7 kg m^2 x ratio^2, ratio ~100-300); with
     # less the stiff position loop (sqrt(kp / armature) x dt > 1.5) chatters bang-bang at the torque limit
     "face": ServoClass(kp=19.0, torque=1.0, armature=2e-3),  # ~10 kg cm standard hobby servo (MG996R class)
+    "lips": ServoClass(kp=47.5, torque=2.5, armature=5e-3),  # ~25 kg cm digital servo (DS3225 class)
     "jaw": ServoClass(kp=115.0, torque=6.0, armature=5e-3),  # ~60 kg cm high-torque servo (DS5160 class)
     "neck": ServoClass(kp=190.0, torque=10.0, armature=0.02),  # ~100 kg cm high-torque servo
 }
@@ -78,7 +79,13 @@ SERVOS = {
 def servo_class(motor: str) -> ServoClass:
     if motor in NECK_MOTORS:
         return SERVOS["neck"]
-    return SERVOS["jaw"] if motor.startswith("jaw_") else SERVOS["face"]
+    if motor.startswith("jaw_"):
+        return SERVOS["jaw"]
+    # the lip and corner linkages stretch the most skin: 10 kg cm servos stalled at full stretch
+    return SERVOS["lips"] if motor.startswith(LIP_MOTOR_PREFIXES) else SERVOS["face"]
+
+
+LIP_MOTOR_PREFIXES = ("mouth_", "lip_", "upper_lip_", "lower_lip_")
 
 
 @dataclass(frozen=True)
@@ -149,7 +156,7 @@ def effector_chains(layout: FaceLayout, vertices: np.ndarray, robot: RobotConfig
     for s, sx in (("l", 1.0), ("r", -1.0)):
         c = layout.eye_center[s]
         # brow_mid follows the mean of the inner and outer carriers (a whiffletree between them)
-        down_in, down_out = np.array(_unit((-sx * 0.9, -1, 0.1))) * 0.018, np.array(_unit((0, -1, 0))) * 0.010
+        down_in, down_out = np.array(_unit((-sx * 0.9, -1, 0.1))) * 0.018, np.array(_unit((-sx * 0.7, -1, 0))) * 0.014
         down_mid = (down_in + down_out) / 2
         chains += [
             Chain(
@@ -158,7 +165,7 @@ def effector_chains(layout: FaceLayout, vertices: np.ndarray, robot: RobotConfig
                 centroid(f"brow_mid_{s}"),
                 [
                     Stage(f"brow_inner_up_{s}", "slide", _unit((0, 1, 0.15)), 0.006),
-                    Stage(f"brow_outer_up_{s}", "slide", _unit((0, 1, 0.1)), 0.005),
+                    Stage(f"brow_outer_up_{s}", "slide", _unit((0, 1, 0.1)), 0.008),
                     Stage(f"brow_down_{s}", "slide", _unit(tuple(down_mid)), float(np.linalg.norm(down_mid))),
                 ],
             ),
@@ -178,7 +185,7 @@ def effector_chains(layout: FaceLayout, vertices: np.ndarray, robot: RobotConfig
                 "head",
                 centroid(f"brow_out_{s}"),
                 [
-                    Stage(f"brow_outer_up_{s}", "slide", _unit((0, 1, 0.1)), 0.010),
+                    Stage(f"brow_outer_up_{s}", "slide", _unit((0, 1, 0.1)), 0.016),
                     Stage(f"brow_down_{s}", "slide", _unit(tuple(down_out)), 0.010),
                 ],
             ),
@@ -220,7 +227,7 @@ def effector_chains(layout: FaceLayout, vertices: np.ndarray, robot: RobotConfig
                 centroid(f"upper_lip_{s}"),
                 [
                     Stage(f"upper_lip_raise_{s}", "slide", _unit((0, 1, 0.25)), 0.010),
-                    Stage("lip_pucker", "slide", _unit((-sx * 0.3, 0, 1)), 0.007),
+                    Stage("lip_pucker", "slide", _unit((-sx * 1.2, 0, 1)), 0.011),
                 ],
             ),
             Chain(
@@ -228,10 +235,10 @@ def effector_chains(layout: FaceLayout, vertices: np.ndarray, robot: RobotConfig
                 "head",
                 centroid(f"corner_{s}"),
                 [
-                    Stage(f"mouth_corner_pull_{s}", "slide", _unit((sx * 0.6, 0.75, -0.3)), 0.022),
+                    Stage(f"mouth_corner_pull_{s}", "slide", _unit((sx * 0.6, 0.75, -0.3)), 0.028),
                     Stage(f"mouth_corner_depress_{s}", "slide", _unit((sx * 0.8, -1, 0)), 0.012),
-                    Stage(f"mouth_stretch_{s}", "slide", _unit((sx, -0.2, -0.3)), 0.022),
-                    Stage("lip_pucker", "slide", _unit((-sx * 0.8, 0, 0.6)), 0.013),
+                    Stage(f"mouth_stretch_{s}", "slide", _unit((sx, -0.2, -0.3)), 0.030),
+                    Stage("lip_pucker", "slide", _unit((-sx * 0.8, 0, 0.6)), 0.018),
                     # a second arm on the jaw horn lowers the corners by about a third of the lower lip's drop
                     # (left on the skull, the corners stayed high over an open jaw, which read as a smile)
                     Stage("jaw_open", "slide", _unit((0, -1, -0.2)), 0.014),
@@ -273,7 +280,7 @@ def effector_chains(layout: FaceLayout, vertices: np.ndarray, robot: RobotConfig
     for s, sx in (("l", 1.0), ("r", -1.0)):
         chains.append(Chain(f"lower_lip_{s}", "jaw", centroid(f"lower_lip_{s}"), [
             Stage(f"lower_lip_depress_{s}", "slide", _unit((0, -1, 0.15)), 0.006),
-            Stage("lip_pucker", "slide", _unit((-sx * 0.3, 0, 1)), 0.007),
+            Stage("lip_pucker", "slide", _unit((-sx * 1.0, 0.6, 1)), 0.010),
         ]))  # fmt: skip
     return chains
 
