@@ -12,6 +12,9 @@
   </visual>
   <default>
     <geom contype="0" conaffinity="0" group="1"/>
+    <default class="skin_vertex">
+      <joint type="slide" stiffness="3"/>
+    </default>
   </default>
   <asset>
     <texture name="backdrop" type="skybox" builtin="flat" rgb1="0.36 0.42 0.50" rgb2="0.36 0.42 0.50" width="16" height="16"/>
@@ -188,7 +191,7 @@
           <joint name="brow_mid_l__brow_outer_up_l" type="slide" axis="0 0.99504 0.0995"/>
           <body name="brow_mid_l" pos="0 0 0" gravcomp="1">
             <inertial pos="0 0 0" mass="0.5" diaginertia="0.001 0.001 0.001"/>
-            <joint name="brow_mid_l__brow_down_l" type="slide" axis="-0.62772 -0.77732 0.0418"/>
+            <joint name="brow_mid_l__brow_down_l" type="slide" axis="-0.60605 -0.79504 0.02476"/>
           </body>
         </body>
       </body>
@@ -296,7 +299,7 @@
           <joint name="brow_mid_r__brow_outer_up_r" type="slide" axis="0 0.99504 0.0995"/>
           <body name="brow_mid_r" pos="0 0 0" gravcomp="1">
             <inertial pos="0 0 0" mass="0.5" diaginertia="0.001 0.001 0.001"/>
-            <joint name="brow_mid_r__brow_down_r" type="slide" axis="0.62772 -0.77732 0.0418"/>
+            <joint name="brow_mid_r__brow_down_r" type="slide" axis="0.60605 -0.79504 0.02476"/>
           </body>
         </body>
       </body>
@@ -454,867 +457,867 @@
     </body>
     <body name="skin_2" pos="0 -0.02089 0.06058" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_8" pos="0 0.04019 0.05285" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_9" pos="0 0.04886 0.05385" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_18" pos="0 -0.0615 0.05071" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_22" pos="-0.02629 0.02036 0.03848" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_23" pos="-0.03198 0.01986 0.03797" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_24" pos="-0.03775 0.02039 0.03646" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_25" pos="-0.04466 0.02423 0.03155" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_26" pos="-0.02164 0.0219 0.03852" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_27" pos="-0.03208 0.03224 0.04116" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_28" pos="-0.02674 0.03205 0.04092" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_29" pos="-0.03745 0.03165 0.03972" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_30" pos="-0.04161 0.03059 0.0372" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_31" pos="-0.05062 0.01934 0.02776" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_36" pos="-0.02845 -0.00721 0.04433" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_37" pos="-0.00711 -0.03329 0.05877" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_38" pos="-0.00606 -0.03925 0.05445" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_40" pos="-0.01915 -0.03803 0.05029" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_42" pos="-0.01564 -0.04083 0.04842" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_43" pos="-0.0265 -0.05004 0.04188" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_47" pos="-0.01719 0.00975 0.04558" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_56" pos="-0.02193 0.031 0.04001" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_57" pos="-0.03103 -0.04353 0.04096" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_59" pos="-0.01194 -0.01307 0.05738" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_68" pos="-0.056 0.05715 0.02724" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_69" pos="-0.03064 0.06566 0.0453" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_71" pos="-0.06374 0.04786 0.01592" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_72" pos="-0.00673 -0.03688 0.05738" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_74" pos="-0.01733 -0.03953 0.05001" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_75" pos="-0.01044 -0.01465 0.05662" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_80" pos="-0.01479 -0.04094 0.04626" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_82" pos="-0.00548 -0.04151 0.05199" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_83" pos="-0.0077 -0.06095 0.04986" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_84" pos="-0.007 -0.05292 0.05448" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_85" pos="-0.0067 -0.0495 0.0551" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_86" pos="-0.00631 -0.04695 0.05449" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_87" pos="-0.00568 -0.04361 0.05279" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_90" pos="-0.01729 -0.04619 0.04854" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_91" pos="-0.01839 -0.04829 0.04824" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_92" pos="-0.02368 -0.03106 0.04868" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_95" pos="-0.01828 -0.04381 0.0439" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_96" pos="-0.0193 -0.04412 0.04497" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_97" pos="-0.00597 -0.02014 0.05866" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_99" pos="-0.00662 -0.01819 0.05864" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_100" pos="-0.02342 0.00572 0.04294" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_104" pos="-0.04539 0.0632 0.03683" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_106" pos="-0.0217 -0.0544 0.04456" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_108" pos="-0.0162 0.06599 0.04921" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_110" pos="-0.04196 0.02235 0.03375" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_112" pos="-0.0186 0.02356 0.03843" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_113" pos="-0.04989 0.03075 0.03084" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_114" pos="-0.01303 0.01416 0.04831" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_115" pos="-0.01306 -0.00673 0.06416" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_117" pos="-0.05259 0.00946 0.02974" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_120" pos="-0.0243 0.01131 0.04039" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_121" pos="-0.01821 0.01468 0.04224" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_123" pos="-0.06338 -0.00529 0.01881" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_124" pos="-0.05588 0.03208 0.02688" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_126" pos="-0.01611 0.00339 0.04895" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_128" pos="-0.01391 0.01851 0.04449" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_129" pos="-0.01786 -0.00978 0.0485" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_130" pos="-0.04671 0.02664 0.03084" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_131" pos="-0.01334 -0.00284 0.06097" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_135" pos="-0.05001 -0.06135 0.01893" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_137" pos="-0.07159 -0.00812 -0.00072" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_138" pos="-0.05843 -0.05248 0.00924" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_142" pos="-0.02104 -0.00164 0.04566" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_147" pos="-0.06235 -0.01944 0.01664" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_151" pos="0 0.06545 0.05027" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_156" pos="-0.0613 0.03399 0.02039" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_164" pos="0 -0.02522 0.05932" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_165" pos="-0.01776 -0.02684 0.05213" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_167" pos="-0.00731 -0.02537 0.05815" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_177" pos="-0.06954 -0.0244 -0.00131" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_182" pos="-0.01546 -0.05819 0.04758" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_186" pos="-0.0285 -0.03666 0.04485" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_187" pos="-0.05279 -0.02239 0.02861" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_189" pos="-0.01314 0.03105 0.04231" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_190" pos="-0.0178 0.0286 0.03882" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_191" pos="-0.01844 -0.04117 0.04256" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_192" pos="-0.05436 -0.0403 0.0211" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_193" pos="-0.00766 0.03182 0.04861" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_198" pos="-0.01247 0.0023 0.05681" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_202" pos="-0.03289 -0.05383 0.03796" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_203" pos="-0.02312 -0.01566 0.0459" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_204" pos="-0.0268 -0.06112 0.04096" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_206" pos="-0.02962 -0.02274 0.04441" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_207" pos="-0.04387 -0.02683 0.03644" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_209" pos="-0.01542 -0.00137 0.05201" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_210" pos="-0.03878 -0.06042 0.03311" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_212" pos="-0.03747 -0.04504 0.03726" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_213" pos="-0.06094 -0.03206 0.01473" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_214" pos="-0.04589 -0.04729 0.02983" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_215" pos="-0.06583 -0.03941 0.0007" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_216" pos="-0.03493 -0.03196 0.0413" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_219" pos="-0.01443 -0.01143 0.05905" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_221" pos="-0.01755 0.03529 0.04328" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_222" pos="-0.02633 0.03714 0.04365" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_223" pos="-0.03388 0.03722 0.04309" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_224" pos="-0.04076 0.03675 0.04076" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_225" pos="-0.04623 0.03475 0.03646" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_226" pos="-0.05172 0.02536 0.02671" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_228" pos="-0.04707 0.01651 0.0311" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_230" pos="-0.0327 0.01471 0.03732" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_231" pos="-0.02528 0.01617 0.03865" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_232" pos="-0.01971 0.01859 0.03962" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_233" pos="-0.0158 0.02098 0.04085" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_243" pos="-0.0164 0.02556 0.03864" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_244" pos="-0.01256 0.02467 0.04204" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_245" pos="-0.01031 0.02383 0.04616" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_247" pos="-0.0453 0.0291 0.0334" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_252" pos="0.02629 0.02036 0.03848" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_253" pos="0.03198 0.01986 0.03797" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_254" pos="0.03775 0.02039 0.03646" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_255" pos="0.04466 0.02423 0.03155" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_256" pos="0.02164 0.0219 0.03852" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_257" pos="0.03208 0.03224 0.04116" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_258" pos="0.02674 0.03205 0.04092" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_259" pos="0.03745 0.03165 0.03972" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_260" pos="0.04161 0.03059 0.0372" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_261" pos="0.05062 0.01934 0.02776" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_266" pos="0.02845 -0.00721 0.04433" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_267" pos="0.00711 -0.03329 0.05877" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_268" pos="0.00606 -0.03925 0.05445" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_270" pos="0.01915 -0.03803 0.05029" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_272" pos="0.01564 -0.04083 0.04842" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_273" pos="0.0265 -0.05004 0.04188" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_277" pos="0.01719 0.00975 0.04558" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_286" pos="0.02193 0.031 0.04001" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_287" pos="0.03103 -0.04353 0.04096" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_289" pos="0.01194 -0.01307 0.05738" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_298" pos="0.056 0.05715 0.02724" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_299" pos="0.03064 0.06566 0.0453" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_301" pos="0.06374 0.04786 0.01592" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_302" pos="0.00673 -0.03688 0.05738" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_304" pos="0.01733 -0.03953 0.05001" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_305" pos="0.01044 -0.01465 0.05662" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_310" pos="0.01479 -0.04094 0.04626" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_312" pos="0.00548 -0.04151 0.05199" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_313" pos="0.0077 -0.06095 0.04986" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_314" pos="0.007 -0.05292 0.05448" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_315" pos="0.0067 -0.0495 0.0551" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_316" pos="0.00631 -0.04695 0.05449" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_317" pos="0.00568 -0.04361 0.05279" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_320" pos="0.01729 -0.04619 0.04854" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_321" pos="0.01839 -0.04829 0.04824" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_322" pos="0.02368 -0.03106 0.04868" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_324" pos="0.01828 -0.04381 0.0439" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_325" pos="0.0193 -0.04412 0.04497" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_326" pos="0.00597 -0.02014 0.05866" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_328" pos="0.00662 -0.01819 0.05864" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_329" pos="0.02342 0.00572 0.04294" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_333" pos="0.04539 0.0632 0.03683" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_335" pos="0.0217 -0.0544 0.04456" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_337" pos="0.0162 0.06599 0.04921" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_339" pos="0.04196 0.02235 0.03375" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_341" pos="0.0186 0.02356 0.03843" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_342" pos="0.04989 0.03075 0.03084" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_343" pos="0.01303 0.01416 0.04831" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_344" pos="0.01306 -0.00673 0.06416" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_346" pos="0.05259 0.00946 0.02974" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_349" pos="0.0243 0.01131 0.04039" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_350" pos="0.01821 0.01468 0.04224" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_352" pos="0.06338 -0.00529 0.01881" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_353" pos="0.05588 0.03208 0.02688" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_355" pos="0.01611 0.00339 0.04895" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_357" pos="0.01391 0.01851 0.04449" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_358" pos="0.01786 -0.00978 0.0485" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_359" pos="0.04671 0.02664 0.03084" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_360" pos="0.01334 -0.00284 0.06097" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_364" pos="0.05001 -0.06135 0.01893" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_366" pos="0.07159 -0.00812 -0.00072" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_367" pos="0.05843 -0.05248 0.00924" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_371" pos="0.02104 -0.00164 0.04566" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_376" pos="0.06235 -0.01944 0.01664" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_383" pos="0.0613 0.03399 0.02039" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_391" pos="0.01776 -0.02684 0.05213" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_393" pos="0.00731 -0.02537 0.05815" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_401" pos="0.06954 -0.0244 -0.00131" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_406" pos="0.01546 -0.05819 0.04758" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_410" pos="0.0285 -0.03666 0.04485" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_411" pos="0.05279 -0.02239 0.02861" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_413" pos="0.01314 0.03105 0.04231" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_414" pos="0.0178 0.0286 0.03882" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_415" pos="0.01844 -0.04117 0.04256" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_416" pos="0.05436 -0.0403 0.0211" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_417" pos="0.00766 0.03182 0.04861" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_420" pos="0.01247 0.0023 0.05681" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_422" pos="0.03289 -0.05383 0.03796" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_423" pos="0.02312 -0.01566 0.0459" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_424" pos="0.0268 -0.06112 0.04096" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_426" pos="0.02962 -0.02274 0.04441" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_427" pos="0.04387 -0.02683 0.03644" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_429" pos="0.01542 -0.00137 0.05201" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_430" pos="0.03878 -0.06042 0.03311" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_432" pos="0.03747 -0.04504 0.03726" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_433" pos="0.06094 -0.03206 0.01473" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_434" pos="0.04589 -0.04729 0.02983" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_435" pos="0.06583 -0.03941 0.0007" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_436" pos="0.03493 -0.03196 0.0413" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_439" pos="0.01443 -0.01143 0.05905" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_441" pos="0.01755 0.03529 0.04328" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_442" pos="0.02633 0.03714 0.04365" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_443" pos="0.03388 0.03722 0.04309" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_444" pos="0.04076 0.03675 0.04076" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_445" pos="0.04623 0.03475 0.03646" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_446" pos="0.05172 0.02536 0.02671" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_448" pos="0.04707 0.01651 0.0311" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_450" pos="0.0327 0.01471 0.03732" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_451" pos="0.02528 0.01617 0.03865" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_452" pos="0.01971 0.01859 0.03962" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_453" pos="0.0158 0.02098 0.04085" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_463" pos="0.0164 0.02556 0.03864" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_464" pos="0.01256 0.02467 0.04204" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_465" pos="0.01031 0.02383 0.04616" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
     <body name="skin_467" pos="0.0453 0.0291 0.0334" gravcomp="1">
       <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>
-      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>
+      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/><joint class="skin_vertex" axis="0 0 1"/>
     </body>
   </worldbody>
   <deformable>
@@ -1330,11 +1333,11 @@
   <equality>
     <joint name="link_brow_mid_l__brow_inner_up_l" joint1="brow_mid_l__brow_inner_up_l" joint2="brow_inner_up_l_horn" polycoef="0 0.00572958 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_brow_mid_l__brow_outer_up_l" joint1="brow_mid_l__brow_outer_up_l" joint2="brow_outer_up_l_horn" polycoef="0 0.00763944 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
-    <joint name="link_brow_mid_l__brow_down_l" joint1="brow_mid_l__brow_down_l" joint2="brow_down_l_horn" polycoef="0 0.0152406 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
+    <joint name="link_brow_mid_l__brow_down_l" joint1="brow_mid_l__brow_down_l" joint2="brow_down_l_horn" polycoef="0 0.0142915 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_brow_in_l__brow_inner_up_l" joint1="brow_in_l__brow_inner_up_l" joint2="brow_inner_up_l_horn" polycoef="0 0.0114592 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
-    <joint name="link_brow_in_l__brow_down_l" joint1="brow_in_l__brow_down_l" joint2="brow_down_l_horn" polycoef="0 0.0171887 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
+    <joint name="link_brow_in_l__brow_down_l" joint1="brow_in_l__brow_down_l" joint2="brow_down_l_horn" polycoef="0 0.0095493 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_brow_out_l__brow_outer_up_l" joint1="brow_out_l__brow_outer_up_l" joint2="brow_outer_up_l_horn" polycoef="0 0.0152789 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
-    <joint name="link_brow_out_l__brow_down_l" joint1="brow_out_l__brow_down_l" joint2="brow_down_l_horn" polycoef="0 0.0095493 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
+    <joint name="link_brow_out_l__brow_down_l" joint1="brow_out_l__brow_down_l" joint2="brow_down_l_horn" polycoef="0 0.0190986 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_eye_l__eye_yaw" joint1="eye_l__eye_yaw" joint2="eye_yaw_horn" polycoef="0 1 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_eye_l__eye_pitch" joint1="eye_l__eye_pitch" joint2="eye_pitch_horn" polycoef="0 1 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_upper_lid_l0__upper_lid_l" joint1="upper_lid_l0__upper_lid_l" joint2="upper_lid_l_horn" polycoef="0 0.338371 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
@@ -1356,11 +1359,11 @@
     <joint name="link_corner_l__jaw_open" joint1="corner_l__jaw_open" joint2="jaw_open_horn" polycoef="0 0.00891268 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_brow_mid_r__brow_inner_up_r" joint1="brow_mid_r__brow_inner_up_r" joint2="brow_inner_up_r_horn" polycoef="0 0.00572958 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_brow_mid_r__brow_outer_up_r" joint1="brow_mid_r__brow_outer_up_r" joint2="brow_outer_up_r_horn" polycoef="0 0.00763944 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
-    <joint name="link_brow_mid_r__brow_down_r" joint1="brow_mid_r__brow_down_r" joint2="brow_down_r_horn" polycoef="0 0.0152406 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
+    <joint name="link_brow_mid_r__brow_down_r" joint1="brow_mid_r__brow_down_r" joint2="brow_down_r_horn" polycoef="0 0.0142915 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_brow_in_r__brow_inner_up_r" joint1="brow_in_r__brow_inner_up_r" joint2="brow_inner_up_r_horn" polycoef="0 0.0114592 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
-    <joint name="link_brow_in_r__brow_down_r" joint1="brow_in_r__brow_down_r" joint2="brow_down_r_horn" polycoef="0 0.0171887 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
+    <joint name="link_brow_in_r__brow_down_r" joint1="brow_in_r__brow_down_r" joint2="brow_down_r_horn" polycoef="0 0.0095493 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_brow_out_r__brow_outer_up_r" joint1="brow_out_r__brow_outer_up_r" joint2="brow_outer_up_r_horn" polycoef="0 0.0152789 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
-    <joint name="link_brow_out_r__brow_down_r" joint1="brow_out_r__brow_down_r" joint2="brow_down_r_horn" polycoef="0 0.0095493 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
+    <joint name="link_brow_out_r__brow_down_r" joint1="brow_out_r__brow_down_r" joint2="brow_down_r_horn" polycoef="0 0.0190986 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_eye_r__eye_yaw" joint1="eye_r__eye_yaw" joint2="eye_yaw_horn" polycoef="0 1 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_eye_r__eye_pitch" joint1="eye_r__eye_pitch" joint2="eye_pitch_horn" polycoef="0 1 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_upper_lid_r0__upper_lid_r" joint1="upper_lid_r0__upper_lid_r" joint2="upper_lid_r_horn" polycoef="0 0.338371 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>

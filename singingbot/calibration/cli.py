@@ -51,7 +51,12 @@ def run_calibrate(args: argparse.Namespace) -> int:
     try:
         with FaceExtractor() as extractor:
             calibrated, results = calibrate(
-                config, SimPerception(sim, extractor, args.settle), work, args.budget, only, args.quiet
+                config,
+                SimPerception(sim, extractor, args.settle, rest_command=config.rest),
+                work,
+                args.budget,
+                only,
+                args.quiet,
             )
     finally:
         sim.disconnect()

@@ -58,15 +58,43 @@ class SimPerception:
     reads : int
         Readings of the settled image; the last one counts. MediaPipe's VIDEO-mode tracker takes a
         few frames to converge on a changed face (measured: browInnerUp 0.55, 0.43, 0.42 on one image).
+    rest_command : np.ndarray, shape (32,), optional
+        If given, the head returns to rest before every pose and the extractor reads the rest face
+        ``prime_reads`` times, so each pose is reached and read as a move from rest whatever came
+        before. Both matter: the skin is a stretch-only membrane whose folds (between a lowered brow
+        and the lid) settle differently depending on the way in (same motor positions, up to 240
+        grey levels apart), and the tracker carries the previous face over. The same brow_down pose
+        read browDown 0.40-0.77 after four different poses without the return, 0.72-0.74 with it.
+    prime_reads : int
     """
 
-    def __init__(self, sim: Any, extractor: Any, settle_s: float = 0.4, reads: int = 2):
+    def __init__(
+        self,
+        sim: Any,
+        extractor: Any,
+        settle_s: float = 0.4,
+        reads: int = 2,
+        rest_command: np.ndarray | None = None,
+        prime_reads: int = 2,
+    ):
         self.sim = sim
         self.clock = ExtractorClock(extractor)
         self.settle_s = settle_s
         self.reads = max(1, int(reads))
+        self.rest_command = None if rest_command is None else np.clip(np.asarray(rest_command, float), 0.0, 1.0)
+        self.prime_reads = max(0, int(prime_reads))
+
+    def _return_to_rest(self) -> None:
+        if self.rest_command is None:
+            return
+        self.sim.settle(self.rest_command, seconds=self.settle_s)
+        if self.prime_reads:
+            image = self.sim.get_observation()["image"]
+            for _ in range(self.prime_reads):
+                self.clock.read(image)
 
     def observe(self, command: np.ndarray) -> Reading | None:
+        self._return_to_rest()
         self.sim.settle(np.clip(command, 0.0, 1.0), seconds=self.settle_s)
         image = self.sim.get_observation()["image"]
         weights = None

@@ -109,7 +109,12 @@ def search_anchor(
     # Search offsets from the start pose, one per mirrored group (a symmetric pair moves its left
     # and right motors together), bounded so every motor stays in [0, 1].
     start = origin[target.motors]
+    # The motors the anchor moves most are tried first: on a budget the compass search may not get
+    # round to the last coordinate at a given step size.
     groups = mirrored_groups(target)
+    if target.rest is not None:
+        travel = np.abs(origin[target.motors] - target.rest[target.motors])
+        groups = sorted(groups, key=lambda g: -float(travel[g].max()))
     lower = np.array([-start[g].min() for g in groups])
     upper = np.array([1.0 - start[g].max() for g in groups])
     best_total = best.cost

@@ -45,6 +45,8 @@ class AnchorTarget:
     alternatives : tuple of np.ndarray, shape (32,) each
         Other starting poses tried first (the better one is searched from): for an anchor below the
         strongest, rest + (intensity / strongest intensity) x the strongest anchor's delta.
+    rest : np.ndarray, shape (32,), optional
+        The config's rest command (the search tries the motors furthest from it first).
     """
 
     functions: tuple[str, ...]
@@ -55,6 +57,7 @@ class AnchorTarget:
     owners: tuple[tuple[str, ...], ...]
     start: np.ndarray
     alternatives: tuple[np.ndarray, ...] = ()
+    rest: np.ndarray | None = None
 
     @property
     def name(self) -> str:
@@ -116,6 +119,8 @@ def anchor_targets(
             scaled = config.rest + (beta / betas[-1]) * (strongest - config.rest)
             alternatives = (scaled,) if k < len(betas) - 1 and not np.allclose(scaled, start) else ()
             targets.append(
-                AnchorTarget(names, inputs, k, float(beta), np.array(moved, dtype=int), owners, start, alternatives)
+                AnchorTarget(
+                    names, inputs, k, float(beta), np.array(moved, dtype=int), owners, start, alternatives, config.rest
+                )
             )
     return targets

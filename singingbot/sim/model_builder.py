@@ -44,6 +44,11 @@ EFFECTOR_MASS = 0.5
 EFFECTOR_INERTIA = 1e-3
 GEAR_DAMPING = 0.02
 """N m s/rad of viscous friction in each servo gearbox (the servo's own damping is the actuator's kv)."""
+TISSUE_STIFFNESS = 3.0
+"""N/m per axis tethering each free skin vertex to its rest position (the subcutaneous tissue over the skull).
+Without it a stretch-only membrane has zero-energy slack modes: the face came back to rest 0.06-0.12 grey
+levels (mean) off after a pose, a different way after each. 3 N/m (~3 % of the membrane's E x t = 90 N/m)
+makes rest exact; it is also far below the stability limit of an explicit spring on a 0.3 g vertex at 1/120 s."""
 STAGE_MASS = 0.02
 """kg of the intermediate stages of a serial linkage (they carry no skin)."""
 STAGE_INERTIA = 1e-5
@@ -156,7 +161,7 @@ def effector_chains(layout: FaceLayout, vertices: np.ndarray, robot: RobotConfig
     for s, sx in (("l", 1.0), ("r", -1.0)):
         c = layout.eye_center[s]
         # brow_mid follows the mean of the inner and outer carriers (a whiffletree between them)
-        down_in, down_out = np.array(_unit((-sx * 0.9, -1, 0.1))) * 0.018, np.array(_unit((-sx * 0.7, -1, 0))) * 0.014
+        down_in, down_out = np.array(_unit((-sx * 0.9, -1, 0.1))) * 0.010, np.array(_unit((-sx * 0.7, -1, 0))) * 0.020
         down_mid = (down_in + down_out) / 2
         chains += [
             Chain(
@@ -177,7 +182,7 @@ def effector_chains(layout: FaceLayout, vertices: np.ndarray, robot: RobotConfig
                 centroid(f"brow_in_{s}"),
                 [
                     Stage(f"brow_inner_up_{s}", "slide", _unit((0, 1, 0.15)), 0.012),
-                    Stage(f"brow_down_{s}", "slide", _unit(tuple(down_in)), 0.018),
+                    Stage(f"brow_down_{s}", "slide", _unit(tuple(down_in)), float(np.linalg.norm(down_in))),
                 ],
             ),
             Chain(
@@ -186,7 +191,7 @@ def effector_chains(layout: FaceLayout, vertices: np.ndarray, robot: RobotConfig
                 centroid(f"brow_out_{s}"),
                 [
                     Stage(f"brow_outer_up_{s}", "slide", _unit((0, 1, 0.1)), 0.016),
-                    Stage(f"brow_down_{s}", "slide", _unit(tuple(down_out)), 0.010),
+                    Stage(f"brow_down_{s}", "slide", _unit(tuple(down_out)), float(np.linalg.norm(down_out))),
                 ],
             ),
             Chain(
@@ -546,7 +551,8 @@ def build_mjcf(parts: ModelParts) -> str:
             free_lines += [
                 f'    <body name="{name}" pos="{_v(v[i])}" gravcomp="1">',
                 '      <inertial pos="0 0 0" mass="0.0003" diaginertia="1e-9 1e-9 1e-9"/>',
-                '      <joint type="slide" axis="1 0 0"/><joint type="slide" axis="0 1 0"/><joint type="slide" axis="0 0 1"/>',
+                '      <joint class="skin_vertex" axis="1 0 0"/><joint class="skin_vertex" axis="0 1 0"/>'
+                '<joint class="skin_vertex" axis="0 0 1"/>',
                 "    </body>",
             ]
             bodies.append(name)
@@ -586,6 +592,9 @@ def build_mjcf(parts: ModelParts) -> str:
   </visual>
   <default>
     <geom contype="0" conaffinity="0" group="1"/>
+    <default class="skin_vertex">
+      <joint type="slide" stiffness="{TISSUE_STIFFNESS:g}"/>
+    </default>
   </default>
   <asset>
     <texture name="backdrop" type="skybox" builtin="flat" rgb1="0.36 0.42 0.50" rgb2="0.36 0.42 0.50" width="16" height="16"/>
