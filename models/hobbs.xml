@@ -13,7 +13,7 @@
   <default>
     <geom contype="0" conaffinity="0" group="1"/>
     <default class="skin_vertex">
-      <joint type="slide" stiffness="3"/>
+      <joint type="slide" stiffness="1"/>
     </default>
   </default>
   <asset>
@@ -191,7 +191,7 @@
           <joint name="brow_mid_l__brow_outer_up_l" type="slide" axis="0 0.99504 0.0995"/>
           <body name="brow_mid_l" pos="0 0 0" gravcomp="1">
             <inertial pos="0 0 0" mass="0.5" diaginertia="0.001 0.001 0.001"/>
-            <joint name="brow_mid_l__brow_down_l" type="slide" axis="-0.60605 -0.79504 0.02476"/>
+            <joint name="brow_mid_l__brow_down_l" type="slide" axis="-0.53455 -0.84467 0.02805"/>
           </body>
         </body>
       </body>
@@ -208,7 +208,7 @@
         <joint name="brow_out_l__brow_outer_up_l" type="slide" axis="0 0.99504 0.0995"/>
         <body name="brow_out_l" pos="0 0 0" gravcomp="1">
           <inertial pos="0 0 0" mass="0.5" diaginertia="0.001 0.001 0.001"/>
-          <joint name="brow_out_l__brow_down_l" type="slide" axis="-0.57346 -0.81923 0"/>
+          <joint name="brow_out_l__brow_down_l" type="slide" axis="-0.44721 -0.89443 0"/>
         </body>
       </body>
       <body name="eye_l__0" pos="0.0316 0.02643 0.02406" gravcomp="1">
@@ -299,7 +299,7 @@
           <joint name="brow_mid_r__brow_outer_up_r" type="slide" axis="0 0.99504 0.0995"/>
           <body name="brow_mid_r" pos="0 0 0" gravcomp="1">
             <inertial pos="0 0 0" mass="0.5" diaginertia="0.001 0.001 0.001"/>
-            <joint name="brow_mid_r__brow_down_r" type="slide" axis="0.60605 -0.79504 0.02476"/>
+            <joint name="brow_mid_r__brow_down_r" type="slide" axis="0.53455 -0.84467 0.02805"/>
           </body>
         </body>
       </body>
@@ -316,7 +316,7 @@
         <joint name="brow_out_r__brow_outer_up_r" type="slide" axis="0 0.99504 0.0995"/>
         <body name="brow_out_r" pos="0 0 0" gravcomp="1">
           <inertial pos="0 0 0" mass="0.5" diaginertia="0.001 0.001 0.001"/>
-          <joint name="brow_out_r__brow_down_r" type="slide" axis="0.57346 -0.81923 0"/>
+          <joint name="brow_out_r__brow_down_r" type="slide" axis="0.44721 -0.89443 0"/>
         </body>
       </body>
       <body name="eye_r__0" pos="-0.0316 0.02643 0.02406" gravcomp="1">
@@ -1333,9 +1333,9 @@
   <equality>
     <joint name="link_brow_mid_l__brow_inner_up_l" joint1="brow_mid_l__brow_inner_up_l" joint2="brow_inner_up_l_horn" polycoef="0 0.00572958 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_brow_mid_l__brow_outer_up_l" joint1="brow_mid_l__brow_outer_up_l" joint2="brow_outer_up_l_horn" polycoef="0 0.00763944 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
-    <joint name="link_brow_mid_l__brow_down_l" joint1="brow_mid_l__brow_down_l" joint2="brow_down_l_horn" polycoef="0 0.0142915 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
+    <joint name="link_brow_mid_l__brow_down_l" joint1="brow_mid_l__brow_down_l" joint2="brow_down_l_horn" polycoef="0 0.0151398 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_brow_in_l__brow_inner_up_l" joint1="brow_in_l__brow_inner_up_l" joint2="brow_inner_up_l_horn" polycoef="0 0.0114592 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
-    <joint name="link_brow_in_l__brow_down_l" joint1="brow_in_l__brow_down_l" joint2="brow_down_l_horn" polycoef="0 0.0095493 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
+    <joint name="link_brow_in_l__brow_down_l" joint1="brow_in_l__brow_down_l" joint2="brow_down_l_horn" polycoef="0 0.0114592 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_brow_out_l__brow_outer_up_l" joint1="brow_out_l__brow_outer_up_l" joint2="brow_outer_up_l_horn" polycoef="0 0.0152789 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_brow_out_l__brow_down_l" joint1="brow_out_l__brow_down_l" joint2="brow_down_l_horn" polycoef="0 0.0190986 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_eye_l__eye_yaw" joint1="eye_l__eye_yaw" joint2="eye_yaw_horn" polycoef="0 1 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
@@ -1359,9 +1359,9 @@
     <joint name="link_corner_l__jaw_open" joint1="corner_l__jaw_open" joint2="jaw_open_horn" polycoef="0 0.00891268 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_brow_mid_r__brow_inner_up_r" joint1="brow_mid_r__brow_inner_up_r" joint2="brow_inner_up_r_horn" polycoef="0 0.00572958 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_brow_mid_r__brow_outer_up_r" joint1="brow_mid_r__brow_outer_up_r" joint2="brow_outer_up_r_horn" polycoef="0 0.00763944 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
-    <joint name="link_brow_mid_r__brow_down_r" joint1="brow_mid_r__brow_down_r" joint2="brow_down_r_horn" polycoef="0 0.0142915 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
+    <joint name="link_brow_mid_r__brow_down_r" joint1="brow_mid_r__brow_down_r" joint2="brow_down_r_horn" polycoef="0 0.0151398 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_brow_in_r__brow_inner_up_r" joint1="brow_in_r__brow_inner_up_r" joint2="brow_inner_up_r_horn" polycoef="0 0.0114592 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
-    <joint name="link_brow_in_r__brow_down_r" joint1="brow_in_r__brow_down_r" joint2="brow_down_r_horn" polycoef="0 0.0095493 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
+    <joint name="link_brow_in_r__brow_down_r" joint1="brow_in_r__brow_down_r" joint2="brow_down_r_horn" polycoef="0 0.0114592 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_brow_out_r__brow_outer_up_r" joint1="brow_out_r__brow_outer_up_r" joint2="brow_outer_up_r_horn" polycoef="0 0.0152789 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_brow_out_r__brow_down_r" joint1="brow_out_r__brow_down_r" joint2="brow_down_r_horn" polycoef="0 0.0190986 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <joint name="link_eye_r__eye_yaw" joint1="eye_r__eye_yaw" joint2="eye_yaw_horn" polycoef="0 1 0 0 0" solref="0.004 1" solimp="0.999 0.9999 0.001 0.5 2"/>

@@ -44,11 +44,12 @@ EFFECTOR_MASS = 0.5
 EFFECTOR_INERTIA = 1e-3
 GEAR_DAMPING = 0.02
 """N m s/rad of viscous friction in each servo gearbox (the servo's own damping is the actuator's kv)."""
-TISSUE_STIFFNESS = 3.0
+TISSUE_STIFFNESS = 1.0
 """N/m per axis tethering each free skin vertex to its rest position (the subcutaneous tissue over the skull).
 Without it a stretch-only membrane has zero-energy slack modes: the face came back to rest 0.06-0.12 grey
-levels (mean) off after a pose, a different way after each. 3 N/m (~3 % of the membrane's E x t = 90 N/m)
-makes rest exact; it is also far below the stability limit of an explicit spring on a 0.3 g vertex at 1/120 s."""
+levels (mean) off after a pose, a different way after each; with 1 N/m (~1 % of the membrane's E x t =
+90 N/m) at most 0.02 off (3 N/m: exact, but the tether held the lowered brows back: browDown 0.70 -> 0.53).
+Far below the stability limit of an explicit spring on a 0.3 g vertex at 1/120 s."""
 STAGE_MASS = 0.02
 """kg of the intermediate stages of a serial linkage (they carry no skin)."""
 STAGE_INERTIA = 1e-5
@@ -161,7 +162,7 @@ def effector_chains(layout: FaceLayout, vertices: np.ndarray, robot: RobotConfig
     for s, sx in (("l", 1.0), ("r", -1.0)):
         c = layout.eye_center[s]
         # brow_mid follows the mean of the inner and outer carriers (a whiffletree between them)
-        down_in, down_out = np.array(_unit((-sx * 0.9, -1, 0.1))) * 0.010, np.array(_unit((-sx * 0.7, -1, 0))) * 0.020
+        down_in, down_out = np.array(_unit((-sx * 0.9, -1, 0.1))) * 0.012, np.array(_unit((-sx * 0.5, -1, 0))) * 0.020
         down_mid = (down_in + down_out) / 2
         chains += [
             Chain(
