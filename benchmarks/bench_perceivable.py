@@ -21,24 +21,17 @@ import numpy as np
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
+from singingbot.calibration.targets import KEY_CHANNELS  # noqa: E402
 from singingbot.mapping import load_mapping_config  # noqa: E402
 from singingbot.sim import SimHobbs  # noqa: E402
 from singingbot.sources.blendshape_head import LANDMARK_SUBSET, BlendshapeHead, subset_pixels  # noqa: E402
 from singingbot.sources.face_extractor import FaceExtractor  # noqa: E402
 from singingbot.vocabulary import ARKIT_INDEX  # noqa: E402
 
-CHANNELS: dict[str, tuple[str, ...]] = {
-    "jawOpen": ("jawOpen",),
-    "mouthFunnel": ("mouthFunnel",),
-    "mouthPucker": ("mouthPucker",),
-    "mouthSmile": ("mouthSmileLeft", "mouthSmileRight"),
-    "mouthStretch": ("mouthStretchLeft", "mouthStretchRight"),
-    "eyeBlink": ("eyeBlinkLeft", "eyeBlinkRight"),
-    "browInnerUp": ("browInnerUp",),
-    "browOuterUp": ("browOuterUpLeft", "browOuterUpRight"),
-    "browDown": ("browDownLeft", "browDownRight"),
-    "noseSneer": ("noseSneerLeft", "noseSneerRight"),
-}
+CHANNELS: dict[str, tuple[str, ...]] = {}
+for _name in KEY_CHANNELS:  # L/R pairs under their stem
+    _stem = _name.removesuffix("Left").removesuffix("Right")
+    CHANNELS[_stem] = (*CHANNELS.get(_stem, ()), _name)
 SIZE = 256
 IRISES = [LANDMARK_SUBSET.index(i) for i in range(468, 478)]
 

@@ -5,7 +5,7 @@
 # times slew_safety (< 1 keeps commands inside what the servo can really follow).
 name: hobbs
 slew_safety: 0.9
-latency_s: {jaw: 0.0127, lips: 0.0368, lids: 0.0338, brows: 0.0334}  # measured by `singingbot latency` (command -> perceived face, seconds)
+latency_s: {jaw: 0.0142, lips: 0.0377, lids: 0.0349, brows: 0.0327}  # measured by `singingbot latency` (command -> perceived face, seconds)
 motors:
   - {name: brow_inner_up_l, group: face, side: left, rest: 0.0, range_deg: [0, 60], max_speed_deg_s: 600}  # raises the inner end of the left brow
   - {name: brow_inner_up_r, group: face, side: right, rest: 0.0, range_deg: [0, 60], max_speed_deg_s: 600}  # raises the inner end of the right brow
