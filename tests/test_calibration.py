@@ -291,3 +291,23 @@ def test_a_flat_start_is_replaced_by_the_strongest_pose_scaled_down():
     before, after = search_anchor(DeadZoneFace(), replace(jaw_only, alternatives=(scaled,)), np.zeros(52), budget=30)
     assert before.achieved == 0.0
     assert after.command[J] == pytest.approx(0.8, abs=0.01) and after.achieved == pytest.approx(0.5, abs=0.03)
+
+
+def test_the_motor_an_anchor_moves_most_is_searched_first():
+    from singingbot.calibration.search import search_anchor
+
+    cfg = load_mapping_config()
+    (top,) = [t for t in anchor_targets(cfg, ["jawOpen"]) if t.anchor == 2]
+    seen = []
+
+    class Recorder(LinearFace):
+        def observe(self, command):
+            seen.append(command.copy())
+            return super().observe(command)
+
+    search_anchor(Recorder(), top, np.zeros(52), budget=4)
+    # seen[0] and seen[1]: the start pose (read as "before", then as the search's origin; the top anchor has
+    # no scaled alternative); seen[2]: the first step
+    np.testing.assert_array_equal(seen[0], seen[1])
+    first_step = seen[2] - seen[0]
+    assert np.flatnonzero(np.abs(first_step) > 1e-9).tolist() == [J]
