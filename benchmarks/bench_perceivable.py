@@ -48,8 +48,8 @@ def rest_landmarks() -> np.ndarray:
     return subset_pixels(obs.landmarks, SIZE, SIZE)
 
 
-def ascend(head: BlendshapeHead, p0: np.ndarray, columns: list[int], radius: float, steps: int) -> tuple[float, float]:
-    """Maximize the mean of ``columns``; returns (best reading, largest landmark move in px)."""
+def ascend(head: BlendshapeHead, p0: np.ndarray, columns: list[int], radius: float, steps: int) -> float:
+    """Maximize the mean of ``columns`` with every landmark within ``radius`` px of ``p0``; the best reading."""
 
     def score(p: np.ndarray) -> float:
         return float(head(p)[columns].mean())
@@ -73,7 +73,7 @@ def ascend(head: BlendshapeHead, p0: np.ndarray, columns: list[int], radius: flo
         best = max(best, score(p))
         if best > 0.99:
             break
-    return best, float(np.linalg.norm(p - p0, axis=1).max())
+    return best
 
 
 def main() -> None:
@@ -91,7 +91,7 @@ def main() -> None:
     t0 = time.perf_counter()
     for name, inputs in CHANNELS.items():
         columns = [ARKIT_INDEX[i] for i in inputs]
-        cells = [f"{ascend(head, p0, columns, m * width, args.steps)[0]:.2f}" for m in args.max_move]
+        cells = [f"{ascend(head, p0, columns, m * width, args.steps):.2f}" for m in args.max_move]
         print(f"| {name} | {float(rest[columns].mean()):.2f} | " + " | ".join(cells) + " |")
     print(f"({time.perf_counter() - t0:.1f} s)")
 

@@ -82,6 +82,10 @@ SERVOS = {
 }
 
 
+LIP_MOTOR_PREFIXES = ("mouth_", "lip_", "upper_lip_", "lower_lip_")
+"""Motors on the lips and mouth corners: the "lips" servo class."""
+
+
 def servo_class(motor: str) -> ServoClass:
     if motor in NECK_MOTORS:
         return SERVOS["neck"]
@@ -89,9 +93,6 @@ def servo_class(motor: str) -> ServoClass:
         return SERVOS["jaw"]
     # the lip and corner linkages stretch the most skin: 10 kg cm servos stalled at full stretch
     return SERVOS["lips"] if motor.startswith(LIP_MOTOR_PREFIXES) else SERVOS["face"]
-
-
-LIP_MOTOR_PREFIXES = ("mouth_", "lip_", "upper_lip_", "lower_lip_")
 
 
 @dataclass(frozen=True)
@@ -123,6 +124,11 @@ def _unit(v: tuple[float, float, float]) -> tuple[float, float, float]:
     a = np.asarray(v, dtype=float)
     a = a / np.linalg.norm(a)
     return (float(a[0]), float(a[1]), float(a[2]))
+
+
+def _slide_along(motor: str, displacement: np.ndarray) -> Stage:
+    """A slide stage that moves its carrier by ``displacement`` (metres, (3,)) over the motor's range."""
+    return Stage(motor, "slide", _unit(tuple(displacement)), float(np.linalg.norm(displacement)))
 
 
 def _deg(x: float) -> float:
@@ -172,7 +178,7 @@ def effector_chains(layout: FaceLayout, vertices: np.ndarray, robot: RobotConfig
                 [
                     Stage(f"brow_inner_up_{s}", "slide", _unit((0, 1, 0.15)), 0.006),
                     Stage(f"brow_outer_up_{s}", "slide", _unit((0, 1, 0.1)), 0.008),
-                    Stage(f"brow_down_{s}", "slide", _unit(tuple(down_mid)), float(np.linalg.norm(down_mid))),
+                    _slide_along(f"brow_down_{s}", down_mid),
                 ],
             ),
         ]
@@ -183,7 +189,7 @@ def effector_chains(layout: FaceLayout, vertices: np.ndarray, robot: RobotConfig
                 centroid(f"brow_in_{s}"),
                 [
                     Stage(f"brow_inner_up_{s}", "slide", _unit((0, 1, 0.15)), 0.012),
-                    Stage(f"brow_down_{s}", "slide", _unit(tuple(down_in)), float(np.linalg.norm(down_in))),
+                    _slide_along(f"brow_down_{s}", down_in),
                 ],
             ),
             Chain(
@@ -192,7 +198,7 @@ def effector_chains(layout: FaceLayout, vertices: np.ndarray, robot: RobotConfig
                 centroid(f"brow_out_{s}"),
                 [
                     Stage(f"brow_outer_up_{s}", "slide", _unit((0, 1, 0.1)), 0.016),
-                    Stage(f"brow_down_{s}", "slide", _unit(tuple(down_out)), float(np.linalg.norm(down_out))),
+                    _slide_along(f"brow_down_{s}", down_out),
                 ],
             ),
             Chain(
