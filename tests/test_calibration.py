@@ -311,3 +311,14 @@ def test_the_motor_an_anchor_moves_most_is_searched_first():
     np.testing.assert_array_equal(seen[0], seen[1])
     first_step = seen[2] - seen[0]
     assert np.flatnonzero(np.abs(first_step) > 1e-9).tolist() == [J]
+
+
+def test_an_unknown_function_name_is_a_clear_error():
+    from singingbot.errors import ConfigError
+
+    cfg = load_mapping_config()
+    with pytest.raises(
+        ConfigError, match=r"bs2action\.yaml: no mapping function 'mouthSmil' \(did you mean 'mouthSmile'\?\)$"
+    ):
+        anchor_targets(cfg, ["mouthSmil"])
+    assert {t.functions for t in anchor_targets(cfg, ["mouthSmile"])} == {("mouthSmileLeft", "mouthSmileRight")}

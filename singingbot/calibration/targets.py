@@ -10,7 +10,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from singingbot.mapping.config import MappingConfig, MappingFunction
+from singingbot.errors import ConfigError
+from singingbot.mapping.config import MappingConfig, MappingFunction, did_you_mean
 from singingbot.vocabulary import ARKIT_INDEX
 
 KEY_CHANNELS: tuple[str, ...] = (
@@ -101,8 +102,14 @@ def anchor_targets(
     """Every anchor of every mapping function (or of the named ones, by function name or pair stem).
 
     With ``pair_sides`` (default), Left/Right functions become one symmetric target per anchor.
+    Raises ConfigError for a name that is neither a function of ``config`` nor a Left/Right stem.
     """
     wanted = set(functions) if functions else None
+    known = [f.name for f in config.functions]
+    known += sorted({n.removesuffix("Left") for n in known if n.endswith("Left")})
+    for name in functions or []:
+        if name not in known:
+            raise ConfigError(f"{config.path}: no mapping function '{name}'{did_you_mean(name, known)}")
     targets = []
     for group in _groups(config, pair_sides):
         names = tuple(f.name for f in group)

@@ -74,7 +74,8 @@ class MappingConfig:
     path: Path
 
 
-def _suggest(name: str, choices: tuple[str, ...] | list[str]) -> str:
+def did_you_mean(name: str, choices: tuple[str, ...] | list[str]) -> str:
+    """`` (did you mean 'x'?)`` for the closest of ``choices``, or an empty string."""
     close = difflib.get_close_matches(name, choices, n=1)
     return f" (did you mean '{close[0]}'?)" if close else ""
 
@@ -98,7 +99,7 @@ def _read_pose(value: Any, base: Path, units: str, robot: RobotConfig, path: Pat
     pose = {}
     for motor, raw in value.items():
         if motor not in MOTOR_INDEX:
-            raise ConfigError(f"{where}: key '{key}.{motor}': unknown motor{_suggest(str(motor), MOTOR_NAMES)}")
+            raise ConfigError(f"{where}: key '{key}.{motor}': unknown motor{did_you_mean(str(motor), MOTOR_NAMES)}")
         number = require_number(raw, where, f"{key}.{motor}")
         spec = robot.motor(motor)
         if units == "degrees":
@@ -144,7 +145,7 @@ def _read_anchors(
 
 def _check_blendshape(name: Any, path: Path, key: str) -> str:
     if name not in ARKIT_INDEX:
-        raise ConfigError(f"{path}: key '{key}': unknown blendshape {name!r}{_suggest(str(name), ARKIT_NAMES)}")
+        raise ConfigError(f"{path}: key '{key}': unknown blendshape {name!r}{did_you_mean(str(name), ARKIT_NAMES)}")
     return name
 
 
