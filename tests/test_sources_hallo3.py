@@ -7,6 +7,7 @@ as real Hallo3 would. Real Hallo3 was never run here (no GPU, no weights).
 
 import os
 import stat
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -24,7 +25,7 @@ printf '%s\\n' "$@" > "$FAKE_LOG/argv.txt"
 pwd > "$FAKE_LOG/cwd.txt"
 cp "$1" "$FAKE_LOG/manifest.txt"
 audio=$(head -n1 "$1" | awk -F'@@' '{print $3}')
-python -c "import soundfile as sf, sys; i = sf.info(sys.argv[1]); print(i.samplerate, i.channels)" "$audio" \
+"$FAKE_PYTHON" -c "import soundfile as sf, sys; i = sf.info(sys.argv[1]); print(i.samplerate, i.channels)" "$audio" \
     > "$FAKE_LOG/audio.txt"
 if [ -n "$FAKE_FAIL" ]; then echo "CUDA out of memory" >&2; exit 3; fi
 mkdir -p "$2/0001"
@@ -53,6 +54,9 @@ def fake_env(tmp_path, monkeypatch):
     log = tmp_path / "log"
     log.mkdir()
     monkeypatch.setenv("FAKE_LOG", str(log))
+    # The fake stands in for Hallo3's own environment: give it this interpreter explicitly, never
+    # whatever `python` is on PATH (a fresh machine's system Python has no soundfile).
+    monkeypatch.setenv("FAKE_PYTHON", sys.executable)
     mp4 = tmp_path / "fake.mp4"
     with Mp4Writer(mp4, 25, 64, 64) as w:
         for i in range(10):
