@@ -82,7 +82,7 @@ def main() -> None:
             wall = time.perf_counter() - t0
             tm = res.timings_s
             shared = tm.get("face_extraction", 0.0) + tm.get("audio", 0.0)
-            label = metric if metric != "edr" else f"edr [{res.edr_backend}]"
+            label = metric if metric != "edr" else f"edr [{getattr(res.value('edr'), 'backend', res.reason('edr'))}]"
             own = tm.get(metric, 0.0)
             print(f"{label:<50} {own / duration:>10.3f} {shared / duration:>10.3f} {wall / duration:>9.3f}")
         print("metric s/s: the metric's own work; shared s/s: MediaPipe extraction + audio load; wall: whole run")

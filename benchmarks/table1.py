@@ -59,7 +59,7 @@ from singingbot.benchmarking import (  # noqa: E402
 )
 from singingbot.benchmarking.aggregate import extract, stat  # noqa: E402
 from singingbot.benchmarking.paper import PAPER_AUDIO_DRIVEN, PAPER_TABLE3  # noqa: E402
-from singingbot.benchmarking.report import fmt_mean_std, markdown_grid, short_reason  # noqa: E402
+from singingbot.benchmarking.tables import fmt_mean_std, markdown_grid, short_reason  # noqa: E402
 from singingbot.benchmarking.selection import spread_indices  # noqa: E402
 from singingbot.errors import ConfigError, SingingBotError  # noqa: E402
 from singingbot.paths import configs_dir, models_dir, project_root  # noqa: E402
@@ -68,7 +68,6 @@ from singingbot.tracks import BlendshapeTrack, MotorTrack  # noqa: E402
 
 N_CORPUS = 40
 STYLES = ("neutral", "happy", "sad", "tender", "powerful")
-TABLE1_COLUMNS = ("lse_d", "lse_c", "sync_r0", "sync_best", "sync_offset", "edr", "fidelity")
 FPS = 30.0
 SIM_MODEL = models_dir() / "hobbs.xml"
 
@@ -514,10 +513,10 @@ def main(argv: list[str] | None = None) -> int:
     lines, info = header_lines(args, corpus_dir, clips, reports, all_results, sim_hash, wall, counts)
 
     md = ["# Table I analogue: the paper's methods in the MuJoCo sim", "", *lines, ""]
-    md += [markdown_table(list(table1.values()), TABLE1_COLUMNS), ""]
+    md += [markdown_table(list(table1.values())), ""]
     md += ["Ordering check (means; the paper: Ours best on sync and EDR, RT worst on sync):", ""]
     md += [*format_ordering(checks), ""]
-    md += ["## Table III analogue: ablations", "", markdown_table(ablation, TABLE1_COLUMNS), ""]
+    md += ["## Table III analogue: ablations", "", markdown_table(ablation), ""]
     md += ["## Style study: the same clips under each --emotion style (Ours, audio-driven)", ""]
     md += [style_markdown(styles), ""]
     md += ["## Plots", "", *[f"- {p}" for p in plots], ""]

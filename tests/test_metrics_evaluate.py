@@ -8,6 +8,7 @@ import pytest
 from singingbot.cli import common_options, run_guarded
 from singingbot.io.audio import write_wav
 from singingbot.io.video import Mp4Writer
+from singingbot.metrics import Unavailable
 from singingbot.tracks import BlendshapeTrack, write_blendshape_csv
 
 pytestmark = pytest.mark.slow
@@ -86,11 +87,12 @@ def test_evaluate_with_test_weights_gives_finite_lse(clip, tmp_path):
     weights = tmp_path / "syncnet_test.model"
     torch.save(SyncNet().state_dict(), weights)
     res = evaluate(clip / "robot.mp4", clip / "song.wav", syncnet_weights=weights, metrics=("lse",))
-    assert res.lse_reason == ""
-    assert np.isfinite(res.lse_d) and res.lse_d > 0
-    assert res.lse_c >= 0 and -15 <= res.av_offset <= 15
-    assert res.lse_windows == 30 - 5  # 30 frames at 25 fps, 1.2 s of audio
-    assert res.edr is None and res.edr_reason == "not requested"
+    lse = res.value("lse")
+    assert res.reason("lse") == ""
+    assert np.isfinite(lse.lse_d) and lse.lse_d > 0
+    assert lse.lse_c >= 0 and -15 <= lse.av_offset <= 15
+    assert lse.windows == 30 - 5  # 30 frames at 25 fps, 1.2 s of audio
+    assert res.value("edr") is None and res.results["edr"] == Unavailable("not requested")
 
 
 def test_evaluate_with_an_hsemotion_model_is_labelled_paper_comparable(clip, tmp_path):
@@ -104,10 +106,11 @@ def test_evaluate_with_an_hsemotion_model_is_labelled_paper_comparable(clip, tmp
     weight[2, 9] = -0.5
     model = write_linear_va_model(tmp_path / "enet_b0_8_va_mtl.onnx", weight, np.zeros(10))
     res = evaluate(clip / "robot.mp4", clip / "song.wav", emotion_model=model, metrics=("edr",))
-    assert res.edr_backend == "hsemotion:enet_b0_8_va_mtl" and res.edr_paper_comparable
-    assert res.edr_va.shape == (36, 2)
-    assert np.all(np.isfinite(res.edr_va)) and res.edr >= 0.0
-    assert res.to_dict()["edr_va_points"][0] == pytest.approx(res.edr_va[0].round(4).tolist())
+    edr = res.value("edr")
+    assert edr.backend == "hsemotion:enet_b0_8_va_mtl" and edr.paper_comparable
+    assert edr.va.shape == (36, 2)
+    assert np.all(np.isfinite(edr.va)) and edr.area >= 0.0
+    assert res.to_dict()["edr_va_points"][0] == edr.va[0].tolist()  # full precision: eval-plot recomputes it
 
 
 def test_eval_cli_errors_are_one_line(clip, capsys, tmp_path):
@@ -131,7 +134,7 @@ def test_video_without_a_face_reports_reasons_not_numbers(clip, tmp_path):
             w.write(np.full((64, 64, 3), 90, np.uint8))
     res = evaluate(blank, clip / "song.wav", track=clip / "drive.csv", metrics=("sync", "edr", "fidelity"))
     assert res.n_frames == 12 and res.n_frames_with_face == 0
-    assert res.sync.correlation is None and res.sync.reason == "a face was found in only 0 frames"
-    assert res.edr is None and res.edr_reason == "no face found in the video"
-    assert res.fidelity.mean_r is None
-    assert res.fidelity.channels["jawOpen"].reason == "fewer than 3 frames with a face"
+    assert res.results["sync"] == Unavailable("a face was found in only 0 frames")
+    assert res.results["edr"] == Unavailable("no face found in the video")
+    assert res.value("fidelity").mean_r is None
+    assert res.value("fidelity").channels["jawOpen"].reason == "fewer than 3 frames with a face"

@@ -93,7 +93,7 @@ def test_envelope_sync_separates_driven_shifted_and_rest(tmp_path):
     shifted = tmp_path / "shifted.wav"
     write_wav(shifted, np.concatenate([np.zeros(8000, np.float32), x])[: len(x)], 16000)  # audio 0.5 s late
     res = {
-        name: evaluate(v, a, metrics=("sync",)).sync
+        name: evaluate(v, a, metrics=("sync",)).value("sync")
         for name, v, a in (("driven", driven, SONG), ("shifted", driven, shifted), ("rest", rest, SONG))
     }
     for name, s in res.items():
@@ -128,7 +128,7 @@ def test_fidelity_on_a_jaw_smile_blink_brow_track(tmp_path):
     track = BlendshapeTrack(w, np.zeros((n, 3)), fps)
     write_blendshape_csv(track, tmp_path / "test_track.csv")
     video = _render(retarget(track), tmp_path / "test_track.mp4")
-    fid = evaluate(video, SONG, track=tmp_path / "test_track.csv", metrics=("fidelity",)).fidelity
+    fid = evaluate(video, SONG, track=tmp_path / "test_track.csv", metrics=("fidelity",)).value("fidelity")
     for name, c in fid.channels.items():
         print(name, "undefined" if c.r is None else f"r={c.r:.3f} lag={c.lag:+d}")
     print("mean", fid.mean_r)

@@ -13,7 +13,7 @@ from singingbot.io.audio import write_wav  # noqa: E402
 from singingbot.io.video import iter_frames, video_info  # noqa: E402
 from singingbot.robot import MOTOR_INDEX, load_robot_config  # noqa: E402
 from singingbot.sim.__main__ import main  # noqa: E402
-from singingbot.sim.report import best_lag, tracking_report  # noqa: E402
+from singingbot.sim.tracking import best_lag, tracking_report  # noqa: E402
 from singingbot.tracks import BlendshapeTrack, MotorTrack, read_motor_csv, write_blendshape_csv, write_motor_csv  # noqa: E402
 from singingbot.vocabulary import ARKIT_INDEX  # noqa: E402
 

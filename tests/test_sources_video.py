@@ -365,7 +365,7 @@ def test_frames_are_streamed_not_kept(tmp_path):
 
 
 def test_prefetch_keeps_order_and_reraises():
-    from singingbot.sources.video_source import prefetch
+    from singingbot.io.frames import prefetch
 
     def items():
         yield from range(10)

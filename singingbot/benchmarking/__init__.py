@@ -5,17 +5,15 @@ writers, the per-(method, clip) run cache and the motor-trace plot.
 Everything here works on plain ``EvalResult.to_dict()`` dictionaries, so it is tested without the sim.
 """
 
-from singingbot.benchmarking.aggregate import METRICS, Metric, extract, summarize_row, va_centroid
+from singingbot.benchmarking.aggregate import extract, summarize_row, va_centroid
 from singingbot.benchmarking.cache import file_sha256, load_cached, run_key, save_result
 from singingbot.benchmarking.ordering import check_ordering, format_ordering
 from singingbot.benchmarking.paper import PAPER_TABLE1, PAPER_TABLE3
-from singingbot.benchmarking.report import markdown_table, write_json
+from singingbot.benchmarking.tables import markdown_table, write_json
 
 __all__ = [
-    "METRICS",
     "PAPER_TABLE1",
     "PAPER_TABLE3",
-    "Metric",
     "check_ordering",
     "extract",
     "file_sha256",

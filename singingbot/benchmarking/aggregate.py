@@ -1,86 +1,24 @@
 """Per-clip metric values out of ``EvalResult.to_dict()`` results, and their mean +- std per method.
 
+The columns are the registered metrics' (:func:`singingbot.metrics.registry.table_columns`).
+
 Statistics: mean and *sample* standard deviation (``ddof=1``) over the clips where the metric is defined;
 with one defined clip the std is ``None``; with none the metric is unavailable and carries the eval's reason.
 """
 
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass
-from typing import Any
+from collections.abc import Sequence
 
 import numpy as np
 
-
-def _get(*keys: str) -> Callable[[dict], Any]:
-    def read(d: dict) -> Any:
-        for k in keys:
-            if not isinstance(d, dict):
-                return None
-            d = d.get(k)
-        return d
-
-    return read
+from singingbot.metrics.metric import Column
+from singingbot.metrics.registry import table_columns
 
 
-def _sync_reason(d: dict) -> str:
-    sync = d.get("envelope_sync") or {}
-    return str(sync.get("reason") or d.get("envelope_sync_reason") or "")
-
-
-@dataclass(frozen=True)
-class Metric:
-    """One column of the tables.
-
-    Attributes
-    ----------
-    key : str
-        Name in the JSON output.
-    label : str
-        Column header.
-    value : callable
-        eval dict -> float or None.
-    reason : callable
-        eval dict -> why the value is None ("" when unknown).
-    higher_is_better : bool or None
-        Direction for the ordering check; None: not ranked (e.g. an offset).
-    decimals : int
-        Digits printed.
-    sync : bool
-        A lip-sync metric (the paper's claim "RT worst on sync" is checked on these).
-    """
-
-    key: str
-    label: str
-    value: Callable[[dict], Any]
-    reason: Callable[[dict], str]
-    higher_is_better: bool | None
-    decimals: int
-    sync: bool = False
-
-
-METRICS: tuple[Metric, ...] = (
-    Metric("lse_d", "LSE-D", _get("lse_d"), lambda d: str(d.get("lse_reason") or ""), False, 3, True),
-    Metric("lse_c", "LSE-C", _get("lse_c"), lambda d: str(d.get("lse_reason") or ""), True, 3, True),
-    Metric("sync_r0", "env-sync r@0", _get("envelope_sync", "correlation_at_zero"), _sync_reason, True, 3, True),
-    Metric("sync_best", "env-sync best r", _get("envelope_sync", "correlation"), _sync_reason, True, 3, True),
-    Metric("sync_offset", "best offset (frames)", _get("envelope_sync", "offset_frames"), _sync_reason, None, 1),
-    Metric("edr", "EDR", _get("edr"), lambda d: str(d.get("edr_reason") or ""), True, 4),
-    Metric(
-        "fidelity",
-        "fidelity mean r",
-        _get("fidelity", "mean_r"),
-        lambda d: str(d.get("fidelity_reason") or ""),
-        True,
-        3,
-    ),
-)
-METRIC_INDEX: dict[str, Metric] = {m.key: m for m in METRICS}
-
-
-def extract(result: dict, metrics: Sequence[Metric] = METRICS) -> dict[str, float | None]:
-    """``{metric key: value}`` of one eval dict; non-finite or missing values are None."""
+def extract(result: dict, metrics: Sequence[Column] | None = None) -> dict[str, float | None]:
+    """``{column key: value}`` of one eval dict (default: every registered metric's columns); non-finite or
+    missing values are None."""
     out: dict[str, float | None] = {}
-    for m in metrics:
+    for m in table_columns() if metrics is None else metrics:
         v = m.value(result)
         out[m.key] = float(v) if v is not None and np.isfinite(float(v)) else None
     return out
@@ -102,7 +40,7 @@ def summarize_row(
     results: Sequence[dict],
     status: str = "",
     paper: dict[str, float] | None = None,
-    metrics: Sequence[Metric] = METRICS,
+    metrics: Sequence[Column] | None = None,
 ) -> dict:
     """Aggregate one method's per-clip eval dicts.
 
@@ -116,6 +54,8 @@ def summarize_row(
         Non-empty when the whole row could not run (e.g. ``"needs avatar videos"``).
     paper : dict, optional
         The paper's figures for this row, ``{metric key: value}``.
+    metrics : sequence of Column, optional
+        Columns (default: every registered metric's, :func:`singingbot.metrics.registry.table_columns`).
 
     Returns
     -------
@@ -124,7 +64,7 @@ def summarize_row(
         ``reason`` is the first non-empty reason among clips where the value is missing ("" if none).
     """
     cells: dict[str, dict] = {}
-    for m in metrics:
+    for m in table_columns() if metrics is None else metrics:
         values = [extract(r, (m,))[m.key] for r in results]
         cell = stat(values)
         reasons = [m.reason(r) for r, v in zip(results, values, strict=True) if v is None]

@@ -10,7 +10,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from singingbot.benchmarking.report import write_json
+from singingbot.benchmarking.tables import write_json
 
 
 def file_sha256(path: str | Path | None) -> str | None:

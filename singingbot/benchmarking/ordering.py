@@ -8,8 +8,9 @@ written by a person from the traces.
 
 from collections.abc import Mapping, Sequence
 
-from singingbot.benchmarking.aggregate import METRICS, Metric
-from singingbot.benchmarking.report import short_reason
+from singingbot.benchmarking.tables import short_reason
+from singingbot.metrics.metric import Column
+from singingbot.metrics.registry import table_columns
 
 
 def _mean(row: Mapping, key: str) -> float | None:
@@ -25,7 +26,7 @@ def check_ordering(
     ours: str,
     baselines: Sequence[str],
     worst: str = "rt",
-    metrics: Sequence[Metric] = METRICS,
+    metrics: Sequence[Column] | None = None,
 ) -> list[dict]:
     """Check both claims per ranked metric.
 
@@ -38,6 +39,8 @@ def check_ordering(
         Keys of the baseline rows (``worst`` among them).
     worst : str
         Key of the row that should be worst on sync.
+    metrics : sequence of Column, optional
+        Default: every registered metric's columns.
 
     Returns
     -------
@@ -45,14 +48,14 @@ def check_ordering(
         One entry per (metric, claim): ``{"metric", "label", "claim", "holds" (bool or None), "detail"}``.
     """
     out: list[dict] = []
-    for m in metrics:
+    for m in table_columns() if metrics is None else metrics:
         if m.higher_is_better is None:
             continue
         hib = m.higher_is_better
         claims = [("best", ours)] + ([("worst", worst)] if m.sync else [])
         for claim, subject in claims:
             others = list(baselines) if claim == "best" else [k for k in (ours, *baselines) if k != worst]
-            if claim == "best" and not m.sync and m.key != "edr":
+            if claim == "best" and not m.claim_best:
                 continue  # the paper claims nothing about other metrics
             name = rows[subject]["label"] if subject in rows else subject
             entry = {"metric": m.key, "label": m.label, "claim": claim, "subject": subject, "subject_label": name}

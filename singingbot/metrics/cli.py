@@ -40,7 +40,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
 def run(args: argparse.Namespace) -> int:
     """Evaluate, print the table, write JSON/PNG if asked."""
     from singingbot.metrics.evaluator import evaluate
-    from singingbot.metrics.report import format_report
+    from singingbot.metrics.eval_report import format_report
 
     res = evaluate(
         args.video,

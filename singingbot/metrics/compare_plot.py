@@ -1,6 +1,7 @@
 """Fig. 3-style comparison: several ``singingbot eval --json`` results in one valence-arousal plot."""
 
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -12,6 +13,9 @@ from singingbot.metrics.edr_plot import plot_edr
 
 def load_edr_json(path: str | Path) -> tuple[EdrResult, str]:
     """``(EdrResult, backend)`` recomputed from the ``edr_va_points`` of an eval JSON file.
+
+    The area is the file's own ``edr`` when it has one (what ``eval`` printed; files written before the
+    points were stored at full precision recompute a slightly different area from their rounded points).
 
     Raises
     ------
@@ -28,7 +32,11 @@ def load_edr_json(path: str | Path) -> tuple[EdrResult, str]:
     points = data.get("edr_va_points") if isinstance(data, dict) else None
     if not points:
         raise ConfigError(f"{path}: key 'edr_va_points' is missing or empty (was EDR available for this video?)")
-    return emotion_dynamic_range(np.asarray(points, dtype=np.float64)), str(data.get("edr_backend") or "unknown")
+    res = emotion_dynamic_range(np.asarray(points, dtype=np.float64))
+    stored = data.get("edr")
+    if isinstance(stored, (int, float)) and not isinstance(stored, bool) and np.isfinite(stored):
+        res = replace(res, area=float(stored))
+    return res, str(data.get("edr_backend") or "unknown")
 
 
 def compare_plot(json_paths: list[Path], out: Path, labels: list[str] | None = None) -> dict[str, float]:

@@ -12,7 +12,7 @@ from singingbot.io.audio import audio_info
 from singingbot.io.video import Mp4Writer
 from singingbot.progress import progress
 from singingbot.sim.hobbs import SimHobbs
-from singingbot.sim.report import TrackingReport, tracking_report
+from singingbot.sim.tracking import TrackingReport, tracking_report
 from singingbot.tracks import BlendshapeTrack, MotorTrack, write_motor_csv
 
 

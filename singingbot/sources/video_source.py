@@ -2,9 +2,10 @@
 
 Steps:
 
-1. Frames are decoded one at a time (:func:`singingbot.io.video.iter_frames`) in a background thread
-   at most 4 frames ahead of the detector; a display-rotation (portrait phone video) is undone so faces
-   are upright. Memory stays bounded: only a few floats per frame are kept, never the frames.
+1. Frames come from :func:`singingbot.io.frames.read_frames` (the reader ``eval`` uses too): decoded
+   ahead in a background thread, a display rotation (portrait phone video) undone so faces are upright,
+   times strictly increasing from the first frame. Memory stays bounded: only a few floats per frame are
+   kept, never the frames.
 2. Only source frames nearest to an output frame time go through the detector (a 60 fps video at
    30 fps output runs MediaPipe on every other frame); slower sources are linearly interpolated up.
 3. Head pose is made relative to the clip's median pose (see :mod:`singingbot.sources.head_pose`).
@@ -17,17 +18,14 @@ detector's (0 for filled frames). A video's own audio track is ignored here.
 
 from __future__ import annotations
 
-import queue
 import sys
-import threading
-from collections.abc import Iterator
 from pathlib import Path
-from typing import TypeVar
 
 import numpy as np
 
 from singingbot.errors import NoFaceError
-from singingbot.io.video import iter_frames, video_info
+from singingbot.io.frames import display_rotation, read_frames
+from singingbot.io.video import video_info
 from singingbot.progress import progress
 from singingbot.sources.gaps import MAX_INTERPOLATED_GAP_S, fill_gaps
 from singingbot.sources.head_pose import relative_to_median
@@ -35,72 +33,7 @@ from singingbot.tracks import BlendshapeTrack
 from singingbot.vocabulary import ARKIT_NAMES
 
 DEFAULT_FPS = 30.0
-T = TypeVar("T")
 _N = len(ARKIT_NAMES)
-
-
-def display_rotation(path: str | Path) -> int:
-    """Counter-clockwise rotation in degrees (0, 90, 180 or 270) a player applies to show the video upright.
-
-    Read from the first decoded frame's display matrix (phones record portrait video as landscape
-    frames plus this matrix). Returns 0 when there is none or the file cannot be read here (reading
-    errors are reported by :func:`singingbot.io.video.iter_frames`).
-    """
-    import av
-
-    try:
-        with av.open(str(path)) as container:
-            for frame in container.decode(video=0):
-                return int(round((frame.rotation or 0) / 90.0)) * 90 % 360
-    except Exception:  # noqa: BLE001 - any failure here is reported by iter_frames
-        return 0
-    return 0
-
-
-def upright(rgb: np.ndarray, rotation_deg: int) -> np.ndarray:
-    """Rotate a frame counter-clockwise by ``rotation_deg`` (a multiple of 90)."""
-    k = (rotation_deg // 90) % 4
-    return np.ascontiguousarray(np.rot90(rgb, k=k)) if k else rgb
-
-
-def prefetch(items: Iterator[T], depth: int = 4) -> Iterator[T]:
-    """Iterate ``items`` in a background thread, at most ``depth`` items ahead (decoding overlaps detection).
-
-    Exceptions raised by ``items`` are re-raised here, in the consumer.
-    """
-    q: queue.Queue = queue.Queue(maxsize=depth)
-    done = object()
-    stop = threading.Event()
-
-    def work() -> None:
-        try:
-            for item in items:
-                while not stop.is_set():
-                    try:
-                        q.put((None, item), timeout=0.1)
-                        break
-                    except queue.Full:
-                        continue
-                if stop.is_set():
-                    return
-        except BaseException as exc:  # noqa: BLE001 - handed to the consumer
-            q.put((exc, None))
-            return
-        q.put((None, done))
-
-    thread = threading.Thread(target=work, name="singingbot-decode", daemon=True)
-    thread.start()
-    try:
-        while True:
-            exc, item = q.get()
-            if exc is not None:
-                raise exc
-            if item is done:
-                return
-            yield item
-    finally:
-        stop.set()
-        thread.join(timeout=5)
 
 
 def _needed(t: float, half: float, fps: float) -> bool:
@@ -172,23 +105,16 @@ def extract_video(
     times: list[float] = []
     rows: list[np.ndarray] = []
     valid: list[bool] = []
-    t0: float | None = None
     t_last = 0.0
-    last_ms = -1
-    frames = progress(prefetch(iter_frames(path)), total=info.n_frames or None, desc="extract", quiet=quiet)
+    frames = progress(
+        read_frames(path, rotation_deg=rotation), total=info.n_frames or None, desc="extract", quiet=quiet
+    )
     with extractor_factory() as extractor:  # type: ignore[operator]
-        for t_abs, rgb in frames:
-            if t0 is None:
-                t0 = t_abs
-            t = t_abs - t0
-            if t <= t_last and times:
-                t = t_last + 1e-6  # repeated or backwards timestamps in a broken file
-            t_last = t
+        for frame in frames:
+            t = t_last = frame.t
             if not _needed(t, half, fps):
                 continue
-            ms = max(int(round(t * 1000)), last_ms + 1)
-            last_ms = ms
-            obs = extractor.detect(upright(rgb, rotation), ms)
+            obs = extractor.detect(frame.rgb, frame.timestamp_ms)
             times.append(t)
             if obs is None:
                 rows.append(np.full(_N + 4, np.nan, dtype=np.float32))

@@ -7,9 +7,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from singingbot.benchmarking.aggregate import METRIC_INDEX
-
-PAPER_METRICS = ("lse_d", "lse_c", "edr")
+from singingbot.metrics.registry import column_index
 
 
 def short_reason(reason: str) -> str:
@@ -43,33 +41,35 @@ def markdown_grid(header: Sequence[str], body: Sequence[Sequence[str]]) -> str:
     return "\n".join([line(header), "|" + "---|" * len(header), *(line(r) for r in body)])
 
 
-def markdown_table(rows: Sequence[Mapping], columns: Sequence[str], paper: bool = True) -> str:
+def markdown_table(rows: Sequence[Mapping], columns: Sequence[str] | None = None, *, paper: bool = True) -> str:
     """Rows from :func:`~singingbot.benchmarking.aggregate.summarize_row` as a Markdown table.
 
     Parameters
     ----------
     rows : sequence of summarized rows
-    columns : metric keys, in order
+    columns : column keys, in order (default: every registered metric's columns)
     paper : bool
-        Put a "(paper)" column after each metric the paper reports (LSE-D, LSE-C, EDR).
+        Put a "(paper)" column after each metric the paper reports (``Column.in_paper``: LSE-D, LSE-C, EDR).
     """
+    index = column_index()
+    columns = list(index) if columns is None else columns
     header = ["Method"]
     for key in columns:
-        m = METRIC_INDEX[key]
-        header.append(f"{m.label} (sim)" if paper and key in PAPER_METRICS else m.label)
-        if paper and key in PAPER_METRICS:
+        m = index[key]
+        header.append(f"{m.label} (sim)" if paper and m.in_paper else m.label)
+        if paper and m.in_paper:
             header.append(f"{m.label} (paper)")
     header.append("clips")
     body = []
     for row in rows:
         cells = [row["label"]]
         for i, key in enumerate(columns):
-            m = METRIC_INDEX[key]
+            m = index[key]
             if row.get("status"):
                 cells.append(row["status"] if i == 0 else "-")
             else:
                 cells.append(fmt_cell(row["metrics"][key], m.decimals, row["n_clips"]))
-            if paper and key in PAPER_METRICS:
+            if paper and m.in_paper:
                 value = row.get("paper", {}).get(key)
                 cells.append("-" if value is None else f"{value:.{m.decimals}f}")
         cells.append(str(row["n_clips"]))

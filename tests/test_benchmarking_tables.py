@@ -16,7 +16,7 @@ from singingbot.benchmarking import (
     write_json,
 )
 from singingbot.benchmarking.plots import plot_motor_traces
-from singingbot.benchmarking.report import fmt_cell, fmt_mean_std, markdown_grid, short_reason
+from singingbot.benchmarking.tables import fmt_cell, fmt_mean_std, markdown_grid, short_reason
 from singingbot.errors import ConfigError
 from singingbot.tracks import MotorTrack
 

@@ -1,0 +1,81 @@
+"""The weight-free lip-sync score as an eval metric: mouth opening at 25 fps against the vocal's envelope."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from singingbot.metrics.metric import Column, EvalInputs, Metric, Unavailable, json_path
+from singingbot.metrics.sync_envelope import FPS, EnvelopeSync, audio_envelope, envelope_sync, mouth_opening
+
+AUDIO_RATE = 16000
+NAME = "weight-free mouth-opening vs vocal envelope correlation (not LSE)"
+
+
+def _reason(d: dict) -> str:
+    sync = d.get("envelope_sync") or {}
+    return str(sync.get("reason") or d.get("envelope_sync_reason") or "")
+
+
+class EnvelopeSyncScore(Metric):
+    """Correlation of mouth opening with loudness x voicing, best offset -15..+15 frames (never called LSE)."""
+
+    name = "sync"
+    label = "envelope sync r (not LSE)"
+    frame_rate = FPS
+
+    def __init__(self, inputs: EvalInputs) -> None:
+        super().__init__(inputs)
+        self.mouth: list[float] = []
+
+    def on_frame(self, t: float, rgb: np.ndarray, observation: Any) -> None:
+        h, w = rgb.shape[:2]
+        self.mouth.append(np.nan if observation is None else mouth_opening(observation.landmarks, w, h))
+
+    def finish(self, audio: np.ndarray) -> EnvelopeSync | Unavailable:
+        env = audio_envelope(audio, AUDIO_RATE, len(self.mouth), FPS)
+        sync = envelope_sync(np.array(self.mouth), env)
+        return Unavailable(sync.reason) if sync.correlation is None else sync
+
+    @classmethod
+    def to_json(cls, outcome: EnvelopeSync | Unavailable) -> dict[str, Any]:
+        if isinstance(outcome, Unavailable):
+            return {"envelope_sync": None, "envelope_sync_reason": outcome.reason}
+        return {
+            "envelope_sync": {
+                "name": NAME,
+                "correlation": outcome.correlation,
+                "offset_frames": outcome.offset,
+                "confidence": outcome.confidence,
+                "correlation_at_zero": outcome.correlation_at_zero,
+                "fps": FPS,
+                "n_frames": outcome.n_frames,
+                "reason": None,
+            },
+            "envelope_sync_reason": None,
+        }
+
+    @classmethod
+    def report_rows(cls, outcome: EnvelopeSync | Unavailable) -> list[tuple[str, str]]:
+        if isinstance(outcome, Unavailable):
+            return [(cls.label, f"unavailable: {outcome.reason}")]
+        at_zero = "n/a" if outcome.correlation_at_zero is None else f"{outcome.correlation_at_zero:.3f}"
+        return [
+            (
+                cls.label,
+                f"{at_zero} in sync (offset 0); best {outcome.correlation:.3f} at offset {outcome.offset:+d} "
+                f"frames (peak - median {outcome.confidence:.3f})",
+            )
+        ]
+
+    @classmethod
+    def columns(cls) -> tuple[Column, ...]:
+        r0, best = json_path("envelope_sync", "correlation_at_zero"), json_path("envelope_sync", "correlation")
+        return (
+            Column("sync_r0", "env-sync r@0", r0, _reason, True, 3, sync=True, claim_best=True),
+            Column("sync_best", "env-sync best r", best, _reason, True, 3, sync=True, claim_best=True),
+            Column(
+                "sync_offset", "best offset (frames)", json_path("envelope_sync", "offset_frames"), _reason, None, 1
+            ),
+        )
