@@ -59,8 +59,8 @@ from singingbot.benchmarking import (  # noqa: E402
 )
 from singingbot.benchmarking.aggregate import extract, stat  # noqa: E402
 from singingbot.benchmarking.paper import PAPER_AUDIO_DRIVEN, PAPER_TABLE3  # noqa: E402
-from singingbot.benchmarking.tables import fmt_mean_std, markdown_grid, short_reason  # noqa: E402
 from singingbot.benchmarking.selection import spread_indices  # noqa: E402
+from singingbot.benchmarking.tables import fmt_mean_std, markdown_grid, short_reason  # noqa: E402
 from singingbot.errors import ConfigError, SingingBotError  # noqa: E402
 from singingbot.paths import configs_dir, models_dir, project_root  # noqa: E402
 from singingbot.progress import progress  # noqa: E402

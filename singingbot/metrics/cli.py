@@ -39,8 +39,8 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
 
 def run(args: argparse.Namespace) -> int:
     """Evaluate, print the table, write JSON/PNG if asked."""
-    from singingbot.metrics.evaluator import evaluate
     from singingbot.metrics.eval_report import format_report
+    from singingbot.metrics.evaluator import evaluate
 
     res = evaluate(
         args.video,
