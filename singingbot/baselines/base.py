@@ -15,7 +15,7 @@ from typing import ClassVar
 import numpy as np
 
 from singingbot.dataset.pairs import PairedData, features_of
-from singingbot.errors import ConfigError, MissingResourceError
+from singingbot.errors import ConfigError
 from singingbot.mapping import limit_slew
 from singingbot.robot import N_MOTORS, load_robot_config
 from singingbot.smoothing import smooth_track
@@ -74,7 +74,10 @@ class Baseline(ABC):
         feats = features_of(src.weights, src.head_pose, self.include_head_pose)
         raw = np.asarray(self.predict_values(feats, src.fps), dtype=np.float64)
         if raw.shape != (src.n_frames, N_MOTORS):
-            raise AssertionError(f"{self.kind}: predicted shape {raw.shape}, expected {(src.n_frames, N_MOTORS)}")
+            raise ConfigError(
+                f"{self.kind}: the model predicts motor arrays of shape {raw.shape[1:]}, expected ({N_MOTORS},) "
+                "(a model file for another robot?)"
+            )
         robot = load_robot_config()
         values = limit_slew(np.clip(raw, 0.0, 1.0), src.fps, robot.max_slew_per_s, robot.rest)
         values = np.clip(values, 0.0, 1.0)
@@ -93,28 +96,3 @@ class Baseline(ABC):
         np.savez(tmp, meta=np.array(json.dumps(meta)), **self._arrays())
         tmp.replace(path)
         return path
-
-
-def load_baseline(path: str | Path) -> Baseline:
-    """Load any saved baseline (the class is chosen by the file's ``kind``); no retraining."""
-    from singingbot.baselines.registry import BASELINES
-
-    path = Path(path)
-    if not path.is_file():
-        raise MissingResourceError(f"{path}: baseline model not found (train one with `singingbot baselines train`)")
-    try:
-        with np.load(path, allow_pickle=False) as z:
-            arrays = {k: z[k] for k in z.files}
-    except (OSError, ValueError) as exc:
-        raise ConfigError(f"{path}: not a readable baseline npz ({exc})") from None
-    if "meta" not in arrays:
-        raise ConfigError(f"{path}: key 'meta' missing; expected a file written by Baseline.save")
-    meta = json.loads(str(arrays.pop("meta")))
-    kind = meta.get("kind")
-    if kind not in BASELINES:
-        raise ConfigError(f"{path}: key 'kind' is {kind!r}; expected one of {', '.join(BASELINES)}")
-    if meta.get("format") != FORMAT_VERSION:
-        raise ConfigError(f"{path}: key 'format' is {meta.get('format')!r}; expected {FORMAT_VERSION}")
-    model = BASELINES[kind]._restore(meta.get("params", {}), arrays)
-    model.report = meta.get("report", {})
-    return model

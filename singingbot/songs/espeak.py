@@ -8,8 +8,8 @@ from pathlib import Path
 import numpy as np
 import soundfile as sf
 
+import singingbot.songs.vocoder as vocoder
 from singingbot.errors import MissingResourceError, SongInputError
-from singingbot.songs import vocoder
 from singingbot.songs.audio_ops import resample, trim_silence
 
 ESPEAK_VOICES: dict[str, str] = {
