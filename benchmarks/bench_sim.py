@@ -20,7 +20,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 
 from singingbot.io.audio import write_wav  # noqa: E402
 from singingbot.robot import load_robot_config  # noqa: E402
-from singingbot.sim.play import play  # noqa: E402
+from singingbot.sim.playback import play  # noqa: E402
 from singingbot.tracks import MotorTrack  # noqa: E402
 
 

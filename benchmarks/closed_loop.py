@@ -38,7 +38,7 @@ def amplitude_error(driving, perceived, channel: str, max_lag: int = 3) -> float
 
 def fidelity(track, config, compensate: bool, song: Path, work: Path, name: str) -> dict:
     """Pearson fidelity from ``singingbot eval`` plus the amplitude error of each channel."""
-    motors = retarget(track, load_mapping(config), compensate_latency=compensate)
+    motors = retarget(track, config=load_mapping(config), compensate_latency=compensate)
     video = work / f"{name}.mp4"
     play(song, motors, video, size=256, quiet=True)
     result = evaluate(video, song, track=track, metrics=("fidelity",)).to_dict()["fidelity"]

@@ -5,7 +5,7 @@ in-process by ``singingbot.metrics.evaluate`` (what ``singingbot eval`` runs). R
 Zhu et al. (``singingbot.baselines``, trained on sim pairs from ``singingbot.dataset``), Ours audio-driven
 (``drive_audio`` -> ``retarget``), Ours avatar-driven (``extract_video`` of ``--avatars DIR/<clip>.mp4``;
 "needs avatar videos" without them) and one row per ``--mapping NAME=PATH``. All audio-driven rows share
-the same ``drive_audio(clip, fps=30, seed, emotion="neutral")`` track, so they differ only in the
+the same ``drive_audio(clip, fps=30, seed, style="neutral")`` track, so they differ only in the
 blendshape -> motor step; that track is also the reference for closed-loop fidelity. Ours goes through
 ``retarget`` (smoothing, mapping, slew limit, the robot's measured latency compensation); the baselines
 through ``Baseline.map`` (same smoothing, clip and slew limit, no latency compensation).
@@ -80,7 +80,7 @@ class Method:
     label: str
     make: Callable[[BlendshapeTrack], MotorTrack]
     spec: dict[str, Any]
-    emotion: str = "neutral"
+    style: str = "neutral"
     avatar: bool = False
     results: dict[str, dict] = field(default_factory=dict)
 
@@ -103,7 +103,7 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
         metavar="NAME=PATH",
         help="extra mapping config as its own row (repeatable)",
     )
-    p.add_argument("--styles", default=",".join(STYLES), help=f"drive_audio emotions (default {','.join(STYLES)})")
+    p.add_argument("--styles", default=",".join(STYLES), help=f"drive_audio styles (default {','.join(STYLES)})")
     p.add_argument("--syncnet-weights", type=Path, default=None, help="syncnet_v2.model for LSE-D/LSE-C")
     p.add_argument("--emotion-model", type=Path, default=None, help="HSEmotion VA ONNX (else the fer backend)")
     p.add_argument("--seed", type=int, default=0)
@@ -237,11 +237,11 @@ def build_methods(args: argparse.Namespace, baseline_paths: dict[str, Path]) -> 
         spec = {"kind": key, "model": file_sha256(baseline_paths[key])}
         methods[key] = Method(key, LABELS[key], model.map, spec)
     mapper = load_mapping(default_map)
-    methods["ours"] = Method("ours", "Ours (audio-driven BS2Action)", lambda t: retarget(t, mapper), ours_spec)
+    methods["ours"] = Method("ours", "Ours (audio-driven BS2Action)", lambda t: retarget(t, config=mapper), ours_spec)
     methods["ours_avatar"] = Method(
         "ours_avatar",
         "Ours (avatar-driven)",
-        lambda t: retarget(t, mapper),
+        lambda t: retarget(t, config=mapper),
         {**ours_spec, "source": "avatar"},
         avatar=True,
     )
@@ -254,13 +254,13 @@ def build_methods(args: argparse.Namespace, baseline_paths: dict[str, Path]) -> 
     methods["ours_nosmooth"] = Method(
         "ours_nosmooth",
         "Ours (audio-driven) w/o smoothing",
-        lambda t: retarget(t, mapper, smooth=False),
+        lambda t: retarget(t, config=mapper, smooth=False),
         {**ours_spec, "smooth": False},
     )
-    for emo in args.styles:
-        if emo != "neutral":
-            methods[f"style_{emo}"] = Method(
-                f"style_{emo}", f"Ours, --emotion {emo}", lambda t: retarget(t, mapper), ours_spec, emotion=emo
+    for style in args.styles:
+        if style != "neutral":
+            methods[f"style_{style}"] = Method(
+                f"style_{style}", f"Ours, --style {style}", lambda t: retarget(t, config=mapper), ours_spec, style=style
             )
     return methods
 
@@ -280,9 +280,9 @@ def driving_track(args: argparse.Namespace, wav: Path, stem: str, method: Method
             path.parent.mkdir(parents=True, exist_ok=True)
             write_blendshape_csv(extract_video(video, quiet=True), path)
         return path
-    path = args.out / "runs" / "_drivers" / method.emotion / f"{stem}.csv"
+    path = args.out / "runs" / "_drivers" / method.style / f"{stem}.csv"
     path.parent.mkdir(parents=True, exist_ok=True)
-    write_blendshape_csv(drive_audio(wav, fps=FPS, seed=args.seed, emotion=method.emotion, quiet=True), path)
+    write_blendshape_csv(drive_audio(wav, fps=FPS, seed=args.seed, style=method.style, quiet=True), path)
     return path
 
 
@@ -294,7 +294,8 @@ def run_one(args: argparse.Namespace, method: Method, wav: Path, track_csv: Path
 
     stem = wav.stem
     folder = args.out / "runs" / method.key
-    parts = {"method": method.spec, "emotion": method.emotion, "track": file_sha256(track_csv), **common}
+    # the key "emotion" (the style's old name) is kept so runs cached before the rename stay valid
+    parts = {"method": method.spec, "emotion": method.style, "track": file_sha256(track_csv), **common}
     sim_hash = file_sha256(SIM_MODEL)
     cached = load_cached(folder / f"{stem}.json", run_key({**parts, "sim_model": sim_hash}))
     if cached is not None:
@@ -332,13 +333,13 @@ def summarize(methods: dict[str, Method], key: str, label: str | None = None, pa
 
 def style_rows(methods: dict[str, Method], styles: tuple[str, ...]) -> list[dict]:
     rows = []
-    for emo in styles:
-        m = methods["ours" if emo == "neutral" else f"style_{emo}"]
+    for style in styles:
+        m = methods["ours" if style == "neutral" else f"style_{style}"]
         results = list(m.results.values())
         edr = stat([extract(r)["edr"] for r in results])
         sync = stat([extract(r)["sync_r0"] for r in results])
         rows.append(
-            {"style": emo, "edr": edr, "sync_r0": sync, "va_centroid": va_centroid(results), "n_clips": len(results)}
+            {"style": style, "edr": edr, "sync_r0": sync, "va_centroid": va_centroid(results), "n_clips": len(results)}
         )
     return rows
 
@@ -357,7 +358,7 @@ def style_markdown(rows: list[dict]) -> str:
                 str(r["n_clips"]),
             ]
         )
-    return markdown_grid(["--emotion", "EDR", "valence centroid", "arousal centroid", "env-sync r@0", "clips"], body)
+    return markdown_grid(["--style", "EDR", "valence centroid", "arousal centroid", "env-sync r@0", "clips"], body)
 
 
 def make_plots(
@@ -385,7 +386,7 @@ def make_plots(
     for stem in stems[:2]:
         hulls(table_keys, stem, plots / f"va_hulls_{stem}.png")
     style_keys = ["ours" if e == "neutral" else f"style_{e}" for e in args.styles]
-    style_labels = {k: f"--emotion {e}" for k, e in zip(style_keys, args.styles, strict=True)}
+    style_labels = {k: f"--style {e}" for k, e in zip(style_keys, args.styles, strict=True)}
     hulls(style_keys, stems[0], plots / f"va_hulls_styles_{stems[0]}.png", style_labels)
     tracks = {
         methods[k].label: read_motor_csv(args.out / "runs" / k / f"{stems[0]}.csv")
@@ -442,7 +443,7 @@ def header_lines(args, corpus_dir, clips, reports, all_results, sim_hash, wall, 
         f"- run {info['date_utc']}, mode {info['mode']}, wall time {info['wall_seconds']:.1f} s measured for this "
         f"invocation ({counts['computed']} runs computed, {counts['cached']} reused from cache)",
         f"- clips: {len(clips)} from {corpus_dir} (languages {','.join(info['languages'])}; styles "
-        f"{','.join(info['corpus_styles'])}); driver drive_audio(fps={FPS:g}, seed={args.seed}, emotion=neutral)",
+        f"{','.join(info['corpus_styles'])}); driver drive_audio(fps={FPS:g}, seed={args.seed}, style=neutral)",
         f"- paired data: {info['pairs_n']} pairs, {info['pairs_with_face']} with a face ({info['pairs']}); "
         f"Zhu et al. validation RMSE {zrmse} (max {args.zhu_epochs} epochs, ran {info['zhu_epochs_run']})",
         f"- sim: models/hobbs.xml sha256 {sim_hash[:12]} at start (paired data + baselines), {args.size} px; "
@@ -517,7 +518,7 @@ def main(argv: list[str] | None = None) -> int:
     md += ["Ordering check (means; the paper: Ours best on sync and EDR, RT worst on sync):", ""]
     md += [*format_ordering(checks), ""]
     md += ["## Table III analogue: ablations", "", markdown_table(ablation), ""]
-    md += ["## Style study: the same clips under each --emotion style (Ours, audio-driven)", ""]
+    md += ["## Style study: the same clips under each --style (Ours, audio-driven)", ""]
     md += [style_markdown(styles), ""]
     md += ["## Plots", "", *[f"- {p}" for p in plots], ""]
     notes = sorted({short_reason(r) for r in (c["metrics"]["lse_d"]["reason"] for c in table1.values()) if r})

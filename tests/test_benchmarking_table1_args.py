@@ -89,5 +89,5 @@ def test_run_one_caches_and_rerenders_on_sim_change(table1, tmp_path, monkeypatc
 
 
 def _key(table1, method, track_csv, wav_hash):
-    parts = {"method": method.spec, "emotion": method.emotion, "track": table1.file_sha256(track_csv), "wav": wav_hash}
+    parts = {"method": method.spec, "emotion": method.style, "track": table1.file_sha256(track_csv), "wav": wav_hash}
     return table1.run_key({**parts, "sim_model": table1.file_sha256(table1.SIM_MODEL)})

@@ -46,7 +46,7 @@ def test_targets_cover_every_anchor_and_move_only_semantic_motors():
 
 
 def test_left_right_pairs_are_calibrated_together_and_split_back():
-    from singingbot.calibration.calibrate import AnchorResult, apply_results
+    from singingbot.calibration.anchor_calibration import AnchorResult, apply_results
 
     cfg = load_mapping_config()
     (smile,) = [t for t in anchor_targets(cfg, ["mouthSmile"]) if t.anchor == 1]
@@ -210,7 +210,7 @@ def test_compensation_advances_commands_and_keeps_them_safe():
 
 
 def test_reanchor_moves_only_partly_reachable_anchors():
-    from singingbot.calibration.calibrate import AnchorResult, reanchor
+    from singingbot.calibration.anchor_calibration import AnchorResult, reanchor
 
     cfg = load_mapping_config()
     targets = [t for t in anchor_targets(cfg, ["jawOpen", "mouthPucker"])]

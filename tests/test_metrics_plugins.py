@@ -13,7 +13,7 @@ from singingbot.benchmarking.tables import markdown_table
 from singingbot.io.video import Mp4Writer
 from singingbot.metrics import Metric, Unavailable, evaluate
 from singingbot.metrics.edr import emotion_dynamic_range
-from singingbot.metrics.emotion_types import EmotionFrame
+from singingbot.metrics.emotion_recognition.recognizer import EmotionFrame
 from singingbot.metrics.eval_report import format_report
 from singingbot.metrics.metric import EvalInputs, forget_metric
 from singingbot.metrics.plugins.edr import Edr, EdrScore

@@ -167,17 +167,17 @@ def test_deterministic_with_seed(vowel_song):
     assert a.metadata["seed"] == 7 and a.metadata["source_kind"] == "audio"
 
 
-def test_emotion_biases_expression(vowel_song):
+def test_style_biases_expression(vowel_song):
     path, _ = vowel_song
-    t = {e: drive_audio(path, emotion=e, quiet=True) for e in ("neutral", "happy", "sad", "powerful")}
+    t = {e: drive_audio(path, style=e, quiet=True) for e in ("neutral", "happy", "sad", "powerful")}
     smile = {e: tr.channel("mouthSmileLeft").mean() for e, tr in t.items()}
     inner = {e: tr.channel("browInnerUp").mean() for e, tr in t.items()}
     assert smile["happy"] > smile["neutral"] + 0.15
     assert inner["sad"] > inner["neutral"] + 0.15
     assert t["powerful"].channel("jawOpen").max() > t["neutral"].channel("jawOpen").max()
     assert t["powerful"].channel("browDownLeft").mean() > 0.1
-    with pytest.raises(ConfigError, match="emotion 'angry' is not known; choose one of neutral, happy"):
-        drive_audio(path, emotion="angry")
+    with pytest.raises(ConfigError, match="style 'angry' is not known; choose one of neutral, happy"):
+        drive_audio(path, style="angry")
 
 
 def test_cli_drive_writes_a_track(vowel_song, tmp_path):
@@ -189,6 +189,21 @@ def test_cli_drive_writes_a_track(vowel_song, tmp_path):
     assert track.n_frames == round(sf.info(str(path)).duration * 25)
     direct = drive_audio(path, fps=25, seed=1, quiet=True)
     np.testing.assert_allclose(track.weights, direct.weights, atol=1e-6)
+
+
+def test_cli_drive_style_and_its_deprecated_emotion_alias(vowel_song, tmp_path, capsys):
+    path, _ = vowel_song
+    happy = drive_audio(path, style="happy", quiet=True)
+    assert cli_main(["drive", str(path), "-o", str(tmp_path / "s.csv"), "--style", "happy", "-q"]) == 0
+    assert capsys.readouterr().err == ""
+    assert cli_main(["drive", str(path), "-o", str(tmp_path / "e.csv"), "--emotion", "happy", "-q"]) == 0
+    assert capsys.readouterr().err.strip() == "singingbot drive: note: --emotion is deprecated; use --style"
+    for name in ("s.csv", "e.csv"):
+        np.testing.assert_allclose(read_blendshape_csv(tmp_path / name).weights, happy.weights, atol=1e-6)
+    assert cli_main(["drive", str(path), "-o", str(tmp_path / "x.csv"), "--style", "angry", "-q"]) == 2
+    assert capsys.readouterr().err.strip() == (
+        "singingbot drive: error: style 'angry' is not known; choose one of neutral, happy, sad, tender, powerful"
+    )
 
 
 # --- input handling -----------------------------------------------------------------------------------------
@@ -384,26 +399,26 @@ def test_blinks_prefer_pauses():
 
 
 def test_head_motion_follows_phrasing():
-    from singingbot.sources.audio_driver.head_motion import head_motion
+    from singingbot.sources.audio_driver.head_motion import sway_head
 
     fps = 30.0
     t = np.arange(int(60 * fps)) / fps
     act = np.where((t % 6.0) < 3.0, 0.9, 0.0)  # 3 s phrases, 3 s rests
-    pose = head_motion(act, np.zeros_like(act), fps, np.random.default_rng(0))
+    pose = sway_head(act, np.zeros_like(act), fps, np.random.default_rng(0))
     assert np.abs(pose).max() <= 0.15
     assert np.corrcoef(pose[:, 0], act)[0, 1] > 0.8  # nods down while singing
     singing, resting = (t % 6.0) < 3.0, (t % 6.0) >= 3.0
     assert pose[singing, 0].mean() > pose[resting, 0].mean() + 0.03
-    still = head_motion(np.zeros_like(act), np.zeros_like(act), fps, np.random.default_rng(0))
+    still = sway_head(np.zeros_like(act), np.zeros_like(act), fps, np.random.default_rng(0))
     assert np.std(still[:, 1]) < 0.5 * np.std(pose[:, 1])  # a silent singer sways less
 
 
-@pytest.mark.parametrize("emotion", ["neutral", "happy", "sad", "tender", "powerful"])
-def test_every_emotion_gives_a_valid_track(emotion, vowel_song):
+@pytest.mark.parametrize("style", ["neutral", "happy", "sad", "tender", "powerful"])
+def test_every_style_gives_a_valid_track(style, vowel_song):
     path, _ = vowel_song
-    track = drive_audio(path, emotion=emotion, quiet=True)
+    track = drive_audio(path, style=style, quiet=True)
     assert track.weights.min() >= 0.0 and track.weights.max() <= 1.0
-    assert track.metadata["emotion"] == emotion
+    assert track.metadata["style"] == style
 
 
 def test_vibrato_moves_brows_not_jaw(tmp_path):

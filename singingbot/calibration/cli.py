@@ -36,7 +36,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
 
 
 def run_calibrate(args: argparse.Namespace) -> int:
-    from singingbot.calibration.calibrate import calibrate, summarize, write_report
+    from singingbot.calibration.anchor_calibration import calibrate, summarize, write_report
     from singingbot.calibration.perception import SimPerception
     from singingbot.mapping.config import load_mapping_config
     from singingbot.mapping.writer import write_mapping_config
@@ -54,9 +54,9 @@ def run_calibrate(args: argparse.Namespace) -> int:
                 config,
                 SimPerception(sim, extractor, args.settle, rest_command=config.rest),
                 work,
-                args.budget,
-                only,
-                args.quiet,
+                budget=args.budget,
+                functions=only,
+                quiet=args.quiet,
             )
     finally:
         sim.disconnect()

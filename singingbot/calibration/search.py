@@ -32,7 +32,9 @@ def side_channels(target: AnchorTarget) -> np.ndarray:
     return np.array([c for c in _KEY_COLUMNS if c not in set(target.input_columns.tolist())])
 
 
-def evaluate(perception: Perception, target: AnchorTarget, command: np.ndarray, rest_weights: np.ndarray) -> Evaluation:
+def score_pose(
+    perception: Perception, target: AnchorTarget, command: np.ndarray, rest_weights: np.ndarray
+) -> Evaluation:
     """Pose the face, read it, score it.
 
     ``cost = mean((input - intensity)^2) + 0.5 * sum((side - side_at_rest)^2)`` over the target's
@@ -90,7 +92,7 @@ def search_anchor(
     the search's objective: the evaluation cost plus ``0.002 * |pose - search origin|^2``, a
     tie-breaker; the origin is the start pose or the better of ``target.alternatives``).
     """
-    before = evaluate(perception, target, target.start, rest_weights)
+    before = score_pose(perception, target, target.start, rest_weights)
     best = before
     evaluations = 1
     cache: dict[bytes, float] = {}
@@ -101,7 +103,7 @@ def search_anchor(
     for alternative in target.alternatives:
         if evaluations >= budget - 1 or before.cost <= 1e-6:
             break
-        ev = evaluate(perception, target, alternative, rest_weights)
+        ev = score_pose(perception, target, alternative, rest_weights)
         evaluations += 1
         if ev.cost < best.cost:
             best, origin = ev, alternative
@@ -133,7 +135,7 @@ def search_anchor(
         if evaluations >= budget:
             return best_total + 1.0  # out of budget: steer the optimizer nowhere new
         evaluations += 1
-        ev = evaluate(perception, target, command, rest_weights)
+        ev = score_pose(perception, target, command, rest_weights)
         total = ev.cost + STAY_WEIGHT * float(np.sum((x - start) ** 2))
         if total < best_total:
             best, best_total = ev, total

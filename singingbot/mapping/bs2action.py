@@ -84,6 +84,7 @@ def load_mapping(path: str | Path | None = None) -> BS2Action:
 
 def retarget(
     track: BlendshapeTrack,
+    *,
     config: str | Path | BS2Action | None = None,
     smooth: bool = True,
     sigmas: Mapping[str, float] | None = None,

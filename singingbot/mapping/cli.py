@@ -34,7 +34,9 @@ def run(args: argparse.Namespace) -> int:
     track = read_blendshape_csv(args.track)
     if args.fps:
         track = track.resampled(args.fps)
-    motors = retarget(track, mapper, smooth=not args.no_smooth, compensate_latency=not args.no_latency_compensation)
+    motors = retarget(
+        track, config=mapper, smooth=not args.no_smooth, compensate_latency=not args.no_latency_compensation
+    )
     write_motor_csv(motors, args.output)
     if not args.quiet:
         print(

@@ -7,6 +7,6 @@
 """
 
 from singingbot.sim.hobbs import SimHobbs
-from singingbot.sim.play import PlayResult, play
+from singingbot.sim.playback import PlayResult, play
 
 __all__ = ["PlayResult", "SimHobbs", "play"]

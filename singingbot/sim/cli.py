@@ -74,7 +74,7 @@ def source_tracks(args: argparse.Namespace) -> tuple[MotorTrack, BlendshapeTrack
 
 
 def run(args: argparse.Namespace) -> int:
-    from singingbot.sim.play import play
+    from singingbot.sim.playback import play
 
     if args.output.suffix.lower() != ".mp4":
         raise ConfigError(f"{args.output}: -o/--output: expected a .mp4 file name")

@@ -19,7 +19,7 @@ if TYPE_CHECKING:
 __all__ = ["drive_audio", "extract_video"]
 
 
-def extract_video(path: str | Path, fps: float | None = None, quiet: bool = False) -> BlendshapeTrack:
+def extract_video(path: str | Path, *, fps: float | None = None, quiet: bool = False) -> BlendshapeTrack:
     """Face video -> BlendshapeTrack; see :func:`singingbot.sources.video_source.extract_video`."""
     from singingbot.sources.video_source import extract_video as _extract
 
@@ -28,13 +28,14 @@ def extract_video(path: str | Path, fps: float | None = None, quiet: bool = Fals
 
 def drive_audio(
     song: str | Path,
+    *,
     fps: float = 30.0,
     seed: int = 0,
-    emotion: str = "neutral",
+    style: str = "neutral",
     lyrics: str | None = None,
     quiet: bool = False,
 ) -> BlendshapeTrack:
     """Song -> singing BlendshapeTrack; see :func:`singingbot.sources.audio_driver.drive_audio`."""
     from singingbot.sources.audio_driver import drive_audio as _drive
 
-    return _drive(song, fps=fps, seed=seed, emotion=emotion, lyrics=lyrics, quiet=quiet)
+    return _drive(song, fps=fps, seed=seed, style=style, lyrics=lyrics, quiet=quiet)

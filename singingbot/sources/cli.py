@@ -9,7 +9,19 @@ from pathlib import Path
 from singingbot.cli_types import frame_rate
 from singingbot.tracks import write_blendshape_csv
 
-EMOTIONS = ("neutral", "happy", "sad", "tender", "powerful")
+
+class _DeprecatedAlias(argparse.Action):
+    """An old flag that still works, with a one-line note on stderr naming the new one."""
+
+    def __init__(self, option_strings: list[str], dest: str, new: str = "", **kwargs: object) -> None:
+        self.new = new
+        super().__init__(option_strings, dest, **kwargs)  # type: ignore[arg-type]
+
+    def __call__(
+        self, parser: argparse.ArgumentParser, namespace: argparse.Namespace, values: object, option: str | None = None
+    ) -> None:
+        print(f"{parser.prog}: note: {option} is deprecated; use {self.new}", file=sys.stderr)
+        setattr(namespace, self.dest, values)
 
 
 def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
@@ -38,7 +50,12 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     d.add_argument("-o", "--output", type=Path, required=True, help="output track CSV")
     d.add_argument("--fps", type=frame_rate, default=30.0, help="output frame rate (default 30)")
     d.add_argument("--seed", type=int, default=0, help="seed for blinks and head motion (default 0)")
-    d.add_argument("--emotion", choices=EMOTIONS, default="neutral", help="expression style (default neutral)")
+    d.add_argument(
+        "--style",
+        default="neutral",
+        help="expression style: neutral, happy, sad, tender or powerful (default neutral; checked by the driver)",
+    )
+    d.add_argument("--emotion", dest="style", action=_DeprecatedAlias, new="--style", help=argparse.SUPPRESS)
     d.add_argument("--lyrics", default=None, help="lyrics text, or a path to a text file, for forced alignment")
     d.set_defaults(func=_run_drive)
 
@@ -75,9 +92,7 @@ def _run_extract(args: argparse.Namespace) -> int:
 def _run_drive(args: argparse.Namespace) -> int:
     from singingbot.sources.audio_driver import drive_audio
 
-    track = drive_audio(
-        args.song, fps=args.fps, seed=args.seed, emotion=args.emotion, lyrics=args.lyrics, quiet=args.quiet
-    )
+    track = drive_audio(args.song, fps=args.fps, seed=args.seed, style=args.style, lyrics=args.lyrics, quiet=args.quiet)
     write_blendshape_csv(track, args.output)
     if not args.quiet:
         print(f"{args.output}: {track.n_frames} frames at {track.fps:g} fps ({track.duration:.1f} s)", file=sys.stderr)

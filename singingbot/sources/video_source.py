@@ -61,7 +61,7 @@ def _to_grid(
 
 
 def extract_video(
-    path: str | Path, fps: float | None = None, quiet: bool = False, extractor_factory: object = None
+    path: str | Path, *, fps: float | None = None, quiet: bool = False, extractor_factory: object = None
 ) -> BlendshapeTrack:
     """Run the face extractor over a video and return a uniformly sampled BlendshapeTrack.
 

@@ -10,7 +10,7 @@ import numpy as np
 
 from singingbot.errors import MissingResourceError
 from singingbot.metrics.edr import EdrResult, emotion_dynamic_range
-from singingbot.metrics.emotion_types import EmotionBackend
+from singingbot.metrics.emotion_recognition.recognizer import EmotionRecognizer
 from singingbot.metrics.metric import Column, EvalInputs, Metric, Unavailable, json_path, json_reason
 from singingbot.metrics.resources import HSEMOTION_ENV, resolve
 
@@ -45,14 +45,14 @@ class EdrScore:
     labels: dict[str, int] = field(default_factory=dict)
 
 
-def open_recognizer(option: Any) -> EmotionBackend | Unavailable:
+def open_recognizer(option: Any) -> EmotionRecognizer | Unavailable:
     """The HSEmotion VA model named by ``option`` / ``$SINGINGBOT_HSEMOTION_MODEL``, else the offline fer model."""
     path = resolve(option, HSEMOTION_ENV)
     if path is not None:
-        from singingbot.metrics.emotion_hsemotion import HSEmotionVA
+        from singingbot.metrics.emotion_recognition.hsemotion import HSEmotionVA
 
         return HSEmotionVA(path)
-    from singingbot.metrics.emotion_fer import FerEmotion
+    from singingbot.metrics.emotion_recognition.fer import FerEmotion
 
     try:
         return FerEmotion()
@@ -68,7 +68,7 @@ class Edr(Metric):
     higher_is_better = True
     decimals = 4
 
-    def __init__(self, inputs: EvalInputs, recognizer: EmotionBackend) -> None:
+    def __init__(self, inputs: EvalInputs, recognizer: EmotionRecognizer) -> None:
         super().__init__(inputs)
         self.recognizer = recognizer
         self.va: list[tuple[float, float]] = []

@@ -16,7 +16,7 @@ Pipeline (modules of this package):
    tuck the lower lip; acoustic closures are then kept at 30 % strength.
 4. :mod:`.prosody`: pitch height, loudness and vibrato -> brows and eye opening.
 5. :mod:`.blinks`, :mod:`.head_motion`: seeded blinks and small phrase-driven head motion.
-6. :mod:`.emotion`: the ``emotion`` style's expression bias and gains.
+6. :mod:`.style`: the expression style's bias and gains.
 
 Curves are computed at 100 Hz and brought to ``fps`` by averaging over each output frame's interval
 and sampling at the frame time. Output frame k is at ``k / fps`` s; there are ``round(duration * fps)``
@@ -40,10 +40,10 @@ from singingbot.errors import AudioInputError, ConfigError
 from singingbot.io.audio import audio_info, iter_audio_blocks
 from singingbot.progress import progress
 from singingbot.sources.audio_driver.blinks import blink_curve, blink_times
-from singingbot.sources.audio_driver.emotion import bias_weights, get_style
 from singingbot.sources.audio_driver.features import FRAME_RATE, SR, Features, analyze
-from singingbot.sources.audio_driver.head_motion import head_motion
+from singingbot.sources.audio_driver.head_motion import sway_head
 from singingbot.sources.audio_driver.prosody import upper_face
+from singingbot.sources.audio_driver.style import bias_weights, get_style
 from singingbot.sources.audio_driver.visemes import VOWELS, activity, closures, mouth_curves, reference_level
 from singingbot.sources.audio_driver.visemes import vowel_posteriors as acoustic_vowels
 from singingbot.tracks import BlendshapeTrack
@@ -91,9 +91,10 @@ def _lyrics_curves(
 
 def drive_audio(
     song: str | Path,
+    *,
     fps: float = 30.0,
     seed: int = 0,
-    emotion: str = "neutral",
+    style: str = "neutral",
     lyrics: str | None = None,
     quiet: bool = False,
 ) -> BlendshapeTrack:
@@ -107,8 +108,8 @@ def drive_audio(
         Output frame rate.
     seed : int
         Seed for the blink process and head sway; same inputs and seed give identical tracks.
-    emotion : {"neutral", "happy", "sad", "tender", "powerful"}
-        Expression style (:mod:`.emotion`).
+    style : {"neutral", "happy", "sad", "tender", "powerful"}
+        Expression style (:mod:`.style`).
     lyrics : str, optional
         Lyrics text or a path to a text file; enables pocketsphinx forced alignment.
     quiet : bool
@@ -118,7 +119,7 @@ def drive_audio(
     -------
     BlendshapeTrack
         ``round(duration * fps)`` frames; weights in [0, 1], head pose (radians, |angle| <= 0.15).
-        ``metadata``: ``source``, ``source_kind`` ("audio"), ``driver``, ``seed``, ``emotion``, ``silent``,
+        ``metadata``: ``source``, ``source_kind`` ("audio"), ``driver``, ``seed``, ``style``, ``silent``,
         ``reference_level_db``, ``blinks`` (count), and lyrics fields when ``lyrics`` was given.
 
     Raises
@@ -126,10 +127,10 @@ def drive_audio(
     AudioInputError
         Missing, empty, corrupt or non-finite audio.
     ConfigError
-        Unknown emotion, lyrics with no dictionary word, or lyrics for a file over 20 min.
+        Unknown style, lyrics with no dictionary word, or lyrics for a file over 20 min.
     """
     path = Path(song)
-    style = get_style(emotion)
+    expression = get_style(style)
     if not np.isfinite(fps) or fps <= 0:
         raise ConfigError(f"fps must be a positive number, got {fps}")
     info = audio_info(path)
@@ -151,7 +152,7 @@ def drive_audio(
         "source_kind": "audio",
         "driver": "singingbot audio-only singing driver",
         "seed": int(seed),
-        "emotion": emotion,
+        "style": style,
         "fps": fps,
     }
     peak = float(feat.level_db.max()) if feat.n_frames else -np.inf
@@ -168,17 +169,17 @@ def drive_audio(
     if lyrics:
         post, clos, labio, lyric_meta = _lyrics_curves(path, lyrics, feat, post, clos, quiet)
         meta.update(lyric_meta)
-    curves = mouth_curves(act, post, clos, style.jaw_gain, feat.f1)
+    curves = mouth_curves(act, post, clos, expression.jaw_gain, feat.f1)
     curves["mouthRollLower"] = np.maximum(curves["mouthRollLower"], 0.5 * labio)
     curves["mouthUpperUpLeft"] = curves.get("mouthUpperUpLeft", 0.0) + 0.15 * labio
     curves["mouthUpperUpRight"] = curves.get("mouthUpperUpRight", 0.0) + 0.15 * labio
-    upper, prosody = upper_face(feat, act, style.brow_gain)
+    upper, prosody = upper_face(feat, act, expression.brow_gain)
 
     weights = np.zeros((n_out, len(ARKIT_NAMES)))
     for name, curve in {**curves, **upper}.items():
         weights[:, ARKIT_INDEX[name]] += _to_rate(np.broadcast_to(curve, act.shape), fps, n_out)
     act_out = _to_rate(act, fps, n_out)
-    weights += bias_weights(style, act_out)
+    weights += bias_weights(expression, act_out)
 
     rng_blink = np.random.default_rng([int(seed), 1])
     rng_head = np.random.default_rng([int(seed), 2])
@@ -187,6 +188,6 @@ def drive_audio(
     for side in ("Left", "Right"):
         weights[:, ARKIT_INDEX[f"eyeBlink{side}"]] = np.maximum(weights[:, ARKIT_INDEX[f"eyeBlink{side}"]], blink)
         weights[:, ARKIT_INDEX[f"eyeWide{side}"]] *= 1 - blink
-    pose = head_motion(act_out, _to_rate(prosody["pitch_semitones"], fps, n_out), fps, rng_head)
+    pose = sway_head(act_out, _to_rate(prosody["pitch_semitones"], fps, n_out), fps, rng_head)
     meta.update(silent=False, reference_level_db=round(ref, 2), blinks=len(blinks))
     return BlendshapeTrack(np.clip(weights, 0.0, 1.0), pose, fps, None, meta)

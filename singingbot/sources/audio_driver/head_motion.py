@@ -28,7 +28,7 @@ def _ou(n: int, fps: float, sd: float, rng: np.random.Generator) -> np.ndarray:
     return out
 
 
-def head_motion(activity: np.ndarray, semitones: np.ndarray, fps: float, rng: np.random.Generator) -> np.ndarray:
+def sway_head(activity: np.ndarray, semitones: np.ndarray, fps: float, rng: np.random.Generator) -> np.ndarray:
     """Head pitch, yaw, roll (T, 3) in radians at ``fps`` from activity and pitch height at the same rate."""
     n = len(activity)
     if n == 0:

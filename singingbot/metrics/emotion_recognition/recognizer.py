@@ -1,4 +1,4 @@
-"""What every emotion backend returns per frame, and the interface the evaluator uses."""
+"""What every emotion-recognition backend returns per frame, and the interface the EDR metric uses."""
 
 from dataclasses import dataclass
 from typing import Protocol
@@ -26,7 +26,7 @@ class EmotionFrame:
     probabilities: dict[str, float]
 
 
-class EmotionBackend(Protocol):
+class EmotionRecognizer(Protocol):
     """A face emotion model: ``name`` says which model (and mapping) produced the numbers."""
 
     name: str

@@ -18,7 +18,7 @@ import cv2
 import numpy as np
 
 from singingbot.errors import MissingResourceError
-from singingbot.metrics.emotion_types import EmotionFrame
+from singingbot.metrics.emotion_recognition.recognizer import EmotionFrame
 from singingbot.metrics.face_crops import fer_face_crop, landmark_box
 from singingbot.metrics.va_table import FER_CLASSES, probabilities_to_va
 from singingbot.native_logs import silence_native_stderr
@@ -47,7 +47,7 @@ def preprocess(gray64: np.ndarray) -> np.ndarray:
 
 
 class FerEmotion:
-    """The ``fer`` tflite classifier as an :class:`~singingbot.metrics.emotion_types.EmotionBackend`."""
+    """The ``fer`` tflite classifier as an :class:`~singingbot.metrics.emotion_recognition.recognizer.EmotionRecognizer`."""
 
     name = BACKEND_NAME
     paper_comparable = False

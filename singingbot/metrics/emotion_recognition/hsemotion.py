@@ -17,7 +17,7 @@ import cv2
 import numpy as np
 
 from singingbot.errors import MissingResourceError
-from singingbot.metrics.emotion_types import EmotionFrame
+from singingbot.metrics.emotion_recognition.recognizer import EmotionFrame
 from singingbot.metrics.face_crops import hsemotion_face_crop, landmark_box
 from singingbot.metrics.resources import HSEMOTION_SOURCE
 
@@ -53,7 +53,7 @@ def preprocess(
 
 
 class HSEmotionVA:
-    """An HSEmotion ``*_va_mtl`` ONNX model as an :class:`~singingbot.metrics.emotion_types.EmotionBackend`.
+    """An HSEmotion ``*_va_mtl`` ONNX model as an :class:`~singingbot.metrics.emotion_recognition.recognizer.EmotionRecognizer`.
 
     Raises
     ------

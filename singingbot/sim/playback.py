@@ -45,6 +45,7 @@ def play(
     song: str | Path,
     motors: MotorTrack,
     out_mp4: str | Path,
+    *,
     size: int = 256,
     fps: float | None = None,
     motors_out: str | Path | None = None,

@@ -63,6 +63,7 @@ def calibrate(
     config: MappingConfig,
     perception: Perception,
     work_dir: str | Path,
+    *,
     budget: int = 40,
     functions: list[str] | None = None,
     quiet: bool = False,

@@ -1,4 +1,4 @@
-"""Emotion styles: a constant expression bias plus gains on the driver's mouth and brow curves.
+"""Expression styles (``drive --style``): a constant expression bias plus gains on the driver's mouth and brow curves.
 
 This plays the role of the paper's text prompt and reference portrait for the audio-only driver.
 Each style adds a resting expression (scaled by how active the singer is, at least 40 % so a held pose
@@ -24,7 +24,7 @@ from singingbot.vocabulary import ARKIT_INDEX
 
 
 @dataclass(frozen=True)
-class EmotionStyle:
+class ExpressionStyle:
     bias: dict[str, float] = field(default_factory=dict)
     jaw_gain: float = 1.0
     brow_gain: float = 1.0
@@ -34,28 +34,28 @@ def _pair(prefix: str, value: float) -> dict[str, float]:
     return {f"{prefix}Left": value, f"{prefix}Right": value}
 
 
-STYLES: dict[str, EmotionStyle] = {
-    "neutral": EmotionStyle(),
-    "happy": EmotionStyle(
+STYLES: dict[str, ExpressionStyle] = {
+    "neutral": ExpressionStyle(),
+    "happy": ExpressionStyle(
         {**_pair("mouthSmile", 0.35), **_pair("cheekSquint", 0.25), **_pair("eyeSquint", 0.1)}, 1.0, 1.1
     ),
-    "sad": EmotionStyle({"browInnerUp": 0.35, **_pair("mouthFrown", 0.3), **_pair("browDown", 0.1)}, 0.8, 0.7),
-    "tender": EmotionStyle({**_pair("mouthSmile", 0.15), **_pair("eyeSquint", 0.15), "browInnerUp": 0.1}, 0.7, 0.8),
-    "powerful": EmotionStyle(
+    "sad": ExpressionStyle({"browInnerUp": 0.35, **_pair("mouthFrown", 0.3), **_pair("browDown", 0.1)}, 0.8, 0.7),
+    "tender": ExpressionStyle({**_pair("mouthSmile", 0.15), **_pair("eyeSquint", 0.15), "browInnerUp": 0.1}, 0.7, 0.8),
+    "powerful": ExpressionStyle(
         {**_pair("browDown", 0.25), **_pair("noseSneer", 0.15), **_pair("eyeWide", 0.1)}, 1.25, 1.2
     ),
 }
 
 
-def get_style(name: str) -> EmotionStyle:
+def get_style(name: str) -> ExpressionStyle:
     """The style called ``name``; ConfigError naming the choices otherwise."""
     try:
         return STYLES[name]
     except KeyError:
-        raise ConfigError(f"emotion {name!r} is not known; choose one of {', '.join(STYLES)}") from None
+        raise ConfigError(f"style {name!r} is not known; choose one of {', '.join(STYLES)}") from None
 
 
-def bias_weights(style: EmotionStyle, presence: np.ndarray) -> np.ndarray:
+def bias_weights(style: ExpressionStyle, presence: np.ndarray) -> np.ndarray:
     """The style's expression bias per frame (T, 52): ``bias * (0.4 + 0.6 * presence)``."""
     out = np.zeros((len(presence), len(ARKIT_INDEX)))
     scale = 0.4 + 0.6 * np.clip(presence, 0.0, 1.0)
