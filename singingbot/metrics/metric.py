@@ -129,6 +129,10 @@ class Metric(abc.ABC):
     frame_rate: ClassVar[float | None] = None
     higher_is_better: ClassVar[bool | None] = None
     decimals: ClassVar[int] = 3
+    json_when_unavailable: ClassVar[dict[str, Any] | None] = None
+    """The value keys of :meth:`result_json` as written when there is no result (default ``{name: None}``)."""
+    reason_key: ClassVar[str] = ""
+    """Key of the reason in eval's JSON (default ``<name>_reason``)."""
 
     def __init_subclass__(cls, **kwargs: Any) -> None:
         super().__init_subclass__(**kwargs)
@@ -153,19 +157,30 @@ class Metric(abc.ABC):
         """The result, or :class:`Unavailable`; ``audio`` is the song, mono float32 at 16 kHz."""
 
     @classmethod
+    def result_json(cls, result: Any) -> dict[str, Any]:
+        """The value keys a result adds to eval's JSON (default ``{name: result}``)."""
+        return {cls.name: result}
+
+    @classmethod
+    def result_rows(cls, result: Any) -> list[tuple[str, str]]:
+        """``(row name, text)`` rows of the terminal report for a result (default: the number)."""
+        return [(cls.label or cls.name, f"{result:.{cls.decimals}f}")]
+
+    @classmethod
     def to_json(cls, outcome: Any) -> dict[str, Any]:
-        """The keys this metric adds to eval's JSON (default ``{name: value, name_reason: reason}``)."""
+        """The keys this metric adds to eval's JSON: :meth:`result_json` (or :attr:`json_when_unavailable`), then
+        the reason (None with a result)."""
         if isinstance(outcome, Unavailable):
-            return {cls.name: None, f"{cls.name}_reason": outcome.reason}
-        return {cls.name: outcome, f"{cls.name}_reason": None}
+            empty = {cls.name: None} if cls.json_when_unavailable is None else cls.json_when_unavailable
+            return {**empty, cls.reason_key or f"{cls.name}_reason": outcome.reason}
+        return {**cls.result_json(outcome), cls.reason_key or f"{cls.name}_reason": None}
 
     @classmethod
     def report_rows(cls, outcome: Any) -> list[tuple[str, str]]:
-        """``(row name, text)`` rows of the terminal report."""
-        label = cls.label or cls.name
+        """``(row name, text)`` rows of the terminal report; one ``unavailable: <reason>`` row without a result."""
         if isinstance(outcome, Unavailable):
-            return [(label, f"unavailable: {outcome.reason}")]
-        return [(label, f"{outcome:.{cls.decimals}f}")]
+            return [(cls.label or cls.name, f"unavailable: {outcome.reason}")]
+        return cls.result_rows(outcome)
 
     @classmethod
     def columns(cls) -> tuple[Column, ...]:
@@ -175,7 +190,7 @@ class Metric(abc.ABC):
                 cls.name,
                 cls.label or cls.name,
                 json_path(cls.name),
-                json_reason(f"{cls.name}_reason"),
+                json_reason(cls.reason_key or f"{cls.name}_reason"),
                 cls.higher_is_better,
                 cls.decimals,
             ),

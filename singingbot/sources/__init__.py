@@ -8,34 +8,24 @@
 Importing this package is cheap: MediaPipe and the driver's modules load on first use.
 """
 
-from __future__ import annotations
-
-from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
-    from singingbot.tracks import BlendshapeTrack
+    from singingbot.sources.audio_driver import drive_audio
+    from singingbot.sources.video_source import extract_video
 
 __all__ = ["drive_audio", "extract_video"]
 
-
-def extract_video(path: str | Path, *, fps: float | None = None, quiet: bool = False) -> BlendshapeTrack:
-    """Face video -> BlendshapeTrack; see :func:`singingbot.sources.video_source.extract_video`."""
-    from singingbot.sources.video_source import extract_video as _extract
-
-    return _extract(path, fps=fps, quiet=quiet)
+_HOMES = {
+    "drive_audio": "singingbot.sources.audio_driver",
+    "extract_video": "singingbot.sources.video_source",
+}
 
 
-def drive_audio(
-    song: str | Path,
-    *,
-    fps: float = 30.0,
-    seed: int = 0,
-    style: str = "neutral",
-    lyrics: str | None = None,
-    quiet: bool = False,
-) -> BlendshapeTrack:
-    """Song -> singing BlendshapeTrack; see :func:`singingbot.sources.audio_driver.drive_audio`."""
-    from singingbot.sources.audio_driver import drive_audio as _drive
+def __getattr__(name: str) -> Any:
+    """Load :func:`drive_audio` and :func:`extract_video` from their modules on first use."""
+    if name in _HOMES:
+        import importlib
 
-    return _drive(song, fps=fps, seed=seed, style=style, lyrics=lyrics, quiet=quiet)
+        return getattr(importlib.import_module(_HOMES[name]), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

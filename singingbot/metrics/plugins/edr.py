@@ -24,25 +24,27 @@ class EdrScore:
 
     Attributes
     ----------
-    area : float
-        EDR, valence x arousal units in [0, 4].
     backend : str
         Emotion-recognition backend name (EDR values compare only within one backend).
     paper_comparable : bool
     hull : EdrResult
-        Kept points, outliers and hull.
+        Kept points, outliers, hull and its area (:attr:`area`).
     va : np.ndarray, shape (n, 2)
         Valence, arousal per frame with a face.
     labels : dict[str, int]
         Frames per most-probable category, most frequent first.
     """
 
-    area: float
     backend: str
     paper_comparable: bool
     hull: EdrResult
     va: np.ndarray
     labels: dict[str, int] = field(default_factory=dict)
+
+    @property
+    def area(self) -> float:
+        """EDR, valence x arousal units in [0, 4]."""
+        return self.hull.area
 
 
 def open_recognizer(option: Any) -> EmotionRecognizer | Unavailable:
@@ -67,6 +69,16 @@ class Edr(Metric):
     label = "EDR"
     higher_is_better = True
     decimals = 4
+    json_when_unavailable = {
+        "edr": None,
+        "edr_backend": None,
+        "edr_paper_comparable": False,
+        "edr_points": None,
+        "edr_outliers_removed": None,
+        "edr_hull": None,
+        "edr_va_points": None,
+        "edr_labels": {},
+    }
 
     def __init__(self, inputs: EvalInputs, recognizer: EmotionRecognizer) -> None:
         super().__init__(inputs)
@@ -93,7 +105,7 @@ class Edr(Metric):
         va = np.array(self.va)
         hull = emotion_dynamic_range(va)
         b = self.recognizer
-        score = EdrScore(hull.area, b.name, b.paper_comparable, hull, va, dict(self.labels.most_common()))
+        score = EdrScore(b.name, b.paper_comparable, hull, va, dict(self.labels.most_common()))
         plot = self.inputs.options.get("plot")
         if plot is not None:
             from singingbot.metrics.edr_plot import plot_edr
@@ -102,19 +114,7 @@ class Edr(Metric):
         return score
 
     @classmethod
-    def to_json(cls, outcome: EdrScore | Unavailable) -> dict[str, Any]:
-        if isinstance(outcome, Unavailable):
-            return {
-                "edr": None,
-                "edr_backend": None,
-                "edr_paper_comparable": False,
-                "edr_points": None,
-                "edr_outliers_removed": None,
-                "edr_hull": None,
-                "edr_va_points": None,
-                "edr_labels": {},
-                "edr_reason": outcome.reason,
-            }
+    def result_json(cls, outcome: EdrScore) -> dict[str, Any]:
         hull = outcome.hull
         return {
             "edr": outcome.area,
@@ -125,13 +125,10 @@ class Edr(Metric):
             "edr_hull": hull.hull.round(5).tolist(),
             "edr_va_points": outcome.va.tolist(),  # full precision: eval-plot recomputes the same EDR
             "edr_labels": outcome.labels,
-            "edr_reason": None,
         }
 
     @classmethod
-    def report_rows(cls, outcome: EdrScore | Unavailable) -> list[tuple[str, str]]:
-        if isinstance(outcome, Unavailable):
-            return [("EDR", f"unavailable: {outcome.reason}")]
+    def result_rows(cls, outcome: EdrScore) -> list[tuple[str, str]]:
         top = ", ".join(f"{k} {v}" for k, v in list(outcome.labels.items())[:3])
         note = "" if outcome.paper_comparable else " (not comparable with the paper)"
         return [("EDR", f"{outcome.area:.4f} [{outcome.backend}]{note}; labels: {top}")]

@@ -24,6 +24,8 @@ class EnvelopeSyncScore(Metric):
     name = "sync"
     label = "envelope sync r (not LSE)"
     frame_rate = FPS
+    json_when_unavailable = {"envelope_sync": None}
+    reason_key = "envelope_sync_reason"
 
     def __init__(self, inputs: EvalInputs) -> None:
         super().__init__(inputs)
@@ -39,9 +41,7 @@ class EnvelopeSyncScore(Metric):
         return Unavailable(sync.reason) if sync.correlation is None else sync
 
     @classmethod
-    def to_json(cls, outcome: EnvelopeSync | Unavailable) -> dict[str, Any]:
-        if isinstance(outcome, Unavailable):
-            return {"envelope_sync": None, "envelope_sync_reason": outcome.reason}
+    def result_json(cls, outcome: EnvelopeSync) -> dict[str, Any]:
         return {
             "envelope_sync": {
                 "name": NAME,
@@ -52,14 +52,11 @@ class EnvelopeSyncScore(Metric):
                 "fps": FPS,
                 "n_frames": outcome.n_frames,
                 "reason": None,
-            },
-            "envelope_sync_reason": None,
+            }
         }
 
     @classmethod
-    def report_rows(cls, outcome: EnvelopeSync | Unavailable) -> list[tuple[str, str]]:
-        if isinstance(outcome, Unavailable):
-            return [(cls.label, f"unavailable: {outcome.reason}")]
+    def result_rows(cls, outcome: EnvelopeSync) -> list[tuple[str, str]]:
         at_zero = "n/a" if outcome.correlation_at_zero is None else f"{outcome.correlation_at_zero:.3f}"
         return [
             (

@@ -34,9 +34,7 @@ class RetargetingFidelity(Metric):
         return retargeting_fidelity(np.array(self.perceived), self.inputs.fps, track)
 
     @classmethod
-    def to_json(cls, outcome: Fidelity | Unavailable) -> dict[str, Any]:
-        if isinstance(outcome, Unavailable):
-            return {"fidelity": None, "fidelity_reason": outcome.reason}
+    def result_json(cls, outcome: Fidelity) -> dict[str, Any]:
         channels = {k: {"r": c.r, "lag_frames": c.lag, "reason": c.reason or None} for k, c in outcome.channels.items()}
         return {
             "fidelity": {
@@ -44,14 +42,11 @@ class RetargetingFidelity(Metric):
                 "mean_r": outcome.mean_r,
                 "fps": outcome.fps,
                 "n_frames": outcome.n_frames,
-            },
-            "fidelity_reason": None,
+            }
         }
 
     @classmethod
-    def report_rows(cls, outcome: Fidelity | Unavailable) -> list[tuple[str, str]]:
-        if isinstance(outcome, Unavailable):
-            return [("fidelity", f"unavailable: {outcome.reason}")]
+    def result_rows(cls, outcome: Fidelity) -> list[tuple[str, str]]:
         rows = [
             (f"fidelity {name}", f"r {c.r:.3f}, lag {c.lag:+d}" if c.r is not None else f"undefined: {c.reason}")
             for name, c in outcome.channels.items()

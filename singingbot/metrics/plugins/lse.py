@@ -26,7 +26,9 @@ class Lse(Metric):
     """LSE-D / LSE-C with user-supplied SyncNet weights (option ``syncnet_weights`` or ``$SINGINGBOT_SYNCNET_WEIGHTS``)."""
 
     name = "lse"
+    label = "LSE-D / LSE-C"
     frame_rate = 25.0
+    json_when_unavailable = {"lse_d": None, "lse_c": None, "av_offset": None, "lse_windows": 0}
 
     def __init__(self, inputs: EvalInputs, scorer: Any) -> None:
         from singingbot.metrics.face_crops import SyncNetCropper
@@ -72,21 +74,16 @@ class Lse(Metric):
         return LseResult(s.lse_d, s.lse_c, s.av_offset, s.n_windows)
 
     @classmethod
-    def to_json(cls, outcome: LseResult | Unavailable) -> dict[str, Any]:
-        if isinstance(outcome, Unavailable):
-            return {"lse_d": None, "lse_c": None, "av_offset": None, "lse_windows": 0, "lse_reason": outcome.reason}
+    def result_json(cls, outcome: LseResult) -> dict[str, Any]:
         return {
             "lse_d": outcome.lse_d,
             "lse_c": outcome.lse_c,
             "av_offset": outcome.av_offset,
             "lse_windows": outcome.windows,
-            "lse_reason": None,
         }
 
     @classmethod
-    def report_rows(cls, outcome: LseResult | Unavailable) -> list[tuple[str, str]]:
-        if isinstance(outcome, Unavailable):
-            return [("LSE-D / LSE-C", f"unavailable: {outcome.reason}")]
+    def result_rows(cls, outcome: LseResult) -> list[tuple[str, str]]:
         return [
             ("LSE-D (lower better)", f"{outcome.lse_d:.3f}"),
             ("LSE-C (higher better)", f"{outcome.lse_c:.3f}"),
