@@ -138,3 +138,31 @@ def test_video_without_a_face_reports_reasons_not_numbers(clip, tmp_path):
     assert res.results["edr"] == Unavailable("no face found in the video")
     assert res.value("fidelity").mean_r is None
     assert res.value("fidelity").channels["jawOpen"].reason == "fewer than 3 frames with a face"
+
+
+def test_eval_of_a_one_frame_video_reports_edr_unavailable(clip, tmp_path, capsys):
+    pytest.importorskip("fer")
+    pytest.importorskip("ai_edge_litert")
+    import av
+
+    one = tmp_path / "one.mp4"
+    with av.open(str(clip / "robot.mp4")) as src, Mp4Writer(one, 30, 256, 256) as w:
+        w.write(next(src.decode(video=0)).to_ndarray(format="rgb24"))
+    out = tmp_path / "one.json"
+    assert main(["eval", str(one), "--audio", str(clip / "song.wav"), "--json", str(out), "--quiet"]) == 0
+    edr_row = next(line for line in capsys.readouterr().out.splitlines() if line.startswith("EDR"))
+    assert edr_row.split(None, 1)[1].strip() == "unavailable: a face in only 1 frame; EDR needs 3 to span an area"
+    data = json.loads(out.read_text())
+    assert data["n_frames_with_face"] == 1 and data["edr"] is None
+    assert data["edr_reason"] == "a face in only 1 frame; EDR needs 3 to span an area"
+
+
+def test_eval_plot_prints_the_edr_eval_printed(clip, tmp_path, capsys):
+    pytest.importorskip("fer")
+    pytest.importorskip("ai_edge_litert")
+    out = tmp_path / "e.json"
+    assert main(["eval", str(clip / "robot.mp4"), "--audio", str(clip / "song.wav"), "--json", str(out), "-q"]) == 0
+    edr_row = next(line for line in capsys.readouterr().out.splitlines() if line.startswith("EDR"))
+    assert main(["eval-plot", str(out), "-o", str(tmp_path / "c.png"), "--labels", "run", "-q"]) == 0
+    printed = capsys.readouterr().out.splitlines()[0]
+    assert printed == f"run\tEDR {edr_row.split()[1]}"

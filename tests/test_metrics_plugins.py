@@ -136,10 +136,9 @@ def _edr_of(points):
 
 def test_edr_of_fewer_than_three_faces_is_unavailable_not_zero():
     one = _edr_of([(0.2, 0.1)])
-    assert one == Unavailable("a face was found in only 1 frames; EDR needs 3 to span an area")
-    assert Edr.report_rows(one) == [
-        ("EDR", "unavailable: a face was found in only 1 frames; EDR needs 3 to span an area")
-    ]
+    assert one == Unavailable("a face in only 1 frame; EDR needs 3 to span an area")
+    assert Edr.report_rows(one) == [("EDR", "unavailable: a face in only 1 frame; EDR needs 3 to span an area")]
+    assert _edr_of([(0.2, 0.1), (0.3, 0.1)]) == Unavailable("a face in only 2 frames; EDR needs 3 to span an area")
     assert Edr.to_json(one)["edr"] is None
     triangle = _edr_of([(0, 0), (1, 0), (0, 1)])
     assert isinstance(triangle, EdrScore) and triangle.area == pytest.approx(0.5)
@@ -161,3 +160,12 @@ def test_eval_plot_prints_the_edr_eval_printed(tmp_path):
     old = {**Edr.to_json(score), "edr_va_points": points.round(4).tolist()}  # a file written before the fix
     path.write_text(json.dumps(old))
     assert f"{compare_plot([path], tmp_path / 'c.png')['run']:.4f}" == printed
+
+
+def test_an_unknown_metric_name_is_a_config_error(tmp_path):
+    from singingbot.errors import ConfigError
+
+    with pytest.raises(
+        ConfigError, match=r"^unknown metrics \['lse-d'\]; expected a subset of \['lse', 'sync', 'edr', 'fidelity'"
+    ):
+        evaluate(tmp_path / "none.mp4", tmp_path / "none.wav", metrics=("lse-d",))

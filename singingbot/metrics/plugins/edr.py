@@ -101,7 +101,10 @@ class Edr(Metric):
         if not self.va:
             return Unavailable("no face found in the video")
         if len(self.va) < MIN_FACES:
-            return Unavailable(f"a face was found in only {len(self.va)} frames; EDR needs {MIN_FACES} to span an area")
+            n = len(self.va)
+            return Unavailable(
+                f"a face in only {n} frame{'' if n == 1 else 's'}; EDR needs {MIN_FACES} to span an area"
+            )
         va = np.array(self.va)
         hull = emotion_dynamic_range(va)
         b = self.recognizer
