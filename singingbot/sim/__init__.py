@@ -1,7 +1,8 @@
 """The MuJoCo Hobbs testbench: model generation, the SimHobbs robot interface, playback to video.
 
 - :class:`SimHobbs`: LeRobot-style ``connect / send_action / get_observation / disconnect / settle``.
-- :func:`play`: MotorTrack + song -> robot.mp4 (and optional CSVs, rerun recording, tracking report).
+- :func:`play` (:mod:`singingbot.sim.playback`): MotorTrack + song -> robot.mp4 (and optional CSVs, rerun
+  recording, tracking report, :mod:`singingbot.sim.tracking`).
 - ``python -m singingbot.sim play ...``: the command line (:mod:`singingbot.sim.cli`).
 - :mod:`singingbot.sim.model_builder`: generates ``models/hobbs.xml`` (run ``python models/build_hobbs.py``).
 """
