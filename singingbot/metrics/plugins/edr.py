@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections import Counter
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -47,7 +48,7 @@ class EdrScore:
         return self.hull.area
 
 
-def open_recognizer(option: Any) -> EmotionRecognizer | Unavailable:
+def open_recognizer(option: str | Path | None) -> EmotionRecognizer | Unavailable:
     """The HSEmotion VA model named by ``option`` / ``$SINGINGBOT_HSEMOTION_MODEL``, else the offline fer model."""
     path = resolve(option, HSEMOTION_ENV)
     if path is not None:
