@@ -144,3 +144,12 @@ def test_load_errors(tmp_path):
         load_baseline(bad)
     with pytest.raises(ConfigError, match="no sample with a detected face"):
         NearestNeighbor().fit(make_pairs(10, detected_every=1))
+
+
+def test_a_model_predicting_another_motor_count_is_a_config_error():
+    rt = RandomTrainingSamples()
+    rt.fit(make_pairs(20))
+    rt.predict_values = lambda features, fps: np.zeros((len(features), 30))  # a model made for a 30-motor head
+    track = BlendshapeTrack(np.zeros((4, 52)), np.zeros((4, 3)), 30.0)
+    with pytest.raises(ConfigError, match=r"^rt: the model predicts motor arrays of shape \(30,\), expected \(32,\)"):
+        rt.map(track)

@@ -1,8 +1,8 @@
 """The paper's baselines (RT, NNR, Zhu et al.): BlendshapeTrack -> MotorTrack learned from paired sim data."""
 
-from singingbot.baselines.base import Baseline
+from singingbot.baselines.base import Baseline, load_baseline
 from singingbot.baselines.nnr import NearestNeighbor
-from singingbot.baselines.registry import BASELINES, LABELS, load_baseline
+from singingbot.baselines.registry import BASELINES, LABELS
 from singingbot.baselines.rt import RandomTrainingSamples
 from singingbot.baselines.train import train_baselines
 from singingbot.baselines.zhu import DirectRegression

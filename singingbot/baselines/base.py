@@ -15,13 +15,15 @@ from typing import ClassVar
 import numpy as np
 
 from singingbot.dataset.pairs import PairedData, features_of
-from singingbot.errors import ConfigError
+from singingbot.errors import ConfigError, MissingResourceError
 from singingbot.mapping import limit_slew
 from singingbot.robot import N_MOTORS, load_robot_config
 from singingbot.smoothing import smooth_track
 from singingbot.tracks import BlendshapeTrack, MotorTrack
 
 FORMAT_VERSION = 1
+BASELINES: dict[str, type["Baseline"]] = {}
+"""Kind -> class of every baseline, filled in by :mod:`singingbot.baselines.registry` (in the paper's row order)."""
 
 
 class Baseline(ABC):
@@ -96,3 +98,26 @@ class Baseline(ABC):
         np.savez(tmp, meta=np.array(json.dumps(meta)), **self._arrays())
         tmp.replace(path)
         return path
+
+
+def load_baseline(path: str | Path) -> Baseline:
+    """Load any saved baseline (the class is chosen by the file's ``kind``); no retraining."""
+    path = Path(path)
+    if not path.is_file():
+        raise MissingResourceError(f"{path}: baseline model not found (train one with `singingbot baselines train`)")
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            arrays = {k: z[k] for k in z.files}
+    except (OSError, ValueError) as exc:
+        raise ConfigError(f"{path}: not a readable baseline npz ({exc})") from None
+    if "meta" not in arrays:
+        raise ConfigError(f"{path}: key 'meta' missing; expected a file written by Baseline.save")
+    meta = json.loads(str(arrays.pop("meta")))
+    kind = meta.get("kind")
+    if kind not in BASELINES:
+        raise ConfigError(f"{path}: key 'kind' is {kind!r}; expected one of {', '.join(BASELINES)}")
+    if meta.get("format") != FORMAT_VERSION:
+        raise ConfigError(f"{path}: key 'format' is {meta.get('format')!r}; expected {FORMAT_VERSION}")
+    model = BASELINES[kind]._restore(meta.get("params", {}), arrays)
+    model.report = meta.get("report", {})
+    return model

@@ -44,7 +44,7 @@ def run_train(args: argparse.Namespace) -> int:
 
 
 def run_map(args: argparse.Namespace) -> int:
-    from singingbot.baselines.registry import load_baseline
+    from singingbot.baselines.base import load_baseline
     from singingbot.tracks import read_blendshape_csv, write_motor_csv
 
     model = load_baseline(args.model)
