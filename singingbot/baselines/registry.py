@@ -1,6 +1,6 @@
 """Name -> class of every baseline (the ``kind`` stored in saved models)."""
 
-from singingbot.baselines.base import BASELINES, Baseline
+from singingbot.baselines.base import BASELINES
 from singingbot.baselines.nnr import NearestNeighbor
 from singingbot.baselines.rt import RandomTrainingSamples
 from singingbot.baselines.zhu import DirectRegression
