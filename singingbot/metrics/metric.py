@@ -121,7 +121,11 @@ class Metric(abc.ABC):
         None: :meth:`on_frame` sees every decoded frame; a rate: frames converted to it first
         (``ffmpeg -r`` rule, :mod:`~singingbot.metrics.fps_resample`), as the lip-sync scores need 25 fps.
     higher_is_better, decimals : bool or None, int
-        For the default :meth:`columns` and :meth:`report_rows`.
+        For the default :meth:`columns` and :meth:`result_rows`.
+    json_when_unavailable : dict, optional
+        The value keys of :meth:`result_json` as written without a result (default ``{name: None}``).
+    reason_key : str
+        Key of the reason in eval's JSON (default ``<name>_reason``).
     """
 
     name: ClassVar[str]
@@ -130,9 +134,7 @@ class Metric(abc.ABC):
     higher_is_better: ClassVar[bool | None] = None
     decimals: ClassVar[int] = 3
     json_when_unavailable: ClassVar[dict[str, Any] | None] = None
-    """The value keys of :meth:`result_json` as written when there is no result (default ``{name: None}``)."""
     reason_key: ClassVar[str] = ""
-    """Key of the reason in eval's JSON (default ``<name>_reason``)."""
 
     def __init_subclass__(cls, **kwargs: Any) -> None:
         super().__init_subclass__(**kwargs)
@@ -170,10 +172,11 @@ class Metric(abc.ABC):
     def to_json(cls, outcome: Any) -> dict[str, Any]:
         """The keys this metric adds to eval's JSON: :meth:`result_json` (or :attr:`json_when_unavailable`), then
         the reason (None with a result)."""
+        reason_key = cls.reason_key or f"{cls.name}_reason"
         if isinstance(outcome, Unavailable):
             empty = {cls.name: None} if cls.json_when_unavailable is None else cls.json_when_unavailable
-            return {**empty, cls.reason_key or f"{cls.name}_reason": outcome.reason}
-        return {**cls.result_json(outcome), cls.reason_key or f"{cls.name}_reason": None}
+            return {**empty, reason_key: outcome.reason}
+        return {**cls.result_json(outcome), reason_key: None}
 
     @classmethod
     def report_rows(cls, outcome: Any) -> list[tuple[str, str]]:
