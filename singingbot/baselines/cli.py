@@ -6,6 +6,7 @@ import sys
 from pathlib import Path
 
 from singingbot.baselines.registry import BASELINES
+from singingbot.cli_types import frame_rate
 
 
 def _csv(text: str) -> tuple[str, ...]:
@@ -26,6 +27,9 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     m.add_argument("track", type=Path, help="blendshape CSV (ours or Live Link Face)")
     m.add_argument("-o", "--out", type=Path, required=True, help="motor CSV")
     m.add_argument("--no-smooth", action="store_true", help="skip the Gaussian smoothing (ablation)")
+    m.add_argument(
+        "--timecode-fps", type=frame_rate, default=None, help="Live Link Face timecode rate (default: inferred)"
+    )
     m.set_defaults(func=run_map)
 
 
@@ -48,5 +52,6 @@ def run_map(args: argparse.Namespace) -> int:
     from singingbot.tracks import read_blendshape_csv, write_motor_csv
 
     model = load_baseline(args.model)
-    write_motor_csv(model.map(read_blendshape_csv(args.track), smooth=not args.no_smooth), args.out)
+    track = read_blendshape_csv(args.track, timecode_fps=args.timecode_fps, quiet=args.quiet)
+    write_motor_csv(model.map(track, smooth=not args.no_smooth), args.out)
     return 0

@@ -22,6 +22,9 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     p.add_argument("--no-smooth", action="store_true", help="skip the Gaussian smoothing")
     p.add_argument("--fps", type=frame_rate, default=None, help="resample the track to this frame rate first")
     p.add_argument(
+        "--timecode-fps", type=frame_rate, default=None, help="Live Link Face timecode rate (default: inferred)"
+    )
+    p.add_argument(
         "--no-latency-compensation",
         action="store_true",
         help="do not send commands earlier by the robot config's measured latency_s",
@@ -31,7 +34,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
 
 def run(args: argparse.Namespace) -> int:
     mapper = load_mapping(args.config)
-    track = read_blendshape_csv(args.track)
+    track = read_blendshape_csv(args.track, timecode_fps=args.timecode_fps, quiet=args.quiet)
     if args.fps:
         track = track.resampled(args.fps)
     motors = retarget(track, mapper, smooth=not args.no_smooth, compensate_latency=not args.no_latency_compensation)

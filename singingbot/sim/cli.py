@@ -36,6 +36,12 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     src.add_argument("--video", type=Path, help="a face video (avatar) to extract blendshapes from")
     src.add_argument("--track", type=Path, help="a BlendshapeTrack CSV (ours or Live Link Face)")
     src.add_argument("--motors", type=Path, help="a MotorTrack CSV to play directly")
+    p.add_argument(
+        "--timecode-fps",
+        type=frame_rate,
+        default=None,
+        help="Live Link Face timecode rate of --track (default: inferred)",
+    )
     p.add_argument("-o", "--output", type=Path, required=True, help="robot video to write (.mp4)")
     p.add_argument("--motors-out", type=Path, help="write the commanded MotorTrack CSV here")
     p.add_argument("--achieved-out", type=Path, help="write the achieved MotorTrack CSV here and print a report")
@@ -56,11 +62,11 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
 def source_tracks(args: argparse.Namespace) -> tuple[MotorTrack, BlendshapeTrack | None]:
     """The command track (and the blendshape track behind it, if any) for the chosen source."""
     if args.motors is not None:
-        return read_motor_csv(args.motors), None
+        return read_motor_csv(args.motors, quiet=args.quiet), None
     from singingbot.mapping import retarget
 
     if args.track is not None:
-        track = read_blendshape_csv(args.track)
+        track = read_blendshape_csv(args.track, timecode_fps=args.timecode_fps, quiet=args.quiet)
     elif args.video is not None:
         from singingbot.sources import extract_video
 

@@ -4,15 +4,23 @@
   (seconds, weights in [0, 1], radians).
 - MotorTrack: ``time,<32 motor names>`` (seconds, commands in [0, 1]).
 - Live Link Face: ``Timecode,BlendShapeCount,EyeBlinkLeft,...,TongueOut,HeadYaw,HeadPitch,HeadRoll,...``;
-  the timecode is ``HH:MM:SS:FF[.fff]`` with FF counting frames at ``livelink_fps`` (60 by default,
-  the iPhone capture rate); head angles are taken as radians; eye columns are ignored.
+  the timecode is ``HH:MM:SS:FF[.fff]`` with FF counting frames at the timecode rate and ``.fff`` the
+  fraction of a frame. The CSV does not store that rate: it is ``timecode_fps`` when given, else
+  inferred from the frame field (the smallest standard rate above its largest value, once the take
+  crosses a second boundary), else assumed 60. Head angles are taken as radians; eye columns are ignored.
+  The timecode is a time of day, so the first row is song time 0.
 
-Times must increase strictly. If they are not uniform (any step off the median by more than 1 %),
-the rows are linearly resampled onto a uniform grid at the median rate, and this is recorded in
-``metadata["resampled_from_nonuniform"]``.
+Times must increase strictly. Our layouts keep their time offset: the row at time t is song time t
+(frame ``round(t * fps)``); frames before the first row hold the first row (no jump at its start;
+``metadata["lead_frames"]``), rows before time 0 are dropped. If times are not uniform (any step off
+the median by more than 1 %) or do not fall on the frame grid, the rows are linearly resampled onto
+it (``metadata["resampled_from_nonuniform"]``). Readers print one stderr line saying the timecode
+rate used and any offset kept (``quiet=True`` silences it).
 """
 
 import csv
+import sys
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -28,7 +36,14 @@ MOTOR_COLUMNS: tuple[str, ...] = ("time",) + MOTOR_NAMES
 CONFIDENCE_COLUMN = "confidence"
 LIVELINK_HEAD = ("HeadPitch", "HeadYaw", "HeadRoll")
 DEFAULT_FPS = 30.0
+TIMECODE_RATES: tuple[float, ...] = (24.0, 25.0, 30.0, 48.0, 50.0, 60.0, 100.0, 120.0)
+"""Standard timecode rates a Live Link Face frame field is matched against."""
+ASSUMED_TIMECODE_FPS = 60.0
+MAX_START_S = 3600.0
+"""A time column starting later than this is not song time (e.g. a Unix time stamp)."""
 _UNIFORM_TOL = 0.01
+_GRID_TOL = 0.01  # of a frame: a start time this close to a frame is on the grid
+_NAME_CHARS = 40
 
 
 def _read_rows(path: Path) -> tuple[list[str], list[list[str]]]:
@@ -42,6 +57,13 @@ def _read_rows(path: Path) -> tuple[list[str], list[list[str]]]:
     if not rows:
         raise TrackFormatError(f"{path}: empty file; expected a header row and at least one data row")
     header = [c.strip() for c in rows[0]]
+    if len(header) == 1:
+        for delimiter, name in ((";", "semicolon"), ("\t", "tab"), ("|", "pipe")):
+            if header[0].count(delimiter) >= 2:
+                raise TrackFormatError(
+                    f"{path}: the header is one column of {name}-separated names; this reader needs "
+                    f"comma-separated values (save the file with ',' as the delimiter)"
+                )
     if len(rows) < 2:
         raise TrackFormatError(f"{path}: header only; expected at least one data row")
     return header, rows[1:]
@@ -50,9 +72,29 @@ def _read_rows(path: Path) -> tuple[list[str], list[list[str]]]:
 _LAYOUTS = {"BlendshapeTrack": ("time", ARKIT_NAMES[0]), "MotorTrack": ("time", MOTOR_NAMES[0])}
 
 
+def _short(name: str) -> str:
+    return name if len(name) <= _NAME_CHARS else name[: _NAME_CHARS - 3] + "..."
+
+
+def _names(names: list[str]) -> str:
+    return ", ".join(_short(n) for n in names[:5]) + (" ..." if len(names) > 5 else "")
+
+
+def _check_duplicates(path: Path, header: list[str]) -> None:
+    seen: dict[str, int] = {}
+    for j, name in enumerate(header):
+        if name in seen:
+            raise TrackFormatError(
+                f"{path}: duplicated column '{_short(name)}' (columns {seen[name] + 1} and {j + 1}); "
+                "each column may appear once"
+            )
+        seen[name] = j
+
+
 def _check_header(path: Path, header: list[str], expected: tuple[str, ...], optional: tuple[str, ...] = ()) -> None:
     if tuple(header) == expected or tuple(header) == expected + optional:
         return
+    _check_duplicates(path, header)
     wanted = next(k for k, v in _LAYOUTS.items() if v == expected[:2])
     for other, start in _LAYOUTS.items():
         if other != wanted and tuple(header[:2]) == start:
@@ -63,9 +105,9 @@ def _check_header(path: Path, header: list[str], expected: tuple[str, ...], opti
     extra = [c for c in header if c not in expected and c not in optional]
     parts = []
     if missing:
-        parts.append(f"missing column(s) {', '.join(missing[:5])}{' ...' if len(missing) > 5 else ''}")
+        parts.append(f"missing column(s) {_names(missing)}")
     if extra:
-        parts.append(f"unexpected column(s) {', '.join(extra[:5])}{' ...' if len(extra) > 5 else ''}")
+        parts.append(f"unexpected column(s) {_names(extra)}")
     if not parts:
         parts.append("columns are out of order")
     raise TrackFormatError(f"{path}: {'; '.join(parts)}; expected header 'time,{expected[1]},...,{expected[-1]}'")
@@ -93,8 +135,43 @@ def _to_float(path: Path, header: list[str], rows: list[list[str]], first_col: i
     return out
 
 
-def _uniform(path: Path, times: np.ndarray, values: np.ndarray, fps: float | None) -> tuple[np.ndarray, float, bool]:
-    """Check times increase; return values on a uniform grid, the fps and whether it resampled."""
+@dataclass(frozen=True)
+class _SongGrid:
+    """Rows placed on the song's frame grid: frame k is song time k / fps."""
+
+    values: np.ndarray
+    fps: float
+    resampled: bool
+    start_time: float
+    lead_frames: int  # frames before the first row, holding it
+    dropped_rows: int  # rows before song time 0
+
+    def meta(self) -> dict:
+        return {
+            "resampled_from_nonuniform": self.resampled,
+            "start_time": self.start_time,
+            "lead_frames": self.lead_frames,
+            "dropped_rows": self.dropped_rows,
+        }
+
+    def note(self, path: Path) -> str | None:
+        """One line about a kept offset, or None when the track starts at 0."""
+        if self.lead_frames > 0:
+            return (
+                f"{path}: time starts at {self.start_time:.3f} s; kept as song time "
+                f"(frames 0-{self.lead_frames - 1} hold the first row)"
+            )
+        if self.dropped_rows > 0:
+            return (
+                f"{path}: time starts at {self.start_time:.3f} s; {self.dropped_rows} row(s) before song time 0 dropped"
+            )
+        return None
+
+
+def _song_grid(path: Path, times: np.ndarray, values: np.ndarray, fps: float | None) -> _SongGrid:
+    """Check times increase; return the rows at song times k / fps, k = 0, 1, ..., with the fps used."""
+    uniform = True
+    est_fps = DEFAULT_FPS
     if len(times) > 1:
         dt = np.diff(times)
         if (dt <= 0).any():
@@ -107,16 +184,39 @@ def _uniform(path: Path, times: np.ndarray, values: np.ndarray, fps: float | Non
         est_fps = (len(times) - 1) / float(times[-1] - times[0])
         if abs(est_fps - round(est_fps, 3)) < 1e-3:
             est_fps = round(est_fps, 3)
-        if np.abs(dt - median).max() > _UNIFORM_TOL * median:
-            fps = fps or est_fps
-            grid = times[0] + np.arange(int(np.floor((times[-1] - times[0]) * fps + 1e-9)) + 1) / fps
-            resampled = np.stack([np.interp(grid, times, values[:, k]) for k in range(values.shape[1])], axis=1)
-            return resampled, fps, True
-        return values, fps or est_fps, False
-    return values, fps or DEFAULT_FPS, False
+        uniform = bool(np.abs(dt - median).max() <= _UNIFORM_TOL * median)
+    fps = fps or est_fps
+    start = float(times[0])
+    if start > MAX_START_S:
+        raise TrackFormatError(
+            f"{path}: row 2, column 'time': the track starts at {start:g} s, more than {MAX_START_S:g} s into "
+            "the song; the time column is song time in seconds (shift it to start near 0)"
+        )
+    if times[-1] < 0:
+        raise TrackFormatError(f"{path}: column 'time': every row is before song time 0 (last time {times[-1]:g} s)")
+    first = start * fps
+    if uniform and abs(first - round(first)) < _GRID_TOL:
+        k0 = int(round(first))
+        if k0 >= 0:
+            values = np.concatenate([np.repeat(values[:1], k0, axis=0), values])
+        else:
+            values = values[-k0:]
+        return _SongGrid(values, fps, False, start, max(k0, 0), max(-k0, 0))
+    grid = np.arange(int(np.floor(times[-1] * fps + 1e-6)) + 1) / fps
+    # np.interp holds the first row before it
+    resampled = np.stack([np.interp(grid, times, values[:, k]) for k in range(values.shape[1])], axis=1)
+    lead = int(np.count_nonzero(grid < start - 1e-9))
+    return _SongGrid(resampled, fps, True, start, lead, int(np.count_nonzero(times < 0)))
 
 
-def read_blendshape_csv(path: str | Path, fps: float | None = None, livelink_fps: float = 60.0) -> BlendshapeTrack:
+def _say(line: str | None, quiet: bool) -> None:
+    if line and not quiet:
+        print(line, file=sys.stderr)
+
+
+def read_blendshape_csv(
+    path: str | Path, fps: float | None = None, timecode_fps: float | None = None, *, quiet: bool = False
+) -> BlendshapeTrack:
     """Read a BlendshapeTrack from our CSV layout or a Live Link Face CSV (detected by its header).
 
     Parameters
@@ -124,26 +224,31 @@ def read_blendshape_csv(path: str | Path, fps: float | None = None, livelink_fps
     path : str or Path
     fps : float, optional
         Override the frame rate (default: estimated from the time column; 30 for one row).
-    livelink_fps : float
-        Frame rate of the ``FF`` field of Live Link Face timecodes.
+    timecode_fps : float, optional
+        Rate of the ``FF`` field of Live Link Face timecodes (default: inferred, see the module doc).
+    quiet : bool
+        Do not print the line about the timecode rate or a kept time offset.
 
     Raises
     ------
     TrackFormatError
-        Missing/extra/misspelt columns, unparsable or non-finite cells, non-increasing time.
+        Missing/extra/duplicated/misspelt columns, a non-comma delimiter, unparsable or non-finite
+        cells, non-increasing time.
     InvalidTrackError
         Weights outside [0, 1].
     """
     path = Path(path)
     header, rows = _read_rows(path)
     if header[:2] == ["Timecode", "BlendShapeCount"]:
-        return _read_livelink(path, header, rows, livelink_fps, fps)
+        return _read_livelink(path, header, rows, timecode_fps, fps, quiet)
     _check_header(path, header, BLENDSHAPE_COLUMNS, (CONFIDENCE_COLUMN,))
     data = _to_float(path, header, rows)
-    values, fps, resampled = _uniform(path, data[:, 0], data[:, 1:], fps)
-    meta = {"source": str(path), "resampled_from_nonuniform": resampled}
+    grid = _song_grid(path, data[:, 0], data[:, 1:], fps)
+    _say(grid.note(path), quiet)
+    values = grid.values
+    meta = {"source": str(path), **grid.meta()}
     conf = values[:, 55] if values.shape[1] == 56 else None
-    return _make_track(path, values[:, :52], values[:, 52:55], fps, conf, meta)
+    return _make_track(path, values[:, :52], values[:, 52:55], grid.fps, conf, meta)
 
 
 def _make_track(
@@ -155,35 +260,81 @@ def _make_track(
         raise InvalidTrackError(f"{path}: {exc}") from None
 
 
-def _parse_timecode(path: Path, text: str, row: int, fps: float) -> float:
-    parts = text.strip().split(":")
-    try:
-        if len(parts) != 4:
-            raise ValueError
-        h, m, s = (int(p) for p in parts[:3])
-        return h * 3600 + m * 60 + s + float(parts[3]) / fps
-    except ValueError:
+def _parse_timecodes(path: Path, rows: list[list[str]]) -> tuple[np.ndarray, np.ndarray]:
+    """Whole seconds of the day and frame numbers (with their fraction) of ``HH:MM:SS:FF[.fff]`` cells."""
+    seconds = np.empty(len(rows))
+    frames = np.empty(len(rows))
+    for i, row in enumerate(rows):
+        parts = row[0].strip().split(":")
+        try:
+            if len(parts) != 4:
+                raise ValueError
+            h, m, sec = (int(p) for p in parts[:3])
+            seconds[i], frames[i] = h * 3600 + m * 60 + sec, float(parts[3])
+            if not 0 <= frames[i] < 1000:
+                raise ValueError
+        except ValueError:
+            raise TrackFormatError(
+                f"{path}: row {i + 2}, column 'Timecode': expected HH:MM:SS:FF[.fff], got {row[0]!r}"
+            ) from None
+    seconds += 86400 * np.cumsum(np.diff(seconds, prepend=seconds[0]) < -43200)  # a take across midnight
+    return seconds, frames
+
+
+def _timecode_rate(path: Path, seconds: np.ndarray, frames: np.ndarray, given: float | None) -> tuple[float, str]:
+    """The timecode rate and how it was found (given / inferred / assumed)."""
+    top = int(np.floor(frames.max()))
+    if given:
+        if top >= given:
+            raise TrackFormatError(
+                f"{path}: column 'Timecode': frame number {top} does not exist at the given timecode rate "
+                f"{given:g} fps (frames run 0-{given - 1:g})"
+            )
+        return float(given), "given"
+    if top >= TIMECODE_RATES[-1]:
         raise TrackFormatError(
-            f"{path}: row {row}, column 'Timecode': expected HH:MM:SS:FF[.fff], got {text!r}"
-        ) from None
+            f"{path}: column 'Timecode': frame number {top} is above every timecode rate up to "
+            f"{TIMECODE_RATES[-1]:g} fps"
+        )
+    if (np.diff(seconds) > 0).any():
+        rate = next(r for r in TIMECODE_RATES if r > top)
+        return rate, f"inferred: frame numbers run to {top} within a second"
+    rate = ASSUMED_TIMECODE_FPS if top < ASSUMED_TIMECODE_FPS else next(r for r in TIMECODE_RATES if r > top)
+    return rate, "assumed: the take does not cross a second boundary, pass --timecode-fps to set it"
 
 
 def _read_livelink(
-    path: Path, header: list[str], rows: list[list[str]], livelink_fps: float, fps: float | None
+    path: Path,
+    header: list[str],
+    rows: list[list[str]],
+    timecode_fps: float | None,
+    fps: float | None,
+    quiet: bool,
 ) -> BlendshapeTrack:
+    _check_duplicates(path, header)
     names = {n[0].upper() + n[1:]: n for n in ARKIT_NAMES}
     missing = [n for n in list(names) + list(LIVELINK_HEAD) if n not in header]
     if missing:
         raise TrackFormatError(f"{path}: Live Link Face CSV is missing column(s) {', '.join(missing[:5])}")
     data = _to_float(path, header, rows, first_col=1)
     col = {name: i - 1 for i, name in enumerate(header) if i > 0}
-    times = np.array([_parse_timecode(path, r[0], i + 2, livelink_fps) for i, r in enumerate(rows)])
-    times -= times[0]
+    seconds, frames = _parse_timecodes(path, rows)
+    rate, how = _timecode_rate(path, seconds, frames, timecode_fps)
+    times = seconds + frames / rate
+    times -= times[0]  # a time of day: the take starts the song
     weights = data[:, [col[n] for n in names]]
     pose = data[:, [col[n] for n in LIVELINK_HEAD]]
-    values, fps, resampled = _uniform(path, times, np.hstack([weights, pose]), fps)
-    meta = {"source": str(path), "layout": "livelink", "resampled_from_nonuniform": resampled}
-    return _make_track(path, values[:, :52], values[:, 52:], fps, None, meta)
+    grid = _song_grid(path, times, np.hstack([weights, pose]), fps)
+    values = grid.values
+    meta = {"source": str(path), "layout": "livelink", "timecode_fps": rate, "timecode_fps_from": how.split(":")[0]}
+    meta.update(grid.meta())
+    track = _make_track(path, values[:, :52], values[:, 52:], grid.fps, None, meta)
+    _say(
+        f"{path}: Live Link Face timecode at {rate:g} fps ({how}); {len(rows)} rows, "
+        f"{track.duration:.2f} s at {track.fps:g} fps",
+        quiet,
+    )
+    return track
 
 
 def _write(path: Path, header: tuple[str, ...], times: np.ndarray, values: np.ndarray) -> None:
@@ -202,15 +353,16 @@ def write_blendshape_csv(track: BlendshapeTrack, path: str | Path) -> None:
     _write(Path(path), header, track.times, values)
 
 
-def read_motor_csv(path: str | Path, fps: float | None = None) -> MotorTrack:
-    """Read a MotorTrack CSV (``time,<32 motors>``); errors as :func:`read_blendshape_csv`."""
+def read_motor_csv(path: str | Path, fps: float | None = None, *, quiet: bool = False) -> MotorTrack:
+    """Read a MotorTrack CSV (``time,<32 motors>``); time offset and errors as :func:`read_blendshape_csv`."""
     path = Path(path)
     header, rows = _read_rows(path)
     _check_header(path, header, MOTOR_COLUMNS)
     data = _to_float(path, header, rows)
-    values, fps, resampled = _uniform(path, data[:, 0], data[:, 1:], fps)
+    grid = _song_grid(path, data[:, 0], data[:, 1:], fps)
+    _say(grid.note(path), quiet)
     try:
-        return MotorTrack(values, fps, {"source": str(path), "resampled_from_nonuniform": resampled})
+        return MotorTrack(grid.values, grid.fps, {"source": str(path), **grid.meta()})
     except InvalidTrackError as exc:
         raise InvalidTrackError(f"{path}: {exc}") from None
 
