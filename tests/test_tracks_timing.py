@@ -146,6 +146,4 @@ def test_long_unexpected_names_are_shortened(tmp_path):
     (tmp_path / "l.csv").write_text(",".join(cols) + "\n" + ",".join(["0"] * len(cols)) + "\n")
     with pytest.raises(TrackFormatError) as err:
         read_blendshape_csv(tmp_path / "l.csv")
-    assert f"unexpected column(s) {'x' * 37}...;" in str(err.value) and len(str(err.value)) < 200 + len(
-        str(tmp_path)
-    )
+    assert f"unexpected column(s) {'x' * 37}...;" in str(err.value) and len(str(err.value)) < 200 + len(str(tmp_path))
