@@ -4,8 +4,13 @@ Stereo and multi-channel files are averaged to mono. Other sample rates are resa
 polyphase filter (``scipy.signal.resample_poly``). Files whose container libsndfile cannot read
 (mp4, m4a, ...) are decoded with PyAV. A silent file is returned as is (all zeros); callers decide
 what silence means for them.
+
+A truncated file (a WAV whose header declares more samples than the file holds, or any file that
+decodes to fewer samples than its header says) is used with the samples present, after one
+stderr line per file saying both lengths: the audio there is valid, only its end is missing.
 """
 
+import sys
 from collections.abc import Iterator
 from dataclasses import dataclass
 from math import gcd
@@ -41,13 +46,56 @@ def _check_path(path: Path) -> None:
         raise AudioInputError(f"{path}: audio file is empty (0 bytes)")
 
 
+_TRUNCATION_SAID: set[tuple[str, int]] = set()
+_WAV_SIZE_UNKNOWN = (0, 0xFFFFFFFF)  # data sizes streaming writers leave in the header
+
+
+def declared_wav_frames(path: str | Path) -> int | None:
+    """Sample frames the ``data`` chunk of a RIFF/WAVE header declares.
+
+    None when the file is not a plain WAV or the size is a streaming placeholder (0 or 0xFFFFFFFF).
+    """
+    try:
+        with open(path, "rb") as f:
+            head = f.read(12)
+            if len(head) < 12 or head[:4] != b"RIFF" or head[8:12] != b"WAVE":
+                return None
+            block_align = 0
+            while len(chunk := f.read(8)) == 8:
+                size = int.from_bytes(chunk[4:], "little")
+                if chunk[:4] == b"data":
+                    return None if not block_align or size in _WAV_SIZE_UNKNOWN else size // block_align
+                body = f.read(size + size % 2) if chunk[:4] == b"fmt " else f.seek(size + size % 2, 1)
+                if chunk[:4] == b"fmt " and len(body) >= 14:
+                    block_align = int.from_bytes(body[12:14], "little")
+    except OSError:
+        return None
+    return None
+
+
+def _say_truncated(path: Path, header_s: float, real_s: float) -> None:
+    key = (str(path.resolve()), path.stat().st_size)
+    if key in _TRUNCATION_SAID:
+        return
+    _TRUNCATION_SAID.add(key)
+    print(
+        f"{path}: warning: the header says {header_s:.2f} s of audio but the file holds {real_s:.2f} s "
+        f"(truncated?); using the {real_s:.2f} s present",
+        file=sys.stderr,
+    )
+
+
 def audio_info(path: str | Path) -> AudioInfo:
-    """Sample rate, channel count and length of an audio file."""
+    """Sample rate, channel count and length of an audio file (the samples present, if it is truncated)."""
     path = Path(path)
     _check_path(path)
     try:
         info = sf.info(str(path))
-        return AudioInfo(int(info.samplerate), int(info.channels), int(info.frames))
+        result = AudioInfo(int(info.samplerate), int(info.channels), int(info.frames))
+        declared = declared_wav_frames(path)
+        if declared is not None and declared > result.frames:
+            _say_truncated(path, declared / result.sample_rate, result.duration)
+        return result
     except (sf.LibsndfileError, RuntimeError, TypeError):
         samples, sr = _decode_with_av(path)
         return AudioInfo(sr, 1, len(samples))
@@ -62,14 +110,19 @@ def _decode_with_av(path: Path) -> tuple[np.ndarray, int]:
                 raise AudioInputError(f"{path}: no audio stream in this file")
             stream = container.streams.audio[0]
             chunks = []
-            for frame in container.decode(stream):
-                arr = frame.to_ndarray().astype(np.float32)
-                if arr.dtype.kind == "i" or np.abs(arr).max(initial=0) > 1.5:
-                    arr = arr / 32768.0
-                if frame.format.is_planar:
-                    chunks.append(arr.mean(axis=0))
-                else:
-                    chunks.append(arr.reshape(-1, frame.layout.nb_channels).mean(axis=1))
+            try:
+                for frame in container.decode(stream):
+                    arr = frame.to_ndarray().astype(np.float32)
+                    if arr.dtype.kind == "i" or np.abs(arr).max(initial=0) > 1.5:
+                        arr = arr / 32768.0
+                    if frame.format.is_planar:
+                        chunks.append(arr.mean(axis=0))
+                    else:
+                        chunks.append(arr.reshape(-1, frame.layout.nb_channels).mean(axis=1))
+            except av.error.InvalidDataError:
+                if not chunks:
+                    raise
+                # a truncated file: the decoded part is kept (load_audio says so against the header)
             sr = int(stream.rate or stream.codec_context.sample_rate)
     except AudioInputError:
         raise
@@ -130,6 +183,8 @@ def load_audio(path: str | Path, sample_rate: int = 16000, max_seconds: float | 
         samples = data.mean(axis=1)
     except (sf.LibsndfileError, RuntimeError, TypeError):
         samples, sr = _decode_with_av(path)
+    if int(sr) == info.sample_rate and len(samples) < info.frames:
+        _say_truncated(path, info.duration, len(samples) / int(sr))
     return _finite(path, resample(samples, int(sr), sample_rate))
 
 
