@@ -23,7 +23,7 @@ FPS = 30.0
 @pytest.fixture()
 def song(tmp_path):
     sr = 16000
-    t = np.arange(int(1.6 * sr)) / sr
+    t = np.arange(int(1.5 * sr)) / sr  # as long as jaw_track(): play extends shorter tracks to the song
     path = tmp_path / "song.wav"
     write_wav(path, (0.3 * np.sin(2 * np.pi * 330 * t)).astype(np.float32), sr)
     return path
@@ -87,8 +87,8 @@ def test_play_track_goes_through_the_mapping(tmp_path, song):
             "--motors-out", str(tmp_path / "cmd.csv"), "--quiet"]  # fmt: skip
     assert main(argv) == 0
     cmd = read_motor_csv(tmp_path / "cmd.csv")
-    assert cmd.n_frames == n
-    assert cmd.values[-1, MOTOR_INDEX["jaw_open"]] > cmd.values[0, MOTOR_INDEX["jaw_open"]] + 0.2
+    assert cmd.n_frames == 45  # the 1 s track, then easing to rest to the end of the 1.5 s song
+    assert cmd.values[n - 1, MOTOR_INDEX["jaw_open"]] > cmd.values[0, MOTOR_INDEX["jaw_open"]] + 0.2
 
 
 def test_missing_song_is_one_line_and_exit_2(tmp_path, capsys):

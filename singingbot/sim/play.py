@@ -1,5 +1,6 @@
 """Play a MotorTrack on the simulated Hobbs: physics, off-screen render, H.264 mp4 with the song as audio."""
 
+import sys
 import time
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
@@ -13,6 +14,7 @@ from singingbot.io.video import Mp4Writer
 from singingbot.progress import progress
 from singingbot.sim.hobbs import SimHobbs
 from singingbot.sim.report import TrackingReport, tracking_report
+from singingbot.sim.song_fit import fit_to_song
 from singingbot.tracks import BlendshapeTrack, MotorTrack, write_motor_csv
 
 
@@ -61,7 +63,8 @@ def play(
     Parameters
     ----------
     song : path of the song (any format :mod:`singingbot.io.audio` reads)
-    motors : the command track; resampled to ``fps`` if that is given and differs
+    motors : the command track; resampled to ``fps`` if that is given and differs; if it is shorter than the
+        song, the head eases to rest and holds it to the song's end (:func:`~singingbot.sim.song_fit.fit_to_song`)
     out_mp4 : output video (H.264, yuv420p, ``size`` x ``size``, AAC audio)
     size : frame size in pixels (even)
     fps : output frame rate; default the track's
@@ -73,9 +76,12 @@ def play(
     quiet : no progress bar
     settle_seconds : the head moves to the first command for this long before recording starts
     """
-    audio_info(song)  # fail early on a missing or broken song
+    song_seconds = audio_info(song).duration  # also fails early on a missing or broken song
     if fps is not None and abs(fps - motors.fps) > 1e-9:
         motors = motors.resampled(fps)
+    motors, note = fit_to_song(motors, song_seconds)
+    if note is not None and not quiet:
+        print(note, file=sys.stderr)
     fps = motors.fps
     n = motors.n_frames
     achieved = np.empty((n, motors.values.shape[1]))
