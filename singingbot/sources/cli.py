@@ -39,7 +39,9 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     d.add_argument("--fps", type=frame_rate, default=30.0, help="output frame rate (default 30)")
     d.add_argument("--seed", type=int, default=0, help="seed for blinks and head motion (default 0)")
     d.add_argument("--emotion", choices=EMOTIONS, default="neutral", help="expression style (default neutral)")
-    d.add_argument("--lyrics", default=None, help="lyrics text, or a path to a text file, for forced alignment")
+    words = d.add_mutually_exclusive_group()
+    words.add_argument("--lyrics", default=None, help="lyrics text, or a path to a text file, for forced alignment")
+    words.add_argument("--lyrics-file", type=Path, default=None, help="a text file of the lyrics, for forced alignment")
     d.set_defaults(func=_run_drive)
 
     a = subparsers.add_parser(
@@ -75,9 +77,13 @@ def _run_extract(args: argparse.Namespace) -> int:
 def _run_drive(args: argparse.Namespace) -> int:
     from singingbot.sources.audio_driver import drive_audio
 
-    track = drive_audio(
-        args.song, fps=args.fps, seed=args.seed, emotion=args.emotion, lyrics=args.lyrics, quiet=args.quiet
-    )
+    lyrics = args.lyrics
+    if args.lyrics_file is not None:
+        from singingbot.sources.lyrics_alignment import read_lyrics_file
+
+        read_lyrics_file(args.lyrics_file)  # a missing, empty or unreadable file fails before the analysis
+        lyrics = str(args.lyrics_file)
+    track = drive_audio(args.song, fps=args.fps, seed=args.seed, emotion=args.emotion, lyrics=lyrics, quiet=args.quiet)
     write_blendshape_csv(track, args.output)
     if not args.quiet:
         print(f"{args.output}: {track.n_frames} frames at {track.fps:g} fps ({track.duration:.1f} s)", file=sys.stderr)

@@ -44,14 +44,54 @@ class PhoneSegment:
     word: str
 
 
+LYRICS_FILE_SUFFIXES = (".txt", ".lab", ".lrc")
+"""Endings that make a ``--lyrics`` value a file name, not words."""
+
+
+def looks_like_path(text: str) -> bool:
+    """True for one line that ends like a lyrics file or holds a path separator and no space."""
+    one_line = "\n" not in text and len(text) < 1024
+    has_separator = ("/" in text or "\\" in text) and not any(c.isspace() for c in text.strip())
+    return one_line and (text.strip().lower().endswith(LYRICS_FILE_SUFFIXES) or has_separator)
+
+
+def read_lyrics_file(path: str | Path) -> str:
+    """The text of a lyrics file (UTF-8; undecodable bytes replaced); ConfigError naming it if missing, empty
+    or unreadable."""
+    path = Path(path)
+    if not path.exists():
+        raise ConfigError(f"{path}: lyrics file not found")
+    if not path.is_file():
+        raise ConfigError(f"{path}: lyrics file is a folder, expected a text file")
+    try:
+        text = path.read_text(encoding="utf-8", errors="replace")
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot read the lyrics file: {exc.strerror or exc}") from None
+    if not text.strip():
+        raise ConfigError(f"{path}: lyrics file is empty")
+    return text
+
+
 def read_lyrics(text_or_file: str) -> str:
-    """The lyrics text: the file's content if ``text_or_file`` names an existing file, else the text itself."""
+    """The lyrics text: the file's content if ``text_or_file`` names an existing file, else the text itself.
+
+    Raises
+    ------
+    ConfigError
+        If the value looks like a file name (:func:`looks_like_path`) but no such file exists, so a
+        mistyped path is not sung as words.
+    """
     candidate = Path(text_or_file)
     try:
         if len(text_or_file) < 1024 and candidate.is_file():
-            return candidate.read_text(encoding="utf-8", errors="replace")
+            return read_lyrics_file(candidate)
     except OSError:
         pass
+    if looks_like_path(text_or_file):
+        raise ConfigError(
+            f"{text_or_file}: lyrics file not found (--lyrics takes the words themselves or an existing file; "
+            "--lyrics-file takes only a file)"
+        )
     return text_or_file
 
 

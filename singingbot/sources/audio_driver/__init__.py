@@ -69,9 +69,9 @@ def _to_rate(curve: np.ndarray, fps: float, n_out: int) -> np.ndarray:
 def _lyrics_curves(
     song: Path, lyrics: str, feat: Features, post: np.ndarray, clos: np.ndarray, quiet: bool
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, dict]:
-    from singingbot.sources.lyrics_alignment import align_lyrics, phone_targets, read_lyrics
+    from singingbot.sources.lyrics_alignment import align_lyrics, phone_targets
 
-    phones, unknown = align_lyrics(song, read_lyrics(lyrics))
+    phones, unknown = align_lyrics(song, lyrics)
     meta = {"lyrics_phones": len(phones), "lyrics_unknown_words": unknown}
     if unknown and not quiet:
         print(f"{song}: lyrics words not in the dictionary, skipped: {' '.join(unknown[:10])}", file=sys.stderr)
@@ -110,7 +110,8 @@ def drive_audio(
     emotion : {"neutral", "happy", "sad", "tender", "powerful"}
         Expression style (:mod:`.emotion`).
     lyrics : str, optional
-        Lyrics text or a path to a text file; enables pocketsphinx forced alignment.
+        Lyrics text or a path to a text file; enables pocketsphinx forced alignment. A value that looks
+        like a file name (ends .txt/.lab/.lrc, or a path without spaces) must exist.
     quiet : bool
         No progress bar or warnings on stderr.
 
@@ -126,7 +127,8 @@ def drive_audio(
     AudioInputError
         Missing, empty, corrupt or non-finite audio.
     ConfigError
-        Unknown emotion, lyrics with no dictionary word, or lyrics for a file over 20 min.
+        Unknown emotion, a lyrics file that does not exist, lyrics with no dictionary word, or lyrics for a
+        file over 20 min.
     """
     path = Path(song)
     style = get_style(emotion)
@@ -135,6 +137,10 @@ def drive_audio(
     info = audio_info(path)
     if info.frames == 0:
         raise AudioInputError(f"{path}: audio has no samples")
+    if lyrics:  # a mistyped file name fails here, before the analysis, not after it
+        from singingbot.sources.lyrics_alignment import read_lyrics
+
+        lyrics = read_lyrics(lyrics)
     if lyrics and info.duration > MAX_LYRICS_SECONDS:
         raise ConfigError(
             f"{path}: --lyrics alignment handles up to {MAX_LYRICS_SECONDS / 60:.0f} min of audio, this file is "
