@@ -322,3 +322,49 @@ def test_an_unknown_function_name_is_a_clear_error():
     ):
         anchor_targets(cfg, ["mouthSmil"])
     assert {t.functions for t in anchor_targets(cfg, ["mouthSmile"])} == {("mouthSmileLeft", "mouthSmileRight")}
+
+
+def test_resume_is_said_and_other_settings_are_refused(tmp_path, capsys):
+    """A rerun with another --budget/--size must not reuse the old anchors silently (issue 14)."""
+    from singingbot.errors import ConfigError
+
+    cfg = load_mapping_config()
+    calibrate(cfg, LinearFace(), tmp_path, budget=20, functions=["jawOpen"], settings={"size": 256, "settle": 0.4})
+    capsys.readouterr()
+    again = LinearFace()
+    _, resumed = calibrate(
+        cfg, again, tmp_path, budget=20, functions=["jawOpen"], settings={"size": 256, "settle": 0.4}
+    )
+    assert capsys.readouterr().err.splitlines()[0] == f"calibrate: resuming 3 of 3 anchors from {tmp_path}"
+    assert again.calls == 3 and len(resumed) == 3
+    for budget, size, differs in ((10, 256, "--budget 20; this run has --budget 10"),
+                                  (20, 128, "--size 256; this run has --size 128")):  # fmt: skip
+        face = LinearFace()
+        with pytest.raises(ConfigError) as err:
+            calibrate(cfg, face, tmp_path, budget=budget, functions=["jawOpen"], settings={"size": size, "settle": 0.4})
+        assert str(err.value) == (
+            f"{tmp_path}: its 3 calibrated anchor(s) were made with {differs}; rerun with those settings to "
+            f"resume, or delete {tmp_path} (or pass another --work-dir) to start over"
+        )
+        assert face.calls == 0  # refused before any reading
+    # another mapping (one anchor pose changed) is another calibration too
+    jaw = next(f for f in cfg.functions if f.name == "jawOpen")
+    deltas = jaw.function.deltas.copy()
+    deltas[0, J] += 0.05
+    other = replace(
+        cfg,
+        functions=tuple(
+            replace(f, function=replace(f.function, deltas=deltas)) if f.name == "jawOpen" else f for f in cfg.functions
+        ),
+    )
+    with pytest.raises(ConfigError, match=r"made with --config \(mapping [0-9a-f]{12}\); this run has --config"):
+        calibrate(other, LinearFace(), tmp_path, budget=20, functions=["jawOpen"], quiet=True)
+
+
+def test_an_unreadable_state_file_is_named(tmp_path):
+    from singingbot.calibration.calibrate import STATE_FILE
+    from singingbot.errors import ConfigError
+
+    (tmp_path / STATE_FILE).write_text("{not json")
+    with pytest.raises(ConfigError, match=r"calibration_state.json: not a readable calibration state \(.*\); delete"):
+        calibrate(load_mapping_config(), LinearFace(), tmp_path, quiet=True)

@@ -1,6 +1,8 @@
 """Calibrate a mapping config's anchors against a perceived face (sim or camera), resumably."""
 
+import hashlib
 import json
+import sys
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
@@ -9,7 +11,7 @@ import numpy as np
 from singingbot.calibration.perception import Perception
 from singingbot.calibration.search import Evaluation, search_anchor
 from singingbot.calibration.targets import AnchorTarget, anchor_targets
-from singingbot.errors import NoFaceError
+from singingbot.errors import ConfigError, NoFaceError
 from singingbot.mapping.config import MappingConfig, MappingFunction
 from singingbot.mapping.piecewise import PiecewiseLinear
 from singingbot.progress import progress
@@ -18,6 +20,8 @@ from singingbot.vocabulary import ARKIT_NAMES
 
 STATE_FILE = "calibration_state.json"
 REST_READINGS = 3
+SETTING_OPTIONS = {"budget": "--budget", "size": "--size", "settle": "--settle", "mapping": "--config"}
+"""Command-line option of each stored setting (for the message when a rerun differs)."""
 
 
 @dataclass(frozen=True)
@@ -67,6 +71,8 @@ def calibrate(
     functions: list[str] | None = None,
     quiet: bool = False,
     move_unreachable: bool = True,
+    *,
+    settings: dict[str, float | int | str] | None = None,
 ) -> tuple[MappingConfig, list[AnchorResult]]:
     """Search every anchor's pose so that the perceived face reads as its blendshape at its intensity.
 
@@ -78,13 +84,17 @@ def calibrate(
         The face to look at (e.g. :class:`~singingbot.calibration.perception.SimPerception`).
     work_dir : path
         Where the resumable state, the report images and JSON go. Anchors already in its state
-        file are not searched again.
+        file are not searched again (one stderr line says how many are resumed), provided the state was
+        made with the same budget, mapping and ``settings``.
     budget : int
         Face readings per anchor.
     functions : list of str, optional
         Only these mapping functions or Left/Right pair stems, e.g. ``mouthSmile`` (default: all).
     move_unreachable : bool
         Move anchors the face cannot reach to the intensity it does reach (see :func:`reanchor`).
+    settings : dict, optional
+        Further settings the readings depend on (the CLI passes ``size`` and ``settle``), stored in the
+        state with the budget and :func:`mapping_digest` and compared on resume.
 
     Returns
     -------
@@ -94,11 +104,20 @@ def calibrate(
     ------
     NoFaceError
         If the extractor does not find a face at the rest pose.
+    ConfigError
+        If ``work_dir`` holds anchors made with other settings, or an unreadable state file.
     """
     work = Path(work_dir)
     work.mkdir(parents=True, exist_ok=True)
     state_path = work / STATE_FILE
-    state: dict = json.loads(state_path.read_text()) if state_path.exists() else {}
+    state = _load_state(state_path)
+    targets = anchor_targets(config, functions)
+    current = {"budget": int(budget), "mapping": mapping_digest(config), **(settings or {})}
+    resumed = [t.key for t in targets if t.key in state.get("anchors", {})]
+    _check_settings(work, state, current)
+    state["settings"] = {**state.get("settings", {}), **current}
+    if resumed and not quiet:
+        print(f"calibrate: resuming {len(resumed)} of {len(targets)} anchors from {work}", file=sys.stderr)
     rest_reading = None
     for _ in range(REST_READINGS):  # let a tracking extractor converge on the neutral face
         rest_reading = perception.observe(config.rest)
@@ -106,7 +125,6 @@ def calibrate(
         raise NoFaceError("calibration: no face found at the rest pose; check the camera/renderer framing")
     _save_image(work / "images" / "rest.png", rest_reading.image)
     state["rest_weights"] = dict(zip(ARKIT_NAMES, np.round(rest_reading.weights, 4).tolist(), strict=True))
-    targets = anchor_targets(config, functions)
     results: dict[str, AnchorResult] = {}
     for target in progress(targets, total=len(targets), desc="calibrate", quiet=quiet, unit="anchor"):
         done = state.get("anchors", {}).get(target.key)
@@ -126,6 +144,45 @@ def calibrate(
     ordered = [results[t.key] for t in targets]
     calibrated = apply_results(config, targets, ordered)
     return (reanchor(calibrated, targets, ordered) if move_unreachable else calibrated), ordered
+
+
+def mapping_digest(config: MappingConfig) -> str:
+    """12 hex digits identifying a mapping's rest pose and anchors (changes when any pose or intensity does)."""
+    h = hashlib.sha256(np.round(config.rest, 6).tobytes())
+    for f in config.functions:
+        h.update(f"{f.name}:{','.join(f.inputs)}".encode())
+        h.update(np.round(f.function.intensities, 6).tobytes() + np.round(f.function.deltas, 6).tobytes())
+    return h.hexdigest()[:12]
+
+
+def _load_state(path: Path) -> dict:
+    if not path.exists():
+        return {}
+    try:
+        state = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, ValueError) as exc:
+        raise ConfigError(f"{path}: not a readable calibration state ({exc}); delete it to start over") from None
+    if not isinstance(state, dict):
+        raise ConfigError(f"{path}: not a calibration state (expected a JSON object); delete it to start over")
+    return state
+
+
+def _setting(key: str, value: object) -> str:
+    option = SETTING_OPTIONS.get(key, key)
+    return f"{option} (mapping {value})" if key == "mapping" else f"{option} {value}"
+
+
+def _check_settings(work: Path, state: dict, current: dict) -> None:
+    """Refuse to resume anchors searched with other settings (one line naming them and the way out)."""
+    stored = state.get("settings", {})
+    n = len(state.get("anchors", {}))
+    differ = [k for k in current if k in stored and stored[k] != current[k]]
+    if n and differ:
+        raise ConfigError(
+            f"{work}: its {n} calibrated anchor(s) were made with {', '.join(_setting(k, stored[k]) for k in differ)}; "
+            f"this run has {', '.join(_setting(k, current[k]) for k in differ)}; rerun with those settings to "
+            f"resume, or delete {work} (or pass another --work-dir) to start over"
+        )
 
 
 def _result(target: AnchorTarget, before: Evaluation, after: Evaluation) -> AnchorResult:

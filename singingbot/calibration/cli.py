@@ -57,6 +57,7 @@ def run_calibrate(args: argparse.Namespace) -> int:
                 args.budget,
                 only,
                 args.quiet,
+                settings={"size": args.size, "settle": args.settle},
             )
     finally:
         sim.disconnect()
