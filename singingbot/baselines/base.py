@@ -16,6 +16,7 @@ import numpy as np
 
 from singingbot.dataset.pairs import PairedData, features_of
 from singingbot.errors import ConfigError, MissingResourceError
+from singingbot.io.npz_files import not_npz_reason
 from singingbot.mapping import limit_slew
 from singingbot.robot import N_MOTORS, load_robot_config
 from singingbot.smoothing import smooth_track
@@ -102,6 +103,9 @@ def load_baseline(path: str | Path) -> Baseline:
     path = Path(path)
     if not path.is_file():
         raise MissingResourceError(f"{path}: baseline model not found (train one with `singingbot baselines train`)")
+    reason = not_npz_reason(path)
+    if reason is not None:
+        raise ConfigError(f"{path}: not an .npz baseline model ({reason}); train one with `singingbot baselines train`")
     try:
         with np.load(path, allow_pickle=False) as z:
             arrays = {k: z[k] for k in z.files}

@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from singingbot.errors import TrackFormatError
+from singingbot.io.npz_files import not_npz_reason
 from singingbot.robot import N_MOTORS
 from singingbot.vocabulary import ARKIT_NAMES
 
@@ -133,6 +134,9 @@ def load_pairs(path: str | Path) -> PairedData:
     path = Path(path)
     if not path.is_file():
         raise TrackFormatError(f"{path}: paired-data file not found (make one with `singingbot dataset`)")
+    reason = not_npz_reason(path)
+    if reason is not None:
+        raise TrackFormatError(f"{path}: not an .npz pairs file ({reason}); make one with `singingbot dataset`")
     try:
         with np.load(path, allow_pickle=False) as z:
             missing = [k for k in _KEYS if k not in z.files]

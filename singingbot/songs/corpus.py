@@ -19,7 +19,7 @@ from singingbot.progress import progress
 from singingbot.songs.lyrics import LYRICS
 from singingbot.songs.melody import Melody, Note, split_words
 from singingbot.songs.styles import BENCHMARK_STYLES, get_style
-from singingbot.songs.synth import TAIL_SECONDS, choose_engine, note_events, perform, synthesize
+from singingbot.songs.synth import TAIL_SECONDS, check_sample_rate, choose_engine, note_events, perform, synthesize
 
 BASE_BPM = 140.0
 MAJOR = (0, 2, 4, 5, 7, 9, 11)
@@ -162,6 +162,7 @@ def build_corpus(
     quiet: bool = False,
 ) -> list[dict]:
     """Sing ``n`` clips into ``out_dir`` and write the manifest; returns the manifest rows."""
+    check_sample_rate(sample_rate)  # before the folder and the progress bar: one clean line on error
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     specs = corpus_specs(n, seed, languages, styles)

@@ -44,6 +44,13 @@ def choose_engine(language: str, engine: str) -> str:
     return engine
 
 
+def check_sample_rate(sample_rate: int) -> int:
+    """``sample_rate`` in Hz if the synthesizers can sing at it (8000-48000), else SongInputError."""
+    if not 8000 <= int(sample_rate) <= 48000:
+        raise SongInputError(f"sample rate {sample_rate} Hz: expected 8000-48000")
+    return int(sample_rate)
+
+
 def synthesize(
     lyrics: str,
     melody: Melody,
@@ -78,8 +85,7 @@ def synthesize(
         Length ``round((performed duration + 0.15 s) * sample_rate)``.
     sample_rate : int
     """
-    if not 8000 <= int(sample_rate) <= 48000:
-        raise SongInputError(f"sample rate {sample_rate} Hz: expected 8000-48000")
+    check_sample_rate(sample_rate)
     st = get_style(style)
     check_alignment(lyrics, melody)
     eng = choose_engine(language, engine)

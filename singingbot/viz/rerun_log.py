@@ -36,23 +36,23 @@ class RerunRecorder:
     path : Path or None
         Output ``.rrd`` file.
     spawn : bool
-        Also open the rerun viewer; only where a display exists (otherwise a message on stderr).
+        Also open the rerun viewer; only where a display exists (otherwise one stderr line saying what
+        is still written: the ``.rrd`` if ``path`` is given, else nothing).
     jpeg_quality : int
         Quality of the logged frames.
     """
 
     def __init__(self, path: str | Path | None, spawn: bool = False, jpeg_quality: int = 80):
         self.path = Path(path) if path is not None else None
-        self.rec = rr.RecordingStream(APP_ID)
+        viewer = spawn and display_available()
+        if spawn and not viewer:
+            kept = f"writing {self.path} only" if self.path is not None else "nothing is recorded (add --rrd FILE)"
+            print(f"rerun: --spawn needs a display (DISPLAY/WAYLAND_DISPLAY unset); {kept}", file=sys.stderr)
+        # with neither a file nor a viewer, a disabled stream drops the logs instead of buffering them
+        self.rec = rr.RecordingStream(APP_ID, default_enabled=viewer or self.path is not None)
         self.jpeg_quality = jpeg_quality
-        if spawn:
-            if display_available():
-                self.rec.spawn()
-            else:
-                print(
-                    "rerun: --spawn needs a display (DISPLAY/WAYLAND_DISPLAY unset); writing the .rrd only",
-                    file=sys.stderr,
-                )
+        if viewer:
+            self.rec.spawn()
         if self.path is not None:
             self.path.parent.mkdir(parents=True, exist_ok=True)
             self.rec.save(str(self.path))
