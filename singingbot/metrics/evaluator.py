@@ -227,7 +227,7 @@ def evaluate(
     if isinstance(track, BlendshapeTrack):
         driving = track
     elif track is not None:
-        driving = read_blendshape_csv(track)
+        driving = read_blendshape_csv(track, quiet=quiet)
     if track is None:
         track_name = None
     elif isinstance(track, BlendshapeTrack):
