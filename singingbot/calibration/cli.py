@@ -57,6 +57,7 @@ def run_calibrate(args: argparse.Namespace) -> int:
                 budget=args.budget,
                 functions=only,
                 quiet=args.quiet,
+                settings={"size": args.size, "settle": args.settle},
             )
     finally:
         sim.disconnect()

@@ -100,12 +100,14 @@ class _Timer:
             self.totals[name] += time.perf_counter() - t0
 
 
-def _driving_track(track: str | Path | BlendshapeTrack | None) -> tuple[BlendshapeTrack | None, str | None]:
+def _driving_track(
+    track: str | Path | BlendshapeTrack | None, *, quiet: bool
+) -> tuple[BlendshapeTrack | None, str | None]:
     if track is None:
         return None, None
     if isinstance(track, BlendshapeTrack):
         return track, str(track.metadata.get("source", "<in-memory BlendshapeTrack>"))
-    return read_blendshape_csv(track), str(track)
+    return read_blendshape_csv(track, quiet=quiet), str(track)
 
 
 def evaluate(
@@ -165,7 +167,7 @@ def evaluate(
     info = video_info(video)
     with timer("audio"):
         samples = load_audio(audio, AUDIO_RATE)
-    driving, track_name = _driving_track(track)
+    driving, track_name = _driving_track(track, quiet=quiet)
     options = {"syncnet_weights": syncnet_weights, "emotion_model": emotion_model, "plot": plot}
     inputs = EvalInputs(video, info.fps, driving, options)
     result = EvalResult(str(video), str(audio), track_name, info.fps, 0, 0, 0.0)

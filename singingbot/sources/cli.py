@@ -56,7 +56,9 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
         help="expression style: neutral, happy, sad, tender or powerful (default neutral; checked by the driver)",
     )
     d.add_argument("--emotion", dest="style", action=_DeprecatedAlias, new="--style", help=argparse.SUPPRESS)
-    d.add_argument("--lyrics", default=None, help="lyrics text, or a path to a text file, for forced alignment")
+    words = d.add_mutually_exclusive_group()
+    words.add_argument("--lyrics", default=None, help="lyrics text, or a path to a text file, for forced alignment")
+    words.add_argument("--lyrics-file", type=Path, default=None, help="a text file of the lyrics, for forced alignment")
     d.set_defaults(func=_run_drive)
 
     a = subparsers.add_parser(
@@ -92,7 +94,13 @@ def _run_extract(args: argparse.Namespace) -> int:
 def _run_drive(args: argparse.Namespace) -> int:
     from singingbot.sources.audio_driver import drive_audio
 
-    track = drive_audio(args.song, fps=args.fps, seed=args.seed, style=args.style, lyrics=args.lyrics, quiet=args.quiet)
+    lyrics = args.lyrics
+    if args.lyrics_file is not None:
+        from singingbot.sources.lyrics_alignment import read_lyrics_file
+
+        read_lyrics_file(args.lyrics_file)  # a missing, empty or unreadable file fails before the analysis
+        lyrics = str(args.lyrics_file)
+    track = drive_audio(args.song, fps=args.fps, seed=args.seed, style=args.style, lyrics=lyrics, quiet=args.quiet)
     write_blendshape_csv(track, args.output)
     if not args.quiet:
         print(f"{args.output}: {track.n_frames} frames at {track.fps:g} fps ({track.duration:.1f} s)", file=sys.stderr)
