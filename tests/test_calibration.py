@@ -368,3 +368,44 @@ def test_an_unreadable_state_file_is_named(tmp_path):
     (tmp_path / STATE_FILE).write_text("{not json")
     with pytest.raises(ConfigError, match=r"calibration_state.json: not a readable calibration state \(.*\); delete"):
         calibrate(load_mapping_config(), LinearFace(), tmp_path, quiet=True)
+
+
+def test_calibrate_command_resumes_and_refuses_another_size(tmp_path, capsys, monkeypatch):
+    """``singingbot calibrate`` end to end with the sim and extractor replaced by LinearFace."""
+    pytest.importorskip("mujoco")
+    import singingbot.calibration.perception as perception
+    import singingbot.sim as sim
+    import singingbot.sources.face_extractor as face_extractor
+    from singingbot.cli import main
+
+    class NoSim:
+        def __init__(self, size=256, **_):
+            self.size = size
+
+        def connect(self):
+            pass
+
+        def disconnect(self):
+            pass
+
+    class NoExtractor:
+        def __enter__(self):
+            return self
+
+        def __exit__(self, *_):
+            return None
+
+    monkeypatch.setattr(sim, "SimHobbs", NoSim)
+    monkeypatch.setattr(face_extractor, "FaceExtractor", NoExtractor)
+    monkeypatch.setattr(perception, "SimPerception", lambda *_, **__: LinearFace())
+    out = tmp_path / "cal.yaml"
+    argv = ["calibrate", "-o", str(out), "--only", "jawOpen", "--budget", "20"]
+    assert main(argv + ["--quiet"]) == 0 and out.exists()
+    work = tmp_path / "cal.d"
+    assert main(argv) == 0
+    assert capsys.readouterr().err.splitlines()[0] == f"calibrate: resuming 3 of 3 anchors from {work}"
+    assert main(argv + ["--size", "128"]) == 2
+    assert capsys.readouterr().err == (
+        f"singingbot calibrate: error: {work}: its 3 calibrated anchor(s) were made with --size 256; this run has "
+        f"--size 128; rerun with those settings to resume, or delete {work} (or pass another --work-dir) to start over\n"
+    )
