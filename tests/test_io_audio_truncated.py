@@ -59,14 +59,23 @@ def test_truncated_flac_decodes_what_is_there_and_says_so(tmp_path, capsys):
     data = (tmp_path / "full.flac").read_bytes()
     cut = tmp_path / "cut.flac"
     cut.write_bytes(data[: len(data) // 3])
+    info = audio_info(cut)  # the FLAC header says 9.15 s: the real length comes from decoding
     samples = load_audio(cut, SR)
     err = capsys.readouterr().err
-    assert 2.0 < len(samples) / SR < 4.0
+    assert 2.0 < len(samples) / SR < 4.0 and info.frames == len(samples)
     assert err == (
         f"{cut}: warning: the header says 9.15 s of audio but the file holds {len(samples) / SR:.2f} s "
         f"(truncated?); using the {len(samples) / SR:.2f} s present\n"
     )
     np.testing.assert_allclose(samples[:SR], 0.3 * np.sin(2 * np.pi * 220 * t[:SR]), atol=1e-3)
+
+
+def test_a_complete_flac_is_not_decoded_by_audio_info(tmp_path, capsys, monkeypatch):
+    t = np.arange(int(2.0 * SR)) / SR
+    sf.write(tmp_path / "ok.flac", (0.3 * np.sin(2 * np.pi * 220 * t)).astype(np.float32), SR)
+    monkeypatch.setattr(audio_io, "_decode_with_av", lambda path: pytest.fail("decoded a complete FLAC"))
+    assert audio_info(tmp_path / "ok.flac").frames == len(t)
+    assert capsys.readouterr().err == ""
 
 
 def test_drive_on_a_truncated_song_makes_a_3s_track_and_says_why(tmp_path, capsys):

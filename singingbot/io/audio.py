@@ -85,6 +85,16 @@ def _say_truncated(path: Path, header_s: float, real_s: float) -> None:
     )
 
 
+def _last_frame_readable(path: Path, frames: int) -> bool:
+    """Whether the frame the header says is last can be read (a cheap seek for formats with a seek table)."""
+    try:
+        with sf.SoundFile(str(path)) as f:
+            f.seek(frames - 1)
+            return len(f.read(1)) == 1
+    except (sf.LibsndfileError, RuntimeError):
+        return False
+
+
 def audio_info(path: str | Path) -> AudioInfo:
     """Sample rate, channel count and length of an audio file (the samples present, if it is truncated)."""
     path = Path(path)
@@ -95,6 +105,10 @@ def audio_info(path: str | Path) -> AudioInfo:
         declared = declared_wav_frames(path)
         if declared is not None and declared > result.frames:
             _say_truncated(path, declared / result.sample_rate, result.duration)
+        if info.format == "FLAC" and result.frames and not _last_frame_readable(path, result.frames):
+            samples, sr = _decode_with_av(path)  # a cut FLAC: its STREAMINFO length is not there
+            _say_truncated(path, result.duration, len(samples) / sr)
+            return AudioInfo(sr, result.channels, len(samples))
         return result
     except (sf.LibsndfileError, RuntimeError, TypeError):
         samples, sr = _decode_with_av(path)
