@@ -5,11 +5,16 @@ every :class:`~singingbot.errors.SingingBotError` into one line on stderr and ex
 """
 
 import argparse
+import contextlib
 import importlib
+import signal
 import sys
-from collections.abc import Callable, Sequence
+import threading
+from collections.abc import Callable, Iterator, Sequence
+from typing import NoReturn
 
 from singingbot.errors import SingingBotError
+from singingbot.io.outputs import Terminated
 
 COMMAND_MODULES: tuple[str, ...] = (
     "singingbot.mapping.cli",
@@ -23,9 +28,16 @@ COMMAND_MODULES: tuple[str, ...] = (
 )
 
 
+class OneLineParser(argparse.ArgumentParser):
+    """An ArgumentParser whose usage errors are one line on stderr (exit 2), like every other user error."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
+
+
 def common_options() -> argparse.ArgumentParser:
     """Options every subcommand takes."""
-    common = argparse.ArgumentParser(add_help=False)
+    common = OneLineParser(add_help=False)
     common.add_argument("--quiet", "-q", action="store_true", help="no progress bars or summaries")
     return common
 
@@ -37,13 +49,33 @@ def run_guarded(prog: str, func: Callable[[argparse.Namespace], int | None], arg
     except SingingBotError as exc:
         print(f"{prog}: error: {exc}", file=sys.stderr)
         return 2
+    except Terminated:
+        print(f"{prog}: terminated (SIGTERM); no partial output was left", file=sys.stderr)
+        return 143
     except KeyboardInterrupt:
-        print(f"{prog}: interrupted", file=sys.stderr)
+        print(f"{prog}: interrupted; no partial output was left", file=sys.stderr)
         return 130
 
 
+def _raise_terminated(signum: int, frame: object) -> None:
+    raise Terminated()
+
+
+@contextlib.contextmanager
+def sigterm_as_exception() -> Iterator[None]:
+    """While running a command, SIGTERM raises Terminated (a KeyboardInterrupt) so temporary outputs are removed."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGTERM, _raise_terminated)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = OneLineParser(
         prog="singingbot",
         description="SingingBot: make a robot face sing (song -> blendshapes -> motors -> MuJoCo head -> metrics).",
     )
@@ -59,7 +91,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    return run_guarded(f"singingbot {args.command}", args.func, args)
+    with sigterm_as_exception():
+        return run_guarded(f"singingbot {args.command}", args.func, args)
 
 
 if __name__ == "__main__":

@@ -1,16 +1,53 @@
-"""Argument types shared by the command lines (argparse turns their errors into one usage line, exit 2)."""
+"""Argument types shared by the command lines: each setting is validated once, here, for every command.
+
+argparse turns their ``ArgumentTypeError`` into one line on stderr and exit code 2 (see ``singingbot.cli``).
+"""
 
 import argparse
+import math
 
 MIN_FPS, MAX_FPS = 1.0, 240.0
+MIN_SIZE, MAX_SIZE = 16, 1024
+MAX_SETTLE_S = 10.0
+
+
+def _number(text: str, kind: type, what: str) -> float | int:
+    try:
+        value = kind(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}") from None
+    if isinstance(value, float) and not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}")
+    return value
 
 
 def frame_rate(text: str) -> float:
     """A frame rate in frames per second, within [1, 240]."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected frames per second, got {text!r}") from None
+    value = _number(text, float, "frames per second")
     if not MIN_FPS <= value <= MAX_FPS:
         raise argparse.ArgumentTypeError(f"expected frames per second in [{MIN_FPS:g}, {MAX_FPS:g}], got {value}")
+    return value
+
+
+def positive_int(text: str) -> int:
+    """An integer >= 1 (counts: ``--n``, ``--workers``, ``--chunk-size``, ``--budget``)."""
+    value = _number(text, int, "a whole number >= 1")
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got {value}")
+    return value
+
+
+def render_size(text: str) -> int:
+    """A square render size in pixels: even (H.264 4:2:0), within [16, 1024]."""
+    value = _number(text, int, "an even number of pixels")
+    if value < MIN_SIZE or value > MAX_SIZE or value % 2:
+        raise argparse.ArgumentTypeError(f"expected an even number of pixels in [{MIN_SIZE}, {MAX_SIZE}], got {value}")
+    return value
+
+
+def settle_seconds(text: str) -> float:
+    """Seconds of physics a pose is held before it is read, in (0, 10]."""
+    value = _number(text, float, "seconds")
+    if not 0.0 < value <= MAX_SETTLE_S:
+        raise argparse.ArgumentTypeError(f"expected seconds in (0, {MAX_SETTLE_S:g}], got {value}")
     return value

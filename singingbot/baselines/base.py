@@ -8,6 +8,7 @@ with ``allow_pickle=False``).
 """
 
 import json
+import zipfile
 from abc import ABC, abstractmethod
 from pathlib import Path
 from typing import ClassVar
@@ -16,6 +17,7 @@ import numpy as np
 
 from singingbot.dataset.pairs import PairedData, features_of
 from singingbot.errors import ConfigError, MissingResourceError
+from singingbot.io.outputs import atomic_output
 from singingbot.mapping import limit_slew
 from singingbot.robot import N_MOTORS, load_robot_config
 from singingbot.smoothing import smooth_track
@@ -87,11 +89,9 @@ class Baseline(ABC):
         path = Path(path)
         if path.suffix != ".npz":
             path = path.with_suffix(".npz")
-        path.parent.mkdir(parents=True, exist_ok=True)
         meta = {"kind": self.kind, "format": FORMAT_VERSION, "params": self._params(), "report": self.report}
-        tmp = path.with_name(path.name + ".tmp.npz")
-        np.savez(tmp, meta=np.array(json.dumps(meta)), **self._arrays())
-        tmp.replace(path)
+        with atomic_output(path) as tmp:
+            np.savez(tmp, meta=np.array(json.dumps(meta)), **self._arrays())
         return path
 
 
@@ -105,16 +105,24 @@ def load_baseline(path: str | Path) -> Baseline:
     try:
         with np.load(path, allow_pickle=False) as z:
             arrays = {k: z[k] for k in z.files}
-    except (OSError, ValueError) as exc:
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:
         raise ConfigError(f"{path}: not a readable baseline npz ({exc})") from None
     if "meta" not in arrays:
         raise ConfigError(f"{path}: key 'meta' missing; expected a file written by Baseline.save")
-    meta = json.loads(str(arrays.pop("meta")))
+    try:
+        meta = json.loads(str(arrays.pop("meta")))
+    except ValueError:
+        meta = None
+    if not isinstance(meta, dict):
+        raise ConfigError(f"{path}: key 'meta' is not a JSON object; expected a file written by Baseline.save")
     kind = meta.get("kind")
     if kind not in BASELINES:
         raise ConfigError(f"{path}: key 'kind' is {kind!r}; expected one of {', '.join(BASELINES)}")
     if meta.get("format") != FORMAT_VERSION:
         raise ConfigError(f"{path}: key 'format' is {meta.get('format')!r}; expected {FORMAT_VERSION}")
-    model = BASELINES[kind]._restore(meta.get("params", {}), arrays)
+    try:
+        model = BASELINES[kind]._restore(meta.get("params", {}), arrays)
+    except (KeyError, TypeError, ValueError) as exc:
+        raise ConfigError(f"{path}: not a usable {kind} model ({exc.__class__.__name__}: {exc})") from None
     model.report = meta.get("report", {})
     return model

@@ -6,6 +6,7 @@ import sys
 from pathlib import Path
 
 from singingbot.baselines.registry import BASELINES
+from singingbot.io.outputs import check_outputs, write_text
 
 
 def _csv(text: str) -> tuple[str, ...]:
@@ -33,9 +34,14 @@ def run_train(args: argparse.Namespace) -> int:
     from singingbot.baselines.train import train_baselines
     from singingbot.dataset.pairs import load_pairs
 
+    check_outputs({"-o/--out": args.out}, inputs={"--pairs": args.pairs}, folders=("-o/--out",))
+    check_outputs(
+        {f"-o/--out {name}.npz": args.out / f"{name}.npz" for name in args.methods},
+        inputs={"--pairs": args.pairs},
+    )
     data = load_pairs(args.pairs)
     reports = train_baselines(data, args.out, args.methods, args.seed)
-    (args.out / "report.json").write_text(json.dumps(reports, indent=1) + "\n", encoding="utf-8")
+    write_text(args.out / "report.json", json.dumps(reports, indent=1) + "\n")
     if not args.quiet:
         for name, rep in reports.items():
             extra = f", val RMSE {rep['val_rmse']:.4f}" if rep.get("val_rmse") is not None else ""
@@ -47,6 +53,7 @@ def run_map(args: argparse.Namespace) -> int:
     from singingbot.baselines.base import load_baseline
     from singingbot.tracks import read_blendshape_csv, write_motor_csv
 
+    check_outputs({"-o/--out": args.out}, inputs={"--model": args.model, "TRACK": args.track})
     model = load_baseline(args.model)
     write_motor_csv(model.map(read_blendshape_csv(args.track), smooth=not args.no_smooth), args.out)
     return 0

@@ -4,6 +4,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 from singingbot.errors import ConfigError
+from singingbot.io.outputs import atomic_output
 from singingbot.robot import MOTOR_INDEX
 from singingbot.tracks import MotorTrack
 
@@ -39,7 +40,6 @@ def plot_motor_traces(
     import matplotlib.pyplot as plt
 
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     fig, axes = plt.subplots(len(motors), 1, figsize=(7.5, 1.35 * len(motors) + 0.6), dpi=110, sharex=True)
     axes = [axes] if len(motors) == 1 else list(axes)
     for ax, motor in zip(axes, motors, strict=True):
@@ -54,6 +54,9 @@ def plot_motor_traces(
     handles, labels = axes[0].get_legend_handles_labels()
     fig.legend(handles, labels, fontsize=6.5, ncol=min(len(tracks), 3), loc="lower center", frameon=False)
     fig.tight_layout(rect=(0, 0.05 + 0.02 * ((len(tracks) - 1) // 3), 1, 1))
-    fig.savefig(path)
-    plt.close(fig)
+    try:
+        with atomic_output(path) as tmp:
+            fig.savefig(tmp, format=path.suffix.lstrip(".").lower() or "png")
+    finally:
+        plt.close(fig)
     return path

@@ -10,6 +10,7 @@ from singingbot.calibration.perception import Perception
 from singingbot.calibration.search import Evaluation, search_anchor
 from singingbot.calibration.targets import AnchorTarget, anchor_targets
 from singingbot.errors import NoFaceError
+from singingbot.io.outputs import atomic_output, write_text
 from singingbot.mapping.config import MappingConfig, MappingFunction
 from singingbot.mapping.piecewise import PiecewiseLinear
 from singingbot.progress import progress
@@ -55,8 +56,8 @@ def _pose_dict(command: np.ndarray, motors: np.ndarray) -> dict[str, float]:
 def _save_image(path: Path, image: np.ndarray) -> None:
     from PIL import Image
 
-    path.parent.mkdir(parents=True, exist_ok=True)
-    Image.fromarray(image).save(path)
+    with atomic_output(path) as tmp:
+        Image.fromarray(image).save(tmp, format="PNG")
 
 
 def calibrate(
@@ -120,9 +121,7 @@ def calibrate(
                 _save_image(work / "images" / f"{target.key}_{tag}.png", ev.reading.image)
         results[target.key] = result
         state.setdefault("anchors", {})[target.key] = asdict(result)
-        tmp = state_path.with_suffix(".tmp")
-        tmp.write_text(json.dumps(state, indent=1))
-        tmp.replace(state_path)  # atomic: an interrupted run never leaves a half-written state
+        write_text(state_path, json.dumps(state, indent=1))  # atomic: never a half-written state
     ordered = [results[t.key] for t in targets]
     calibrated = apply_results(config, targets, ordered)
     return (reanchor(calibrated, targets, ordered) if move_unreachable else calibrated), ordered
@@ -241,4 +240,4 @@ def write_report(results: list[AnchorResult], path: str | Path, calibrated: Mapp
     s = summarize(results)
     lines.append("")
     lines.append(f"{s['anchors']} anchors: mean abs error {fmt(s['mae_before'])} before, {fmt(s['mae_after'])} after.")
-    Path(path).write_text("\n".join(lines) + "\n")
+    write_text(path, "\n".join(lines) + "\n")

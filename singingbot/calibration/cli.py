@@ -4,7 +4,9 @@ import argparse
 import sys
 from pathlib import Path
 
-from singingbot.cli_types import frame_rate
+from singingbot.cli_types import frame_rate, positive_int, render_size, settle_seconds
+from singingbot.io.outputs import check_output, check_outputs
+from singingbot.mapping.config import mapping_path
 
 
 def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
@@ -17,10 +19,10 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     p.add_argument("--config", type=Path, default=None, help="mapping to start from (default configs/bs2action.yaml)")
     p.add_argument("-o", "--output", type=Path, required=True, help="calibrated mapping YAML to write")
     p.add_argument("--work-dir", type=Path, default=None, help="resumable state, images, report (default: OUTPUT.d/)")
-    p.add_argument("--budget", type=int, default=30, help="face readings per anchor (default 30)")
+    p.add_argument("--budget", type=positive_int, default=30, help="face readings per anchor (default 30)")
     p.add_argument("--only", default=None, help="comma-separated mapping functions to calibrate (default: all)")
-    p.add_argument("--size", type=int, default=256, help="render size in pixels (default 256)")
-    p.add_argument("--settle", type=float, default=0.4, help="seconds of physics per pose (default 0.4)")
+    p.add_argument("--size", type=render_size, default=256, help="render size in pixels (default 256)")
+    p.add_argument("--settle", type=settle_seconds, default=0.4, help="seconds of physics per pose (default 0.4)")
     p.set_defaults(func=run_calibrate)
 
     q = subparsers.add_parser(
@@ -30,7 +32,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     )
     q.add_argument("--config", type=Path, default=None, help="mapping whose anchors give the step poses")
     q.add_argument("--write", type=Path, default=None, help="store the lags as latency_s in this robot config")
-    q.add_argument("--size", type=int, default=256)
+    q.add_argument("--size", type=render_size, default=256, help="render size in pixels (default 256)")
     q.add_argument("--fps", type=frame_rate, default=30.0)
     q.set_defaults(func=run_latency)
 
@@ -43,8 +45,14 @@ def run_calibrate(args: argparse.Namespace) -> int:
     from singingbot.sim import SimHobbs
     from singingbot.sources.face_extractor import FaceExtractor
 
-    config = load_mapping_config(args.config)
     work = args.work_dir or args.output.with_suffix(".d")
+    check_outputs(
+        {"-o/--output": args.output, "--work-dir": work},
+        inputs={"--config": mapping_path(args.config)},
+        folders=("--work-dir",),
+    )
+    config = load_mapping_config(args.config)
+    check_output(args.output, inputs={"--config": config.path, "the robot config": config.robot.path})
     only = [s.strip() for s in args.only.split(",")] if args.only else None
     sim = SimHobbs(size=args.size)
     sim.connect()
@@ -76,9 +84,13 @@ def run_latency(args: argparse.Namespace) -> int:
     from singingbot.calibration.latency import PROBES, step_response, write_latency
     from singingbot.calibration.perception import ExtractorClock
     from singingbot.mapping.config import load_mapping_config
+    from singingbot.robot import load_robot_config
     from singingbot.sim import SimHobbs
     from singingbot.sources.face_extractor import FaceExtractor
 
+    if args.write is not None:
+        check_output(args.write, option="--write")
+        load_robot_config(args.write)  # the file the lags go into must be a robot config: say so before the work
     config = load_mapping_config(args.config)
     sim = SimHobbs(size=args.size, fps=args.fps)
     sim.connect()

@@ -9,6 +9,7 @@ import numpy as np
 
 from singingbot.calibration.perception import ExtractorClock
 from singingbot.errors import ConfigError, NoFaceError
+from singingbot.io.outputs import write_text
 from singingbot.mapping.config import MappingConfig
 from singingbot.mapping.slew import limit_slew
 from singingbot.vocabulary import ARKIT_INDEX
@@ -125,4 +126,4 @@ def write_latency(robot_path: str | Path, latency_s: dict[str, float]) -> None:
         text = re.sub(r"^motors:", line + "\nmotors:", text, count=1, flags=re.M)
     else:
         raise ConfigError(f"{path}: key 'motors': not found; is this a robot config?")
-    path.write_text(text)
+    write_text(path, text)

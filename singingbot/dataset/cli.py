@@ -5,27 +5,33 @@ import functools
 import sys
 from pathlib import Path
 
+from singingbot.cli_types import positive_int, render_size, settle_seconds
+from singingbot.io.outputs import check_outputs
+
 
 def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
     p = subparsers.add_parser(
         "dataset", parents=[common], help="collect (motor, blendshape) pairs from the sim for the baselines"
     )
-    p.add_argument("--n", type=int, default=10000, help="number of pairs (default 10000)")
+    p.add_argument("--n", type=positive_int, default=10000, help="number of pairs (default 10000)")
     p.add_argument("-o", "--out", type=Path, required=True, help="output .npz (chunks go to <stem>.chunks/)")
-    p.add_argument("--workers", type=int, default=2, help="worker processes, one sim + extractor each (default 2)")
+    p.add_argument(
+        "--workers", type=positive_int, default=2, help="worker processes, one sim + extractor each (default 2)"
+    )
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--resume", action="store_true", help="keep finished chunks of an interrupted run")
-    p.add_argument("--chunk-size", type=int, default=100, help="pairs per chunk file (default 100)")
-    p.add_argument("--settle", type=float, default=0.5, help="seconds each command is held (default 0.5)")
-    p.add_argument("--size", type=int, default=256, help="render size in pixels (default 256)")
+    p.add_argument("--chunk-size", type=positive_int, default=100, help="pairs per chunk file (default 100)")
+    p.add_argument("--settle", type=settle_seconds, default=0.5, help="seconds each command is held (default 0.5)")
+    p.add_argument("--size", type=render_size, default=256, help="render size in pixels (default 256)")
     p.add_argument("--executor", choices=("process", "ray"), default="process")
     p.add_argument("--fake", action="store_true", help="use the built-in fake sim/extractor (dry run, tests)")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    from singingbot.dataset.runner import build_dataset
+    from singingbot.dataset.runner import build_dataset, chunk_dir_for
 
+    check_outputs({"-o/--out": args.out, "-o/--out chunks": chunk_dir_for(args.out)}, folders=("-o/--out chunks",))
     if args.fake:
         from singingbot.dataset.fake import FakeRig
 

@@ -12,12 +12,14 @@ File layout (``np.savez``, no pickled objects):
 """
 
 import json
+import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from singingbot.errors import TrackFormatError
+from singingbot.io.outputs import atomic_output
 from singingbot.robot import N_MOTORS
 from singingbot.vocabulary import ARKIT_NAMES
 
@@ -107,10 +109,12 @@ def features_of(weights: np.ndarray, head_pose: np.ndarray, include_head_pose: b
 
 def save_pairs(data: PairedData, path: str | Path) -> None:
     """Write ``data`` to ``path`` (npz) atomically: a partial file never replaces a good one."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp.npz")
     extra = {} if data.achieved is None else {"achieved": data.achieved}
+    with atomic_output(path) as tmp:
+        _savez(tmp, data, extra)
+
+
+def _savez(tmp: Path, data: PairedData, extra: dict[str, np.ndarray]) -> None:
     np.savez(
         tmp,
         **extra,
@@ -122,7 +126,6 @@ def save_pairs(data: PairedData, path: str | Path) -> None:
         seed=np.int64(data.seed),
         meta=np.array(json.dumps(data.meta)),
     )
-    tmp.replace(path)
 
 
 _KEYS = ("motors", "weights", "head_pose", "detected", "confidence")
@@ -142,7 +145,7 @@ def load_pairs(path: str | Path) -> PairedData:
             achieved = z["achieved"] if "achieved" in z.files else None
             seed = int(z["seed"]) if "seed" in z.files else 0
             meta = json.loads(str(z["meta"])) if "meta" in z.files else {}
-    except (OSError, ValueError) as exc:
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:
         raise TrackFormatError(f"{path}: not a readable npz pairs file ({exc})") from None
     n = len(arrays["motors"])
     shapes = {
@@ -157,4 +160,9 @@ def load_pairs(path: str | Path) -> PairedData:
             raise TrackFormatError(f"{path}: array '{k}' has shape {arrays[k].shape}, expected {shape}")
     if achieved is not None and achieved.shape != (n, N_MOTORS):
         raise TrackFormatError(f"{path}: array 'achieved' has shape {achieved.shape}, expected {(n, N_MOTORS)}")
+    for k in ("motors", "weights", "head_pose", "confidence"):
+        bad = ~np.isfinite(np.asarray(arrays[k], dtype=np.float64))
+        if bad.any():
+            row = int(np.argwhere(bad)[0][0])
+            raise TrackFormatError(f"{path}: array '{k}' holds {int(bad.sum())} NaN/inf value(s), first in row {row}")
     return PairedData(**arrays, seed=seed, meta=meta, achieved=achieved)

@@ -8,6 +8,7 @@ workers or on which worker computed what. Each worker process opens one rig (sim
 initializer, and keeps it for all its chunks.
 """
 
+import atexit
 import json
 import multiprocessing
 import os
@@ -22,6 +23,7 @@ from singingbot.dataset.collect import chunk_commands, collect_chunk
 from singingbot.dataset.pairs import PairedData, load_pairs, save_pairs
 from singingbot.dataset.rig import describe
 from singingbot.errors import ConfigError, MissingResourceError
+from singingbot.io.outputs import write_text
 from singingbot.progress import progress
 
 EXECUTORS = ("process", "ray")
@@ -68,6 +70,23 @@ def _init_worker(rig_factory: Callable[[], Any]) -> None:
     _RIG = rig_factory()
 
 
+def _init_pool_worker(rig_factory: Callable[[], Any]) -> None:
+    """Open this worker process's rig and close it at exit, before the interpreter tears modules down.
+
+    Left to the garbage collector at teardown, MediaPipe's ``FaceLandmarker.__del__`` runs after its modules are
+    gone and prints "Exception ignored ... TypeError".
+    """
+    _init_worker(rig_factory)
+    atexit.register(_close_rig)
+
+
+def _close_rig() -> None:
+    global _RIG
+    rig, _RIG = _RIG, None
+    if rig is not None:
+        rig.close()
+
+
 def _run_chunk(job: ChunkJob) -> tuple[int, int, int, float]:
     """Collect and atomically write one chunk; returns (index, n, n_detected, seconds)."""
     commands = chunk_commands(job.seed, job.index, job.n)
@@ -84,8 +103,15 @@ def _check_plan(folder: Path, plan: Plan, resume: bool) -> list[int]:
     folder.mkdir(parents=True, exist_ok=True)
     plan_file = folder / "plan.json"
     done = sorted(i for i in range(plan.n_chunks) if chunk_path(folder, i).is_file())
+    if plan_file.is_file() and not done:
+        plan_file.unlink()  # a plan with no finished chunk keeps nothing: a failed start must not block a new run
     if plan_file.is_file():
-        old = json.loads(plan_file.read_text())
+        try:
+            old = json.loads(plan_file.read_text())
+        except ValueError:
+            old = None
+        if not isinstance(old, dict):
+            raise ConfigError(f"{plan_file}: not a chunk plan (unreadable JSON); remove the folder to start over")
         if old != asdict(plan):
             diff = ", ".join(f"{k} {old.get(k)!r} -> {v!r}" for k, v in asdict(plan).items() if old.get(k) != v)
             raise ConfigError(
@@ -97,9 +123,7 @@ def _check_plan(folder: Path, plan: Plan, resume: bool) -> list[int]:
                 "or remove the folder to start over"
             )
     else:
-        tmp = plan_file.with_suffix(".json.tmp")
-        tmp.write_text(json.dumps(asdict(plan), indent=1) + "\n")
-        os.replace(tmp, plan_file)
+        write_text(plan_file, json.dumps(asdict(plan), indent=1) + "\n")
     return done if resume else []
 
 
@@ -115,7 +139,7 @@ def _run_process(jobs: list[ChunkJob], rig_factory: Callable[[], Any], workers: 
             _RIG = None
         return
     ctx = multiprocessing.get_context("spawn")  # fresh interpreters: no forked GL/MediaPipe state
-    with ProcessPoolExecutor(workers, mp_context=ctx, initializer=_init_worker, initargs=(rig_factory,)) as pool:
+    with ProcessPoolExecutor(workers, mp_context=ctx, initializer=_init_pool_worker, initargs=(rig_factory,)) as pool:
         futures = [pool.submit(_run_chunk, job) for job in jobs]
         try:
             for fut in as_completed(futures):

@@ -16,6 +16,7 @@ import soundfile as sf
 from scipy.signal import resample_poly
 
 from singingbot.errors import AudioInputError
+from singingbot.io.outputs import atomic_output
 
 
 @dataclass(frozen=True)
@@ -168,6 +169,5 @@ def iter_audio_blocks(path: str | Path, sample_rate: int = 16000, block_seconds:
 
 def write_wav(path: str | Path, samples: np.ndarray, sample_rate: int) -> None:
     """Write mono float samples as 16-bit PCM WAV (clipped to [-1, 1])."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    sf.write(str(path), np.clip(np.asarray(samples, dtype=np.float32), -1, 1), sample_rate, subtype="PCM_16")
+    with atomic_output(path) as tmp:
+        sf.write(str(tmp), np.clip(np.asarray(samples, dtype=np.float32), -1, 1), sample_rate, subtype="PCM_16")

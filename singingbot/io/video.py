@@ -11,6 +11,7 @@ import numpy as np
 
 from singingbot.errors import VideoInputError
 from singingbot.io.audio import load_audio
+from singingbot.io.outputs import AtomicFile
 
 
 @dataclass(frozen=True)
@@ -88,7 +89,9 @@ class Mp4Writer:
     """Write RGB frames to an H.264 (yuv420p) mp4, optionally muxing a song as AAC audio.
 
     Use as a context manager; frames must all have the size given at construction.
-    Width and height must be even (H.264 4:2:0).
+    Width and height must be even (H.264 4:2:0). The video is written to a temporary name in the same folder
+    and renamed onto ``path`` only when :meth:`close` completes; an exception (or Ctrl-C) inside the ``with``
+    removes it, leaving ``path`` as it was.
     """
 
     AUDIO_RATE = 44100
@@ -99,9 +102,9 @@ class Mp4Writer:
         if width % 2 or height % 2:
             raise ValueError(f"H.264 needs even frame sizes, got {width}x{height}")
         self.path = Path(path)
-        self.path.parent.mkdir(parents=True, exist_ok=True)
         self._audio = Path(audio) if audio is not None else None
-        self._container = av.open(str(self.path), mode="w")
+        self._file = AtomicFile(self.path)
+        self._container = av.open(str(self._file.tmp), mode="w")
         self._video = self._container.add_stream("libx264", rate=Fraction(fps).limit_denominator(1001))
         self._video.width, self._video.height = width, height
         self._video.pix_fmt = "yuv420p"
@@ -135,11 +138,25 @@ class Mp4Writer:
             self._container.mux(packet)
 
     def close(self) -> None:
-        for packet in self._video.encode(None):
-            self._container.mux(packet)
-        if self._audio_stream is not None:
-            self._mux_audio()
-        self._container.close()
+        """Flush the encoder, mux the audio and rename the finished file onto ``path``."""
+        try:
+            for packet in self._video.encode(None):
+                self._container.mux(packet)
+            if self._audio_stream is not None:
+                self._mux_audio()
+            self._container.close()
+        except BaseException:
+            self.abort()
+            raise
+        self._file.commit()
+
+    def abort(self) -> None:
+        """Stop writing and remove the temporary file; ``path`` keeps its old content (or stays absent)."""
+        try:
+            self._container.close()
+        except Exception:  # closing a half-written container may fail; the file is removed anyway
+            pass
+        self._file.discard()
 
     def __enter__(self) -> "Mp4Writer":
         return self
@@ -150,4 +167,4 @@ class Mp4Writer:
         if exc_type is None:
             self.close()
         else:
-            self._container.close()
+            self.abort()

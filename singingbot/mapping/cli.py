@@ -5,7 +5,9 @@ import sys
 from pathlib import Path
 
 from singingbot.cli_types import frame_rate
+from singingbot.io.outputs import check_outputs
 from singingbot.mapping.bs2action import load_mapping, retarget
+from singingbot.mapping.config import mapping_path
 from singingbot.tracks import read_blendshape_csv, write_motor_csv
 
 
@@ -30,6 +32,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
 
 
 def run(args: argparse.Namespace) -> int:
+    check_outputs({"-o/--output": args.output}, inputs={"TRACK": args.track, "--config": mapping_path(args.config)})
     mapper = load_mapping(args.config)
     track = read_blendshape_csv(args.track)
     if args.fps:

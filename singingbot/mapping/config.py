@@ -149,6 +149,11 @@ def _check_blendshape(name: Any, path: Path, key: str) -> str:
     return name
 
 
+def mapping_path(path: str | Path | None = None) -> Path:
+    """The mapping config file a command reads: ``path``, or the default ``configs/bs2action.yaml``."""
+    return Path(path) if path is not None else configs_dir() / DEFAULT_MAPPING
+
+
 def load_mapping_config(path: str | Path | None = None) -> MappingConfig:
     """Read and validate a mapping config (default ``configs/bs2action.yaml``).
 
@@ -159,7 +164,7 @@ def load_mapping_config(path: str | Path | None = None) -> MappingConfig:
         outside the motor range, ARKit names covered twice or not at all; the one-line message names
         the file and the key.
     """
-    path = Path(path) if path is not None else configs_dir() / DEFAULT_MAPPING
+    path = mapping_path(path)
     base = path.resolve().parent
     doc = require_mapping(load_yaml(path), path, "<top level>")
     unknown = set(doc) - _TOP_KEYS

@@ -6,6 +6,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from singingbot.io.outputs import write_text
 from singingbot.mapping.config import MappingConfig
 from singingbot.robot import MOTOR_NAMES
 
@@ -63,8 +64,6 @@ _FlowPoses.add_representer(dict, _represent_dict)
 def write_mapping_config(config: MappingConfig, path: str | Path, description: str) -> Path:
     """Write ``config`` to ``path``; :func:`~singingbot.mapping.load_mapping_config` reads it back."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     doc = config_to_dict(config, path.parent, description)
     text = yaml.dump(doc, Dumper=_FlowPoses, sort_keys=False, width=200, allow_unicode=True)
-    path.write_text(f"# BS2Action mapping written by singingbot ({description}); edit freely.\n" + text)
-    return path
+    return write_text(path, f"# BS2Action mapping written by singingbot ({description}); edit freely.\n" + text)

@@ -4,7 +4,8 @@ import argparse
 import json
 from pathlib import Path
 
-from singingbot.errors import SingingBotError
+from singingbot.errors import ConfigError
+from singingbot.io.outputs import check_outputs, write_text
 from singingbot.metrics.resources import HSEMOTION_ENV, SYNCNET_ENV
 
 
@@ -37,8 +38,27 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     c.set_defaults(func=run_compare)
 
 
+PLOT_SUFFIXES = (".png", ".pdf", ".svg")
+
+
+def _check_plot_name(path: Path | None, option: str) -> None:
+    if path is not None and path.suffix.lower() not in PLOT_SUFFIXES:
+        raise ConfigError(f"{path}: {option}: expected a {'/'.join(PLOT_SUFFIXES)} file name")
+
+
 def run(args: argparse.Namespace) -> int:
     """Evaluate, print the table, write JSON/PNG if asked."""
+    _check_plot_name(args.plot, "--plot")
+    check_outputs(
+        {"--json": args.json, "--plot": args.plot},
+        inputs={
+            "VIDEO": args.video,
+            "--audio": args.audio,
+            "--track": args.track,
+            "--syncnet-weights": args.syncnet_weights,
+            "--emotion-model": args.emotion_model,
+        },
+    )
     from singingbot.metrics.evaluator import evaluate
     from singingbot.metrics.report import format_report
 
@@ -52,11 +72,7 @@ def run(args: argparse.Namespace) -> int:
         quiet=args.quiet,
     )
     if args.json is not None:
-        try:
-            args.json.parent.mkdir(parents=True, exist_ok=True)
-            args.json.write_text(json.dumps(res.to_dict(), indent=2) + "\n")
-        except OSError as exc:
-            raise SingingBotError(f"{args.json}: cannot write JSON ({exc.strerror})") from None
+        write_text(args.json, json.dumps(res.to_dict(), indent=2) + "\n")
     print(format_report(res))
     return 0
 
@@ -65,6 +81,8 @@ def run_compare(args: argparse.Namespace) -> int:
     """Write the comparison PNG and print each method's EDR."""
     from singingbot.metrics.compare_plot import compare_plot
 
+    _check_plot_name(args.output, "-o/--output")
+    check_outputs({"-o/--output": args.output}, inputs={f"JSON {p}": p for p in args.json_files})
     for label, edr in compare_plot(args.json_files, args.output, args.labels).items():
         print(f"{label}\tEDR {edr:.4f}")
     print(f"wrote {args.output}")

@@ -5,6 +5,7 @@ from pathlib import Path
 
 import numpy as np
 
+from singingbot.io.outputs import atomic_output
 from singingbot.metrics.edr import EdrResult
 
 COLORS = ("#d62728", "#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b")
@@ -27,7 +28,6 @@ def plot_edr(results: Mapping[str, EdrResult], path: str | Path, backend: str, t
     import matplotlib.pyplot as plt
 
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     fig, ax = plt.subplots(figsize=(5.2, 5.2), dpi=120)
     theta = np.linspace(0, 2 * np.pi, 200)
     ax.plot(np.cos(theta), np.sin(theta), color="0.8", lw=0.8)
@@ -51,6 +51,9 @@ def plot_edr(results: Mapping[str, EdrResult], path: str | Path, backend: str, t
     ax.text(-1.0, -1.0, f"backend: {backend}\nx = dropped 5% outliers", fontsize=6.5, va="bottom", color="0.3")
     ax.legend(loc="upper left", fontsize=7, frameon=False)
     fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+    try:
+        with atomic_output(path) as tmp:
+            fig.savefig(tmp, format=path.suffix.lstrip(".").lower() or "png")
+    finally:
+        plt.close(fig)
     return path

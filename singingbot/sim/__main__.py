@@ -1,19 +1,19 @@
 """``python -m singingbot.sim play ...``: see :mod:`singingbot.sim.cli`."""
 
-import argparse
 import sys
 from collections.abc import Sequence
 
-from singingbot.cli import common_options, run_guarded
+from singingbot.cli import OneLineParser, common_options, run_guarded, sigterm_as_exception
 from singingbot.sim import cli
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m singingbot.sim", description="The simulated Hobbs head.")
+    parser = OneLineParser(prog="python -m singingbot.sim", description="The simulated Hobbs head.")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     cli.register(sub, common_options())
     args = parser.parse_args(argv)
-    return run_guarded(f"singingbot.sim {args.command}", args.func, args)
+    with sigterm_as_exception():
+        return run_guarded(f"singingbot.sim {args.command}", args.func, args)
 
 
 if __name__ == "__main__":

@@ -7,19 +7,11 @@ import argparse
 import sys
 from pathlib import Path
 
-from singingbot.cli_types import frame_rate
+from singingbot.cli_types import frame_rate, render_size
 from singingbot.errors import ConfigError
+from singingbot.io.outputs import check_outputs
+from singingbot.mapping.config import mapping_path
 from singingbot.tracks import BlendshapeTrack, MotorTrack, read_blendshape_csv, read_motor_csv
-
-
-def _size(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an even number of pixels, got {text!r}") from None
-    if value < 16 or value > 1024 or value % 2:
-        raise argparse.ArgumentTypeError(f"expected an even number of pixels in [16, 1024], got {value}")
-    return value
 
 
 def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
@@ -41,7 +33,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     p.add_argument("--achieved-out", type=Path, help="write the achieved MotorTrack CSV here and print a report")
     p.add_argument("--rrd", type=Path, help="write a rerun recording here")
     p.add_argument("--spawn", action="store_true", help="also open the rerun viewer (needs a display)")
-    p.add_argument("--size", type=_size, default=256, help="frame size in pixels (default 256)")
+    p.add_argument("--size", type=render_size, default=256, help="frame size in pixels (default 256)")
     p.add_argument("--fps", type=frame_rate, default=30.0, help="output frame rate (default 30)")
     p.add_argument("--mapping", type=Path, default=None, help="BS2Action YAML (default configs/bs2action.yaml)")
     p.add_argument("--seed", type=int, default=0, help="seed of the audio-only driver and the sim (default 0)")
@@ -78,6 +70,23 @@ def run(args: argparse.Namespace) -> int:
 
     if args.output.suffix.lower() != ".mp4":
         raise ConfigError(f"{args.output}: -o/--output: expected a .mp4 file name")
+    if args.rrd is not None and args.rrd.suffix.lower() != ".rrd":
+        raise ConfigError(f"{args.rrd}: --rrd: expected a .rrd file name")
+    check_outputs(
+        {
+            "-o/--output": args.output,
+            "--motors-out": args.motors_out,
+            "--achieved-out": args.achieved_out,
+            "--rrd": args.rrd,
+        },
+        inputs={
+            "SONG": args.song,
+            "--video": args.video,
+            "--track": args.track,
+            "--motors": args.motors,
+            "--mapping": mapping_path(args.mapping),
+        },
+    )
     motors, track = source_tracks(args)
     result = play(
         args.song,

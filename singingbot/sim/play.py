@@ -5,6 +5,7 @@ from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -14,6 +15,9 @@ from singingbot.progress import progress
 from singingbot.sim.hobbs import SimHobbs
 from singingbot.sim.report import TrackingReport, tracking_report
 from singingbot.tracks import BlendshapeTrack, MotorTrack, write_motor_csv
+
+if TYPE_CHECKING:
+    from singingbot.viz.rerun_log import RerunRecorder
 
 
 @dataclass
@@ -76,16 +80,39 @@ def play(
     audio_info(song)  # fail early on a missing or broken song
     if fps is not None and abs(fps - motors.fps) > 1e-9:
         motors = motors.resampled(fps)
-    fps = motors.fps
-    n = motors.n_frames
-    achieved = np.empty((n, motors.values.shape[1]))
-    saturated = np.zeros((n, motors.values.shape[1]), dtype=bool)
-    timing = {"physics": 0.0, "render": 0.0, "encode": 0.0, "log": 0.0}
     recorder = None
     if rrd is not None or spawn:
         from singingbot.viz.rerun_log import RerunRecorder
 
         recorder = RerunRecorder(rrd, spawn=spawn)
+    try:
+        return _play(
+            song, motors, out_mp4, size, motors_out, achieved_out, recorder, blendshapes, seed, quiet, settle_seconds
+        )
+    except BaseException:
+        if recorder is not None:
+            recorder.abort()  # no partial .rrd
+        raise
+
+
+def _play(
+    song: str | Path,
+    motors: MotorTrack,
+    out_mp4: str | Path,
+    size: int,
+    motors_out: str | Path | None,
+    achieved_out: str | Path | None,
+    recorder: "RerunRecorder | None",
+    blendshapes: BlendshapeTrack | None,
+    seed: int,
+    quiet: bool,
+    settle_seconds: float,
+) -> PlayResult:
+    fps = motors.fps
+    n = motors.n_frames
+    achieved = np.empty((n, motors.values.shape[1]))
+    saturated = np.zeros((n, motors.values.shape[1]), dtype=bool)
+    timing = {"physics": 0.0, "render": 0.0, "encode": 0.0, "log": 0.0}
     t_start = time.perf_counter()
     with SimHobbs(size=size, fps=fps, seed=seed) as sim, ThreadPoolExecutor(max_workers=2) as pool:
         sim.settle(motors.values[0], settle_seconds)

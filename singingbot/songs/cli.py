@@ -4,6 +4,8 @@ import argparse
 import sys
 from pathlib import Path
 
+from singingbot.cli_types import positive_int
+from singingbot.io.outputs import check_outputs
 from singingbot.songs.lyrics import LYRICS
 from singingbot.songs.styles import BENCHMARK_STYLES
 
@@ -16,7 +18,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     p = subparsers.add_parser(
         "songs", parents=[common], help="generate a sung clip corpus (Festival / espeak-ng + WORLD) with a manifest"
     )
-    p.add_argument("--n", type=int, default=40, help="number of clips (default 40)")
+    p.add_argument("--n", type=positive_int, default=40, help="number of clips (default 40)")
     p.add_argument("-o", "--out", type=Path, required=True, help="output folder (WAVs + manifest.json/.csv)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--languages", type=_csv, default=tuple(LYRICS), help=f"comma list (default {','.join(LYRICS)})")
@@ -30,6 +32,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
 def run(args: argparse.Namespace) -> int:
     from singingbot.songs.corpus import build_corpus
 
+    check_outputs({"-o/--out": args.out}, folders=("-o/--out",))
     rows = build_corpus(args.n, args.out, args.seed, args.languages, args.styles, args.sample_rate, args.quiet)
     if not args.quiet:
         total = sum(r["duration"] for r in rows)

@@ -7,7 +7,6 @@ alone and the corpus is identical for the same arguments.
 
 import csv
 import json
-import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -15,6 +14,7 @@ import numpy as np
 
 from singingbot.errors import SongInputError
 from singingbot.io.audio import write_wav
+from singingbot.io.outputs import atomic_output, write_text
 from singingbot.progress import progress
 from singingbot.songs.lyrics import LYRICS
 from singingbot.songs.melody import Melody, Note, split_words
@@ -132,24 +132,16 @@ def render_clip(spec: ClipSpec, out_dir: Path, sample_rate: int = 16000) -> dict
     }
 
 
-def _atomic_write(path: Path, text: str) -> None:
-    tmp = path.with_suffix(path.suffix + ".tmp")
-    tmp.write_text(text, encoding="utf-8")
-    os.replace(tmp, path)
-
-
 def write_manifest(rows: list[dict], out_dir: Path) -> None:
     """Write ``manifest.json`` (full rows) and ``manifest.csv`` (file, language, style, lyrics, notes, duration;
     notes as ``hz@start+seconds`` separated by spaces, ``R`` for rests)."""
-    _atomic_write(out_dir / "manifest.json", json.dumps({"clips": rows}, indent=1, ensure_ascii=False) + "\n")
-    tmp = out_dir / "manifest.csv.tmp"
-    with open(tmp, "w", newline="", encoding="utf-8") as f:
+    write_text(out_dir / "manifest.json", json.dumps({"clips": rows}, indent=1, ensure_ascii=False) + "\n")
+    with atomic_output(out_dir / "manifest.csv") as tmp, open(tmp, "w", newline="", encoding="utf-8") as f:
         w = csv.writer(f)
         w.writerow(MANIFEST_FIELDS)
         for r in rows:
             notes = " ".join(f"{'R' if hz is None else hz}@{t0}+{d}" for hz, t0, d in r["notes"])
             w.writerow([r["file"], r["language"], r["style"], r["lyrics"], notes, r["duration"]])
-    os.replace(tmp, out_dir / "manifest.csv")
 
 
 def build_corpus(

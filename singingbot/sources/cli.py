@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 from singingbot.cli_types import frame_rate
+from singingbot.io.outputs import check_outputs
 from singingbot.tracks import write_blendshape_csv
 
 EMOTIONS = ("neutral", "happy", "sad", "tender", "powerful")
@@ -60,6 +61,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
 def _run_extract(args: argparse.Namespace) -> int:
     from singingbot.sources.video_source import extract_video
 
+    check_outputs({"-o/--output": args.output}, inputs={"VIDEO": args.video})
     track = extract_video(args.video, fps=args.fps, quiet=args.quiet)
     write_blendshape_csv(track, args.output)
     if not args.quiet:
@@ -75,6 +77,8 @@ def _run_extract(args: argparse.Namespace) -> int:
 def _run_drive(args: argparse.Namespace) -> int:
     from singingbot.sources.audio_driver import drive_audio
 
+    lyrics_file = Path(args.lyrics) if args.lyrics is not None and Path(args.lyrics).is_file() else None
+    check_outputs({"-o/--output": args.output}, inputs={"SONG": args.song, "--lyrics": lyrics_file})
     track = drive_audio(
         args.song, fps=args.fps, seed=args.seed, emotion=args.emotion, lyrics=args.lyrics, quiet=args.quiet
     )
@@ -87,6 +91,7 @@ def _run_drive(args: argparse.Namespace) -> int:
 def _run_avatar(args: argparse.Namespace) -> int:
     from singingbot.sources.hallo3 import run_hallo3
 
+    check_outputs({"-o/--output": args.output}, inputs={"SONG": args.song, "--portrait": args.portrait})
     out = run_hallo3(args.song, args.portrait, args.prompt, args.output, hallo3_dir=args.hallo3_dir, quiet=args.quiet)
     print(out)
     return 0

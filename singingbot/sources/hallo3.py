@@ -29,6 +29,7 @@ from pathlib import Path
 
 from singingbot.errors import MissingResourceError, SingingBotError, VideoInputError
 from singingbot.io.audio import load_audio, write_wav
+from singingbot.io.outputs import atomic_output
 
 ENV_VAR = "SINGINGBOT_HALLO3_DIR"
 ENTRY_POINT = Path("scripts") / "inference_long_batch.sh"
@@ -174,6 +175,6 @@ def run_hallo3(
         videos = sorted(out_dir.rglob("*.mp4"), key=lambda p: p.stat().st_mtime)
         if not videos:
             raise Hallo3Error(f"Hallo3 finished but wrote no .mp4 under its output folder ({root / ENTRY_POINT})")
-        output.parent.mkdir(parents=True, exist_ok=True)
-        shutil.copyfile(videos[-1], output)
+        with atomic_output(output) as tmp:
+            shutil.copyfile(videos[-1], tmp)
     return output

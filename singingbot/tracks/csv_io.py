@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from singingbot.errors import InvalidTrackError, TrackFormatError
+from singingbot.io.outputs import atomic_output
 from singingbot.robot import MOTOR_NAMES
 from singingbot.tracks.blendshape_track import BlendshapeTrack
 from singingbot.tracks.motor_track import MotorTrack
@@ -187,9 +188,9 @@ def _read_livelink(
 
 
 def _write(path: Path, header: tuple[str, ...], times: np.ndarray, values: np.ndarray) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
     table = np.column_stack([times, values])
-    np.savetxt(path, table, delimiter=",", header=",".join(header), comments="", fmt="%.6f")
+    with atomic_output(path) as tmp:
+        np.savetxt(tmp, table, delimiter=",", header=",".join(header), comments="", fmt="%.6f")
 
 
 def write_blendshape_csv(track: BlendshapeTrack, path: str | Path) -> None:

@@ -16,6 +16,7 @@ import numpy as np
 import rerun as rr
 
 from singingbot.io.audio import load_audio
+from singingbot.io.outputs import AtomicFile
 from singingbot.robot import MOTOR_NAMES
 from singingbot.tracks import BlendshapeTrack, MotorTrack
 from singingbot.vocabulary import ARKIT_NAMES, HEAD_POSE_NAMES
@@ -53,9 +54,9 @@ class RerunRecorder:
                     "rerun: --spawn needs a display (DISPLAY/WAYLAND_DISPLAY unset); writing the .rrd only",
                     file=sys.stderr,
                 )
-        if self.path is not None:
-            self.path.parent.mkdir(parents=True, exist_ok=True)
-            self.rec.save(str(self.path))
+        self._file = AtomicFile(self.path) if self.path is not None else None
+        if self._file is not None:  # streamed to a temporary name; renamed onto ``path`` by close()
+            self.rec.save(str(self._file.tmp))
 
     def log_frame(self, index: int, t: float, rgb: np.ndarray) -> None:
         """One rendered frame at time ``t`` seconds."""
@@ -94,6 +95,21 @@ class RerunRecorder:
             self._columns("audio/envelope", np.arange(n) / fps, env)
 
     def close(self) -> None:
-        """Flush and finish the recording."""
-        self.rec.flush()
-        self.rec.disconnect()
+        """Flush and finish the recording, then rename it onto ``path``."""
+        try:
+            self.rec.flush()
+            self.rec.disconnect()
+        except BaseException:
+            self.abort()
+            raise
+        if self._file is not None:
+            self._file.commit()
+
+    def abort(self) -> None:
+        """Stop recording and remove the temporary file: ``path`` keeps its old content or stays absent."""
+        try:
+            self.rec.disconnect()
+        except Exception:  # already disconnected or broken: the temporary file is removed anyway
+            pass
+        if self._file is not None:
+            self._file.discard()

@@ -1,0 +1,211 @@
+"""Output files: checked before the work starts, written to a temporary name, renamed only when complete.
+
+Every command writes through this module:
+
+- :func:`check_outputs` runs first, before any heavy work. It refuses an output that is the same file as one of
+  the command's inputs (resolved paths, or ``os.path.samefile`` for links), an output named twice, a file output
+  that is an existing folder, and a folder that does not exist and cannot be created or is not writable (a
+  temporary probe file is really created and removed, so the check holds for root too).
+- :func:`atomic_output` (or :class:`AtomicFile` for writers that stay open, like the mp4 and rerun writers)
+  yields a temporary path in the same folder, with the same suffix (so tools that pick a format from the file
+  name still work), and ``os.replace``-s it onto the final name only when the body finished. On any exception,
+  ``KeyboardInterrupt`` included (and SIGTERM, which the CLI turns into :class:`Terminated`), the temporary file is
+  removed: the final path holds the old complete file or nothing.
+
+All problems raise :class:`OutputPathError`: one line naming the path and the option.
+"""
+
+from __future__ import annotations
+
+import os
+import secrets
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
+from pathlib import Path
+from types import TracebackType
+
+from singingbot.errors import SingingBotError
+
+TEMP_MARK = ".tmp-"
+
+
+class OutputPathError(SingingBotError):
+    """An output path cannot be written: same as an input, a folder, or in a folder that is missing or read-only."""
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised in the main thread by the CLI so that temporary files are cleaned up like on Ctrl-C."""
+
+
+PathLike = str | os.PathLike[str]
+
+
+def _same_file(a: Path, b: Path) -> bool:
+    if a.resolve() == b.resolve():
+        return True
+    try:
+        return os.path.samefile(a, b)
+    except OSError:
+        return False
+
+
+def _nearest_existing(folder: Path) -> Path:
+    """``folder`` or its closest ancestor that exists (as anything: a file ancestor is reported by the caller)."""
+    folder = folder.absolute()
+    while not folder.exists() and folder != folder.parent:
+        folder = folder.parent
+    return folder
+
+
+def check_folder(folder: PathLike, *, path: PathLike, option: str) -> None:
+    """Raise OutputPathError unless ``folder`` exists as a writable folder or can be created.
+
+    ``path`` and ``option`` name the output in the message. Creates nothing that stays: writability is tested by
+    creating and removing a probe file in the nearest existing ancestor.
+    """
+    folder = Path(folder)
+    base = _nearest_existing(folder)
+    if not base.is_dir():
+        raise OutputPathError(f"{path}: {option}: {base} is not a folder")
+    try:
+        probe = base / f".singingbot-probe-{secrets.token_hex(4)}"
+        with open(probe, "xb"):
+            pass
+        probe.unlink()
+    except OSError as exc:
+        what = "folder" if base == folder.absolute() else "parent folder"
+        raise OutputPathError(f"{path}: {option}: cannot write in {what} {base} ({exc.strerror})") from None
+
+
+def check_output(
+    path: PathLike,
+    *,
+    option: str = "-o/--output",
+    inputs: Mapping[str, PathLike | None] | None = None,
+    folder: bool = False,
+) -> Path:
+    """Check one output before the work starts; returns it as a Path.
+
+    Parameters
+    ----------
+    path : the output file (or, with ``folder=True``, the output folder)
+    option : the command-line option that named it, for the message
+    inputs : the command's inputs, ``{what: path}`` (``None`` paths are skipped); the output may not be any of them
+    folder : the output is a folder (may exist); otherwise it must not be an existing folder
+    """
+    path = Path(path)
+    for what, source in (inputs or {}).items():
+        if source is not None and _same_file(path, Path(source)):
+            raise OutputPathError(f"{path}: {option} is also the input {what}; refusing to write over it")
+    if folder:
+        if path.exists() and not path.is_dir():
+            raise OutputPathError(f"{path}: {option}: expected a folder, found a file")
+        check_folder(path, path=path, option=option)
+    else:
+        if path.is_dir():
+            raise OutputPathError(f"{path}: {option} is a folder; expected a file name")
+        if path.name in ("", ".", ".."):
+            raise OutputPathError(f"{path}: {option}: expected a file name")
+        check_folder(path.parent, path=path, option=option)
+    return path
+
+
+def check_outputs(
+    outputs: Mapping[str, PathLike | None],
+    *,
+    inputs: Mapping[str, PathLike | None] | None = None,
+    folders: tuple[str, ...] = (),
+) -> None:
+    """Check all outputs of a command before the work starts (see :func:`check_output`).
+
+    Parameters
+    ----------
+    outputs : ``{option: path}``; ``None`` paths (options not given) are skipped
+    inputs : ``{what: path}`` of the command's inputs
+    folders : the options in ``outputs`` that name folders rather than files
+    """
+    seen: dict[str, Path] = {}
+    for option, path in outputs.items():
+        if path is None:
+            continue
+        path = check_output(path, option=option, inputs=inputs, folder=option in folders)
+        for other, earlier in seen.items():
+            if _same_file(path, earlier):
+                raise OutputPathError(f"{path}: {option} is also given as {other}; name two different files")
+        seen[option] = path
+
+
+def temp_path(path: PathLike) -> Path:
+    """A fresh temporary name next to ``path``, keeping its suffix: ``dir/.<stem>.tmp-<random><suffix>``."""
+    path = Path(path)
+    return path.with_name(f".{path.stem}{TEMP_MARK}{secrets.token_hex(4)}{path.suffix}")
+
+
+class AtomicFile:
+    """A temporary file next to ``path`` that becomes ``path`` on :meth:`commit` and vanishes on :meth:`discard`.
+
+    As a context manager: commit when the body succeeds, discard on any exception (KeyboardInterrupt included).
+    Creates the folder if needed. Write to :attr:`tmp`.
+    """
+
+    def __init__(self, path: PathLike):
+        self.path = Path(path)
+        try:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise OutputPathError(f"{self.path}: cannot create folder {self.path.parent} ({exc.strerror})") from None
+        if self.path.is_dir():
+            raise OutputPathError(f"{self.path}: is a folder; expected a file name")
+        self.tmp = temp_path(self.path)
+
+    def commit(self) -> Path:
+        """Rename the finished temporary file onto the final path; returns the final path."""
+        try:
+            os.replace(self.tmp, self.path)
+        except OSError as exc:
+            self.discard()
+            raise OutputPathError(f"{self.path}: cannot write ({exc.strerror})") from None
+        return self.path
+
+    def discard(self) -> None:
+        """Remove the temporary file (if any); the final path is left as it was."""
+        try:
+            self.tmp.unlink(missing_ok=True)
+        except OSError:
+            pass
+
+    def __enter__(self) -> AtomicFile:
+        return self
+
+    def __exit__(
+        self, exc_type: type[BaseException] | None, exc: BaseException | None, tb: TracebackType | None
+    ) -> None:
+        if exc_type is None:
+            self.commit()
+        else:
+            self.discard()
+
+
+@contextmanager
+def atomic_output(path: PathLike) -> Iterator[Path]:
+    """``with atomic_output(path) as tmp:`` write ``tmp``; it replaces ``path`` only if the body completes.
+
+    An OSError while writing is reported as OutputPathError naming ``path``.
+    """
+    file = AtomicFile(path)
+    try:
+        yield file.tmp
+    except OSError as exc:
+        file.discard()
+        raise OutputPathError(f"{file.path}: cannot write ({exc.strerror or exc})") from None
+    except BaseException:
+        file.discard()
+        raise
+    file.commit()
+
+
+def write_text(path: PathLike, text: str) -> Path:
+    """Write ``text`` (UTF-8) to ``path`` atomically; returns the path."""
+    with atomic_output(path) as tmp:
+        tmp.write_text(text, encoding="utf-8")
+    return Path(path)
