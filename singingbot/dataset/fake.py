@@ -4,10 +4,12 @@ The fake sim "renders" the command into a 4x8 image (one motor per pixel, 8-bit)
 and reports blendshapes ``clip(decoded @ MIX, 0, 1)`` with a fixed seeded mixing matrix, head pose from the three
 neck motors, and **no face** whenever the first motor's command exceeds ``no_face_above``. It enforces the real
 extractor's rule that timestamps increase strictly, and can be told to crash after a number of samples per
-process (env ``SINGINGBOT_FAKE_FAIL_AFTER``, to test resuming; an env var so the chunk plan stays the same).
+process (env ``SINGINGBOT_FAKE_FAIL_AFTER``, to test resuming; an env var so the chunk plan stays the same), and
+be slowed down by ``SINGINGBOT_FAKE_DELAY_S`` seconds per sample (to interrupt a run in the middle, in tests).
 """
 
 import os
+import time
 
 import numpy as np
 
@@ -24,14 +26,17 @@ class _Face:
 
 
 class FakeSim:
-    def __init__(self, fail_after: int | None = None):
+    def __init__(self, fail_after: int | None = None, delay_s: float = 0.0):
         self.cmd = np.zeros(N_MOTORS)
         self.samples = 0
         self.fail_after = fail_after
+        self.delay_s = delay_s
 
     def settle(self, cmd: np.ndarray, seconds: float = 0.5) -> None:
         if self.fail_after is not None and self.samples >= self.fail_after:
             raise RuntimeError(f"fake sim: simulated crash after {self.samples} samples")
+        if self.delay_s:
+            time.sleep(self.delay_s)
         self.cmd = np.clip(np.asarray(cmd, dtype=np.float64), 0.0, 1.0)
         self.samples += 1
 
@@ -63,7 +68,8 @@ class FakeRig:
 
     def __init__(self, no_face_above: float = 0.9):
         env = os.environ.get("SINGINGBOT_FAKE_FAIL_AFTER")
-        self.sim = FakeSim(int(env) if env else None)
+        delay = float(os.environ.get("SINGINGBOT_FAKE_DELAY_S") or 0.0)
+        self.sim = FakeSim(int(env) if env else None, delay)
         self.extractor = FakeExtractor(no_face_above)
         self.clock_ms = [0]
         self.resets = 0

@@ -1,0 +1,204 @@
+"""A real SIGINT (Ctrl-C) or SIGTERM in the middle of `play`, `drive`, `extract` and `dataset`.
+
+Each test starts the CLI as a child process (``sys.executable``), waits for a sign that the work is under way (the
+temporary output file exists, or the progress bar has started), sends the signal, and checks that every final path
+holds the old complete file or nothing, that no temporary file is left, and that the message is one line. Inputs are
+long enough that the work cannot finish between the sign and the signal.
+"""
+
+import hashlib
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from singingbot.dataset.pairs import load_pairs
+from singingbot.io.audio import write_wav
+from singingbot.io.outputs import TEMP_MARK
+from singingbot.io.video import Mp4Writer
+from singingbot.robot import load_robot_config
+from singingbot.tracks import MotorTrack, read_blendshape_csv, write_motor_csv
+
+ROOT = Path(__file__).resolve().parents[1]
+WAIT_S = 300.0  # the machine may be busy: wait long for the work to start, never for a fixed time
+
+
+def _sha(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def _temps(folder: Path) -> list[Path]:
+    return [p for p in folder.rglob("*") if TEMP_MARK in p.name]
+
+
+def _start(argv: list[str], tmp_path: Path, env: dict | None = None) -> tuple[subprocess.Popen, Path]:
+    err = tmp_path / "stderr.txt"
+    full_env = dict(os.environ, PYTHONPATH=str(ROOT), MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"), **(env or {}))
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "singingbot.cli", *argv],
+        cwd=tmp_path,
+        env=full_env,
+        stdout=subprocess.DEVNULL,
+        stderr=open(err, "w"),  # noqa: SIM115 - closed with the child
+    )
+    return proc, err
+
+
+def _wait_for(proc: subprocess.Popen, ready, what: str) -> None:
+    deadline = time.monotonic() + WAIT_S
+    while not ready():
+        if proc.poll() is not None:
+            pytest.fail(f"the command ended (exit {proc.returncode}) before {what}")
+        if time.monotonic() > deadline:
+            proc.kill()
+            pytest.fail(f"timed out waiting for {what}")
+        time.sleep(0.05)
+
+
+def _interrupt(proc: subprocess.Popen, err: Path, sig: int = signal.SIGINT) -> str:
+    proc.send_signal(sig)
+    try:
+        proc.wait(timeout=WAIT_S)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        pytest.fail("the command did not stop after the signal")
+    return err.read_text()
+
+
+def _last_line(stderr: str) -> str:
+    return stderr.replace("\r", "\n").strip().splitlines()[-1]
+
+
+def _song(path: Path, seconds: float) -> Path:
+    sr = 16000
+    t = np.arange(int(seconds * sr)) / sr
+    voiced = np.sin(2 * np.pi * 2.0 * t) > 0
+    write_wav(path, 0.3 * np.sin(2 * np.pi * 220 * t) * voiced, sr)
+    return path
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_signal_during_play_keeps_the_old_mp4_and_leaves_no_rrd(tmp_path, sig):
+    song = _song(tmp_path / "song.wav", 40.0)
+    rest = load_robot_config().rest
+    write_motor_csv(MotorTrack(np.repeat(rest[None], int(40 * 30), axis=0), 30.0), tmp_path / "m.csv")
+    old = tmp_path / "robot.mp4"
+    with Mp4Writer(old, 30, 64, 64, audio=song) as w:
+        for _ in range(30):
+            w.write(np.full((64, 64, 3), 90, np.uint8))
+    before = _sha(old)
+    argv = ["play", str(song), "--motors", "m.csv", "-o", "robot.mp4", "--size", "64", "--rrd", "run.rrd"]
+    argv += ["--motors-out", "cmd.csv"]
+    proc, err = _start(argv, tmp_path)
+    _wait_for(proc, lambda: any(p.suffix == ".mp4" for p in _temps(tmp_path)), "the temporary mp4 appeared")
+    stderr = _interrupt(proc, err, sig)
+    assert proc.returncode == (130 if sig == signal.SIGINT else 143), stderr
+    assert "Traceback" not in stderr
+    assert _last_line(stderr).startswith("singingbot play: ") and "no partial output" in _last_line(stderr)
+    assert _sha(old) == before
+    assert not (tmp_path / "run.rrd").exists() and not (tmp_path / "cmd.csv").exists()
+    assert _temps(tmp_path) == []
+
+
+@pytest.mark.slow
+def test_sigint_during_drive_keeps_the_old_csv(tmp_path):
+    song = _song(tmp_path / "song.wav", 900.0)  # 15 minutes: far more work than one progress step
+    out = tmp_path / "track.csv"
+    out.write_text("old content\n")
+    proc, err = _start(["drive", str(song), "-o", str(out)], tmp_path)
+    _wait_for(proc, lambda: "drive" in err.read_text() or "%" in err.read_text(), "the progress bar started")
+    stderr = _interrupt(proc, err)
+    assert proc.returncode == 130, stderr
+    assert "Traceback" not in stderr and "interrupted" in _last_line(stderr)
+    assert out.read_text() == "old content\n"
+    assert _temps(tmp_path) == []
+
+
+@pytest.mark.slow
+def test_sigint_during_extract_leaves_nothing(tmp_path):
+    video = tmp_path / "face.mp4"
+    with Mp4Writer(video, 30, 64, 64) as w:
+        rng = np.random.default_rng(0)
+        for _ in range(3000):
+            w.write(rng.integers(0, 255, (64, 64, 3), dtype=np.uint8))
+    proc, err = _start(["extract", str(video), "-o", "track.csv"], tmp_path)
+    _wait_for(proc, lambda: "extract" in err.read_text(), "the progress bar started")
+    stderr = _interrupt(proc, err)
+    assert proc.returncode == 130, stderr
+    assert "Traceback" not in stderr and "interrupted" in _last_line(stderr)
+    assert not (tmp_path / "track.csv").exists()
+    assert _temps(tmp_path) == []
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("workers", [1, 2])
+def test_sigint_during_dataset_then_resume_continues(tmp_path, workers):
+    argv = ["dataset", "--fake", "--n", "400", "--chunk-size", "10", "--workers", str(workers), "-o", "pairs.npz"]
+    chunks = tmp_path / "pairs.chunks"
+    proc, err = _start(argv, tmp_path, env={"SINGINGBOT_FAKE_DELAY_S": "0.02"})
+    _wait_for(proc, lambda: len(list(chunks.glob("chunk_*.npz"))) >= 2, "two chunks were written")
+    stderr = _interrupt(proc, err)
+    assert proc.returncode == 130, stderr
+    assert "Traceback" not in stderr and "interrupted" in _last_line(stderr)
+    assert not (tmp_path / "pairs.npz").exists()
+    assert _temps(tmp_path) == []
+    finished = sorted(chunks.glob("chunk_*.npz"))
+    assert 2 <= len(finished) < 40
+    for chunk in finished:  # every chunk left is complete
+        assert len(load_pairs(chunk)) == 10
+    done = subprocess.run(
+        [sys.executable, "-m", "singingbot.cli", *argv, "--resume"],
+        cwd=tmp_path,
+        env=dict(os.environ, PYTHONPATH=str(ROOT)),
+        capture_output=True,
+        text=True,
+        timeout=WAIT_S,
+    )
+    assert done.returncode == 0, done.stderr
+    assert f"{len(finished)} resumed" in done.stderr
+    data = load_pairs(tmp_path / "pairs.npz")
+    assert len(data) == 400
+    fresh = tmp_path / "fresh"
+    fresh.mkdir()
+    again = subprocess.run(
+        [sys.executable, "-m", "singingbot.cli", *argv[:-1], str(fresh / "pairs.npz"), "-q"],
+        cwd=tmp_path,
+        env=dict(os.environ, PYTHONPATH=str(ROOT)),
+        capture_output=True,
+        timeout=WAIT_S,
+    )
+    assert again.returncode == 0
+    np.testing.assert_array_equal(load_pairs(fresh / "pairs.npz").weights, data.weights)  # resumed == uninterrupted
+
+
+@pytest.mark.slow
+def test_dataset_workers_close_mediapipe_before_exit(tmp_path):
+    """No "Exception ignored in FaceLandmarker.__del__" from the worker processes at exit."""
+    argv = ["dataset", "--n", "4", "--chunk-size", "2", "--workers", "2", "--size", "64", "--settle", "0.05"]
+    done = subprocess.run(
+        [sys.executable, "-m", "singingbot.cli", *argv, "-o", "pairs.npz"],
+        cwd=tmp_path,
+        env=dict(os.environ, PYTHONPATH=str(ROOT), MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl")),
+        capture_output=True,
+        text=True,
+        timeout=WAIT_S,
+    )
+    assert done.returncode == 0, done.stderr
+    assert "Exception ignored" not in done.stderr and "Traceback" not in done.stderr, done.stderr
+    assert len(load_pairs(tmp_path / "pairs.npz")) == 4
+
+
+def test_extract_reads_back(tmp_path):
+    """The atomic CSV writer's output is an ordinary complete file (guards the temp-name/suffix logic)."""
+    from singingbot.tracks import BlendshapeTrack, write_blendshape_csv
+
+    track = BlendshapeTrack(np.full((5, 52), 0.25), np.zeros((5, 3)), 30.0)
+    write_blendshape_csv(track, tmp_path / "t.csv")
+    assert [p.name for p in tmp_path.iterdir()] == ["t.csv"]
+    np.testing.assert_allclose(read_blendshape_csv(tmp_path / "t.csv").weights, 0.25)
