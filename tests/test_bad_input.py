@@ -52,7 +52,11 @@ def kit(tmp_path_factory):
     shutil.copyfile(d / "video.mp4", d / "old.mp4")
     n = 60
     pairs = PairedData(
-        rng.uniform(0, 1, (n, 32)), rng.uniform(0, 1, (n, 52)), rng.uniform(-0.2, 0.2, (n, 3)), np.ones(n, bool), np.ones(n)
+        rng.uniform(0, 1, (n, 32)),
+        rng.uniform(0, 1, (n, 52)),
+        rng.uniform(-0.2, 0.2, (n, 3)),
+        np.ones(n, bool),
+        np.ones(n),
     )
     save_pairs(pairs, d / "pairs.npz")
     nan_pairs = PairedData(pairs.motors, pairs.weights.copy(), pairs.head_pose, pairs.detected, pairs.confidence)
@@ -72,7 +76,9 @@ def kit(tmp_path_factory):
     text = (d / "mapping.yaml").read_text()  # the kit's mapping uses the kit's robot config
     (d / "mapping.yaml").write_text(re.sub(r"^robot: .*$", "robot: robot.yaml", text, flags=re.M))
     (d / "eval.json").write_text(
-        json.dumps({"edr_va_points": [[0, 0], [1, 0], [0, 1]], "edr_backend": "fer-7class-tflite+RussellMehrabian1977-VA"})
+        json.dumps(
+            {"edr_va_points": [[0, 0], [1, 0], [0, 1]], "edr_backend": "fer-7class-tflite+RussellMehrabian1977-VA"}
+        )
     )
     from PIL import Image
 
@@ -165,7 +171,11 @@ for site, line in OUTPUT_SITES:
         CASES.append(pytest.param(line.replace("OUT", out), message, id=f"output-{kind}-{site}"))
     if site not in ("songs", "baselines-train", "calibrate-work-dir"):  # these name folders: a folder is fine
         # a folder where a file is expected ("adir" exists)
-        CASES.append(pytest.param(line.replace("OUT.", "{kit}/adir.").replace("OUT", "{kit}/adir"), "adir", id=f"output-is-folder-{site}"))
+        CASES.append(
+            pytest.param(
+                line.replace("OUT.", "{kit}/adir.").replace("OUT", "{kit}/adir"), "adir", id=f"output-is-folder-{site}"
+            )
+        )
 
 # file outputs given as an existing folder (the suffix-less variants above get a suffix; these name the folder as is)
 CASES += [
@@ -245,7 +255,9 @@ NUMERIC = [
     ("songs --n -1 -o {kit}/songs", "--n"),
     ("songs --n two -o {kit}/songs", "--n"),
 ]
-CASES += [pytest.param(line, message, id=f"numeric-{i:02d}-{line.split()[0]}") for i, (line, message) in enumerate(NUMERIC)]
+CASES += [
+    pytest.param(line, message, id=f"numeric-{i:02d}-{line.split()[0]}") for i, (line, message) in enumerate(NUMERIC)
+]
 
 # input files of every kind; "{old.csv}"/"{old.mp4}" as outputs check that a failed run leaves them as they were
 CASES += [
@@ -365,7 +377,13 @@ def test_the_table_is_wide():
 def test_failed_dataset_start_does_not_block_the_next_run(tmp_path, capsys):
     """A run that fails before any chunk is finished leaves no plan that refuses a corrected rerun."""
     out = tmp_path / "d.npz"
-    assert run_cli(["dataset", "--fake", "--n", "20", "--workers", "1", "--chunk-size", "10", "--size", "0", "-o", str(out)], capsys)[0] == 2
+    assert (
+        run_cli(
+            ["dataset", "--fake", "--n", "20", "--workers", "1", "--chunk-size", "10", "--size", "0", "-o", str(out)],
+            capsys,
+        )[0]
+        == 2
+    )
     # the same failure past argparse: a plan is written, then the rig fails before any chunk
     from singingbot.dataset.runner import build_dataset, chunk_dir_for
 

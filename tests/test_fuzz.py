@@ -157,7 +157,12 @@ def finite_tracks(draw):
     n = draw(st.integers(1, 90))
     fps = draw(st.sampled_from([1.0, 10.0, 24.0, 30.0, 60.0, 240.0]) | st.floats(1.0, 240.0))
     unit = st.floats(0.0, 1.0, allow_nan=False)
-    weights = draw(st.one_of(arrays(np.float64, (n, 52), elements=unit), arrays(np.float64, (n, 52), elements=st.sampled_from([0.0, 1.0]))))
+    weights = draw(
+        st.one_of(
+            arrays(np.float64, (n, 52), elements=unit),
+            arrays(np.float64, (n, 52), elements=st.sampled_from([0.0, 1.0])),
+        )
+    )
     pose = draw(arrays(np.float64, (n, 3), elements=st.floats(-3.14, 3.14, allow_nan=False)))
     return BlendshapeTrack(weights, pose, fps)
 
