@@ -1,7 +1,7 @@
 """A real SIGINT (Ctrl-C) or SIGTERM in the middle of `play`, `drive`, `extract` and `dataset`.
 
-Each test starts the CLI as a child process (``sys.executable``), waits for a sign that the work is under way (the
-temporary output file exists, or the progress bar has started), sends the signal, and checks that every final path
+Each test starts the CLI as a child process (``sys.executable``, in its own process group), waits for a sign that the work is under way (the
+temporary output file exists, or the progress bar has started), sends the signal to the group (as Ctrl-C in a terminal does, reaching worker processes too), and checks that every final path
 holds the old complete file or nothing, that no temporary file is left, and that the message is one line. Inputs are
 long enough that the work cannot finish between the sign and the signal.
 """
@@ -45,6 +45,7 @@ def _start(argv: list[str], tmp_path: Path, env: dict | None = None) -> tuple[su
         env=full_env,
         stdout=subprocess.DEVNULL,
         stderr=open(err, "w"),  # noqa: SIM115 - closed with the child
+        start_new_session=True,  # its own process group, so the signal can go to the group like Ctrl-C's
     )
     return proc, err
 
@@ -61,7 +62,8 @@ def _wait_for(proc: subprocess.Popen, ready, what: str) -> None:
 
 
 def _interrupt(proc: subprocess.Popen, err: Path, sig: int = signal.SIGINT) -> str:
-    proc.send_signal(sig)
+    """Signal the child's whole process group (worker processes included), as a terminal's Ctrl-C does."""
+    os.killpg(proc.pid, sig)
     try:
         proc.wait(timeout=WAIT_S)
     except subprocess.TimeoutExpired:

@@ -8,9 +8,9 @@ workers or on which worker computed what. Each worker process opens one rig (sim
 initializer, and keeps it for all its chunks.
 """
 
-import atexit
 import json
 import multiprocessing
+import multiprocessing.util
 import os
 import time
 from collections.abc import Callable
@@ -71,13 +71,15 @@ def _init_worker(rig_factory: Callable[[], Any]) -> None:
 
 
 def _init_pool_worker(rig_factory: Callable[[], Any]) -> None:
-    """Open this worker process's rig and close it at exit, before the interpreter tears modules down.
+    """Open this worker process's rig and close it when the worker ends, before the interpreter shuts down.
 
     Left to the garbage collector at teardown, MediaPipe's ``FaceLandmarker.__del__`` runs after its modules are
-    gone and prints "Exception ignored ... TypeError".
+    gone and prints "Exception ignored ... TypeError". An ``atexit`` hook is too late as well: MediaPipe closes
+    its tasks through a thread pool that refuses work once threading has shut down. multiprocessing's
+    finalizers run at the end of the worker's ``Process._bootstrap``, while everything is still alive.
     """
     _init_worker(rig_factory)
-    atexit.register(_close_rig)
+    multiprocessing.util.Finalize(None, _close_rig, exitpriority=10)
 
 
 def _close_rig() -> None:
