@@ -17,6 +17,7 @@ All problems raise :class:`OutputPathError`: one line naming the path and the op
 
 from __future__ import annotations
 
+import errno
 import os
 import secrets
 from collections.abc import Iterator, Mapping
@@ -74,7 +75,8 @@ def check_folder(folder: PathLike, *, path: PathLike, option: str) -> None:
         probe.unlink()
     except OSError as exc:
         what = "folder" if base == folder.absolute() else "parent folder"
-        raise OutputPathError(f"{path}: {option}: cannot write in {what} {base} ({exc.strerror})") from None
+        why = "files cannot be created there" if exc.errno == errno.ENOENT else exc.strerror
+        raise OutputPathError(f"{path}: {option}: cannot write in {what} {base} ({why})") from None
 
 
 def check_output(
