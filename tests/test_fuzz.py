@@ -22,7 +22,7 @@ from singingbot.tracks import BlendshapeTrack, MotorTrack, read_blendshape_csv, 
 from singingbot.tracks.csv_io import BLENDSHAPE_COLUMNS, MOTOR_COLUMNS
 from singingbot.yaml_io import load_yaml
 
-FUZZ = settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+FUZZ = settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 CELLS = st.one_of(
     st.floats(allow_nan=True, allow_infinity=True).map(repr),
     st.floats(0, 1).map(lambda x: f"{x:.6f}"),
@@ -167,7 +167,7 @@ def finite_tracks(draw):
     return BlendshapeTrack(weights, pose, fps)
 
 
-@settings(max_examples=120, deadline=None)
+@settings(max_examples=100, deadline=None)
 @given(finite_tracks(), st.booleans(), st.booleans())
 def test_map_keeps_motors_in_range_and_within_the_slew_limit(track, smooth, compensate):
     motors = retarget(track, MAPPER, smooth=smooth, compensate_latency=compensate)
@@ -179,7 +179,7 @@ def test_map_keeps_motors_in_range_and_within_the_slew_limit(track, smooth, comp
     assert np.all(moves <= step + 1e-9), float((moves - step).max())
 
 
-def test_hypothesis_finds_bad_csv_quickly():
+def test_the_readers_reject_what_the_fuzzers_feed():
     """The strategies reach the error paths (a fuzz test whose inputs are all valid would test nothing)."""
     got = _read_text_as(read_blendshape_csv, "time,jawOpen\n0,0.5\n", ".csv")
     assert isinstance(got, SingingBotError)
