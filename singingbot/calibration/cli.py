@@ -52,7 +52,7 @@ def run_calibrate(args: argparse.Namespace) -> int:
         folders=("--work-dir",),
     )
     config = load_mapping_config(args.config)
-    check_output(args.output, inputs={"--config": config.path, "the robot config": config.robot.path})
+    check_output(args.output, inputs={"--config": config.path, "robot config (named by --config)": config.robot.path})
     only = [s.strip() for s in args.only.split(",")] if args.only else None
     sim = SimHobbs(size=args.size)
     sim.connect()
