@@ -204,3 +204,32 @@ def test_extract_reads_back(tmp_path):
     write_blendshape_csv(track, tmp_path / "t.csv")
     assert [p.name for p in tmp_path.iterdir()] == ["t.csv"]
     np.testing.assert_allclose(read_blendshape_csv(tmp_path / "t.csv").weights, 0.25)
+
+
+def test_dataset_removes_temporary_chunks_of_a_killed_worker(tmp_path):
+    """A worker killed mid-write (SIGKILL cannot be caught) leaves a temporary chunk; the next run removes it."""
+    from singingbot.cli import main
+
+    chunks = tmp_path / "pairs.chunks"
+    chunks.mkdir()
+    stale = chunks / f".chunk_00001{TEMP_MARK}deadbeef.npz"
+    stale.write_bytes(b"half a chunk")
+    argv = [
+        "dataset",
+        "--fake",
+        "--n",
+        "20",
+        "--chunk-size",
+        "10",
+        "--workers",
+        "1",
+        "-q",
+        "-o",
+        str(tmp_path / "pairs.npz"),
+    ]
+    assert main(argv) == 0
+    assert not stale.exists() and sorted(p.name for p in chunks.iterdir()) == [
+        "chunk_00000.npz",
+        "chunk_00001.npz",
+        "plan.json",
+    ]

@@ -23,7 +23,7 @@ from singingbot.dataset.collect import chunk_commands, collect_chunk
 from singingbot.dataset.pairs import PairedData, load_pairs, save_pairs
 from singingbot.dataset.rig import describe
 from singingbot.errors import ConfigError, MissingResourceError
-from singingbot.io.outputs import write_text
+from singingbot.io.outputs import TEMP_MARK, write_text
 from singingbot.progress import progress
 
 EXECUTORS = ("process", "ray")
@@ -103,6 +103,8 @@ def _run_chunk(job: ChunkJob) -> tuple[int, int, int, float]:
 def _check_plan(folder: Path, plan: Plan, resume: bool) -> list[int]:
     """Create or verify ``plan.json``; return the indices of finished chunks to skip."""
     folder.mkdir(parents=True, exist_ok=True)
+    for stale in folder.glob(f".*{TEMP_MARK}*"):  # left by a worker killed mid-write (SIGKILL, or SIGTERM)
+        stale.unlink(missing_ok=True)
     plan_file = folder / "plan.json"
     done = sorted(i for i in range(plan.n_chunks) if chunk_path(folder, i).is_file())
     if plan_file.is_file() and not done:
