@@ -7,6 +7,7 @@ from pathlib import Path
 
 from singingbot.baselines.registry import BASELINES
 from singingbot.cli_types import frame_rate
+from singingbot.io.outputs import check_outputs, write_text
 
 
 def _csv(text: str) -> tuple[str, ...]:
@@ -37,9 +38,14 @@ def run_train(args: argparse.Namespace) -> int:
     from singingbot.baselines.train import train_baselines
     from singingbot.dataset.pairs import load_pairs
 
+    check_outputs({"-o/--out": args.out}, inputs={"--pairs": args.pairs}, folders=("-o/--out",))
+    check_outputs(
+        {f"-o/--out {name}.npz": args.out / f"{name}.npz" for name in args.methods},
+        inputs={"--pairs": args.pairs},
+    )
     data = load_pairs(args.pairs)
     reports = train_baselines(data, args.out, args.methods, args.seed)
-    (args.out / "report.json").write_text(json.dumps(reports, indent=1) + "\n", encoding="utf-8")
+    write_text(args.out / "report.json", json.dumps(reports, indent=1) + "\n")
     if not args.quiet:
         for name, rep in reports.items():
             extra = f", val RMSE {rep['val_rmse']:.4f}" if rep.get("val_rmse") is not None else ""
@@ -51,6 +57,7 @@ def run_map(args: argparse.Namespace) -> int:
     from singingbot.baselines.base import load_baseline
     from singingbot.tracks import read_blendshape_csv, write_motor_csv
 
+    check_outputs({"-o/--out": args.out}, inputs={"--model": args.model, "TRACK": args.track})
     model = load_baseline(args.model)
     track = read_blendshape_csv(args.track, timecode_fps=args.timecode_fps, quiet=args.quiet)
     write_motor_csv(model.map(track, smooth=not args.no_smooth), args.out)
