@@ -101,7 +101,8 @@ def test_failure_is_one_line(fake_env, tmp_path, monkeypatch):
         run_hallo3(song, portrait, "x", tmp_path / "a.mp4", root, quiet=True)
 
 
-def test_missing_everything_is_listed(tmp_path, monkeypatch, capsys):
+def test_missing_everything_is_listed(fake_env, tmp_path, monkeypatch, capsys):
+    _, _, song, portrait = fake_env
     monkeypatch.delenv("SINGINGBOT_HALLO3_DIR", raising=False)
     monkeypatch.setenv("PATH", str(tmp_path))  # no nvidia-smi
     monkeypatch.setitem(__import__("sys").modules, "torch", None)  # torch absent or unusable
@@ -113,7 +114,7 @@ def test_missing_everything_is_listed(tmp_path, monkeypatch, capsys):
     empty = tmp_path / "checkout"
     empty.mkdir()
     code = cli_main(
-        ["avatar", "s.wav", "--portrait", "p.png", "--prompt", "x", "-o", "o.mp4", "--hallo3-dir", str(empty)]
+        ["avatar", str(song), "--portrait", str(portrait), "--prompt", "x", "-o", "o.mp4", "--hallo3-dir", str(empty)]
     )
     assert code == 2
     err_line = capsys.readouterr().err.strip()
@@ -130,3 +131,30 @@ def test_bad_portrait(fake_env, tmp_path):
 
     with pytest.raises(VideoInputError, match="p.png: cannot read as an image"):
         run_hallo3(song, bad, "x", tmp_path / "a.mp4", root, quiet=True)
+
+
+def test_inputs_are_checked_before_hallo3(tmp_path, monkeypatch, capsys):
+    """Issue 14: a missing song or portrait is reported, not the missing Hallo3 checkout / GPU."""
+    monkeypatch.delenv("SINGINGBOT_HALLO3_DIR", raising=False)
+    code = cli_main(["avatar", str(tmp_path / "s.wav"), "--portrait", "p.png", "--prompt", "x", "-o", "o.mp4"])
+    assert code == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("singingbot avatar: error: ") and "s.wav" in err and "Hallo3" not in err
+    song = tmp_path / "song.wav"
+    sf.write(str(song), np.zeros(4410), 44100)
+    code = cli_main(["avatar", str(song), "--portrait", str(tmp_path / "p.png"), "--prompt", "x", "-o", "o.mp4"])
+    assert code == 2
+    assert (
+        capsys.readouterr().err.strip() == f"singingbot avatar: error: {tmp_path / 'p.png'}: portrait image not found"
+    )
+
+
+def test_hallo3_needs_portrait_and_prompt(tmp_path, capsys):
+    code = cli_main(["avatar", "s.wav", "-o", "o.mp4"])
+    assert code == 2
+    assert (
+        capsys.readouterr().err.strip() == "singingbot avatar: error: --renderer hallo3 needs --portrait and --prompt"
+    )
+    code = cli_main(["avatar", "s.wav", "--portrait", "p.png", "--prompt", "x", "--identity", "3", "-o", "o.mp4"])
+    assert code == 2
+    assert capsys.readouterr().err.strip() == "singingbot avatar: error: --identity: only used by --renderer ict"

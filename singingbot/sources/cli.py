@@ -45,15 +45,21 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     a = subparsers.add_parser(
         "avatar",
         parents=[common],
-        help="song + portrait -> singing avatar video with a local Hallo3 checkout (GPU)",
-        description="Run a local Hallo3 checkout's inference script on a 16 kHz copy of the song, a "
-        "portrait and a prompt; print the output video path.",
+        help="song -> singing avatar video: a local Hallo3 checkout (GPU) or the 3D ICT-FaceKit avatar (CPU)",
+        description="--renderer hallo3 (default): run a local Hallo3 checkout's inference script on a 16 kHz copy "
+        "of the song, a portrait and a prompt. --renderer ict: animate the ICT-FaceKit 3D face with the song's "
+        "audio-only driver track (or --track) and render it with the song. Prints the output video path.",
     )
     a.add_argument("song", type=Path, help="input audio (the vocal)")
-    a.add_argument("--portrait", type=Path, required=True, help="reference portrait image")
-    a.add_argument("--prompt", required=True, help="text prompt describing the singer")
     a.add_argument("-o", "--output", type=Path, required=True, help="output mp4")
-    a.add_argument("--hallo3-dir", type=Path, default=None, help="Hallo3 checkout (default: $SINGINGBOT_HALLO3_DIR)")
+    a.add_argument("--renderer", choices=("hallo3", "ict"), default="hallo3", help="avatar generator (default hallo3)")
+    h = a.add_argument_group("--renderer hallo3 (video diffusion, GPU)")
+    h.add_argument("--portrait", type=Path, default=None, help="reference portrait image (required for hallo3)")
+    h.add_argument("--prompt", default=None, help="text prompt describing the singer (required for hallo3)")
+    h.add_argument("--hallo3-dir", type=Path, default=None, help="Hallo3 checkout (default: $SINGINGBOT_HALLO3_DIR)")
+    from singingbot.avatar3d.cli import add_ict_options
+
+    add_ict_options(a)
     a.set_defaults(func=_run_avatar)
 
 
@@ -84,7 +90,30 @@ def _run_drive(args: argparse.Namespace) -> int:
     return 0
 
 
+HALLO3_ONLY = ("portrait", "prompt", "hallo3_dir")
+ICT_ONLY = {"track": None, "face_model": None, "identity": 0, "size": 256, "fps": 30.0, "seed": 0}
+
+
+def _flag(dest: str) -> str:
+    return "--" + dest.replace("_", "-")
+
+
 def _run_avatar(args: argparse.Namespace) -> int:
+    from singingbot.errors import ConfigError
+
+    if args.renderer == "ict":
+        given = [_flag(d) for d in HALLO3_ONLY if getattr(args, d) is not None]
+        if given:
+            raise ConfigError(f"{', '.join(given)}: only used by --renderer hallo3")
+        from singingbot.avatar3d.cli import run_ict
+
+        return run_ict(args)
+    given = [_flag(d) for d, default in ICT_ONLY.items() if getattr(args, d) != default]
+    if given:
+        raise ConfigError(f"{', '.join(given)}: only used by --renderer ict")
+    missing = [_flag(d) for d in ("portrait", "prompt") if getattr(args, d) is None]
+    if missing:
+        raise ConfigError(f"--renderer hallo3 needs {' and '.join(missing)}")
     from singingbot.sources.hallo3 import run_hallo3
 
     out = run_hallo3(args.song, args.portrait, args.prompt, args.output, hallo3_dir=args.hallo3_dir, quiet=args.quiet)

@@ -143,15 +143,16 @@ def run_hallo3(
     MissingResourceError
         No checkout, entry point, weights or GPU (all listed in one line).
     AudioInputError, VideoInputError
-        Unreadable song or portrait.
+        Unreadable song or portrait (checked before Hallo3's requirements).
     Hallo3Error
         Hallo3 exited non-zero or wrote no mp4.
     """
-    root = check_requirements(hallo3_dir)
+    # the user's own inputs first (song, portrait), then what Hallo3 needs (issue 14)
+    samples = load_audio(song, AUDIO_RATE)
     portrait = Path(portrait).resolve()
     _check_portrait(portrait, quiet)
-    samples = load_audio(song, AUDIO_RATE)
     output = Path(output)
+    root = check_requirements(hallo3_dir)
     clean_prompt = " ".join(prompt.replace("@@", " ").split())
     with tempfile.TemporaryDirectory(prefix="singingbot-hallo3-") as tmp:
         work = Path(tmp)
@@ -175,5 +176,7 @@ def run_hallo3(
         if not videos:
             raise Hallo3Error(f"Hallo3 finished but wrote no .mp4 under its output folder ({root / ENTRY_POINT})")
         output.parent.mkdir(parents=True, exist_ok=True)
-        shutil.copyfile(videos[-1], output)
+        partial = output.with_name(f".{output.name}.partial")
+        shutil.copyfile(videos[-1], partial)
+        os.replace(partial, output)
     return output
