@@ -9,19 +9,6 @@ from pathlib import Path
 from singingbot.avatar3d.identity import MAX_IDENTITY
 
 
-def identity_index(text: str) -> int:
-    """``--identity``: an integer in 0..MAX_IDENTITY."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer in 0..{MAX_IDENTITY}, got {text!r}") from None
-    if not 0 <= value <= MAX_IDENTITY:
-        raise argparse.ArgumentTypeError(
-            f"expected an integer in 0..{MAX_IDENTITY} (0 = ICT's generic face), got {value}"
-        )
-    return value
-
-
 def add_ict_options(parser: argparse.ArgumentParser) -> None:
     """The ICT renderer's options of ``singingbot avatar``."""
     from singingbot.avatar3d.face_model import ENV_VAR
@@ -36,7 +23,7 @@ def add_ict_options(parser: argparse.ArgumentParser) -> None:
         help=f"ICT face model: our npz or an ICT-FaceKit clone folder (default ${ENV_VAR}, else "
         "../shared/data/ict-facekit/ict_face_model.npz beside the checkout)",
     )
-    g.add_argument("--identity", type=identity_index, default=0, help=f"face identity 0..{MAX_IDENTITY} (0 = generic)")
+    g.add_argument("--identity", type=int, default=0, help=f"face identity 0..{MAX_IDENTITY} (0 = generic)")
     g.add_argument("--size", type=_size, default=256, help="frame size in pixels (even, default 256)")
     g.add_argument("--fps", type=frame_rate, default=30.0, help="frame rate (default 30)")
     g.add_argument("--seed", type=int, default=0, help="audio-only driver seed (default 0)")
@@ -55,10 +42,12 @@ def _size(text: str) -> int:
 def run_ict(args: argparse.Namespace) -> int:
     """Check every input, then drive (or read) the track and render it with the song."""
     from singingbot.avatar3d.face_model import load_face_model
+    from singingbot.avatar3d.identity import identity_coefficients
     from singingbot.avatar3d.video import check_output, render_avatar_video
     from singingbot.io.audio import audio_info
     from singingbot.tracks import read_blendshape_csv
 
+    identity_coefficients(args.identity, 1)  # range check, one line
     inputs = [args.song] + ([args.track] if args.track is not None else [])
     check_output(args.output, inputs)
     audio_info(args.song)

@@ -66,8 +66,10 @@ class AvatarRenderer:
         for i in range(m.nmesh):
             va, vn = m.mesh_vertadr[i], m.mesh_vertnum[i]
             na, nn = m.mesh_normaladr[i], m.mesh_normalnum[i]
-            if vn != len(self.blender.part_vertices[i]) or nn != vn:
-                raise RuntimeError(f"MuJoCo changed mesh {i}'s vertices ({vn} vs {len(self.blender.part_vertices[i])})")
+            if vn != len(self.blender.chunks[i].vertices) or nn != vn:
+                raise RuntimeError(
+                    f"MuJoCo changed mesh {i}'s vertices ({vn} vs {len(self.blender.chunks[i].vertices)})"
+                )
             pos = (m.mesh_pos[i] + NECK_PIVOT_M).astype(np.float32)  # mesh frame in ICT-metre coordinates
             rot = _quat_to_mat(m.mesh_quat[i]).astype(np.float32)
             self._frames.append((slice(va, va + vn), slice(na, na + nn), pos, rot))
@@ -85,19 +87,17 @@ class AvatarRenderer:
             raise InvalidTrackError(f"avatar: expected 52 finite ARKit weights, got shape {w.shape}")
         w = np.clip(w, 0.0, 1.0).astype(np.float32)
         changed = []
-        for i, channels in enumerate(self.blender.part_channels):
-            key = w[channels]
+        for i, chunk in enumerate(self.blender.chunks):
+            if not chunk.channels.any():
+                continue
+            key = w[chunk.channels]
             if self._last[i] is None or not np.array_equal(self._last[i], key):
                 self._last[i] = key
                 changed.append(i)
-        if not changed:
-            return []
-        blended = self.blender.vertices(w)
         out = []
-        for i in changed:
+        for i, v, n in self.blender.pose(w, changed):
             _, _, pos, rot = self._frames[i]
-            v = blended[self.blender.part_vertices[i]]
-            out.append((i, (v * CM - pos) @ rot, self.blender.part_normals(i, v) @ rot))
+            out.append((i, (v * CM - pos) @ rot, n @ rot))
         return out
 
     def upload(self, posed: list[tuple[int, np.ndarray, np.ndarray]]) -> int:

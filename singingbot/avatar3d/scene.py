@@ -1,4 +1,4 @@
-"""The avatar's MuJoCo scene: one mesh geom per render part on a mocap "head" body, a camera and two lights.
+"""The avatar's MuJoCo scene: one mesh geom per mesh chunk (render part x channel groups) on a mocap "head" body, a camera and two lights.
 
 Compiled once per renderer. Units are metres (ICT's centimetres x 0.01) with the head body at the neck
 pivot :data:`NECK_PIVOT_M`, so the track's head pitch/yaw/roll rotate the head about the neck.
@@ -20,7 +20,7 @@ CAMERA_FOVY_DEG = 25.0
 
 
 def build_scene(blender: FaceBlender, size: int) -> mujoco.MjModel:
-    """Compile the scene for ``blender``'s parts (neutral vertices; normals as given)."""
+    """Compile the scene: one mesh geom per chunk of ``blender`` at its neutral pose."""
     spec = mujoco.MjSpec()
     spec.modelname = "ict_avatar"
     spec.compiler.inertiafromgeom = mujoco.mjtInertiaFromGeom.mjINERTIAFROMGEOM_FALSE
@@ -40,20 +40,18 @@ def build_scene(blender: FaceBlender, size: int) -> mujoco.MjModel:
     world.add_camera(name="front", pos=CAMERA_POS_M.tolist(), fovy=CAMERA_FOVY_DEG)
     head = world.add_body(name="head", pos=NECK_PIVOT_M.tolist(), mocap=True)
     verts = blender.base * CM - NECK_PIVOT_M.astype(np.float32)
-    for i, (part, local, faces) in enumerate(
-        zip(blender.parts, blender.part_vertices, blender.part_faces, strict=True)
-    ):
-        mesh = spec.add_mesh(name=part.name)
-        mesh.uservert = verts[local].reshape(-1).tolist()
-        mesh.usernormal = blender.part_normals(i, blender.base[local]).reshape(-1).tolist()
-        mesh.userface = faces.reshape(-1).tolist()
-        mesh.userfacenormal = faces.reshape(-1).tolist()
+    for i, chunk in enumerate(blender.chunks):
+        mesh = spec.add_mesh(name=chunk.name)
+        mesh.uservert = verts[chunk.vertices].reshape(-1).tolist()
+        mesh.usernormal = blender.neutral_normals(i).reshape(-1).tolist()
+        mesh.userface = chunk.faces.reshape(-1).tolist()
+        mesh.userfacenormal = chunk.faces.reshape(-1).tolist()
         mesh.inertia = mujoco.mjtMeshInertia.mjMESH_INERTIA_SHELL
         head.add_geom(
-            name=part.name,
+            name=chunk.name,
             type=mujoco.mjtGeom.mjGEOM_MESH,
-            meshname=part.name,
-            rgba=list(part.colour),
+            meshname=chunk.name,
+            rgba=list(chunk.colour),
             contype=0,
             conaffinity=0,
         )
