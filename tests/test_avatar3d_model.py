@@ -118,8 +118,15 @@ def test_missing_face_model_says_where_to_get_it(tmp_path, monkeypatch):
 def test_corrupt_and_incomplete_npz(tmp_path):
     junk = tmp_path / "junk.npz"
     junk.write_bytes(b"PK\x03\x04 not really a zip")
-    with pytest.raises(FaceModelError, match=r"junk\.npz: cannot read as an npz face model \(BadZipFile\)"):
+    with pytest.raises(
+        FaceModelError, match=r"junk\.npz: not an npz face model \(not a zip archive; truncated or another format\?\)$"
+    ):
         load_face_model(junk)
+    truncated = tmp_path / "truncated.npz"
+    np.savez(truncated, neutral=np.zeros((300, 3), np.float32))
+    truncated.write_bytes(truncated.read_bytes()[:-40])
+    with pytest.raises(FaceModelError, match=r"truncated\.npz: "):
+        load_face_model(truncated)
     partial = tmp_path / "partial.npz"
     np.savez(partial, neutral=np.zeros((3, 3), np.float32))
     with pytest.raises(FaceModelError, match=r"partial\.npz: not an ICT face model npz; missing arrays: triangles, "):

@@ -129,6 +129,8 @@ def load_face_model(path: str | Path | None = None) -> FaceModel:
 
 
 def _read_npz(path: Path) -> FaceModel:
+    if not zipfile.is_zipfile(path):
+        raise FaceModelError(f"{path}: not an npz face model (not a zip archive; truncated or another format?)")
     try:
         with np.load(path, allow_pickle=False) as z:
             missing = [k for k in NPZ_KEYS if k not in z.files]
