@@ -4,7 +4,10 @@ Every method drives the simulated head on every clip of the song corpus; each pe
 in-process by ``singingbot.metrics.evaluate`` (what ``singingbot eval`` runs). Rows of Table I: RT, NNR,
 Zhu et al. (``singingbot.baselines``, trained on sim pairs from ``singingbot.dataset``), Ours audio-driven
 (``drive_audio`` -> ``retarget``), Ours avatar-driven (``extract_video`` of ``--avatars DIR/<clip>.mp4``;
-"needs avatar videos" without them) and one row per ``--mapping NAME=PATH``. All audio-driven rows share
+"needs avatar videos" without them; labelled by what made the videos) and one row per ``--mapping NAME=PATH``.
+Table III's "w/o Diffusion Prior" is computed as the paper defines it: the driver's blendshapes rendered on
+the 3D ICT-FaceKit avatar (``singingbot.avatar3d``, with the song) -> ``extract_video`` -> ``retarget`` -> sim
+-> eval (needs the ICT face model: ``--face-model`` / ``SINGINGBOT_FACE_MODEL``). All audio-driven rows share
 the same ``drive_audio(clip, fps=30, seed, emotion="neutral")`` track, so they differ only in the
 blendshape -> motor step; that track is also the reference for closed-loop fidelity. Ours goes through
 ``retarget`` (smoothing, mapping, slew limit, the robot's measured latency compensation); the baselines
@@ -83,7 +86,9 @@ class Method:
     spec: dict[str, Any]
     emotion: str = "neutral"
     avatar: bool = False
+    via_ict: bool = False
     results: dict[str, dict] = field(default_factory=dict)
+    status: str = ""
 
 
 def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
@@ -107,6 +112,10 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--styles", default=",".join(STYLES), help=f"drive_audio emotions (default {','.join(STYLES)})")
     p.add_argument("--syncnet-weights", type=Path, default=None, help="syncnet_v2.model for LSE-D/LSE-C")
     p.add_argument("--emotion-model", type=Path, default=None, help="HSEmotion VA ONNX (else the fer backend)")
+    p.add_argument(
+        "--face-model", type=Path, default=None, help="ICT face model for the 'w/o Diffusion Prior' row (npz or folder)"
+    )
+    p.add_argument("--identity", type=int, default=0, help="ICT avatar identity for that row (default 0)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--size", type=int, default=256, help="render size in pixels")
     p.add_argument("--quiet", action="store_true")
@@ -117,6 +126,15 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     args.styles = tuple(s.strip() for s in args.styles.split(",") if s.strip())
     if "neutral" not in args.styles:
         args.styles = ("neutral", *args.styles)
+    args.face, args.face_model_hash, args.face_model_reason = None, None, ""
+    try:
+        from singingbot.avatar3d.face_model import load_face_model, locate_face_model
+
+        where = locate_face_model(args.face_model)
+        args.face = load_face_model(where)
+        args.face_model_hash = file_sha256(where) if where.is_file() else f"folder:{where}"
+    except SingingBotError as exc:
+        args.face_model_reason = str(exc)
     args.mappings = []
     for item in args.mapping:
         name, sep, path = item.partition("=")
@@ -246,6 +264,13 @@ def build_methods(args: argparse.Namespace, baseline_paths: dict[str, Path]) -> 
         {**ours_spec, "source": "avatar"},
         avatar=True,
     )
+    methods["wo_diffusion"] = Method(
+        "wo_diffusion",
+        "w/o Diffusion Prior (driver -> 3D ICT avatar video -> extract)",
+        lambda t: retarget(t, mapper),
+        {**ours_spec, "source": "ict_avatar", "face_model": args.face_model_hash, "identity": args.identity},
+        via_ict=True,
+    )
     for name, path in args.mappings:
         m = load_mapping(path)
         spec = {**ours_spec, "mapping": file_sha256(path), "name": name}
@@ -280,11 +305,52 @@ def driving_track(args: argparse.Namespace, wav: Path, stem: str, method: Method
         if not path.is_file() or path.stat().st_mtime < video.stat().st_mtime:
             path.parent.mkdir(parents=True, exist_ok=True)
             write_blendshape_csv(extract_video(video, quiet=True), path)
+        method.label = f"Ours (avatar-driven: {avatar_origin(video)})"
         return path
     path = args.out / "runs" / "_drivers" / method.emotion / f"{stem}.csv"
     path.parent.mkdir(parents=True, exist_ok=True)
     write_blendshape_csv(drive_audio(wav, fps=FPS, seed=args.seed, emotion=method.emotion, quiet=True), path)
+    if method.via_ict:
+        return ict_avatar_track(args, wav, path, method)
     return path
+
+
+def avatar_origin(video: Path) -> str:
+    """What made an avatar video, from the tag ``singingbot avatar --renderer ict`` writes into the mp4."""
+    from singingbot.avatar3d.video import video_origin
+
+    return video_origin(video) or "given videos (origin not tagged; e.g. Hallo3)"
+
+
+def ict_avatar_track(args: argparse.Namespace, wav: Path, driver_csv: Path, method: Method) -> Path | None:
+    """Table III 'w/o Diffusion Prior': the driver track rendered on the ICT avatar (with the song), re-read.
+
+    The video (``runs/_drivers/ict_avatar/<clip>.mp4``, usable as an ``--avatars`` folder) and its extracted
+    track are reused while the driver track, face model and renderer settings are unchanged.
+    """
+    import json
+
+    from singingbot.avatar3d.video import render_avatar_video
+    from singingbot.sources import extract_video
+    from singingbot.tracks import read_blendshape_csv, write_blendshape_csv
+
+    if args.face is None:
+        method.status = f"needs the ICT face model ({short_reason(args.face_model_reason)})"
+        return None
+    folder = args.out / "runs" / "_drivers" / "ict_avatar"
+    folder.mkdir(parents=True, exist_ok=True)
+    video, track, key_file = folder / f"{wav.stem}.mp4", folder / f"{wav.stem}.csv", folder / f"{wav.stem}.key.json"
+    key = {"driver": file_sha256(driver_csv), "wav": file_sha256(wav), "face_model": args.face_model_hash,
+           "identity": args.identity, "size": args.size}  # fmt: skip
+    old = json.loads(key_file.read_text()) if key_file.is_file() else None
+    if old != key or not video.is_file() or not track.is_file():
+        render_avatar_video(
+            read_blendshape_csv(driver_csv), video, song=wav, face=args.face, identity=args.identity,
+            size=args.size, quiet=True,
+        )  # fmt: skip
+        write_blendshape_csv(extract_video(video, quiet=True), track)
+        key_file.write_text(json.dumps(key))
+    return track
 
 
 def run_one(args: argparse.Namespace, method: Method, wav: Path, track_csv: Path, common: dict) -> tuple[dict, bool]:
@@ -327,7 +393,7 @@ def run_one(args: argparse.Namespace, method: Method, wav: Path, track_csv: Path
 # -- tables ---------------------------------------------------------------------------------------------------------
 def summarize(methods: dict[str, Method], key: str, label: str | None = None, paper: dict | None = None) -> dict:
     m = methods[key]
-    status = "needs avatar videos" if m.avatar and not m.results else ""
+    status = "needs avatar videos" if m.avatar and not m.results else (m.status if not m.results else "")
     return summarize_row(label or m.label, list(m.results.values()), status, paper)
 
 
@@ -501,7 +567,7 @@ def main(argv: list[str] | None = None) -> int:
         summarize(methods, "ours", "Ours audio-driven, with smoothing (paper: w/o Avatar-driven)", PAPER_AUDIO_DRIVEN),
         summarize(methods, "ours_nosmooth", "Ours audio-driven, w/o smoothing"),
         summarize(methods, "ours_avatar", "Ours avatar-driven (paper: Ours)", PAPER_TABLE3["Ours"]),
-        summarize_row("w/o Diffusion Prior", [], "not reproducible offline", PAPER_TABLE3["w/o Diffusion Prior"]),
+        summarize(methods, "wo_diffusion", None, PAPER_TABLE3["w/o Diffusion Prior"]),
     ]
     styles = style_rows(methods, args.styles)
     checks = check_ordering(table1, "ours", ["rt", "nnr", "zhu"], "rt")

@@ -24,6 +24,23 @@ from singingbot.io.video import Mp4Writer
 from singingbot.progress import progress
 from singingbot.tracks import BlendshapeTrack
 
+ORIGIN_TAG = "singingbot avatar3d: 3D ICT-FaceKit avatar"
+"""Written as the mp4's ``comment`` tag, so a benchmark can label rows by what made their avatar videos."""
+
+
+def video_origin(path: str | Path) -> str | None:
+    """``"3D ICT avatar (identity K)"`` for videos this module made, else None."""
+    import av
+
+    try:
+        with av.open(str(path)) as container:
+            comment = container.metadata.get("comment", "")
+    except Exception:  # noqa: BLE001 - any unreadable file simply has no known origin
+        return None
+    if not comment.startswith(ORIGIN_TAG):
+        return None
+    return "3D ICT avatar" + comment[len(ORIGIN_TAG) :]
+
 
 @dataclass
 class AvatarResult:
@@ -118,7 +135,8 @@ def render_avatar_video(
                 writer.write(frame)
                 timing["encode"] += time.perf_counter() - t0
 
-            with Mp4Writer(tmp, track.fps, size, size, audio=song) as writer:
+            tag = {"comment": f"{ORIGIN_TAG} (identity {identity})"}
+            with Mp4Writer(tmp, track.fps, size, size, audio=song, metadata=tag) as writer:
                 posed = pool.submit(blend, 0)
                 encoding = None
                 for i in progress(range(n), total=n, desc="avatar", quiet=quiet):

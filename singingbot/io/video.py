@@ -94,7 +94,14 @@ class Mp4Writer:
     AUDIO_RATE = 44100
 
     def __init__(
-        self, path: str | Path, fps: float, width: int, height: int, audio: str | Path | None = None, crf: int = 20
+        self,
+        path: str | Path,
+        fps: float,
+        width: int,
+        height: int,
+        audio: str | Path | None = None,
+        crf: int = 20,
+        metadata: dict[str, str] | None = None,
     ):
         if width % 2 or height % 2:
             raise ValueError(f"H.264 needs even frame sizes, got {width}x{height}")
@@ -102,6 +109,8 @@ class Mp4Writer:
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._audio = Path(audio) if audio is not None else None
         self._container = av.open(str(self.path), mode="w")
+        for key, value in (metadata or {}).items():  # container tags, e.g. {"comment": "what made this video"}
+            self._container.metadata[key] = value
         self._video = self._container.add_stream("libx264", rate=Fraction(fps).limit_denominator(1001))
         self._video.width, self._video.height = width, height
         self._video.pix_fmt = "yuv420p"
