@@ -126,3 +126,33 @@ def test_output_must_be_mp4_and_not_the_song(inputs, tmp_path, capsys):
         one_error_line(capsys)
         == f"singingbot avatar: error: {tmp_path / 'a.avi'}: -o/--output: expected a .mp4 file name"
     )
+
+
+def test_play_side_by_side(face_path, inputs, tmp_path, capsys):
+    from singingbot.io.video import iter_frames, video_info
+    from singingbot.sim.__main__ import main as sim_main
+
+    song, track = inputs
+    out = tmp_path / "both.mp4"
+    assert sim_main(["play", str(song), "--track", str(track), "--side-by-side", "--size", "64", "-o", str(out)]) == 0
+    err = capsys.readouterr().err
+    assert "64 px, side by side) in " in err and "x real time, avatar busy " in err
+    info = video_info(out)
+    assert (info.width, info.height, info.has_audio) == (128, 64, True) and info.n_frames == 15
+    frames = [f for _, f in iter_frames(out)]
+    first, last = frames[0].astype(float), frames[-1].astype(float)
+    assert np.abs(last[38:52, 24:40] - first[38:52, 24:40]).mean() > 5  # the avatar (left) opened its mouth
+    assert first[:, 64:].mean() > 10  # the robot is drawn on the right
+
+
+def test_side_by_side_needs_a_face_track(inputs, tmp_path, capsys):
+    from singingbot.sim.__main__ import main as sim_main
+    from singingbot.tracks import MotorTrack, write_motor_csv
+
+    song, _ = inputs
+    motors = tmp_path / "m.csv"
+    write_motor_csv(MotorTrack(np.full((5, 32), 0.5), 30.0), motors)
+    assert sim_main(["play", str(song), "--motors", str(motors), "--side-by-side", "-o", str(tmp_path / "o.mp4")]) == 2
+    assert one_error_line(capsys).endswith(
+        "error: --side-by-side needs a face track (--track, --video or the song's driver), not --motors"
+    )

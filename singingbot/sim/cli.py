@@ -46,6 +46,13 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     p.add_argument("--mapping", type=Path, default=None, help="BS2Action YAML (default configs/bs2action.yaml)")
     p.add_argument("--seed", type=int, default=0, help="seed of the audio-only driver and the sim (default 0)")
     p.add_argument(
+        "--side-by-side",
+        action="store_true",
+        help="put the 3D ICT avatar singing the same face track left of the robot (needs the ICT face model)",
+    )
+    p.add_argument("--face-model", type=Path, default=None, help="ICT face model for --side-by-side (npz or folder)")
+    p.add_argument("--identity", type=int, default=0, help="ICT avatar identity for --side-by-side (default 0)")
+    p.add_argument(
         "--no-latency-compensation",
         action="store_true",
         help="do not send commands earlier by the robot's measured latency (--motors are always played as is)",
@@ -74,12 +81,45 @@ def source_tracks(args: argparse.Namespace) -> tuple[MotorTrack, BlendshapeTrack
 
 
 def run(args: argparse.Namespace) -> int:
-    from singingbot.sim.play import play
-
     if args.output.suffix.lower() != ".mp4":
         raise ConfigError(f"{args.output}: -o/--output: expected a .mp4 file name")
+    face = None
+    if args.side_by_side:
+        from singingbot.avatar3d.face_model import load_face_model
+        from singingbot.avatar3d.identity import identity_coefficients
+
+        if args.motors is not None:
+            raise ConfigError("--side-by-side needs a face track (--track, --video or the song's driver), not --motors")
+        identity_coefficients(args.identity, 1)
+        face = load_face_model(args.face_model)
     motors, track = source_tracks(args)
-    result = play(
+    companion = None
+    if face is not None:
+        from singingbot.avatar3d.side_by_side import AvatarCompanion
+
+        companion = AvatarCompanion(track, face, args.size, args.identity)
+    try:
+        result = _play(args, motors, track, companion)
+    finally:
+        if companion is not None:
+            companion.close()
+    if not args.quiet:
+        avatar = f", avatar busy {result.seconds['avatar']:.1f} s" if companion is not None else ""
+        print(
+            f"played {result.n_frames} frames ({result.achieved.duration:.2f} s at {result.achieved.fps:g} fps, "
+            f"{args.size} px{', side by side' if companion is not None else ''}) in {result.seconds['total']:.1f} s "
+            f"({result.realtime_factor:.2f}x real time{avatar}) -> {args.output}",
+            file=sys.stderr,
+        )
+        if args.achieved_out is not None:
+            print(result.report.format(), file=sys.stderr)
+    return 0
+
+
+def _play(args: argparse.Namespace, motors: MotorTrack, track: BlendshapeTrack | None, companion: object) -> object:
+    from singingbot.sim.play import play
+
+    return play(
         args.song,
         motors,
         args.output,
@@ -92,13 +132,5 @@ def run(args: argparse.Namespace) -> int:
         blendshapes=track,
         seed=args.seed,
         quiet=args.quiet,
+        companion=companion,
     )
-    if not args.quiet:
-        print(
-            f"played {result.n_frames} frames ({result.achieved.duration:.2f} s at {result.achieved.fps:g} fps, "
-            f"{args.size} px) in {result.seconds['total']:.1f} s ({result.realtime_factor:.2f}x real time) -> {args.output}",
-            file=sys.stderr,
-        )
-        if args.achieved_out is not None:
-            print(result.report.format(), file=sys.stderr)
-    return 0

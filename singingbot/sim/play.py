@@ -5,6 +5,7 @@ from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -14,6 +15,9 @@ from singingbot.progress import progress
 from singingbot.sim.hobbs import SimHobbs
 from singingbot.sim.report import TrackingReport, tracking_report
 from singingbot.tracks import BlendshapeTrack, MotorTrack, write_motor_csv
+
+if TYPE_CHECKING:
+    from singingbot.avatar3d.side_by_side import AvatarCompanion
 
 
 @dataclass
@@ -55,6 +59,7 @@ def play(
     seed: int = 0,
     quiet: bool = False,
     settle_seconds: float = 0.5,
+    companion: "AvatarCompanion | None" = None,
 ) -> PlayResult:
     """Drive the simulated head with ``motors`` and write ``out_mp4`` with ``song`` muxed as audio.
 
@@ -72,6 +77,8 @@ def play(
     seed : SimHobbs seed
     quiet : no progress bar
     settle_seconds : the head moves to the first command for this long before recording starts
+    companion : an :class:`~singingbot.avatar3d.side_by_side.AvatarCompanion`: its avatar frame goes left of
+        the robot's (the video is 2 x ``size`` wide) and its busy time is ``seconds["avatar"]``
     """
     audio_info(song)  # fail early on a missing or broken song
     if fps is not None and abs(fps - motors.fps) > 1e-9:
@@ -89,7 +96,8 @@ def play(
     t_start = time.perf_counter()
     with SimHobbs(size=size, fps=fps, seed=seed) as sim, ThreadPoolExecutor(max_workers=2) as pool:
         sim.settle(motors.values[0], settle_seconds)
-        with Mp4Writer(out_mp4, fps, size, size, audio=song) as writer:
+        width = 2 * size if companion is not None else size
+        with Mp4Writer(out_mp4, fps, width, size, audio=song) as writer:
             # Three-stage pipeline: while the GL thread rasterises frame i, a worker steps the physics of
             # frame i + 1 and another encodes frame i - 1 (MuJoCo and libx264 release the GIL).
             busy = {"physics": 0.0, "encode": 0.0}
@@ -106,12 +114,15 @@ def play(
                 physics.result()
                 achieved[i] = sim.motor_positions()
                 saturated[i] = sim.torque_saturated()
+                avatar = companion.submit(i) if companion is not None else None
                 t0 = time.perf_counter()
                 sim.renderer.update_scene(sim.data)
                 if i + 1 < n:
                     physics = pool.submit(timed, "physics", sim.send_action, motors.values[i + 1])
                 frame = sim.renderer.draw()
                 t1 = time.perf_counter()
+                if avatar is not None:
+                    frame = np.hstack([avatar.result(), frame])
                 if encoding is not None:
                     encoding.result()
                 encoding = pool.submit(timed, "encode", writer.write, frame)
@@ -140,5 +151,7 @@ def play(
         write_motor_csv(motors, motors_out)
     if achieved_out is not None:
         write_motor_csv(achieved_track, achieved_out)
+    if companion is not None:
+        timing["avatar"] = companion.busy_seconds
     timing["total"] = time.perf_counter() - t_start
     return PlayResult(achieved_track, report, timing, n)
