@@ -126,15 +126,6 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     args.styles = tuple(s.strip() for s in args.styles.split(",") if s.strip())
     if "neutral" not in args.styles:
         args.styles = ("neutral", *args.styles)
-    args.face, args.face_model_hash, args.face_model_reason = None, None, ""
-    try:
-        from singingbot.avatar3d.face_model import load_face_model, locate_face_model
-
-        where = locate_face_model(args.face_model)
-        args.face = load_face_model(where)
-        args.face_model_hash = file_sha256(where) if where.is_file() else f"folder:{where}"
-    except SingingBotError as exc:
-        args.face_model_reason = str(exc)
     args.mappings = []
     for item in args.mapping:
         name, sep, path = item.partition("=")
@@ -147,6 +138,19 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
             raise ConfigError(f"--mapping {name}: mapping config {path} not found")
         args.mappings.append((name, Path(path)))
     return args
+
+
+def load_face(args: argparse.Namespace) -> None:
+    """The ICT face model for the 'w/o Diffusion Prior' row, or the reason it is unavailable (in ``args``)."""
+    from singingbot.avatar3d.face_model import load_face_model, locate_face_model
+
+    args.face, args.face_model_hash, args.face_model_reason = None, None, ""
+    try:
+        where = locate_face_model(args.face_model)
+        args.face = load_face_model(where)
+        args.face_model_hash = file_sha256(where) if where.is_file() else f"folder:{where}"
+    except SingingBotError as exc:
+        args.face_model_reason = str(exc)
 
 
 def log(args: argparse.Namespace, text: str) -> None:
@@ -533,6 +537,7 @@ def header_lines(args, corpus_dir, clips, reports, all_results, sim_hash, wall, 
 def main(argv: list[str] | None = None) -> int:
     t_start = time.perf_counter()
     args = parse_args(argv)
+    load_face(args)
     args.out.mkdir(parents=True, exist_ok=True)
     sim_hash = file_sha256(SIM_MODEL) or "missing"
     corpus_dir, clips = ensure_corpus(args)
