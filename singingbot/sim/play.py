@@ -97,7 +97,18 @@ def play(
         recorder = RerunRecorder(rrd, spawn=spawn)
     try:
         return _play(
-            song, motors, out_mp4, size, motors_out, achieved_out, recorder, blendshapes, seed, quiet, settle_seconds
+            song,
+            motors,
+            out_mp4,
+            size,
+            motors_out,
+            achieved_out,
+            recorder,
+            blendshapes,
+            seed,
+            quiet,
+            settle_seconds,
+            companion,
         )
     except BaseException:
         if recorder is not None:
@@ -117,6 +128,7 @@ def _play(
     seed: int,
     quiet: bool,
     settle_seconds: float,
+    companion: "AvatarCompanion | None" = None,
 ) -> PlayResult:
     fps = motors.fps
     n = motors.n_frames
