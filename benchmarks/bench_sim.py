@@ -1,15 +1,23 @@
 """Real-time factor of `play` (physics + render + encode) at 256 and 512 px, per-stage split, peak memory.
 
 Usage: MUJOCO_GL=egl python benchmarks/bench_sim.py [--seconds 30] [--sizes 256 512] [--song SONG.wav]
+       [--before DIR --repeat 3]
 
 The command track moves all 32 actuators (smooth random walks within each servo's range and slew
 limit), so the numbers hold for a fully active face. Prints one line per size; nothing is asserted.
 The machine's load average is printed too: on a shared machine other processes slow every stage.
+
+``--before DIR`` compares with another checkout of the project (e.g. ``git archive main | tar -x -C DIR``):
+both run as child processes, interleaved (before, after, before, after, ...) ``--repeat`` times, and the
+medians and the after/before ratio per size are printed, so a loaded machine slows both sides alike.
 """
 
 import argparse
 import os
+import re
 import resource
+import statistics
+import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -20,6 +28,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 
 from singingbot.io.audio import write_wav  # noqa: E402
 from singingbot.robot import load_robot_config  # noqa: E402
+from singingbot.sim.hobbs import substeps_for  # noqa: E402
 from singingbot.sim.play import play  # noqa: E402
 from singingbot.tracks import MotorTrack  # noqa: E402
 
@@ -40,13 +49,58 @@ def busy_track(seconds: float, fps: float, seed: int = 0) -> MotorTrack:
     return MotorTrack(values, fps)
 
 
+LINE = re.compile(r"(\d+) px: ([\d.]+)x real time.*physics ([\d.]+) ms .*render ([\d.]+) ms, encode ([\d.]+) ms")
+
+
+def _child(src: Path, args: argparse.Namespace) -> dict[int, tuple[float, ...]]:
+    """Run ``src``'s bench_sim.py once in a child process; {size: (x real time, physics, render, encode ms)}."""
+    cmd = [sys.executable, str(src / "benchmarks" / "bench_sim.py"), "--seconds", str(args.seconds), "--sizes"]
+    cmd += [str(s) for s in args.sizes]
+    env = dict(os.environ, PYTHONPATH=str(src))
+    out = subprocess.run(cmd, cwd=src, env=env, capture_output=True, text=True, check=True).stdout
+    return {int(m[1]): tuple(float(x) for x in m.groups()[1:]) for m in LINE.finditer(out)}
+
+
+def compare(args: argparse.Namespace) -> int:
+    """Interleaved before/after runs of two checkouts; medians and ratios per size."""
+    after_src = Path(__file__).resolve().parents[1]
+    runs: dict[str, list[dict[int, tuple[float, ...]]]] = {"before": [], "after": []}
+    loads = []
+    for _ in range(args.repeat):
+        for side, src in (("before", args.before), ("after", after_src)):
+            loads.append(os.getloadavg()[0])
+            runs[side].append(_child(Path(src), args))
+    loads.append(os.getloadavg()[0])
+    print(
+        f"bench_sim --before {args.before}: {args.repeat} interleaved runs per side, {args.seconds:g} s track, "
+        f"load average {min(loads):.1f}-{max(loads):.1f}"
+    )
+    for size in args.sizes:
+        med = {side: [statistics.median(r[size][k] for r in rs) for k in range(4)] for side, rs in runs.items() if rs}
+        for side in ("before", "after"):
+            x, phys, rend, enc = med[side]
+            print(
+                f"  {size:4d} px {side:6s}: {x:.2f}x real time (median), physics {phys:.1f} ms/frame, render "
+                f"{rend:.1f}, encode {enc:.1f} (physics / render {phys / max(rend, 1e-9):.2f})"
+            )
+        print(
+            f"  {size:4d} px after / before: real-time factor x{med['after'][0] / med['before'][0]:.2f}, "
+            f"physics ms/frame x{med['after'][1] / med['before'][1]:.2f}, encode x{med['after'][3] / med['before'][3]:.2f}"
+        )
+    return 0
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=30.0)
     parser.add_argument("--sizes", type=int, nargs="+", default=[256, 512])
     parser.add_argument("--fps", type=float, default=30.0)
     parser.add_argument("--song", type=Path, default=None, help="default: a synthetic tone of --seconds")
+    parser.add_argument("--before", type=Path, default=None, help="another checkout to compare with (see above)")
+    parser.add_argument("--repeat", type=int, default=3, help="interleaved runs per side with --before")
     args = parser.parse_args()
+    if args.before is not None:
+        return compare(args)
     with tempfile.TemporaryDirectory() as tmp:
         song = args.song
         if song is None:
@@ -67,8 +121,8 @@ def main() -> int:
             print(
                 f"  {size:4d} px: {result.realtime_factor:.2f}x real time ({s['total']:.1f} s wall, {wall:.1f} ms/frame "
                 f"incl. setup) | busy per frame (overlapped in 3 threads): physics {per['physics']:.1f} ms "
-                f"({result.n_frames and 1000 * s['physics'] / result.n_frames / 4:.2f} ms/step), render {per['render']:.1f} ms, "
-                f"encode {per['encode']:.1f} ms | tracking RMS {result.report.rms_error.mean():.3f} | "
+                f"({1000 * s['physics'] / result.n_frames / substeps_for(args.fps)[0]:.2f} ms/step), render {per['render']:.1f} ms, "
+                f"encode {per['encode']:.1f} ms (physics / render {per['physics'] / max(per['render'], 1e-9):.2f}) | tracking RMS {result.report.rms_error.mean():.3f} | "
                 f"load average {os.getloadavg()[0]:.1f}"
             )
     peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024

@@ -10,9 +10,9 @@ class IndependentFrames:
 
     MediaPipe's VIDEO mode tracks the face from the previous frame's landmarks. Consecutive dataset samples are
     unrelated random poses, and tracking across them loses the face: on 30 random commands a kept-open extractor
-    found 20 faces, a fresh one per frame 29. Re-opening costs ~0.05 s per sample and makes each reading depend
-    on its own image only. Each re-open makes MediaPipe print ~8 native INFO/WARNING lines; they are silenced
-    (``singingbot.native_logs``; ``SINGINGBOT_NATIVE_LOGS=1`` shows them).
+    found 20 faces, a fresh one per frame 29. Re-opening costs ~0.05 s per sample; :class:`SimRig` therefore
+    uses the extractor's IMAGE running mode, which reads each frame on its own without re-opening
+    (``benchmarks/bench_dataset.py`` compares the two). This wrapper stays as that reference method.
     """
 
     def __init__(self, extractor: Any):
@@ -43,16 +43,24 @@ class SimRig:
         Sim frame rate (``settle`` runs ``seconds * fps`` frames).
     seed : int
         Sim seed.
+    reading : str
+        ``"image"``: the extractor's IMAGE running mode reads each sample on its own (default);
+        ``"reopen"``: the VIDEO-mode extractor re-opened before every sample (:class:`IndependentFrames`).
     """
 
-    def __init__(self, size: int = 256, fps: float = 30.0, seed: int = 0):
+    def __init__(self, size: int = 256, fps: float = 30.0, seed: int = 0, reading: str = "image"):
         from singingbot.sim import SimHobbs
-        from singingbot.sources.face_extractor import FaceExtractor
+        from singingbot.sources.face_extractor import FaceExtractor, FaceExtractorOptions
 
+        if reading not in ("image", "reopen"):
+            raise ValueError(f"reading {reading!r}: expected 'image' or 'reopen'")
         self.sim: Any = SimHobbs(size=size, fps=fps, seed=seed)
         self.sim.connect()
         with silence_native_stderr():
-            self.extractor: Any = IndependentFrames(FaceExtractor().open())
+            if reading == "image":
+                self.extractor: Any = FaceExtractor(options=FaceExtractorOptions(running_mode="image")).open()
+            else:
+                self.extractor = IndependentFrames(FaceExtractor().open())
         self.clock_ms = [0]
 
     def reset(self) -> None:
@@ -60,7 +68,8 @@ class SimRig:
         self.sim.connect()
 
     def close(self) -> None:
-        self.extractor.close()
+        with silence_native_stderr():
+            self.extractor.close()
         self.sim.disconnect()
 
 

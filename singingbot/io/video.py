@@ -89,23 +89,37 @@ class Mp4Writer:
 
     Use as a context manager; frames must all have the size given at construction.
     Width and height must be even (H.264 4:2:0).
+
+    Encoder settings: libx264 ``preset`` ``ultrafast`` at ``crf`` 20. Measured on sim frames
+    (docs/performance.md): 2.4 ms CPU per 256 px frame against 5.7 ms for ``veryfast`` (6.6 vs 16.0 at 512 px),
+    with a higher PSNR (37.8 vs 36.1 dB: the rate control spends more bits) and ~2x the file size
+    (~100 kB per second at 256 px). It is still H.264 in yuv420p with AAC audio, and ``movflags=+faststart``
+    puts the index first so browsers start playing before the whole file has loaded.
     """
 
     AUDIO_RATE = 44100
+    PRESET = "ultrafast"
 
     def __init__(
-        self, path: str | Path, fps: float, width: int, height: int, audio: str | Path | None = None, crf: int = 20
+        self,
+        path: str | Path,
+        fps: float,
+        width: int,
+        height: int,
+        audio: str | Path | None = None,
+        crf: int = 20,
+        preset: str = PRESET,
     ):
         if width % 2 or height % 2:
             raise ValueError(f"H.264 needs even frame sizes, got {width}x{height}")
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._audio = Path(audio) if audio is not None else None
-        self._container = av.open(str(self.path), mode="w")
+        self._container = av.open(str(self.path), mode="w", options={"movflags": "+faststart"})
         self._video = self._container.add_stream("libx264", rate=Fraction(fps).limit_denominator(1001))
         self._video.width, self._video.height = width, height
         self._video.pix_fmt = "yuv420p"
-        self._video.options = {"crf": str(crf), "preset": "veryfast"}
+        self._video.options = {"crf": str(crf), "preset": preset}
         self._audio_stream = None
         if self._audio is not None:  # streams must all exist before the first packet is muxed
             self._audio_stream = self._container.add_stream("aac", rate=self.AUDIO_RATE)
