@@ -19,6 +19,9 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     p.add_argument("--settle", type=float, default=0.5, help="seconds each command is held (default 0.5)")
     p.add_argument("--size", type=int, default=256, help="render size in pixels (default 256)")
     p.add_argument("--executor", choices=("process", "ray"), default="process")
+    p.add_argument(
+        "--ray-address", default=None, help="with --executor ray: a running cluster (ray.init(address=...)), e.g. auto"
+    )
     p.add_argument("--fake", action="store_true", help="use the built-in fake sim/extractor (dry run, tests)")
     p.set_defaults(func=run)
 
@@ -45,12 +48,14 @@ def run(args: argparse.Namespace) -> int:
         args.settle,
         args.executor,
         args.quiet,
+        ray_address=args.ray_address,
     )
     if not args.quiet:
         m = data.meta
         print(
             f"wrote {args.out}: {len(data)} pairs, {data.n_detected} with a face, {len(data) - data.n_detected} without; "
-            f"{m['chunks_computed']} chunk(s) computed, {m['chunks_resumed']} resumed; wall {m['wall_seconds']:.1f} s",
+            f"{m['chunks_computed']} chunk(s) computed, {m['chunks_resumed']} resumed; wall {m['wall_seconds']:.1f} s; peak memory per worker "
+            f"{', '.join(f'{mb:.0f}' for mb in m['worker_peak_rss_mb'].values()) or '-'} MB",
             file=sys.stderr,
         )
     return 0

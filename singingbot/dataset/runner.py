@@ -4,16 +4,14 @@ Layout: the result ``pairs.npz`` plus a folder ``pairs.chunks/`` holding ``plan.
 data: n, seed, chunk size, settle time, rig) and one ``chunk_NNNNN.npz`` per finished chunk, each written to a
 temporary name and renamed, so an interrupted run never leaves a half chunk. Rerunning with ``resume=True`` skips
 finished chunks; the merge concatenates chunks in index order, so the result does not depend on the number of
-workers or on which worker computed what. Each worker process opens one rig (sim + extractor) once, in the pool
-initializer, and keeps it for all its chunks.
+workers or on which worker computed what. Each worker process opens one rig (sim + extractor) once, in the
+worker initializer of :func:`singingbot.executor.run_tasks`, and keeps it for all its chunks.
 """
 
 import json
-import multiprocessing
 import os
 import time
 from collections.abc import Callable
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
@@ -21,11 +19,9 @@ from typing import Any
 from singingbot.dataset.collect import chunk_commands, collect_chunk
 from singingbot.dataset.pairs import PairedData, load_pairs, save_pairs
 from singingbot.dataset.rig import describe
-from singingbot.errors import ConfigError, MissingResourceError
+from singingbot.errors import ConfigError
+from singingbot.executor import EXECUTORS, run_tasks, summarize_workers, worker_context
 from singingbot.progress import progress
-
-EXECUTORS = ("process", "ray")
-_RIG: Any = None  # the current process's rig (set by _init_worker)
 
 
 @dataclass(frozen=True)
@@ -63,16 +59,12 @@ def chunk_path(folder: Path, index: int) -> Path:
     return folder / f"chunk_{index:05d}.npz"
 
 
-def _init_worker(rig_factory: Callable[[], Any]) -> None:
-    global _RIG
-    _RIG = rig_factory()
-
-
 def _run_chunk(job: ChunkJob) -> tuple[int, int, int, float]:
-    """Collect and atomically write one chunk; returns (index, n, n_detected, seconds)."""
+    """Collect and atomically write one chunk (in a worker holding a rig); returns (index, n, n_detected, seconds)."""
+    rig = worker_context()
     commands = chunk_commands(job.seed, job.index, job.n)
-    _RIG.reset()  # same start state for every chunk, whichever worker runs it
-    data = collect_chunk(_RIG.sim, _RIG.extractor, commands, job.settle_s, _RIG.clock_ms)
+    rig.reset()  # same start state for every chunk, whichever worker runs it
+    data = collect_chunk(rig.sim, rig.extractor, commands, job.settle_s, rig.clock_ms)
     data.seed = job.seed
     data.meta = {"chunk": job.index, "seconds": data.meta["seconds"], "pid": os.getpid()}
     save_pairs(data, job.path)
@@ -103,55 +95,6 @@ def _check_plan(folder: Path, plan: Plan, resume: bool) -> list[int]:
     return done if resume else []
 
 
-def _run_process(jobs: list[ChunkJob], rig_factory: Callable[[], Any], workers: int) -> Any:
-    global _RIG
-    if workers <= 1:
-        _init_worker(rig_factory)
-        try:
-            for job in jobs:
-                yield _run_chunk(job)
-        finally:
-            _RIG.close()
-            _RIG = None
-        return
-    ctx = multiprocessing.get_context("spawn")  # fresh interpreters: no forked GL/MediaPipe state
-    with ProcessPoolExecutor(workers, mp_context=ctx, initializer=_init_worker, initargs=(rig_factory,)) as pool:
-        futures = [pool.submit(_run_chunk, job) for job in jobs]
-        try:
-            for fut in as_completed(futures):
-                yield fut.result()
-        except BaseException:
-            for fut in futures:
-                fut.cancel()
-            raise
-
-
-def _run_ray(jobs: list[ChunkJob], rig_factory: Callable[[], Any], workers: int) -> Any:
-    try:
-        import ray
-        from ray.util import ActorPool
-    except ImportError:
-        raise MissingResourceError("ray is not installed: `pip install 'singingbot[ray]'` for --executor ray") from None
-    started_here = not ray.is_initialized()
-    if started_here:
-        ray.init(num_cpus=max(1, workers), include_dashboard=False, log_to_driver=False)
-
-    @ray.remote
-    class Worker:
-        def __init__(self, factory: Callable[[], Any]):
-            _init_worker(factory)
-
-        def run(self, job: ChunkJob) -> tuple[int, int, int, float]:
-            return _run_chunk(job)
-
-    try:
-        pool = ActorPool([Worker.remote(rig_factory) for _ in range(max(1, workers))])
-        yield from pool.map_unordered(lambda actor, job: actor.run.remote(job), jobs)
-    finally:
-        if started_here:
-            ray.shutdown()
-
-
 def build_dataset(
     n: int,
     out: str | Path,
@@ -163,6 +106,7 @@ def build_dataset(
     settle_s: float = 0.5,
     executor: str = "process",
     quiet: bool = False,
+    ray_address: str | None = None,
 ) -> PairedData:
     """Collect ``n`` pairs into ``out`` (npz); see the module docstring.
 
@@ -183,12 +127,14 @@ def build_dataset(
     settle_s : float
         Seconds each command is held before rendering.
     executor : str
-        ``process`` (concurrent.futures, spawn) or ``ray`` (local ``ray.init()`` unless already initialized).
+        ``process`` (concurrent.futures, spawn) or ``ray`` (see :func:`singingbot.executor.run_tasks`).
+    ray_address : str, optional
+        A running Ray cluster for ``executor="ray"`` (``ray.init(address=...)``); default a local instance.
 
     Returns
     -------
     PairedData
-        All pairs, in chunk order; ``meta`` holds the plan and timings.
+        All pairs, in chunk order; ``meta`` holds the plan, timings and each worker's peak memory (MB).
     """
     if n < 1 or chunk_size < 1 or workers < 1:
         raise ConfigError(f"dataset: --n {n}, chunk size {chunk_size}, --workers {workers}: all must be >= 1")
@@ -204,11 +150,14 @@ def build_dataset(
         if i not in done
     ]
     t0 = time.perf_counter()
-    runner = _run_ray if executor == "ray" else _run_process
     busy = 0.0
-    results = runner(jobs, rig_factory, min(workers, len(jobs))) if jobs else iter(())
-    for _, _, _, seconds in progress(results, total=len(jobs), desc="dataset chunks", quiet=quiet, unit="chunk"):
-        busy += seconds
+    results = run_tasks(
+        _run_chunk, jobs, workers=workers, executor=executor, initializer=rig_factory, ray_address=ray_address
+    )
+    finished = []
+    for res in progress(results, total=len(jobs), desc="dataset chunks", quiet=quiet, unit="chunk"):
+        busy += res.value[3]
+        finished.append(res)
     wall = time.perf_counter() - t0
     parts = [load_pairs(chunk_path(folder, i)) for i in range(plan.n_chunks)]
     meta = {
@@ -219,6 +168,7 @@ def build_dataset(
         "executor": executor,
         "wall_seconds": round(wall, 3),
         "worker_seconds": round(busy, 3),
+        "worker_peak_rss_mb": {str(pid): round(mb, 1) for pid, mb in summarize_workers(finished).items()},
     }
     data = PairedData.concatenate(parts, seed=seed, meta=meta)
     save_pairs(data, out)
