@@ -27,6 +27,11 @@ Full run (40 clips, 10,000 pairs, Zhu up to 300 epochs; > 40 min here, resumable
 
 Options: ``--avatars DIR``, ``--mapping calibrated=configs/bs2action_calibrated.yaml`` (repeatable),
 ``--syncnet-weights syncnet_v2.model`` (LSE-D/LSE-C), ``--emotion-model <HSEmotion VA onnx>``.
+
+Parallelism: the paired data and the play + eval runs both go through :func:`singingbot.executor.run_tasks`
+on ``--workers`` workers (spawned processes; ``--executor ray`` for Ray, ``--ray-address HOST:PORT`` for a
+cluster). Each worker builds the methods once; the per-run cache makes the order irrelevant. The log line
+after the runs gives the wall time, the speed-up over the runs' summed busy time and each worker's peak memory.
 """
 
 from __future__ import annotations
@@ -95,7 +100,9 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--pairs", type=Path, default=None, help="existing pairs.npz (default: build it)")
     p.add_argument("--n-pairs", type=int, default=None, help="pairs to build (default 10000; quick 500)")
     p.add_argument("--zhu-epochs", type=int, default=None, help="Zhu et al. max epochs (default 300; quick 60)")
-    p.add_argument("--workers", type=int, default=2, help="dataset worker processes (default 2)")
+    p.add_argument("--workers", type=int, default=2, help="worker processes for pairs and runs (default 2)")
+    p.add_argument("--executor", choices=("process", "ray"), default="process", help="where workers run")
+    p.add_argument("--ray-address", default=None, help="with --executor ray: a running cluster, e.g. auto")
     p.add_argument("--avatars", type=Path, default=None, help="folder of <clip stem>.mp4 avatar videos")
     p.add_argument(
         "--mapping",
@@ -203,7 +210,9 @@ def ensure_baselines(args: argparse.Namespace, sim_hash: str) -> tuple[dict[str,
             seed=args.seed,
             resume=True,
             chunk_size=50 if args.n_pairs <= 1000 else 100,
+            executor=args.executor,
             quiet=args.quiet,
+            ray_address=args.ray_address,
         )
     t_data = time.perf_counter() - t0
     reports = train_baselines(data, model_dir, ("rt", "nnr"), args.seed)
@@ -278,13 +287,54 @@ def driving_track(args: argparse.Namespace, wav: Path, stem: str, method: Method
             return None
         path = args.out / "runs" / "_drivers" / "avatar" / f"{stem}.csv"
         if not path.is_file() or path.stat().st_mtime < video.stat().st_mtime:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            write_blendshape_csv(extract_video(video, quiet=True), path)
+            _write_atomic(extract_video(video, quiet=True), path, write_blendshape_csv)
         return path
     path = args.out / "runs" / "_drivers" / method.emotion / f"{stem}.csv"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    write_blendshape_csv(drive_audio(wav, fps=FPS, seed=args.seed, emotion=method.emotion, quiet=True), path)
+    _write_atomic(
+        drive_audio(wav, fps=FPS, seed=args.seed, emotion=method.emotion, quiet=True), path, write_blendshape_csv
+    )
     return path
+
+
+def _write_atomic(track: BlendshapeTrack, path: Path, writer: Callable[[BlendshapeTrack, Path], Any]) -> None:
+    """Write to a per-process temporary name and rename: parallel workers may write the same (identical) file."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp{path.suffix}")
+    writer(track, tmp)
+    os.replace(tmp, path)
+
+
+@dataclass(frozen=True)
+class RunTask:
+    """One (method, clip) run as a worker receives it."""
+
+    method: str
+    wav: str
+    common: dict
+
+
+@dataclass
+class _Worker:
+    args: argparse.Namespace
+    methods: dict[str, Method]
+
+
+def _init_run_worker(args: argparse.Namespace, baseline_paths: dict[str, Path]) -> _Worker:
+    return _Worker(args, build_methods(args, baseline_paths))
+
+
+def _run_task(task: RunTask) -> tuple[str, str, dict | None, bool, float]:
+    """In a worker: driving track, then :func:`run_one`; returns (method, clip stem, result, computed?, seconds)."""
+    from singingbot.executor import worker_context
+
+    ctx = worker_context()
+    method, wav = ctx.methods[task.method], Path(task.wav)
+    t0 = time.perf_counter()
+    track = driving_track(ctx.args, wav, wav.stem, method)
+    if track is None:
+        return task.method, wav.stem, None, False, 0.0
+    result, computed = run_one(ctx.args, method, wav, track, task.common)
+    return task.method, wav.stem, result, computed, time.perf_counter() - t0
 
 
 def run_one(args: argparse.Namespace, method: Method, wav: Path, track_csv: Path, common: dict) -> tuple[dict, bool]:
@@ -417,6 +467,11 @@ def header_lines(args, corpus_dir, clips, reports, all_results, sim_hash, wall, 
         "wall_seconds": round(wall, 1),
         "runs_computed": counts["computed"],
         "runs_cached": counts["cached"],
+        "runs_wall_seconds": counts.get("runs_wall_seconds"),
+        "runs_busy_seconds": counts.get("runs_busy_seconds"),
+        "workers": f"{args.workers} {args.executor}",
+        "worker_peak_rss_mb": counts.get("worker_peak_rss_mb"),
+        "load_average_1min": round(os.getloadavg()[0], 1),
         "clips": len(clips),
         "corpus": str(corpus_dir),
         "languages": sorted({c["language"] for c in clips}),
@@ -441,7 +496,9 @@ def header_lines(args, corpus_dir, clips, reports, all_results, sim_hash, wall, 
     zrmse = f"{info['zhu_val_rmse']:.3f}" if info["zhu_val_rmse"] is not None else "n/a"
     lines = [
         f"- run {info['date_utc']}, mode {info['mode']}, wall time {info['wall_seconds']:.1f} s measured for this "
-        f"invocation ({counts['computed']} runs computed, {counts['cached']} reused from cache)",
+        f"invocation ({counts['computed']} runs computed, {counts['cached']} reused from cache; runs "
+        f"{info['runs_wall_seconds']} s wall on {info['workers']} workers for {info['runs_busy_seconds']} s busy, peak "
+        f"memory per worker {info['worker_peak_rss_mb']} MB; load average {info['load_average_1min']})",
         f"- clips: {len(clips)} from {corpus_dir} (languages {','.join(info['languages'])}; styles "
         f"{','.join(info['corpus_styles'])}); driver drive_audio(fps={FPS:g}, seed={args.seed}, emotion=neutral)",
         f"- paired data: {info['pairs_n']} pairs, {info['pairs_with_face']} with a face ({info['pairs']}); "
@@ -482,17 +539,43 @@ def main(argv: list[str] | None = None) -> int:
         "syncnet": file_sha256(args.syncnet_weights),
         "emotion_model": file_sha256(args.emotion_model),
     }
-    jobs = [(m, c) for m in methods.values() for c in clips]
-    counts = {"computed": 0, "cached": 0}
-    for method, clip in progress(jobs, len(jobs), "table1 runs", args.quiet, "run"):
+    from singingbot.executor import run_tasks, summarize_workers
+
+    tasks = []
+    for clip in clips:  # clip-major: the workers start on different songs
         wav = corpus_dir / clip["file"]
-        track = driving_track(args, wav, wav.stem, method)
-        if track is None:
+        tasks += [RunTask(m.key, str(wav), {**common, "wav": file_sha256(wav)}) for m in methods.values()]
+    counts = {"computed": 0, "cached": 0}
+    t_runs, busy, finished = time.perf_counter(), 0.0, []
+    results = run_tasks(
+        _run_task,
+        tasks,
+        workers=args.workers,
+        executor=args.executor,
+        initializer=_init_run_worker,
+        initargs=(args, baseline_paths),
+        ray_address=args.ray_address,
+    )
+    for res in progress(results, len(tasks), "table1 runs", args.quiet, "run"):
+        key, stem, result, computed, seconds = res.value
+        finished.append(res)
+        busy += seconds
+        if result is None:
             continue
-        result, computed = run_one(args, method, wav, track, {**common, "wav": file_sha256(wav)})
-        method.results[wav.stem] = result
+        methods[key].results[stem] = result
         counts["computed" if computed else "cached"] += 1
-    log(args, f"runs done ({counts}; {time.perf_counter() - t_start:.1f} s)")
+    runs_wall = time.perf_counter() - t_runs
+    peaks = summarize_workers(finished)
+    counts["runs_wall_seconds"] = round(runs_wall, 1)
+    counts["runs_busy_seconds"] = round(busy, 1)
+    counts["worker_peak_rss_mb"] = [round(mb) for mb in peaks.values()]
+    log(
+        args,
+        f"runs done ({counts['computed']} computed, {counts['cached']} cached) in {runs_wall:.1f} s on {args.workers} "
+        f"{args.executor} worker(s): busy {busy:.1f} s, speed-up vs 1 worker {busy / max(runs_wall, 1e-9):.2f}x; "
+        f"peak memory per worker {', '.join(f'{mb:.0f}' for mb in peaks.values()) or '-'} MB; load average "
+        f"{os.getloadavg()[0]:.1f} ({time.perf_counter() - t_start:.1f} s since start)",
+    )
 
     table_keys = ["rt", "nnr", "zhu", "ours", "ours_avatar", *[f"map_{n}" for n, _ in args.mappings]]
     paper = {**PAPER_TABLE1, "ours": PAPER_AUDIO_DRIVEN}
