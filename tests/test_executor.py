@@ -1,6 +1,7 @@
 """singingbot.executor: the same tasks on a process pool, in-process, on local Ray and on a Ray cluster."""
 
 import os
+import shutil
 import socket
 import subprocess
 import sys
@@ -89,6 +90,7 @@ def ray_cluster(tmp_path_factory):
         except subprocess.TimeoutExpired:
             os.killpg(proc.pid, 9)
             proc.wait()
+        shutil.rmtree(temp, ignore_errors=True)
 
 
 @pytest.mark.slow

@@ -1,6 +1,7 @@
 """Video reading (streamed, RGB uint8) and H.264 mp4 writing with an optional audio track (PyAV)."""
 
 from collections.abc import Iterator
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
@@ -94,7 +95,9 @@ class Mp4Writer:
     (docs/performance.md): 2.4 ms CPU per 256 px frame against 5.7 ms for ``veryfast`` (6.6 vs 16.0 at 512 px),
     with a higher PSNR (37.8 vs 36.1 dB: the rate control spends more bits) and ~2x the file size
     (~100 kB per second at 256 px). It is still H.264 in yuv420p with AAC audio, and ``movflags=+faststart``
-    puts the index first so browsers start playing before the whole file has loaded.
+    puts the index first so browsers start playing before the whole file has loaded. The song is decoded,
+    resampled and AAC-encoded in a background thread while the frames come in; its packets are muxed at
+    :meth:`close` (before, all of that ran serially after the last frame).
     """
 
     AUDIO_RATE = 44100
@@ -124,6 +127,11 @@ class Mp4Writer:
         if self._audio is not None:  # streams must all exist before the first packet is muxed
             self._audio_stream = self._container.add_stream("aac", rate=self.AUDIO_RATE)
             self._audio_stream.layout = "mono"
+        self._audio_pool: ThreadPoolExecutor | None = None
+        self._audio_packets: Future | None = None
+        if self._audio_stream is not None:
+            self._audio_pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="aac")
+            self._audio_packets = self._audio_pool.submit(self._encode_audio)
         self.frames_written = 0
 
     def write(self, rgb: np.ndarray) -> None:
@@ -133,26 +141,35 @@ class Mp4Writer:
             self._container.mux(packet)
         self.frames_written += 1
 
-    def _mux_audio(self) -> None:
+    def _encode_audio(self) -> list:
+        """Decode, resample and AAC-encode the song (runs in the audio thread); returns the packets."""
         sr = self.AUDIO_RATE
-        samples = load_audio(self._audio, sr)
+        samples = load_audio(self._audio, sr).astype(np.float32)
         stream = self._audio_stream
         chunk = 1024
+        packets = []
         for start in range(0, len(samples), chunk):
-            block = samples[start : start + chunk].astype(np.float32)[None, :]
-            frame = av.AudioFrame.from_ndarray(block, format="fltp", layout="mono")
+            frame = av.AudioFrame.from_ndarray(samples[None, start : start + chunk], format="fltp", layout="mono")
             frame.sample_rate = sr
             frame.pts = start
-            for packet in stream.encode(frame):
-                self._container.mux(packet)
-        for packet in stream.encode(None):
-            self._container.mux(packet)
+            packets += stream.encode(frame)
+        packets += stream.encode(None)
+        return packets
+
+    def _finish_audio(self) -> list:
+        if self._audio_pool is None:
+            return []
+        try:
+            return self._audio_packets.result()
+        finally:
+            self._audio_pool.shutdown()
+            self._audio_pool = None
 
     def close(self) -> None:
         for packet in self._video.encode(None):
             self._container.mux(packet)
-        if self._audio_stream is not None:
-            self._mux_audio()
+        for packet in self._finish_audio():
+            self._container.mux(packet)
         self._container.close()
 
     def __enter__(self) -> "Mp4Writer":
@@ -164,4 +181,7 @@ class Mp4Writer:
         if exc_type is None:
             self.close()
         else:
+            if self._audio_pool is not None:
+                self._audio_pool.shutdown(cancel_futures=True)
+                self._audio_pool = None
             self._container.close()
