@@ -75,7 +75,7 @@ N_CORPUS = 40
 STYLES = ("neutral", "happy", "sad", "tender", "powerful")
 TABLE1_COLUMNS = ("lse_d", "lse_c", "sync_r0", "sync_best", "sync_offset", "edr", "fidelity")
 FPS = 30.0
-SIM_MODEL = models_dir() / "hobbs.xml"
+SIM_MODEL = models_dir() / "hobbs" / "hobbs.xml"
 
 
 @dataclass
@@ -503,7 +503,7 @@ def header_lines(args, corpus_dir, clips, reports, all_results, sim_hash, wall, 
         f"{','.join(info['corpus_styles'])}); driver drive_audio(fps={FPS:g}, seed={args.seed}, emotion=neutral)",
         f"- paired data: {info['pairs_n']} pairs, {info['pairs_with_face']} with a face ({info['pairs']}); "
         f"Zhu et al. validation RMSE {zrmse} (max {args.zhu_epochs} epochs, ran {info['zhu_epochs_run']})",
-        f"- sim: models/hobbs.xml sha256 {sim_hash[:12]} at start (paired data + baselines), {args.size} px; "
+        f"- sim: models/hobbs/hobbs.xml sha256 {sim_hash[:12]} at start (paired data + baselines), {args.size} px; "
         + (
             f"runs rendered on {len(sims)} model versions ({', '.join(s[:12] for s in sims)}): the file changed "
             "during or between runs, so rows may mix sim versions"

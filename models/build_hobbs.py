@@ -1,9 +1,9 @@
-"""Regenerate models/hobbs.xml and models/assets/hobbs_skin.png.
+"""Regenerate the model folder models/hobbs/: hobbs.xml, scene.xml and assets/hobbs_skin.png.
 
-Usage: python models/build_hobbs.py [--robot-config configs/hobbs.yaml] [--out models]
+Usage: python models/build_hobbs.py [--robot-config configs/hobbs.yaml] [--out models/hobbs]
 
-The generator (singingbot/sim/model_builder.py) is the source of truth; the XML is committed and
-tests/test_sim_model.py checks that it is up to date.
+The generator (the package singingbot/sim/model/, with the linkage table models/hobbs/linkages.yaml) is the
+source of truth; the files are committed and tests/test_sim_model.py checks that they are up to date.
 """
 
 import argparse
@@ -11,17 +11,17 @@ import sys
 from pathlib import Path
 
 from singingbot.cli import run_guarded
-from singingbot.sim.model_builder import write_model
+from singingbot.sim.model.build import write_model
 
 
 def _main(args: argparse.Namespace) -> int:
     path = write_model(Path(args.out), Path(args.robot_config) if args.robot_config else None)
-    print(f"wrote {path}")
+    print(f"wrote {path.parent}/{{hobbs.xml, scene.xml, assets/}}")
     return 0
 
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--robot-config", default=None, help="robot YAML (default configs/hobbs.yaml)")
-    parser.add_argument("--out", default=str(Path(__file__).resolve().parent), help="models folder")
+    parser.add_argument("--out", default=str(Path(__file__).resolve().parent / "hobbs"), help="model folder")
     sys.exit(run_guarded("build_hobbs", _main, parser.parse_args()))

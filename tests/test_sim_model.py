@@ -10,7 +10,8 @@ from singingbot.paths import models_dir  # noqa: E402
 from singingbot.robot import MOTOR_INDEX, MOTOR_NAMES, NECK_MOTORS, load_robot_config  # noqa: E402
 from singingbot.sim import canonical_mesh  # noqa: E402
 from singingbot.sim.hobbs import SimHobbs, load_model, substeps_for  # noqa: E402
-from singingbot.sim.model_builder import TEXTURE_FILE, build_mjcf, build_parts  # noqa: E402
+from singingbot.sim.model.build import ASSETS, build_parts, robot_statistic  # noqa: E402
+from singingbot.sim.model.mjcf import TEXTURE_NAME, build_mjcf, build_scene  # noqa: E402
 from singingbot.sim.texture import paint_skin  # noqa: E402
 
 
@@ -19,15 +20,21 @@ def parts():
     return build_parts()
 
 
+MODEL_DIR = models_dir() / "hobbs"
+
+
 def test_committed_xml_matches_generator(parts):
-    committed = (models_dir() / "hobbs.xml").read_text()
-    assert committed == build_mjcf(parts), "models/hobbs.xml is stale: run python models/build_hobbs.py"
+    """The generator re-creates both committed XML files byte for byte."""
+    committed = (MODEL_DIR / "hobbs.xml").read_text()
+    assert committed == build_mjcf(parts), "models/hobbs/hobbs.xml is stale: run python models/build_hobbs.py"
+    scene = (MODEL_DIR / "scene.xml").read_text()
+    assert scene == build_scene(*robot_statistic(MODEL_DIR / "hobbs.xml")), "models/hobbs/scene.xml is stale"
 
 
 def test_committed_texture_matches_generator(parts, tmp_path):
     from PIL import Image
 
-    committed = np.asarray(Image.open(models_dir() / TEXTURE_FILE).convert("RGB"))
+    committed = np.asarray(Image.open(MODEL_DIR / ASSETS / TEXTURE_NAME).convert("RGB"))
     assert np.array_equal(committed, np.asarray(paint_skin(parts.mesh.uv)))
 
 

@@ -3,7 +3,7 @@
 - :class:`SimHobbs`: LeRobot-style ``connect / send_action / get_observation / disconnect / settle``.
 - :func:`play`: MotorTrack + song -> robot.mp4 (and optional CSVs, rerun recording, tracking report).
 - ``python -m singingbot.sim play ...``: the command line (:mod:`singingbot.sim.cli`).
-- :mod:`singingbot.sim.model_builder`: generates ``models/hobbs.xml`` (run ``python models/build_hobbs.py``).
+- :mod:`singingbot.sim.model`: generates ``models/hobbs/`` (run ``python models/build_hobbs.py``).
 """
 
 from singingbot.sim.hobbs import SimHobbs

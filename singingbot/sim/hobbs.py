@@ -15,7 +15,8 @@ from singingbot.errors import InvalidTrackError, MissingResourceError
 from singingbot.paths import models_dir
 from singingbot.robot import MOTOR_NAMES, N_MOTORS, RobotConfig, load_robot_config
 
-MODEL_FILE = "hobbs.xml"
+MODEL_FILE = "hobbs/scene.xml"
+"""The default model, relative to ``models/``: the scene (camera, lights) around ``hobbs/hobbs.xml``."""
 BASE_TIMESTEP = 1.0 / 120.0
 
 
@@ -26,7 +27,7 @@ def substeps_for(fps: float, base_dt: float = BASE_TIMESTEP) -> tuple[int, float
 
 
 def load_model(path: str | Path | None = None) -> mujoco.MjModel:
-    """Compile ``models/hobbs.xml`` (or ``path``)."""
+    """Compile ``models/hobbs/scene.xml`` (or ``path``)."""
     path = Path(path) if path is not None else models_dir() / MODEL_FILE
     if not path.is_file():
         raise MissingResourceError(f"{path}: Hobbs model not found; regenerate it with python models/build_hobbs.py")
@@ -50,7 +51,7 @@ class SimHobbs:
         Seed of the (optional) servo read-out noise; the physics itself is deterministic.
     render : bool
         Create an off-screen renderer (False: physics only, ``image`` is absent from observations).
-    model_path, robot_config : optional overrides of ``models/hobbs.xml`` and ``configs/hobbs.yaml``.
+    model_path, robot_config : optional overrides of ``models/hobbs/scene.xml`` and ``configs/hobbs.yaml``.
     sensor_noise : float
         Standard deviation (normalized units) of noise added to ``motor_positions``; 0 by default.
     """

@@ -1,0 +1,16 @@
+"""The Hobbs MJCF generator, one job per module (``python models/build_hobbs.py`` runs it).
+
+- :mod:`.servos`: the physical servo classes and their MJCF ``<default>`` classes,
+- :mod:`.linkages`: the linkage table (``models/hobbs/linkages.yaml``) -> effector chains,
+- :mod:`.meshes`: the generated meshes (lid shells, teeth arches, the cranium),
+- :mod:`.mjcf`: the XML text of ``hobbs.xml`` and ``scene.xml``,
+- :mod:`.build`: the parts (mesh, skin layout, robot config, chains) and writing the model folder.
+
+Design: world frame = canonical face frame (x to the subject's left, y up, z out of the face; gravity -y).
+A static ``head`` body holds the skull, eyes, teeth, mouth cavity, 29 servo horns and the effector bodies
+that carry skin vertices; the skin is a 2D flex whose free vertices are bodies with three slide joints.
+The neck is a separate 3-hinge chain ending in ``head_mount``, applied to the rendered head as a rigid
+transform (:mod:`singingbot.sim.render`): skin vertex bodies inside a jointed subtree make MuJoCo warn
+about a singular flex inertia. Every face motor is a position servo on a horn hinge (``<motor>_horn``);
+equality joint couplings make effector joints follow the horn with a fixed ratio.
+"""

@@ -1,0 +1,96 @@
+"""The model folder keeps MuJoCo Menagerie's layout (after Menagerie's test/model_dir_test.py).
+
+Every folder under ``models/`` holding a ``scene.xml`` is a model: it has exactly the robot XML, the scene,
+``assets/``, a README and a CHANGELOG (plus its generator's data); the scene includes the robot; both
+compile on their own; every asset file is used and every used file exists; the robot has a ``home``
+keyframe and its actuators take their servo parameters from ``<default>`` classes.
+"""
+
+import re
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+
+from singingbot.paths import models_dir
+from singingbot.robot import load_robot_config
+from singingbot.sim.model.servos import SERVOS, default_class
+
+MODEL_DIRS = sorted(p.parent for p in models_dir().glob("*/scene.xml"))
+ALLOWED = {"scene.xml", "assets", "README.md", "CHANGELOG.md", "linkages.yaml"}
+
+
+def test_there_is_a_model_folder():
+    assert [d.name for d in MODEL_DIRS] == ["hobbs"]
+
+
+@pytest.fixture(params=MODEL_DIRS, ids=lambda p: p.name)
+def model_dir(request) -> Path:
+    return request.param
+
+
+def _robot_xml(model_dir: Path) -> Path:
+    return model_dir / f"{model_dir.name}.xml"
+
+
+def test_folder_holds_exactly_the_menagerie_files(model_dir):
+    names = {p.name for p in model_dir.iterdir()}
+    assert names == ALLOWED | {_robot_xml(model_dir).name}, names
+    assert (model_dir / "assets").is_dir() and any((model_dir / "assets").iterdir())
+    for doc in ("README.md", "CHANGELOG.md"):
+        text = (model_dir / doc).read_text(encoding="utf-8")
+        assert text.startswith("# "), f"{doc} has no title"
+    changelog = (model_dir / "CHANGELOG.md").read_text(encoding="utf-8")
+    assert re.search(r"^## \[?\d", changelog, re.M), "CHANGELOG.md has no version entries"
+
+
+def test_scene_includes_the_robot_and_holds_camera_lights_floor(model_dir):
+    scene = ET.parse(model_dir / "scene.xml").getroot()
+    assert [i.get("file") for i in scene.iter("include")] == [_robot_xml(model_dir).name]
+    assert scene.find("worldbody/camera") is not None and scene.findall("worldbody/light")
+    assert any(g.get("type") == "plane" for g in scene.iter("geom"))
+    robot = ET.parse(_robot_xml(model_dir)).getroot()
+    assert not list(robot.iter("camera")) and not list(robot.iter("light")), "camera/lights belong in scene.xml"
+
+
+@pytest.mark.parametrize("which", ["robot", "scene"])
+def test_each_file_compiles_on_its_own(model_dir, which):
+    path = _robot_xml(model_dir) if which == "robot" else model_dir / "scene.xml"
+    m = mujoco.MjModel.from_xml_path(str(path))
+    assert m.nu == 32
+
+
+def test_assets_are_used_and_present(model_dir):
+    robot = ET.parse(_robot_xml(model_dir)).getroot()
+    texdir = robot.find("compiler").get("texturedir", "")
+    used = {(model_dir / texdir / el.get("file")).resolve() for el in robot.iter() if el.get("file")}
+    present = {p.resolve() for p in (model_dir / "assets").rglob("*") if p.is_file()}
+    assert used == present, f"unused: {present - used}; missing: {used - present}"
+
+
+def test_home_keyframe_is_the_rest_pose(model_dir):
+    m = mujoco.MjModel.from_xml_path(str(model_dir / "scene.xml"))
+    key = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, "home")
+    assert key >= 0
+    robot = load_robot_config()
+    rest = np.array([np.deg2rad(mo.to_degrees(mo.rest)) for mo in robot.motors])
+    ids = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, mo.name) for mo in robot.motors]
+    np.testing.assert_allclose(m.key_ctrl[key][ids], rest, atol=1e-6)
+    d = mujoco.MjData(m)
+    mujoco.mj_resetDataKeyframe(m, d, key)
+    qadr = [m.jnt_qposadr[m.actuator_trnid[i, 0]] for i in ids]
+    np.testing.assert_allclose(d.qpos[qadr], rest, atol=1e-6)  # every horn sits at its rest angle
+
+
+def test_actuators_take_servo_parameters_from_default_classes(model_dir):
+    robot = ET.parse(_robot_xml(model_dir)).getroot()
+    classes = {d.get("class") for d in robot.iter("default")}
+    assert {default_class(n) for n in SERVOS} <= classes
+    for act in robot.find("actuator"):
+        assert act.get("class") in classes, act.get("name")
+        assert not {"kp", "forcerange", "dampratio"} & set(act.attrib), f"{act.get('name')} repeats servo parameters"
+    for joint in robot.iter("joint"):
+        if joint.get("name", "").endswith("_horn"):
+            assert joint.get("class") in classes and "armature" not in joint.attrib, joint.get("name")
