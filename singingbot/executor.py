@@ -14,6 +14,7 @@ or connects to a running cluster with ``ray_address`` (what ``ray.init(address=.
 from __future__ import annotations
 
 import multiprocessing
+import multiprocessing.util
 import os
 import resource
 import sys
@@ -47,6 +48,18 @@ _STATE: dict[str, Any] = {}
 
 def _init(initializer: Callable[..., Any] | None, initargs: tuple) -> None:
     _STATE["ctx"] = initializer(*initargs) if initializer is not None else None
+
+
+def _init_pool(initializer: Callable[..., Any] | None, initargs: tuple) -> None:
+    """Pool-worker initializer: open the context, and close it when the worker ends, before interpreter shutdown.
+
+    Left to the garbage collector at teardown, MediaPipe's ``FaceLandmarker.__del__`` runs after its modules are
+    gone and prints "Exception ignored ... TypeError"; an ``atexit`` hook is too late as well (MediaPipe closes
+    its tasks through a thread pool that refuses work once threading has shut down). multiprocessing's
+    finalizers run at the end of the worker's ``Process._bootstrap``, while everything is still alive.
+    """
+    _init(initializer, initargs)
+    multiprocessing.util.Finalize(None, _close, exitpriority=10)
 
 
 def worker_context() -> Any:
@@ -114,7 +127,9 @@ def run_tasks(
             _close()
     else:
         ctx = multiprocessing.get_context("spawn")
-        with ProcessPoolExecutor(workers, mp_context=ctx, initializer=_init, initargs=(initializer, initargs)) as pool:
+        with ProcessPoolExecutor(
+            workers, mp_context=ctx, initializer=_init_pool, initargs=(initializer, initargs)
+        ) as pool:
             futures = [pool.submit(_call, func, task) for task in tasks]
             try:
                 for fut in as_completed(futures):

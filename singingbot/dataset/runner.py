@@ -21,6 +21,7 @@ from singingbot.dataset.pairs import PairedData, load_pairs, save_pairs
 from singingbot.dataset.rig import describe
 from singingbot.errors import ConfigError
 from singingbot.executor import EXECUTORS, run_tasks, summarize_workers, worker_context
+from singingbot.io.outputs import TEMP_MARK, write_text
 from singingbot.progress import progress
 
 
@@ -74,10 +75,19 @@ def _run_chunk(job: ChunkJob) -> tuple[int, int, int, float]:
 def _check_plan(folder: Path, plan: Plan, resume: bool) -> list[int]:
     """Create or verify ``plan.json``; return the indices of finished chunks to skip."""
     folder.mkdir(parents=True, exist_ok=True)
+    for stale in folder.glob(f".*{TEMP_MARK}*"):  # left by a worker killed mid-write (SIGKILL, or SIGTERM)
+        stale.unlink(missing_ok=True)
     plan_file = folder / "plan.json"
     done = sorted(i for i in range(plan.n_chunks) if chunk_path(folder, i).is_file())
+    if plan_file.is_file() and not done:
+        plan_file.unlink()  # a plan with no finished chunk keeps nothing: a failed start must not block a new run
     if plan_file.is_file():
-        old = json.loads(plan_file.read_text())
+        try:
+            old = json.loads(plan_file.read_text())
+        except ValueError:
+            old = None
+        if not isinstance(old, dict):
+            raise ConfigError(f"{plan_file}: not a chunk plan (unreadable JSON); remove the folder to start over")
         if old != asdict(plan):
             diff = ", ".join(f"{k} {old.get(k)!r} -> {v!r}" for k, v in asdict(plan).items() if old.get(k) != v)
             raise ConfigError(
@@ -89,9 +99,7 @@ def _check_plan(folder: Path, plan: Plan, resume: bool) -> list[int]:
                 "or remove the folder to start over"
             )
     else:
-        tmp = plan_file.with_suffix(".json.tmp")
-        tmp.write_text(json.dumps(asdict(plan), indent=1) + "\n")
-        os.replace(tmp, plan_file)
+        write_text(plan_file, json.dumps(asdict(plan), indent=1) + "\n")
     return done if resume else []
 
 

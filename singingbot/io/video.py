@@ -12,6 +12,7 @@ import numpy as np
 
 from singingbot.errors import VideoInputError
 from singingbot.io.audio import load_audio
+from singingbot.io.outputs import AtomicFile
 
 
 @dataclass(frozen=True)
@@ -89,7 +90,9 @@ class Mp4Writer:
     """Write RGB frames to an H.264 (yuv420p) mp4, optionally muxing a song as AAC audio.
 
     Use as a context manager; frames must all have the size given at construction.
-    Width and height must be even (H.264 4:2:0).
+    Width and height must be even (H.264 4:2:0). The video is written to a temporary name in the same folder
+    and renamed onto ``path`` only when :meth:`close` completes; an exception (or Ctrl-C) inside the ``with``
+    removes it, leaving ``path`` as it was.
 
     Encoder settings: libx264 ``preset`` ``ultrafast`` at ``crf`` 20. Measured on sim frames
     (docs/performance.md): 2.4 ms CPU per 256 px frame against 5.7 ms for ``veryfast`` (6.6 vs 16.0 at 512 px),
@@ -116,9 +119,9 @@ class Mp4Writer:
         if width % 2 or height % 2:
             raise ValueError(f"H.264 needs even frame sizes, got {width}x{height}")
         self.path = Path(path)
-        self.path.parent.mkdir(parents=True, exist_ok=True)
         self._audio = Path(audio) if audio is not None else None
-        self._container = av.open(str(self.path), mode="w", options={"movflags": "+faststart"})
+        self._file = AtomicFile(self.path)
+        self._container = av.open(str(self._file.tmp), mode="w", options={"movflags": "+faststart"})
         self._video = self._container.add_stream("libx264", rate=Fraction(fps).limit_denominator(1001))
         self._video.width, self._video.height = width, height
         self._video.pix_fmt = "yuv420p"
@@ -156,21 +159,40 @@ class Mp4Writer:
         packets += stream.encode(None)
         return packets
 
-    def _finish_audio(self) -> list:
+    def _finish_audio(self, *, cancel: bool = False) -> list:
+        """The audio packets (waiting for the thread), or none when cancelling."""
         if self._audio_pool is None:
             return []
         try:
-            return self._audio_packets.result()
+            return [] if cancel else self._audio_packets.result()
         finally:
-            self._audio_pool.shutdown()
+            self._audio_pool.shutdown(cancel_futures=cancel)
             self._audio_pool = None
 
     def close(self) -> None:
-        for packet in self._video.encode(None):
-            self._container.mux(packet)
-        for packet in self._finish_audio():
-            self._container.mux(packet)
-        self._container.close()
+        """Flush the encoder, mux the audio and rename the finished file onto ``path``."""
+        try:
+            for packet in self._video.encode(None):
+                self._container.mux(packet)
+            for packet in self._finish_audio():
+                self._container.mux(packet)
+            self._container.close()
+        except BaseException:
+            self.abort()
+            raise
+        self._file.commit()
+
+    def abort(self) -> None:
+        """Stop writing and remove the temporary file; ``path`` keeps its old content (or stays absent)."""
+        try:
+            self._finish_audio(cancel=True)
+        except Exception:  # the song's own error already surfaced, or will not matter
+            pass
+        try:
+            self._container.close()
+        except Exception:  # closing a half-written container may fail; the file is removed anyway
+            pass
+        self._file.discard()
 
     def __enter__(self) -> "Mp4Writer":
         return self
@@ -181,7 +203,4 @@ class Mp4Writer:
         if exc_type is None:
             self.close()
         else:
-            if self._audio_pool is not None:
-                self._audio_pool.shutdown(cancel_futures=True)
-                self._audio_pool = None
-            self._container.close()
+            self.abort()
