@@ -6,7 +6,7 @@
 # First hand-made version: the sim issue tunes these numbers against the rendered face.
 description: Hobbs BS2Action v1 (hand-made, untuned)
 robot: hobbs.yaml
-rest: poses/rest.yaml
+rest: {}  # overrides of configs/hobbs.yaml's rest pose (the one rest pose); none
 units: normalized
 
 blendshapes:

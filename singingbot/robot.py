@@ -1,5 +1,8 @@
-"""The Hobbs motor layout and its per-motor limits (``configs/hobbs.yaml``).
+"""The robot's motor layout and per-motor limits, as data from the robot YAML (``configs/hobbs.yaml``).
 
+:class:`RobotConfig` (alias :data:`RobotLayout`) holds the motors in column order with their servo
+class and latency group; :data:`MOTOR_NAMES`, :data:`MOTOR_INDEX`, :data:`N_MOTORS` and
+:data:`NECK_MOTORS` are derived from the default YAML at import (no motor names are written in code).
 A motor command is a normalized servo position in [0, 1]; ``range_deg`` maps it to the servo horn
 angle. The slew limit (normalized units per second) is derived from the servo speed and range.
 """
@@ -13,28 +16,18 @@ from singingbot.errors import ConfigError
 from singingbot.paths import configs_dir
 from singingbot.yaml_io import load_yaml, require_mapping, require_number
 
-MOTOR_NAMES: tuple[str, ...] = (
-    "brow_inner_up_l", "brow_inner_up_r", "brow_outer_up_l", "brow_outer_up_r",
-    "brow_down_l", "brow_down_r", "upper_lid_l", "upper_lid_r", "lower_lid_l", "lower_lid_r",
-    "eye_yaw", "eye_pitch", "cheek_raise_l", "cheek_raise_r", "nose_sneer",
-    "upper_lip_raise_l", "upper_lip_raise_r", "lower_lip_depress_l", "lower_lip_depress_r",
-    "mouth_corner_pull_l", "mouth_corner_pull_r", "mouth_corner_depress_l", "mouth_corner_depress_r",
-    "mouth_stretch_l", "mouth_stretch_r", "lip_pucker", "jaw_open", "jaw_lateral", "jaw_forward",
-    "neck_yaw", "neck_pitch", "neck_roll",
-)  # fmt: skip
-"""The 32 motors (29 face + 3 neck) in motor-CSV column order."""
-
-MOTOR_INDEX: dict[str, int] = {name: i for i, name in enumerate(MOTOR_NAMES)}
-N_MOTORS = len(MOTOR_NAMES)
-NECK_MOTORS: tuple[str, ...] = ("neck_yaw", "neck_pitch", "neck_roll")
 DEFAULT_ROBOT_CONFIG = "hobbs.yaml"
-_GROUPS = ("face", "neck")
-_SIDES = ("left", "right", "center")
+GROUPS: tuple[str, ...] = ("face", "neck")
+SIDES: tuple[str, ...] = ("left", "right", "center")
+SERVO_CLASSES: tuple[str, ...] = ("face", "lips", "jaw", "neck")
+"""Servo classes of the robot YAML's ``servo_class`` (their physical parameters: ``sim.model_builder.SERVOS``)."""
+LATENCY_GROUPS: tuple[str, ...] = ("jaw", "lips", "lids", "brows", "eyes", "neck")
+"""Channel groups whose command-to-perception lag is measured and compensated separately."""
 
 
 @dataclass(frozen=True)
 class Motor:
-    """One servo: its normalized rest command, horn range (degrees) and speed (degrees/s)."""
+    """One servo: its normalized rest command, horn range (degrees), speed (degrees/s), servo class and latency group."""
 
     name: str
     group: str
@@ -42,6 +35,8 @@ class Motor:
     rest: float
     range_deg: tuple[float, float]
     max_speed_deg_s: float
+    servo_class: str = "face"
+    latency_group: str = "lips"
 
     @property
     def span_deg(self) -> float:
@@ -56,31 +51,16 @@ class Motor:
         return self.range_deg[0] + command * self.span_deg
 
 
-LATENCY_GROUPS: tuple[str, ...] = ("jaw", "lips", "lids", "brows", "eyes", "neck")
-"""Channel groups whose command-to-perception lag is measured and compensated separately."""
-
-
-def latency_group(motor_name: str) -> str:
-    """The latency group a motor belongs to (by its name)."""
-    if motor_name.startswith("jaw_"):
-        return "jaw"
-    if motor_name.startswith(("upper_lid", "lower_lid")):
-        return "lids"
-    if motor_name.startswith("brow_"):
-        return "brows"
-    if motor_name.startswith("eye_"):
-        return "eyes"
-    if motor_name.startswith("neck_"):
-        return "neck"
-    return "lips"  # lips, mouth corners, pucker, cheeks, nose
-
-
 @dataclass(frozen=True)
 class RobotConfig:
-    """All 32 motors in column order, the slew safety factor and the measured latencies.
+    """The robot's motor layout as data: motors in column order, slew safety factor, measured latencies.
 
+    Everything that depends on which motors a head has (names, order, count, servo class, latency
+    group, neck or face) is read from here, i.e. from the robot YAML, never from name patterns.
     ``latency_s`` maps a group of :data:`LATENCY_GROUPS` to the lag in seconds from a motor command
     to the face reading it (measured by ``singingbot latency``); missing groups have no lag.
+    ``maestro`` names the servo-controller channel table (a YAML file next to this one) used by
+    ``singingbot.robots.maestro``, or is None.
     """
 
     name: str
@@ -88,11 +68,31 @@ class RobotConfig:
     slew_safety: float
     path: Path
     latency_s: dict[str, float] = field(default_factory=dict)
+    maestro: Path | None = None
+
+    @property
+    def motor_names(self) -> tuple[str, ...]:
+        """Motor names in column order (the motor CSV's columns after ``time``)."""
+        return tuple(m.name for m in self.motors)
+
+    @property
+    def n_motors(self) -> int:
+        return len(self.motors)
+
+    @property
+    def motor_index(self) -> dict[str, int]:
+        """Motor name -> column."""
+        return {m.name: i for i, m in enumerate(self.motors)}
+
+    @property
+    def neck_motors(self) -> tuple[str, ...]:
+        """Names of the motors in group ``neck``, in column order."""
+        return tuple(m.name for m in self.motors if m.group == "neck")
 
     @property
     def motor_latency_s(self) -> np.ndarray:
-        """Per-motor lag in seconds, shape (32,), from each motor's latency group."""
-        return np.array([self.latency_s.get(latency_group(m.name), 0.0) for m in self.motors])
+        """Per-motor lag in seconds, shape (n_motors,), from each motor's ``latency_group``."""
+        return np.array([self.latency_s.get(m.latency_group, 0.0) for m in self.motors])
 
     @property
     def rest(self) -> np.ndarray:
@@ -105,11 +105,15 @@ class RobotConfig:
         return np.array([self.slew_safety * m.max_speed_deg_s / m.span_deg for m in self.motors])
 
     def motor(self, name: str) -> Motor:
-        return self.motors[MOTOR_INDEX[name]]
+        return self.motors[self.motor_index[name]]
 
 
-def load_robot_config(path: str | Path | None = None) -> RobotConfig:
+def load_robot_config(path: str | Path | None = None, *, expect: tuple[str, ...] | None = None) -> RobotConfig:
     """Read and validate a robot config (default ``configs/hobbs.yaml``).
+
+    ``expect``: the motor names the caller needs, in order (default: the default config's, i.e.
+    :data:`MOTOR_NAMES`, because tracks, mappings and the MuJoCo model are made for that layout);
+    ``()`` accepts any layout of uniquely named motors.
 
     Raises
     ------
@@ -123,24 +127,39 @@ def load_robot_config(path: str | Path | None = None) -> RobotConfig:
     if not 0 < safety <= 1:
         raise ConfigError(f"{path}: key 'slew_safety': expected a number in (0, 1], got {safety}")
     entries = doc.get("motors")
-    if not isinstance(entries, list):
-        raise ConfigError(f"{path}: key 'motors': expected a list of {N_MOTORS} motors")
+    if expect is None:
+        expect = DEFAULT_LAYOUT.motor_names
+    if not isinstance(entries, list) or not entries:
+        count = f"{len(expect)} " if expect else ""
+        raise ConfigError(f"{path}: key 'motors': expected a list of {count}motors")
     names = [e.get("name") if isinstance(e, dict) else None for e in entries]
     for name in names:
-        if name not in MOTOR_INDEX:
-            raise ConfigError(f"{path}: key 'motors': unknown motor {name!r}; expected one of {', '.join(MOTOR_NAMES)}")
-    if tuple(names) != MOTOR_NAMES:
-        missing = [n for n in MOTOR_NAMES if n not in names]
+        if not isinstance(name, str) or not name:
+            raise ConfigError(f"{path}: key 'motors': every motor needs a 'name', got {name!r}")
+        if expect and name not in expect:
+            raise ConfigError(f"{path}: key 'motors': unknown motor {name!r}; expected one of {', '.join(expect)}")
+    if expect and tuple(names) != tuple(expect):
+        missing = [n for n in expect if n not in names]
         detail = f"missing {', '.join(missing)}" if missing else "wrong order or duplicates"
-        raise ConfigError(f"{path}: key 'motors': expected the {N_MOTORS} Hobbs motors in column order ({detail})")
+        raise ConfigError(f"{path}: key 'motors': expected the {len(expect)} Hobbs motors in column order ({detail})")
+    if len(set(names)) != len(names):
+        raise ConfigError(f"{path}: key 'motors': duplicate motor names")
     motors = []
     for entry in entries:
         key = f"motors.{entry['name']}"
         group, side = entry.get("group"), entry.get("side")
-        if group not in _GROUPS:
-            raise ConfigError(f"{path}: key '{key}.group': expected one of {_GROUPS}, got {group!r}")
-        if side not in _SIDES:
-            raise ConfigError(f"{path}: key '{key}.side': expected one of {_SIDES}, got {side!r}")
+        if group not in GROUPS:
+            raise ConfigError(f"{path}: key '{key}.group': expected one of {GROUPS}, got {group!r}")
+        if side not in SIDES:
+            raise ConfigError(f"{path}: key '{key}.side': expected one of {SIDES}, got {side!r}")
+        servo = entry.get("servo_class")
+        if servo not in SERVO_CLASSES:
+            raise ConfigError(f"{path}: key '{key}.servo_class': expected one of {', '.join(SERVO_CLASSES)}, got {servo!r}")
+        lag_group = entry.get("latency_group")
+        if lag_group not in LATENCY_GROUPS:
+            raise ConfigError(
+                f"{path}: key '{key}.latency_group': expected one of {', '.join(LATENCY_GROUPS)}, got {lag_group!r}"
+            )
         rest = require_number(entry.get("rest"), path, f"{key}.rest")
         if not 0 <= rest <= 1:
             raise ConfigError(f"{path}: key '{key}.rest': expected a value in [0, 1], got {rest}")
@@ -153,7 +172,7 @@ def load_robot_config(path: str | Path | None = None) -> RobotConfig:
         speed = require_number(entry.get("max_speed_deg_s"), path, f"{key}.max_speed_deg_s")
         if speed <= 0:
             raise ConfigError(f"{path}: key '{key}.max_speed_deg_s': expected a positive number, got {speed}")
-        motors.append(Motor(entry["name"], group, side, rest, (lo, hi), speed))
+        motors.append(Motor(entry["name"], group, side, rest, (lo, hi), speed, servo, lag_group))
     latency = require_mapping(doc.get("latency_s", {}) or {}, path, "latency_s")
     for group, lag in latency.items():
         if group not in LATENCY_GROUPS:
@@ -164,4 +183,20 @@ def load_robot_config(path: str | Path | None = None) -> RobotConfig:
         if not 0 <= lag <= 1:
             raise ConfigError(f"{path}: key 'latency_s.{group}': expected seconds in [0, 1], got {lag}")
         latency[group] = lag
-    return RobotConfig(str(doc.get("name", path.stem)), tuple(motors), safety, path, latency)
+    maestro = doc.get("maestro")
+    if maestro is not None and not isinstance(maestro, str):
+        raise ConfigError(f"{path}: key 'maestro': expected the file name of a channel table, got {maestro!r}")
+    maestro_path = (path.resolve().parent / maestro) if maestro else None
+    return RobotConfig(str(doc.get("name", path.stem)), tuple(motors), safety, path, latency, maestro_path)
+
+
+RobotLayout = RobotConfig
+"""Alias: the robot config *is* the motor layout (names, order, count, servo class, latency group)."""
+
+DEFAULT_LAYOUT: RobotConfig = load_robot_config(expect=())
+"""``configs/hobbs.yaml``, read once at import; the module-level names below are derived from it."""
+MOTOR_NAMES: tuple[str, ...] = DEFAULT_LAYOUT.motor_names
+"""The motors (Hobbs: 29 face + 3 neck) in motor-CSV column order, from ``configs/hobbs.yaml``."""
+MOTOR_INDEX: dict[str, int] = DEFAULT_LAYOUT.motor_index
+N_MOTORS: int = DEFAULT_LAYOUT.n_motors
+NECK_MOTORS: tuple[str, ...] = DEFAULT_LAYOUT.neck_motors

@@ -160,7 +160,7 @@ def test_shipped_config_covers_every_arkit_channel():
     assert not mapped & set(cfg.excluded)
     assert {"cheekPuff", "tongueOut"} <= set(cfg.excluded)
     assert any(f.inputs == ("noseSneerLeft", "noseSneerRight") for f in cfg.functions)
-    assert cfg.rest[MOTOR_INDEX["upper_lid_l"]] == pytest.approx(0.2)  # from poses/rest.yaml, in degrees
+    assert cfg.rest[MOTOR_INDEX["upper_lid_l"]] == pytest.approx(0.2)  # the robot config's rest pose
 
 
 def test_jaw_ramp_through_the_cli(tmp_path, capsys):

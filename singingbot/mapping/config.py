@@ -3,7 +3,7 @@
 Layout (see ``configs/bs2action.yaml`` for the shipped one)::
 
     robot: hobbs.yaml            # robot config, relative to this file
-    rest: poses/rest.yaml        # rest pose: a pose file or an inline pose
+    rest: {}                     # overrides of the robot config's rest pose (pose file or inline)
     units: normalized            # units of inline poses: normalized | degrees
     blendshapes:                 # one entry per mapped ARKit blendshape
       jawOpen:

@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from singingbot.robot import MOTOR_NAMES, NECK_MOTORS, RobotConfig, load_robot_config
+from singingbot.robot import MOTOR_NAMES, NECK_MOTORS, Motor, RobotConfig, load_robot_config
 from singingbot.sim.canonical_mesh import CanonicalMesh, load_canonical_mesh
 from singingbot.sim.face_regions import (
     EYE_LOWER,
@@ -82,17 +82,13 @@ SERVOS = {
 }
 
 
-LIP_MOTOR_PREFIXES = ("mouth_", "lip_", "upper_lip_", "lower_lip_")
-"""Motors on the lips and mouth corners: the "lips" servo class."""
+def servo_class(motor: Motor) -> ServoClass:
+    """The physical servo of a motor, by its ``servo_class`` in the robot YAML.
 
-
-def servo_class(motor: str) -> ServoClass:
-    if motor in NECK_MOTORS:
-        return SERVOS["neck"]
-    if motor.startswith("jaw_"):
-        return SERVOS["jaw"]
-    # the lip and corner linkages stretch the most skin: 10 kg cm servos stalled at full stretch
-    return SERVOS["lips"] if motor.startswith(LIP_MOTOR_PREFIXES) else SERVOS["face"]
+    The lip and corner linkages stretch the most skin (10 kg cm servos stalled at full stretch), so
+    configs/hobbs.yaml gives them the "lips" class.
+    """
+    return SERVOS[motor.servo_class]
 
 
 @dataclass(frozen=True)
@@ -530,7 +526,7 @@ def build_mjcf(parts: ModelParts) -> str:
         m = robot.motor(name)
         lo, hi = np.deg2rad(m.range_deg)
         rest = lo + m.rest * (hi - lo)
-        sc = servo_class(name)
+        sc = servo_class(robot.motor(name))
         p = first_pos[name] + np.array([0, 0, -0.03])
         head_lines += [
             f'      <body name="{_horn_name(name)}" pos="{_v(p)}">',
@@ -572,7 +568,7 @@ def build_mjcf(parts: ModelParts) -> str:
     for name in MOTOR_NAMES:
         m = robot.motor(name)
         lo, hi = np.deg2rad(m.range_deg)
-        sc = servo_class(name)
+        sc = servo_class(robot.motor(name))
         joint = name if name in NECK_MOTORS else _horn_name(name)
         actuators.append(
             f'    <position name="{name}" joint="{joint}" kp="{sc.kp:g}" dampratio="1" ctrlrange="{lo:.6f} {hi:.6f}" forcerange="{-sc.torque:g} {sc.torque:g}"/>'
@@ -581,7 +577,7 @@ def build_mjcf(parts: ModelParts) -> str:
 
     def neck_joint(name: str, axis: str) -> str:
         lo, hi = np.deg2rad(neck[name].range_deg)
-        sc = servo_class(name)
+        sc = servo_class(robot.motor(name))
         return f'<joint name="{name}" type="hinge" axis="{axis}" range="{lo:.6f} {hi:.6f}" armature="{sc.armature:g}" damping="{GEAR_DAMPING:g}"/>'
 
     n_free = sum(o is None for o in layout.owner)
