@@ -39,3 +39,11 @@ class RenderBackendError(SingingBotError):
 
 class SongInputError(SingingBotError):
     """A song specification (lyrics, melody, language, style) is malformed or unsupported."""
+
+
+class RobotError(SingingBotError):
+    """A robot cannot be made, reached or commanded: unknown backend, bad plug-in, unopenable or lost port."""
+
+
+class AudioDeviceError(SingingBotError):
+    """An audio output device does not exist or cannot play (PortAudio)."""

@@ -154,7 +154,9 @@ def load_robot_config(path: str | Path | None = None, *, expect: tuple[str, ...]
             raise ConfigError(f"{path}: key '{key}.side': expected one of {SIDES}, got {side!r}")
         servo = entry.get("servo_class")
         if servo not in SERVO_CLASSES:
-            raise ConfigError(f"{path}: key '{key}.servo_class': expected one of {', '.join(SERVO_CLASSES)}, got {servo!r}")
+            raise ConfigError(
+                f"{path}: key '{key}.servo_class': expected one of {', '.join(SERVO_CLASSES)}, got {servo!r}"
+            )
         lag_group = entry.get("latency_group")
         if lag_group not in LATENCY_GROUPS:
             raise ConfigError(

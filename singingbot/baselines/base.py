@@ -2,7 +2,7 @@
 
 Every baseline predicts raw motor vectors from per-frame blendshape features; :meth:`Baseline.map` then applies
 exactly what BS2Action applies: the Gaussian smoothing of the input track (``singingbot.smoothing.smooth_track``),
-the [0, 1] clip and the per-motor slew limit (``singingbot.mapping.limit_slew`` with the robot's
+the [0, 1] clip and the per-motor slew limit (``singingbot.mapping.slew.safe_commands`` with the robot's
 ``max_slew_per_s``, starting from rest). Models save to a single ``.npz`` (arrays + a JSON ``meta`` string, loaded
 with ``allow_pickle=False``).
 """
@@ -16,8 +16,8 @@ import numpy as np
 
 from singingbot.dataset.pairs import PairedData, features_of
 from singingbot.errors import ConfigError, MissingResourceError
-from singingbot.mapping import limit_slew
-from singingbot.robot import N_MOTORS, load_robot_config
+from singingbot.mapping.slew import safe_commands
+from singingbot.robot import DEFAULT_LAYOUT, N_MOTORS
 from singingbot.smoothing import smooth_track
 from singingbot.tracks import BlendshapeTrack, MotorTrack
 
@@ -75,9 +75,7 @@ class Baseline(ABC):
         raw = np.asarray(self.predict_values(feats, src.fps), dtype=np.float64)
         if raw.shape != (src.n_frames, N_MOTORS):
             raise AssertionError(f"{self.kind}: predicted shape {raw.shape}, expected {(src.n_frames, N_MOTORS)}")
-        robot = load_robot_config()
-        values = limit_slew(np.clip(raw, 0.0, 1.0), src.fps, robot.max_slew_per_s, robot.rest)
-        values = np.clip(values, 0.0, 1.0)
+        values = safe_commands(raw, src.fps, DEFAULT_LAYOUT.max_slew_per_s, DEFAULT_LAYOUT.rest)
         return MotorTrack(values, src.fps, {"baseline": self.kind, "smooth": smooth, "fps": src.fps})
 
     __call__ = map

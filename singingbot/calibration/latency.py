@@ -10,7 +10,7 @@ import numpy as np
 from singingbot.calibration.perception import ExtractorClock
 from singingbot.errors import ConfigError, NoFaceError
 from singingbot.mapping.config import MappingConfig
-from singingbot.mapping.slew import limit_slew
+from singingbot.mapping.slew import safe_commands
 from singingbot.vocabulary import ARKIT_INDEX
 
 PROBES: dict[str, tuple[str, ...]] = {
@@ -99,7 +99,7 @@ def step_response(
     # rest (dead zone) or near the top (saturation), which would bias the half-way crossing.
     level = np.where(commanded > 0, HIGH_LEVEL, LOW_LEVEL)[:, None]
     targets = config.rest + level * (pose - config.rest)
-    commands = limit_slew(targets, fps, config.robot.max_slew_per_s, config.rest)
+    commands = safe_commands(targets, fps, config.robot.max_slew_per_s, config.rest)
     main = int(np.argmax(np.abs(pose - config.rest)))
     progress = (commands[:, main] - config.rest[main]) / (pose[main] - config.rest[main])
     sim.settle(targets[0], seconds=0.5)

@@ -7,7 +7,7 @@ import numpy as np
 
 from singingbot.mapping.config import MappingConfig, load_mapping_config
 from singingbot.mapping.latency import compensate_latency as shift_for_latency
-from singingbot.mapping.slew import limit_slew
+from singingbot.mapping.slew import safe_commands
 from singingbot.robot import MOTOR_INDEX, N_MOTORS
 from singingbot.smoothing import smooth_track
 from singingbot.tracks.blendshape_track import BlendshapeTrack
@@ -72,7 +72,7 @@ class BS2Action:
     def map(self, track: BlendshapeTrack) -> MotorTrack:
         """Map a whole track; the result is in [0, 1] and within every motor's slew limit."""
         robot = self.config.robot
-        values = limit_slew(self.unlimited(track), track.fps, robot.max_slew_per_s, self.config.rest)
+        values = safe_commands(self.unlimited(track), track.fps, robot.max_slew_per_s, self.config.rest)
         meta = {"mapping": str(self.config.path), "fps": track.fps}
         return MotorTrack(values, track.fps, meta)
 

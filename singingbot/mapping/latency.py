@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from singingbot.mapping.slew import limit_slew
+from singingbot.mapping.slew import safe_commands
 from singingbot.robot import RobotConfig
 from singingbot.tracks.motor_track import MotorTrack
 
@@ -40,6 +40,6 @@ def compensate_latency(motors: MotorTrack, robot: RobotConfig, rest: np.ndarray 
         return motors
     start = robot.rest if rest is None else rest
     shifted = shift_earlier(motors.values, motors.fps, lags)
-    values = limit_slew(np.clip(shifted, 0.0, 1.0), motors.fps, robot.max_slew_per_s, start)
+    values = safe_commands(shifted, motors.fps, robot.max_slew_per_s, start)
     meta = dict(motors.metadata, latency_compensated_s={g: v for g, v in robot.latency_s.items()})
     return MotorTrack(values, motors.fps, meta)

@@ -1,4 +1,9 @@
-"""Per-motor slew-rate limiting: no command step may exceed what the servo can follow."""
+"""The one safety path for motor commands: clip to [0, 1], then per-motor slew-rate limiting.
+
+:func:`safe_commands` is what every producer of a MotorTrack applies (BS2Action, the baselines,
+latency compensation); :func:`limit_step` is the same rule for one frame at a time, applied at
+the wire by :class:`singingbot.robots.safety.SafeRobot` for every backend.
+"""
 
 import numpy as np
 
@@ -72,3 +77,27 @@ def sequential_limit(target: np.ndarray, step: float, start: float) -> np.ndarra
         prev = min(max(x, prev - step), prev + step)
         out[i] = prev
     return out
+
+
+def safe_commands(values: np.ndarray, fps: float, max_slew_per_s: np.ndarray, start: np.ndarray) -> np.ndarray:
+    """Clip ``values`` (T, M) to [0, 1] and rate-limit them from ``start`` (M,): the track-wide safety rule.
+
+    Returns
+    -------
+    np.ndarray, shape (T, M), in [0, 1], every step (from ``start`` on) within ``max_slew_per_s / fps``.
+    """
+    clipped = np.clip(np.asarray(values, dtype=np.float64), 0.0, 1.0)
+    return np.clip(limit_slew(clipped, fps, max_slew_per_s, np.clip(start, 0.0, 1.0)), 0.0, 1.0)
+
+
+def limit_step(previous: np.ndarray, target: np.ndarray, max_step: np.ndarray) -> np.ndarray:
+    """One frame of the same rule: ``clip(clip(target, 0, 1), previous - max_step, previous + max_step)``.
+
+    Parameters
+    ----------
+    previous : (M,) the command sent last, in [0, 1]
+    target : (M,) the command wanted now (any finite values)
+    max_step : (M,) largest change allowed in one frame (``max_slew_per_s / fps``)
+    """
+    wanted = np.clip(np.asarray(target, dtype=np.float64), 0.0, 1.0)
+    return np.clip(np.clip(wanted, previous - max_step, previous + max_step), 0.0, 1.0)

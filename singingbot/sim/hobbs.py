@@ -13,7 +13,9 @@ import numpy as np
 
 from singingbot.errors import InvalidTrackError, MissingResourceError
 from singingbot.paths import models_dir
-from singingbot.robot import MOTOR_NAMES, N_MOTORS, RobotConfig, load_robot_config
+from singingbot.robot import MOTOR_NAMES, N_MOTORS, RobotConfig
+from singingbot.robots.base import Robot
+from singingbot.robots.options import RobotOptions
 
 MODEL_FILE = "hobbs.xml"
 BASE_TIMESTEP = 1.0 / 120.0
@@ -37,8 +39,9 @@ def load_model(path: str | Path | None = None) -> mujoco.MjModel:
         raise MissingResourceError(f"{path}: MuJoCo cannot compile the model: {first}") from None
 
 
-class SimHobbs:
-    """Simulated Hobbs head.
+class SimHobbs(Robot):
+    """Simulated Hobbs head, stepped: each :meth:`send_action` advances one frame of physics (the ``sim``
+    backend with ``RobotOptions(realtime=False)``; ``singingbot.robots.sim.RealtimeSim`` runs it in real time).
 
     Parameters
     ----------
@@ -55,6 +58,13 @@ class SimHobbs:
         Standard deviation (normalized units) of noise added to ``motor_positions``; 0 by default.
     """
 
+    name = "sim"
+
+    @classmethod
+    def from_options(cls, options: RobotOptions, *, render: bool = True) -> "SimHobbs":
+        """A stepped sim from backend options (``size``, ``fps``, ``seed``, ``robot_config``)."""
+        return cls(options.size, options.fps, options.seed, render=render, robot_config=options.robot_config)
+
     def __init__(
         self,
         size: int = 256,
@@ -69,6 +79,7 @@ class SimHobbs:
             raise ValueError(f"size must be a positive even number of pixels, got {size}")
         if not fps > 0:
             raise ValueError(f"fps must be positive, got {fps}")
+        super().__init__(RobotOptions(robot_config=robot_config, fps=fps, size=size, seed=seed, realtime=False))
         self.size, self.fps, self.seed, self.sensor_noise = int(size), float(fps), int(seed), float(sensor_noise)
         self._want_render = render
         self._model_path, self._robot_path = model_path, robot_config
@@ -86,7 +97,7 @@ class SimHobbs:
 
     def connect(self) -> None:
         """Load the model, create the renderer and settle the face at its rest pose."""
-        self.robot = load_robot_config(self._robot_path)
+        self.robot = self.layout
         self.model = load_model(self._model_path)
         self.model.opt.timestep = self.timestep
         self.data = mujoco.MjData(self.model)
