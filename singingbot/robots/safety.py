@@ -182,6 +182,10 @@ class SafeRobot:
             self._last_command_time = self.clock()
             return sent
 
+    def idle_s(self) -> float:
+        """Seconds since the caller's last command (or keepalive)."""
+        return self.clock() - self._last_command_time
+
     def keepalive(self) -> None:
         """Re-send the last command (the sender is alive but has nothing new yet, e.g. waiting for the audio)."""
         with self._lock:

@@ -37,7 +37,7 @@ class RealtimeSim(Robot):
     ----------
     achieved : (F, n_motors) achieved positions, one row per physics frame
     commands : (F, n_motors) the command each physics frame ran with
-    late_frames : physics frames that started more than one frame behind wall-clock time
+    late_frames : wall-clock frame slots the physics missed (it fell behind; the log repeats the state)
     """
 
     name = "sim"
@@ -77,27 +77,29 @@ class RealtimeSim(Robot):
                 self.sim.model, self.sim.data, show_left_ui=False, show_right_ui=False
             )
             front = mujoco.mj_name2id(self.sim.model, mujoco.mjtObj.mjOBJ_CAMERA, "front")
-            if front >= 0:
-                self.viewer.cam.type = mujoco.mjtCamera.mjCAMERA_FIXED
-                self.viewer.cam.fixedcamid = front
+            with self.viewer.lock():
+                if front >= 0:  # the audience's view, as --record renders it
+                    self.viewer.cam.type = mujoco.mjtCamera.mjCAMERA_FIXED
+                    self.viewer.cam.fixedcamid = front
             self.viewer.sync()
         self._stop.clear()
         self._thread = threading.Thread(target=self._run, name="singingbot-sim-physics", daemon=True)
         self._thread.start()
 
     def _run(self) -> None:
+        """One physics frame per 1/fps of wall-clock time, logged per wall-clock frame slot.
+
+        If stepping falls behind (a starved machine), the sim runs in slow motion and the slots it
+        missed repeat the latest state, so the log (and the recording) stays on the wall clock.
+        """
         period = 1.0 / self.options.fps
         t0 = time.monotonic()
-        k = 0
+        filled = 0
         try:
             while not self._stop.is_set():
-                due = t0 + k * period
-                delay = due - time.monotonic()
-                if delay > 0:
-                    if self._stop.wait(delay):
-                        break
-                elif delay < -period:
-                    self.late_frames += 1
+                delay = t0 + filled * period - time.monotonic()
+                if delay > 0 and self._stop.wait(delay):
+                    break
                 with self._lock:
                     command = self._command.copy()
                 with self._state_lock:
@@ -106,12 +108,16 @@ class RealtimeSim(Robot):
                             self.sim.send_action(command)
                     else:
                         self.sim.send_action(command)
-                    self._qpos.append(self.sim.data.qpos.copy())
-                    self._achieved.append(self.sim.motor_positions())
-                self._commands.append(command)
+                    slots = max(filled + 1, int((time.monotonic() - t0) / period) + 1)
+                    qpos, achieved = self.sim.data.qpos.copy(), self.sim.motor_positions()
+                    for _ in range(slots - filled):
+                        self._qpos.append(qpos)
+                        self._achieved.append(achieved)
+                        self._commands.append(command)
+                    self.late_frames += slots - filled - 1
+                    filled = slots
                 if self.viewer is not None and self.viewer.is_running():
                     self.viewer.sync()
-                k += 1
         except BaseException as exc:  # reported by send_action / disconnect
             self.error = exc
 

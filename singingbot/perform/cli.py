@@ -1,0 +1,107 @@
+"""``singingbot perform SONG.wav [--track T.csv | --motors M.csv | --video V.mp4] --robot sim|maestro|MODULE:CLASS``."""
+
+import argparse
+import sys
+from pathlib import Path
+
+from singingbot.cli_types import frame_rate
+from singingbot.errors import ConfigError
+
+
+def _size(text: str) -> int:
+    from singingbot.sim.cli import _size as size
+
+    return size(text)
+
+
+def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
+    p = subparsers.add_parser(
+        "perform",
+        parents=[common],
+        help="play a song and move a robot head in time with it (sim, Pololu Maestro or a plug-in)",
+        description="Play the song and stream one motor command per frame to the robot, scheduled from the audio "
+        "clock. Source as in play: --motors (as is), --track / --video (smoothing + BS2Action) or the audio-only "
+        "driver. Every command is clipped to [0, 1] and to the slew limit at the wire; the head ramps in from its "
+        "pose, and back to rest at the end, on Ctrl-C/SIGTERM or on any error; a watchdog returns it to rest if "
+        "no command goes out for 0.25 s.",
+    )
+    p.add_argument("song", type=Path, help="the song (wav, flac, mp3, ...)")
+    src = p.add_mutually_exclusive_group()
+    src.add_argument("--video", type=Path, help="a face video (avatar) to extract blendshapes from")
+    src.add_argument("--track", type=Path, help="a BlendshapeTrack CSV (ours or Live Link Face)")
+    src.add_argument("--motors", type=Path, help="a MotorTrack CSV to perform as is (slew-limited again at the wire)")
+    p.add_argument("--robot", default="sim", help="sim, maestro or MODULE:CLASS (default sim)")
+    p.add_argument("--robot-config", type=Path, default=None, help="robot YAML (default configs/hobbs.yaml)")
+    p.add_argument("--port", default=None, help="serial port of --robot maestro (e.g. /dev/ttyACM0)")
+    p.add_argument("--baud", type=int, default=None, help="serial baud rate (default: the channel table's)")
+    p.add_argument("--viewer", action="store_true", help="sim: open MuJoCo's viewer window (needs a display)")
+    p.add_argument("--record", type=Path, default=None, help="sim: render what the audience saw to this .mp4")
+    p.add_argument("--achieved-out", type=Path, default=None, help="sim: write the achieved MotorTrack CSV here")
+    p.add_argument("--size", type=_size, default=256, help="sim: --record frame size in pixels (default 256)")
+    p.add_argument("--audio-out", default="device", help="device (PortAudio, default), none (no sound) or FILE.wav")
+    p.add_argument("--audio-device", default=None, help="PortAudio output device index or name")
+    p.add_argument("--dry-run", action="store_true", help="print the commands that would be sent; move nothing")
+    p.add_argument("--fps", type=frame_rate, default=30.0, help="command rate (default 30)")
+    p.add_argument("--mapping", type=Path, default=None, help="BS2Action YAML (default configs/bs2action.yaml)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the audio-only driver and the sim (default 0)")
+    p.add_argument(
+        "--no-latency-compensation",
+        action="store_true",
+        help="do not send commands earlier by the robot's measured latency (--motors are always sent as is)",
+    )
+    p.set_defaults(func=run)
+
+
+def _device(text: str | None) -> int | str | None:
+    if text is None:
+        return None
+    return int(text) if text.isdigit() else text
+
+
+def run(args: argparse.Namespace) -> int:
+    from singingbot.io.audio import audio_info
+    from singingbot.perform.run import perform
+    from singingbot.robots import RobotOptions, make_robot
+    from singingbot.sim.cli import source_tracks
+
+    if args.record is not None and args.record.suffix.lower() != ".mp4":
+        raise ConfigError(f"{args.record}: --record: expected a .mp4 file name")
+    for option, path in (("--record", args.record), ("--achieved-out", args.achieved_out)):
+        if path is not None and not path.parent.is_dir():
+            raise ConfigError(f"{path}: {option}: folder {path.parent} does not exist")
+    audio_info(args.song)  # a missing or broken song fails before the driver runs
+    options = RobotOptions(
+        robot_config=args.robot_config,
+        fps=args.fps,
+        port=args.port,
+        baud=args.baud,
+        size=args.size,
+        seed=args.seed,
+        realtime=True,
+        viewer=args.viewer,
+        record=args.record,
+        record_audio=args.song,
+        achieved_out=args.achieved_out,
+    )
+    robot = make_robot(args.robot, options)
+    motors, _ = source_tracks(args)
+    if abs(motors.fps - args.fps) > 1e-9:
+        motors = motors.resampled(args.fps)
+    result = perform(
+        args.song,
+        motors,
+        robot,
+        audio_out=args.audio_out,
+        audio_device=_device(args.audio_device),
+        dry_run=args.dry_run,
+    )
+    if not args.quiet:
+        print(f"perform ({args.robot}): {result.format()}", file=sys.stderr)
+        missed = getattr(robot, "late_frames", 0)
+        if missed:
+            print(
+                f"perform: the sim's physics missed {missed} frame slots (this machine could not step it in real "
+                "time; the recording repeats those frames)",
+                file=sys.stderr,
+            )
+    return 0
