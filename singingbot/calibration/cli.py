@@ -40,13 +40,13 @@ def run_calibrate(args: argparse.Namespace) -> int:
     from singingbot.calibration.perception import SimPerception
     from singingbot.mapping.config import load_mapping_config
     from singingbot.mapping.writer import write_mapping_config
-    from singingbot.sim import SimHobbs
+    from singingbot.robots import RobotOptions, make_robot
     from singingbot.sources.face_extractor import FaceExtractor
 
     config = load_mapping_config(args.config)
     work = args.work_dir or args.output.with_suffix(".d")
     only = [s.strip() for s in args.only.split(",")] if args.only else None
-    sim = SimHobbs(size=args.size)
+    sim = make_robot("sim", RobotOptions(size=args.size, realtime=False))
     sim.connect()
     try:
         with FaceExtractor() as extractor:
@@ -76,11 +76,11 @@ def run_latency(args: argparse.Namespace) -> int:
     from singingbot.calibration.latency import PROBES, step_response, write_latency
     from singingbot.calibration.perception import ExtractorClock
     from singingbot.mapping.config import load_mapping_config
-    from singingbot.sim import SimHobbs
+    from singingbot.robots import RobotOptions, make_robot
     from singingbot.sources.face_extractor import FaceExtractor
 
     config = load_mapping_config(args.config)
-    sim = SimHobbs(size=args.size, fps=args.fps)
+    sim = make_robot("sim", RobotOptions(size=args.size, fps=args.fps, realtime=False))
     sim.connect()
     lags = {}
     try:

@@ -46,10 +46,10 @@ class SimRig:
     """
 
     def __init__(self, size: int = 256, fps: float = 30.0, seed: int = 0):
-        from singingbot.sim import SimHobbs
+        from singingbot.robots import RobotOptions, make_robot
         from singingbot.sources.face_extractor import FaceExtractor
 
-        self.sim: Any = SimHobbs(size=size, fps=fps, seed=seed)
+        self.sim: Any = make_robot("sim", RobotOptions(size=size, fps=fps, seed=seed, realtime=False))
         self.sim.connect()
         with silence_native_stderr():
             self.extractor: Any = IndependentFrames(FaceExtractor().open())

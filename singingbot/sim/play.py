@@ -11,6 +11,7 @@ import numpy as np
 from singingbot.io.audio import audio_info
 from singingbot.io.video import Mp4Writer
 from singingbot.progress import progress
+from singingbot.robots import RobotOptions, make_robot
 from singingbot.sim.hobbs import SimHobbs
 from singingbot.sim.report import TrackingReport, tracking_report
 from singingbot.tracks import BlendshapeTrack, MotorTrack, write_motor_csv
@@ -55,6 +56,7 @@ def play(
     seed: int = 0,
     quiet: bool = False,
     settle_seconds: float = 0.5,
+    robot: SimHobbs | None = None,
 ) -> PlayResult:
     """Drive the simulated head with ``motors`` and write ``out_mp4`` with ``song`` muxed as audio.
 
@@ -72,6 +74,8 @@ def play(
     seed : SimHobbs seed
     quiet : no progress bar
     settle_seconds : the head moves to the first command for this long before recording starts
+    robot : the stepped sim to drive, not yet connected (default: ``make_robot("sim", RobotOptions(size=size,
+        fps=fps, seed=seed, realtime=False))``); it must render (``play`` writes what it sees)
     """
     audio_info(song)  # fail early on a missing or broken song
     if fps is not None and abs(fps - motors.fps) > 1e-9:
@@ -87,7 +91,9 @@ def play(
 
         recorder = RerunRecorder(rrd, spawn=spawn)
     t_start = time.perf_counter()
-    with SimHobbs(size=size, fps=fps, seed=seed) as sim, ThreadPoolExecutor(max_workers=2) as pool:
+    if robot is None:
+        robot = make_robot("sim", RobotOptions(size=size, fps=fps, seed=seed, realtime=False))
+    with robot as sim, ThreadPoolExecutor(max_workers=2) as pool:
         sim.settle(motors.values[0], settle_seconds)
         with Mp4Writer(out_mp4, fps, size, size, audio=song) as writer:
             # Three-stage pipeline: while the GL thread rasterises frame i, a worker steps the physics of
