@@ -274,9 +274,9 @@ def test_dry_run_prints_and_never_touches_the_backend():
     cmd = DEFAULT_LAYOUT.rest.copy()
     cmd[0] = 0.25
     safe.send_action(cmd)
-    safe.close()
+    safe.close(hold_s=0.1)  # one ramp frame to rest, then rest held 3 frames
     lines = out.getvalue().splitlines()
-    assert len(lines) == 2 and not robot.sent and not robot.connected
+    assert len(lines) == 5 and not robot.sent and not robot.connected
     assert [float(v) for v in lines[0].split()[1:]] == pytest.approx(cmd, abs=5e-5)
     assert [float(v) for v in lines[1].split()[1:]] == pytest.approx(DEFAULT_LAYOUT.rest, abs=5e-5)
 

@@ -58,6 +58,15 @@ def _device(text: str | None) -> int | str | None:
     return int(text) if text.isdigit() else text
 
 
+def _announce(args: argparse.Namespace, motors: object) -> None:
+    print(
+        f"perform: {args.song.name} started on {args.robot} ({motors.n_frames} frames at {motors.fps:g} fps; Ctrl-C "
+        "returns the head to rest)",
+        file=sys.stderr,
+        flush=True,
+    )
+
+
 def run(args: argparse.Namespace) -> int:
     from singingbot.io.audio import audio_info
     from singingbot.perform.run import perform
@@ -94,6 +103,7 @@ def run(args: argparse.Namespace) -> int:
         audio_out=args.audio_out,
         audio_device=_device(args.audio_device),
         dry_run=args.dry_run,
+        on_start=None if args.quiet else lambda: _announce(args, motors),
     )
     if not args.quiet:
         print(f"perform ({args.robot}): {result.format()}", file=sys.stderr)

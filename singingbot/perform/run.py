@@ -10,7 +10,7 @@ and any exception take the same way out (ramp to rest, disconnect) before the er
 import signal
 import sys
 import threading
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
@@ -97,6 +97,7 @@ def perform(
     dry_run: bool = False,
     watchdog_s: float | None = WATCHDOG_S,
     out: TextIO | None = None,
+    on_start: Callable[[], None] | None = None,
 ) -> PerformResult:
     """Perform ``motors`` (one row per 1/fps s of ``song``) on ``robot`` in time with the song.
 
@@ -109,6 +110,8 @@ def perform(
     audio_device : PortAudio output device (index or name), with ``audio_out="device"``
     dry_run : print the commands to ``out`` instead of sending them (the robot is not connected)
     watchdog_s : return the head to rest when no command went out for this long (None: off)
+    out : where ``dry_run`` prints (default stdout)
+    on_start : called when the song starts (after the ramp-in)
     """
     info = audio_info(song)
     samples = load_audio(song, sample_rate=info.sample_rate)
@@ -118,7 +121,8 @@ def perform(
         try:
             safe.connect()
             ramp_in = safe.ramp_to(motors.values[0])
-            stats = run_schedule(motors.values, motors.fps, clock, safe, on_start=getattr(robot, "on_song_start", None))
+            hooks = [h for h in (getattr(robot, "on_song_start", None), on_start) if h is not None]
+            stats = run_schedule(motors.values, motors.fps, clock, safe, on_start=lambda: [h() for h in hooks])
         except BaseException:
             with _no_interrupts():
                 clock.stop()

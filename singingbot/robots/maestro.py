@@ -53,6 +53,8 @@ class MaestroRobot(Robot):
         super().__init__(options)
         if self.layout.maestro is None:
             raise RobotError(f"{self.layout.path}: key 'maestro': missing; name the Maestro channel table there")
+        if not self.options.port:
+            raise RobotError("--robot maestro: needs --port (the Maestro's command port, e.g. /dev/ttyACM0)")
         self.table = load_channel_table(self.layout.maestro, self.layout)
         self.port: Any = None
         self.errors: dict[int, int] = {}
@@ -64,8 +66,6 @@ class MaestroRobot(Robot):
     def connect(self) -> None:
         """Open the port and check that every device answers Get Errors."""
         name = self.options.port
-        if not name:
-            raise RobotError("--robot maestro: needs --port (the Maestro's command port, e.g. /dev/ttyACM0)")
         import serial
 
         try:

@@ -26,6 +26,8 @@ from singingbot.robots.base import Robot
 
 WATCHDOG_S = 0.25
 """Seconds without a command after which the watchdog returns the head to rest."""
+HOLD_REST_S = 0.3
+"""After the ramp to rest, rest is held this long before disconnecting (the servos arrive, then let go)."""
 _EPS = 1e-9
 
 
@@ -127,13 +129,14 @@ class SafeRobot:
             return self.rest.copy()
         return np.clip(pos, 0.0, 1.0)
 
-    def close(self, *, ramp: bool = True) -> None:
-        """Ramp to rest (unless ``ramp`` is False), stop the watchdog and disconnect. Idempotent."""
+    def close(self, *, ramp: bool = True, hold_s: float = HOLD_REST_S) -> None:
+        """Ramp to rest and hold it ``hold_s`` (unless ``ramp`` is False), stop the watchdog, disconnect. Idempotent."""
         if self.last_sent is None:
             return
         try:
             if ramp:
                 self.ramp_to(self.rest)
+                self.hold(hold_s)
         finally:
             self._stop.set()
             if self._watchdog is not None and self._watchdog is not threading.current_thread():
@@ -211,6 +214,14 @@ class SafeRobot:
             delay = next_t - self.clock()
             if delay > 0:
                 sleep(delay)
+
+    def hold(self, seconds: float, *, sleep: Any = time.sleep) -> int:
+        """Re-send the last command once per frame for ``seconds``; returns commands sent."""
+        n = int(round(seconds * self.fps))
+        for _ in range(n):
+            self.keepalive()
+            sleep(1.0 / self.fps)
+        return n
 
     # ------------------------------------------------------------------ watchdog
     def _watch(self) -> None:
