@@ -12,11 +12,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from singingbot.errors import AudioDeviceError
 from singingbot.perform.clocks import Clock
 from singingbot.robots.safety import SafeRobot
 
 SPIN_S = 0.0005
 """The last half millisecond before a due time is waited for by polling the clock, not by sleeping."""
+STALL_S = 3.0
+"""An audio clock that does not move for this long (wall-clock seconds) has stalled: the run stops safely."""
 KEEPALIVE_S = 0.1
 """While waiting longer than this for a due frame, the last command is re-sent (the watchdog stays quiet)."""
 
@@ -60,12 +63,23 @@ class ScheduleStats:
 
 
 def wait_until(clock: Clock, due_s: float, safe: SafeRobot, *, sleep: Callable[[float], None] = time.sleep) -> float:
-    """Block until ``clock`` reaches ``due_s``; returns the position then. Keeps the robot alive while waiting."""
+    """Block until ``clock`` reaches ``due_s``; returns the position then. Keeps the robot alive while waiting.
+
+    Raises
+    ------
+    AudioDeviceError
+        The clock did not move for :data:`STALL_S` seconds (audio device gone or hung).
+    """
+    last_pos, last_move = clock.position_s(), time.monotonic()
     while True:
         pos = clock.position_s()
         remaining = due_s - pos
         if remaining <= 0:
             return pos
+        if pos != last_pos:
+            last_pos, last_move = pos, time.monotonic()
+        elif time.monotonic() - last_move > STALL_S:
+            raise AudioDeviceError(f"audio clock stalled at {pos:.2f} s for {STALL_S:g} s (audio device gone?)")
         if safe.idle_s() > KEEPALIVE_S:
             safe.keepalive()
         if remaining > SPIN_S:

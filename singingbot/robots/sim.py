@@ -60,6 +60,7 @@ class RealtimeSim(Robot):
         self.late_frames = 0
         self.song_start_frame = 0
         self.viewer: Any = None
+        self._viewer_threads: set[threading.Thread] = set()
         self.error: BaseException | None = None
 
     @property
@@ -73,9 +74,11 @@ class RealtimeSim(Robot):
             import mujoco
             import mujoco.viewer
 
+            before = set(threading.enumerate())
             self.viewer = mujoco.viewer.launch_passive(
                 self.sim.model, self.sim.data, show_left_ui=False, show_right_ui=False
             )
+            self._viewer_threads = set(threading.enumerate()) - before
             front = mujoco.mj_name2id(self.sim.model, mujoco.mjtObj.mjOBJ_CAMERA, "front")
             with self.viewer.lock():
                 if front >= 0:  # the audience's view, as --record renders it
@@ -159,6 +162,8 @@ class RealtimeSim(Robot):
         self._thread = None
         if self.viewer is not None:
             self.viewer.close()
+            for thread in self._viewer_threads:  # its last frame must be done before GLFW terminates at exit
+                thread.join(timeout=5.0)
             self.viewer = None
         try:
             if self.options.achieved_out is not None:
