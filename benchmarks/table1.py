@@ -65,9 +65,10 @@ from singingbot.errors import ConfigError, SingingBotError  # noqa: E402
 from singingbot.paths import configs_dir, models_dir, project_root  # noqa: E402
 from singingbot.progress import progress  # noqa: E402
 from singingbot.tracks import BlendshapeTrack, MotorTrack  # noqa: E402
+from singingbot.vocabulary import EXPRESSION_STYLES  # noqa: E402
 
 N_CORPUS = 40
-STYLES = ("neutral", "happy", "sad", "tender", "powerful")
+STYLES = EXPRESSION_STYLES
 TABLE1_COLUMNS = ("lse_d", "lse_c", "sync_r0", "sync_best", "sync_offset", "edr", "fidelity")
 FPS = 30.0
 SIM_MODEL = models_dir() / "hobbs.xml"

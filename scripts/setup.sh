@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
 # One-time set-up on a fresh Debian/Ubuntu machine: system libraries (Mesa EGL/OSMesa for
-# off-screen MuJoCo, Festival + espeak-ng for offline singing synthesis), then a Python 3.11
+# off-screen MuJoCo, Festival + espeak-ng for offline singing synthesis, PortAudio/PulseAudio/Xvfb for perform), then a Python 3.11
 # virtual environment in .venv with singingbot and everything its tests need.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 APT_PACKAGES=(libegl1 libegl-mesa0 libopengl0 libgbm1 libgl1-mesa-dri libosmesa6
-              festival festvox-kallpc16k espeak-ng sox)
+              festival festvox-kallpc16k espeak-ng sox
+              libportaudio2 libasound2-plugins pulseaudio pulseaudio-utils xvfb libgl1 libglx-mesa0 imagemagick)
+# perform: PortAudio (sounddevice) + ALSA's pulse plugin; the tests start a PulseAudio null sink and an
+# Xvfb display for MuJoCo's viewer and screenshot it with ImageMagick's `import`.
 PYTHON=${PYTHON:-python3.11}
 VENV=${VENV:-.venv}
 EXTRAS=${EXTRAS:-dev,lyrics,songs,ray,metrics-lse,metrics-emotion}

@@ -94,3 +94,7 @@ def to_emotalk(values: np.ndarray) -> np.ndarray:
     """ARKit-ordered weights -> EmoTalk's alphabetical order."""
     values = np.asarray(values, dtype=np.float64)
     return values[..., [ARKIT_INDEX[n] for n in EMOTALK_NAMES]]
+
+
+EXPRESSION_STYLES: tuple[str, ...] = ("neutral", "happy", "sad", "tender", "powerful")
+"""The audio-only driver's expression styles (``drive --emotion``), one list for the CLI, the driver and table1."""

@@ -110,6 +110,14 @@ def test_one_rest_pose():
     assert np.array_equal(load_mapping_config().rest, DEFAULT_LAYOUT.rest)
 
 
+def test_one_list_of_expression_style_names():
+    from singingbot.sources.audio_driver.emotion import STYLES
+    from singingbot.sources.cli import EMOTIONS
+    from singingbot.vocabulary import EXPRESSION_STYLES
+
+    assert tuple(STYLES) == EXPRESSION_STYLES and EMOTIONS is EXPRESSION_STYLES
+
+
 # ---------------------------------------------------------------------------------------------- one clip + slew
 def test_safe_commands_clips_then_limits_and_limit_step_is_its_one_frame_form():
     step = DEFAULT_LAYOUT.max_slew_per_s / FPS

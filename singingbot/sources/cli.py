@@ -8,8 +8,9 @@ from pathlib import Path
 
 from singingbot.cli_types import frame_rate
 from singingbot.tracks import write_blendshape_csv
+from singingbot.vocabulary import EXPRESSION_STYLES
 
-EMOTIONS = ("neutral", "happy", "sad", "tender", "powerful")
+EMOTIONS = EXPRESSION_STYLES
 
 
 def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:

@@ -34,7 +34,7 @@ def _pair(prefix: str, value: float) -> dict[str, float]:
     return {f"{prefix}Left": value, f"{prefix}Right": value}
 
 
-STYLES: dict[str, EmotionStyle] = {
+STYLES: dict[str, EmotionStyle] = {  # keys: singingbot.vocabulary.EXPRESSION_STYLES, in that order
     "neutral": EmotionStyle(),
     "happy": EmotionStyle(
         {**_pair("mouthSmile", 0.35), **_pair("cheekSquint", 0.25), **_pair("eyeSquint", 0.1)}, 1.0, 1.1
