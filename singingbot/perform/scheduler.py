@@ -6,8 +6,10 @@ whose successor is already due when the sender gets to it is late: it is dropped
 sent in a burst after the others.
 """
 
+import os
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -22,6 +24,31 @@ STALL_S = 3.0
 """An audio clock that does not move for this long (wall-clock seconds) has stalled: the run stops safely."""
 KEEPALIVE_S = 0.1
 """While waiting longer than this for a due frame, the last command is re-sent (the watchdog stays quiet)."""
+
+
+SENDER_PRIORITY = 10
+"""SCHED_FIFO priority of the sending thread while a song plays (Linux, where permitted). It sleeps ~98 % of
+the time; the priority lets it wake on time on a loaded machine (measured at load ~19 on 2 cores: p99 jitter
+19 ms with the normal policy; see README)."""
+
+
+@contextmanager
+def sender_priority(priority: int = SENDER_PRIORITY) -> Iterator[str]:
+    """Run the calling thread under SCHED_FIFO ``priority`` inside; yields the policy in force ("SCHED_FIFO"
+    or "normal" where not permitted) and restores the previous one after."""
+    if not hasattr(os, "sched_setscheduler"):
+        yield "normal"
+        return
+    previous_policy, previous = os.sched_getscheduler(0), os.sched_getparam(0)
+    try:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+    except (OSError, PermissionError):
+        yield "normal"
+        return
+    try:
+        yield "SCHED_FIFO"
+    finally:
+        os.sched_setscheduler(0, previous_policy, previous)
 
 
 @dataclass
@@ -44,6 +71,7 @@ class ScheduleStats:
     lateness_s: np.ndarray = field(default_factory=lambda: np.zeros(0))
     wall_s: float = 0.0
     song_s: float = 0.0
+    policy: str = "normal"
 
     def jitter_ms(self) -> tuple[float, float, float]:
         """|send time - schedule| in ms: (p50, p99, max); NaNs if nothing was sent."""
@@ -58,7 +86,7 @@ class ScheduleStats:
         return (
             f"sent {self.sent}/{self.n_frames} frames, dropped {self.dropped} late; "
             f"send jitter p50 {p50:.2f} ms, p99 {p99:.2f} ms, max {pmax:.2f} ms; "
-            f"wall {self.wall_s:.2f} s for a {self.song_s:.2f} s song ({rel:+.2f} %)"
+            f"wall {self.wall_s:.2f} s for a {self.song_s:.2f} s song ({rel:+.2f} %); sender {self.policy}"
         )
 
 
@@ -104,20 +132,21 @@ def run_schedule(
     n = len(values)
     stats = ScheduleStats(n_frames=n, song_s=clock.duration_s)
     lateness = np.zeros(n)
-    t0 = time.monotonic()
-    clock.start()
-    if on_start is not None:
-        on_start()
-    for i in range(n):
-        due = i / fps
-        wait_until(clock, due, safe, sleep=sleep)
-        if i + 1 < n and clock.position_s() >= (i + 1) / fps:
-            stats.dropped += 1
-            continue
-        safe.send_action(values[i])
-        lateness[stats.sent] = clock.position_s() - due
-        stats.sent += 1
-    wait_until(clock, max(clock.duration_s, n / fps), safe, sleep=sleep)
-    stats.wall_s = time.monotonic() - t0
+    with sender_priority() as stats.policy:
+        t0 = time.monotonic()
+        clock.start()
+        if on_start is not None:
+            on_start()
+        for i in range(n):
+            due = i / fps
+            wait_until(clock, due, safe, sleep=sleep)
+            if i + 1 < n and clock.position_s() >= (i + 1) / fps:
+                stats.dropped += 1
+                continue
+            safe.send_action(values[i])
+            lateness[stats.sent] = clock.position_s() - due
+            stats.sent += 1
+        wait_until(clock, max(clock.duration_s, n / fps), safe, sleep=sleep)
+        stats.wall_s = time.monotonic() - t0
     stats.lateness_s = lateness[: stats.sent]
     return stats
