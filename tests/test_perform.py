@@ -159,20 +159,29 @@ def test_bad_input_is_one_line_exit_2(tmp_path, capsys, extra, message):
     assert err == [f"singingbot perform: error: {message}"]
 
 
-def test_sim_performance_records_what_the_audience_saw(tmp_path, capsys):
+def test_sim_performance_records_what_the_audience_saw(tmp_path):
     pytest.importorskip("mujoco")
     from singingbot.io.video import video_info
+    from singingbot.perform import perform
+    from singingbot.robots import RobotOptions, make_robot
 
     song = _song(tmp_path / "song.wav", 2.0)
     track = _smooth_motors(tmp_path / "m.csv", 2.0)
     rec, ach = tmp_path / "live.mp4", tmp_path / "achieved.csv"
-    args = ["perform", str(song), "--motors", str(tmp_path / "m.csv"), "--robot", "sim", "--audio-out", "none"]
-    assert main([*args, "--record", str(rec), "--achieved-out", str(ach), "--size", "128"]) == 0
-    info = video_info(rec)
+    options = RobotOptions(size=128, record=rec, record_audio=song, achieved_out=ach)
+    robot = make_robot("sim", options)
+    result = perform(song, MotorTrack(track, FPS), robot, audio_out="none")
+    assert result.schedule.sent + result.schedule.dropped == 60
     achieved = read_motor_csv(ach).values
-    # the song's 60 frames, then the return to rest and 0.3 s (9 frames) holding it; one slot per 1/30 s
+    # one row per 1/30 s of wall clock: the song's 60 frames, the return to rest and 0.3 s (9 frames) at rest
     assert 60 + 9 <= len(achieved) <= 60 + 9 + 8
-    assert info.n_frames == len(achieved) and info.width == 128 and info.has_audio
+    info = video_info(rec)
+    assert info.n_frames == len(achieved) == robot.recorded and info.width == 128 and info.has_audio
+    assert np.allclose(achieved, robot.achieved, atol=1e-6)
+    # every command the physics ran with was a command the sender sent (song rows, then the way to rest)
+    song_rows = robot.commands[: len(track)]
+    assert all(np.any(np.all(np.abs(track - row) < 1e-9, axis=1)) or np.allclose(row, track[0]) for row in song_rows[2:40])
+    # and the simulated jaw follows the commands it ran with (servo lag: compare one frame later)
     jaw = MOTOR_INDEX["jaw_open"]
-    n = min(len(achieved), len(track))
-    assert np.corrcoef(achieved[5:n, jaw], track[5:n, jaw])[0, 1] > 0.8  # the jaw follows the command
+    assert np.corrcoef(robot.achieved[6:, jaw], robot.commands[5:-1, jaw])[0, 1] > 0.9
+    assert np.abs(robot.achieved[-1] - REST).max() < 0.05  # back at rest at the end

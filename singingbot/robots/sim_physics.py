@@ -1,0 +1,141 @@
+"""The real-time sim's physics process: steps the MuJoCo head in wall-clock time, apart from the sender.
+
+Runs in a child process (``spawn``) so that stepping (and the viewer, and rendering the recording)
+never holds the sender's GIL. Shared with the parent: the latest command and the achieved positions
+(arrays of doubles written without a lock: each value is written atomically, so a reader sees for every
+motor either the old or the new value, both safe), the stop event and the physics start time. Over the
+pipe: ``("ready",)`` or ``("error", text)`` after loading; after stopping, ``("done", log)``.
+"""
+
+import os
+import signal
+import time
+import traceback
+from typing import Any
+
+import numpy as np
+
+
+PHYSICS_NICE = -10
+"""Nice value of the physics process (about 9x the CPU share of a nice-0 process; ignored where not permitted)."""
+
+
+def run_physics(conn: Any, options: Any, command: Any, achieved: Any, stop: Any, t0: Any, song_start: Any) -> None:
+    """Child-process entry: load, settle, step one frame per 1/fps of wall-clock time until ``stop``."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent decides when to stop (ramps to rest first)
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    try:  # physics must keep real time on a busy machine: a larger CPU share where permitted
+        os.setpriority(os.PRIO_PROCESS, 0, PHYSICS_NICE)
+    except (OSError, AttributeError):
+        pass
+    try:
+        from singingbot.sim.hobbs import SimHobbs
+
+        sim = SimHobbs(options.size, options.fps, options.seed, render=False, robot_config=options.robot_config)
+        sim.connect()
+        viewer, viewer_threads = None, set()
+        if options.viewer:
+            viewer, viewer_threads = _open_viewer(sim)
+    except Exception as exc:  # reported by the parent as one line
+        conn.send(("error", f"{type(exc).__name__}: {exc}"))
+        return
+    n = sim.layout.n_motors
+    cmd_view = np.frombuffer(command, dtype=np.float64, count=n)
+    ach_view = np.frombuffer(achieved, dtype=np.float64, count=n)
+    ach_view[:] = sim.motor_positions()
+    conn.send(("ready",))
+    period = 1.0 / options.fps
+    qpos_log, achieved_log, command_log = [], [], []
+    late = 0
+    try:
+        start = time.monotonic()
+        t0.value = start
+        filled = 0
+        while not stop.is_set():
+            delay = start + filled * period - time.monotonic()
+            if delay > 0 and stop.wait(delay):
+                break
+            cmd = cmd_view.copy()
+            if viewer is not None:
+                with viewer.lock():
+                    sim.send_action(cmd)
+            else:
+                sim.send_action(cmd)
+            slots = max(filled + 1, int((time.monotonic() - start) / period) + 1)
+            qpos, pos = sim.data.qpos.copy(), sim.motor_positions()
+            ach_view[:] = pos
+            for _ in range(slots - filled):  # missed slots repeat the state: the log stays on the wall clock
+                qpos_log.append(qpos)
+                achieved_log.append(pos)
+                command_log.append(cmd)
+            late += slots - filled - 1
+            filled = slots
+            if viewer is not None and viewer.is_running():
+                viewer.sync()
+        if viewer is not None:
+            viewer.close()
+            for thread in viewer_threads:  # its last frame must be done before GLFW terminates at exit
+                thread.join(timeout=5.0)
+        first = min(len(qpos_log), int((song_start.value - start) / period)) if song_start.value > 0 else 0
+        first = max(0, first)
+        result = {
+            "achieved": np.array(achieved_log[first:]).reshape(-1, n),
+            "commands": np.array(command_log[first:]).reshape(-1, n),
+            "late_frames": late,
+            "song_start_frame": first,
+        }
+        if options.achieved_out is not None:
+            from singingbot.tracks import MotorTrack, write_motor_csv
+
+            write_motor_csv(
+                MotorTrack(result["achieved"], options.fps, {"source": "sim achieved"}), options.achieved_out
+            )
+        if options.record is not None:
+            result["recorded"] = render_states(sim, qpos_log[first:], options)
+        sim.disconnect()
+        conn.send(("done", result))
+    except Exception as exc:
+        conn.send(("error", f"{type(exc).__name__}: {exc}\n{traceback.format_exc(limit=3)}"))
+
+
+def _open_viewer(sim: Any) -> tuple[Any, set]:
+    import threading
+
+    import mujoco
+    import mujoco.viewer
+
+    before = set(threading.enumerate())
+    viewer = mujoco.viewer.launch_passive(sim.model, sim.data, show_left_ui=False, show_right_ui=False)
+    threads = set(threading.enumerate()) - before
+    front = mujoco.mj_name2id(sim.model, mujoco.mjtObj.mjOBJ_CAMERA, "front")
+    with viewer.lock():
+        if front >= 0:  # the audience's view, as --record renders it
+            viewer.cam.type = mujoco.mjtCamera.mjCAMERA_FIXED
+            viewer.cam.fixedcamid = front
+    viewer.sync()
+    return viewer, threads
+
+
+def render_states(sim: Any, qpos_log: list, options: Any) -> int:
+    """Render logged states to ``options.record`` (H.264, ``size`` px, ``fps``) with ``record_audio``.
+
+    From ``qpos`` only: the skin's vertex bodies are part of ``qpos``, so ``mj_forward`` restores the face.
+    Returns the number of frames written.
+    """
+    import mujoco
+
+    from singingbot.io.video import Mp4Writer
+    from singingbot.sim.render import OffscreenRenderer
+
+    model = sim.model
+    data = mujoco.MjData(model)
+    renderer = OffscreenRenderer(model, options.size)
+    try:
+        with Mp4Writer(options.record, options.fps, options.size, options.size, audio=options.record_audio) as writer:
+            for qpos in qpos_log:
+                data.qpos[:] = qpos
+                mujoco.mj_forward(model, data)
+                writer.write(renderer.render(data))
+    finally:
+        renderer.close()
+    return len(qpos_log)
