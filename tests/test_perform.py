@@ -180,7 +180,9 @@ def test_sim_performance_records_what_the_audience_saw(tmp_path):
     assert np.allclose(achieved, robot.achieved, atol=1e-6)
     # every command the physics ran with was a command the sender sent (song rows, then the way to rest)
     song_rows = robot.commands[: len(track)]
-    assert all(np.any(np.all(np.abs(track - row) < 1e-9, axis=1)) or np.allclose(row, track[0]) for row in song_rows[2:40])
+    assert all(
+        np.any(np.all(np.abs(track - row) < 1e-9, axis=1)) or np.allclose(row, track[0]) for row in song_rows[2:40]
+    )
     # and the simulated jaw follows the commands it ran with (servo lag: compare one frame later)
     jaw = MOTOR_INDEX["jaw_open"]
     assert np.corrcoef(robot.achieved[6:, jaw], robot.commands[5:-1, jaw])[0, 1] > 0.9

@@ -15,7 +15,6 @@ from typing import Any
 
 import numpy as np
 
-
 PHYSICS_NICE = -10
 """Nice value of the physics process (about 9x the CPU share of a nice-0 process; ignored where not permitted)."""
 
