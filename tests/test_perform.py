@@ -147,6 +147,7 @@ def test_sim_interrupt_leaves_the_simulated_head_at_rest(tmp_path):
         ),
         (["--audio-out", "song.mp3"], "--audio-out 'song.mp3': expected device, none or a .wav file name"),
         (["--robot", "maestro"], "--robot maestro: needs --port (the Maestro's command port, e.g. /dev/ttyACM0)"),
+        (["--audio-out", "{song}"], "{song}: --audio-out: is an input of this command; choose another file name"),
     ],
 )
 def test_bad_input_is_one_line_exit_2(tmp_path, capsys, extra, message):
@@ -154,9 +155,10 @@ def test_bad_input_is_one_line_exit_2(tmp_path, capsys, extra, message):
         pytest.importorskip("sounddevice")  # needs libportaudio2 (scripts/setup.sh)
     song = _song(tmp_path / "song.wav", 0.5)
     _smooth_motors(tmp_path / "m.csv", 0.5)
+    extra = [e.format(song=song) for e in extra]
     assert main(["perform", str(song), "--motors", str(tmp_path / "m.csv"), *extra]) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert err == [f"singingbot perform: error: {message}"]
+    assert err == [f"singingbot perform: error: {message.format(song=song)}"]
 
 
 def test_sim_performance_records_what_the_audience_saw(tmp_path):

@@ -44,6 +44,7 @@ def run_physics(conn: Any, options: Any, command: Any, achieved: Any, stop: Any,
     ach_view[:] = sim.motor_positions()
     conn.send(("ready",))
     period = 1.0 / options.fps
+    parent = os.getppid()
     qpos_log, achieved_log, command_log = [], [], []
     late = 0
     try:
@@ -51,6 +52,8 @@ def run_physics(conn: Any, options: Any, command: Any, achieved: Any, stop: Any,
         t0.value = start
         filled = 0
         while not stop.is_set():
+            if os.getppid() != parent:  # the parent was killed: nobody will ever stop us
+                return
             delay = start + filled * period - time.monotonic()
             if delay > 0 and stop.wait(delay):
                 break
