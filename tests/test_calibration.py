@@ -374,7 +374,7 @@ def test_calibrate_command_resumes_and_refuses_another_size(tmp_path, capsys, mo
     """``singingbot calibrate`` end to end with the sim and extractor replaced by LinearFace."""
     pytest.importorskip("mujoco")
     import singingbot.calibration.perception as perception
-    import singingbot.sim as sim
+    import singingbot.robots.sim as robots_sim
     import singingbot.sources.face_extractor as face_extractor
     from singingbot.cli import main
 
@@ -395,7 +395,7 @@ def test_calibrate_command_resumes_and_refuses_another_size(tmp_path, capsys, mo
         def __exit__(self, *_):
             return None
 
-    monkeypatch.setattr(sim, "SimHobbs", NoSim)
+    monkeypatch.setattr(robots_sim, "make_sim", lambda options: NoSim(size=options.size))  # the factory's "sim"
     monkeypatch.setattr(face_extractor, "FaceExtractor", NoExtractor)
     monkeypatch.setattr(perception, "SimPerception", lambda *_, **__: LinearFace())
     out = tmp_path / "cal.yaml"
