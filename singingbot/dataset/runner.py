@@ -10,6 +10,7 @@ initializer, and keeps it for all its chunks.
 
 import json
 import multiprocessing
+import multiprocessing.util
 import os
 import time
 from collections.abc import Callable
@@ -22,6 +23,7 @@ from singingbot.dataset.collect import chunk_commands, collect_chunk
 from singingbot.dataset.pairs import PairedData, load_pairs, save_pairs
 from singingbot.dataset.rig import describe
 from singingbot.errors import ConfigError, MissingResourceError
+from singingbot.io.outputs import TEMP_MARK, write_text
 from singingbot.progress import progress
 
 EXECUTORS = ("process", "ray")
@@ -68,6 +70,25 @@ def _init_worker(rig_factory: Callable[[], Any]) -> None:
     _RIG = rig_factory()
 
 
+def _init_pool_worker(rig_factory: Callable[[], Any]) -> None:
+    """Open this worker process's rig and close it when the worker ends, before the interpreter shuts down.
+
+    Left to the garbage collector at teardown, MediaPipe's ``FaceLandmarker.__del__`` runs after its modules are
+    gone and prints "Exception ignored ... TypeError". An ``atexit`` hook is too late as well: MediaPipe closes
+    its tasks through a thread pool that refuses work once threading has shut down. multiprocessing's
+    finalizers run at the end of the worker's ``Process._bootstrap``, while everything is still alive.
+    """
+    _init_worker(rig_factory)
+    multiprocessing.util.Finalize(None, _close_rig, exitpriority=10)
+
+
+def _close_rig() -> None:
+    global _RIG
+    rig, _RIG = _RIG, None
+    if rig is not None:
+        rig.close()
+
+
 def _run_chunk(job: ChunkJob) -> tuple[int, int, int, float]:
     """Collect and atomically write one chunk; returns (index, n, n_detected, seconds)."""
     commands = chunk_commands(job.seed, job.index, job.n)
@@ -82,10 +103,19 @@ def _run_chunk(job: ChunkJob) -> tuple[int, int, int, float]:
 def _check_plan(folder: Path, plan: Plan, resume: bool) -> list[int]:
     """Create or verify ``plan.json``; return the indices of finished chunks to skip."""
     folder.mkdir(parents=True, exist_ok=True)
+    for stale in folder.glob(f".*{TEMP_MARK}*"):  # left by a worker killed mid-write (SIGKILL, or SIGTERM)
+        stale.unlink(missing_ok=True)
     plan_file = folder / "plan.json"
     done = sorted(i for i in range(plan.n_chunks) if chunk_path(folder, i).is_file())
+    if plan_file.is_file() and not done:
+        plan_file.unlink()  # a plan with no finished chunk keeps nothing: a failed start must not block a new run
     if plan_file.is_file():
-        old = json.loads(plan_file.read_text())
+        try:
+            old = json.loads(plan_file.read_text())
+        except ValueError:
+            old = None
+        if not isinstance(old, dict):
+            raise ConfigError(f"{plan_file}: not a chunk plan (unreadable JSON); remove the folder to start over")
         if old != asdict(plan):
             diff = ", ".join(f"{k} {old.get(k)!r} -> {v!r}" for k, v in asdict(plan).items() if old.get(k) != v)
             raise ConfigError(
@@ -97,9 +127,7 @@ def _check_plan(folder: Path, plan: Plan, resume: bool) -> list[int]:
                 "or remove the folder to start over"
             )
     else:
-        tmp = plan_file.with_suffix(".json.tmp")
-        tmp.write_text(json.dumps(asdict(plan), indent=1) + "\n")
-        os.replace(tmp, plan_file)
+        write_text(plan_file, json.dumps(asdict(plan), indent=1) + "\n")
     return done if resume else []
 
 
@@ -115,7 +143,7 @@ def _run_process(jobs: list[ChunkJob], rig_factory: Callable[[], Any], workers: 
             _RIG = None
         return
     ctx = multiprocessing.get_context("spawn")  # fresh interpreters: no forked GL/MediaPipe state
-    with ProcessPoolExecutor(workers, mp_context=ctx, initializer=_init_worker, initargs=(rig_factory,)) as pool:
+    with ProcessPoolExecutor(workers, mp_context=ctx, initializer=_init_pool_worker, initargs=(rig_factory,)) as pool:
         futures = [pool.submit(_run_chunk, job) for job in jobs]
         try:
             for fut in as_completed(futures):
