@@ -99,8 +99,14 @@ def _start(tmp_path: Path, *extra: str) -> subprocess.Popen:
     )
 
 
-@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
-def test_interrupt_ramps_to_rest_and_exits_130_without_traceback(tmp_path, sig):
+@pytest.mark.parametrize(
+    "sig, code, line",
+    [
+        (signal.SIGINT, 130, "singingbot perform: interrupted; no partial output was left"),
+        (signal.SIGTERM, 143, "singingbot perform: terminated (SIGTERM); no partial output was left"),
+    ],
+)
+def test_interrupt_ramps_to_rest_and_exits_130_without_traceback(tmp_path, sig, code, line):
     proc = _start(tmp_path, "--dry-run")
     lines = []
     deadline = time.monotonic() + 60
@@ -108,9 +114,9 @@ def test_interrupt_ramps_to_rest_and_exits_130_without_traceback(tmp_path, sig):
         lines.append(proc.stdout.readline())
     proc.send_signal(sig)
     out, err = proc.communicate(timeout=60)
-    assert proc.returncode == 130, err
+    assert proc.returncode == code, err
     assert "Traceback" not in err
-    assert err.strip().splitlines()[-1] == "singingbot perform: interrupted"
+    assert err.strip().splitlines()[-1] == line
     rows = _dry_rows("".join(lines) + out)
     assert len(rows) < 6 * FPS  # it stopped early ...
     assert np.allclose(rows[-1], REST, atol=5e-5)  # ... at rest ...

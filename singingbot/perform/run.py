@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import TextIO
 
 from singingbot.io.audio import audio_info, load_audio
+from singingbot.io.outputs import Terminated
 from singingbot.perform.clocks import Clock, make_clock
 from singingbot.perform.scheduler import ScheduleStats, run_schedule
 from singingbot.robots.base import Robot
@@ -43,13 +44,14 @@ class PerformResult:
 
 @contextmanager
 def _sigterm_as_interrupt() -> Iterator[None]:
-    """Inside, SIGTERM raises KeyboardInterrupt in the main thread (the same safe way out as Ctrl-C)."""
+    """Inside, SIGTERM raises :class:`~singingbot.io.outputs.Terminated` (a KeyboardInterrupt) in the main thread:
+    the same safe way out as Ctrl-C (the CLI then exits 143)."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
 
     def handler(signum: int, frame: object) -> None:
-        raise KeyboardInterrupt
+        raise Terminated()
 
     previous = signal.signal(signal.SIGTERM, handler)
     try:
