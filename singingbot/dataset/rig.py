@@ -30,7 +30,7 @@ class IndependentFrames:
 
 
 class SimRig:
-    """``SimHobbs`` + ``FaceExtractor``, opened together (MUJOCO_GL should be ``egl`` or ``osmesa``).
+    """The ``sim`` robot + ``FaceExtractor``, opened together (MUJOCO_GL should be ``egl`` or ``osmesa``).
 
     :meth:`reset` reconnects the sim (fresh physics state at rest) so every chunk starts from the same state,
     whichever worker runs it and whatever it ran before.
@@ -49,12 +49,12 @@ class SimRig:
     """
 
     def __init__(self, size: int = 256, fps: float = 30.0, seed: int = 0, reading: str = "image"):
-        from singingbot.sim import SimHobbs
+        from singingbot.robots import RobotOptions, make_robot
         from singingbot.sources.face_extractor import FaceExtractor, FaceExtractorOptions
 
         if reading not in ("image", "reopen"):
             raise ValueError(f"reading {reading!r}: expected 'image' or 'reopen'")
-        self.sim: Any = SimHobbs(size=size, fps=fps, seed=seed)
+        self.sim: Any = make_robot("sim", RobotOptions(size=size, fps=fps, seed=seed, realtime=False))
         self.sim.connect()
         with silence_native_stderr():
             if reading == "image":

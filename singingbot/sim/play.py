@@ -13,6 +13,7 @@ import numpy as np
 from singingbot.io.audio import audio_info
 from singingbot.io.video import Mp4Writer
 from singingbot.progress import progress
+from singingbot.robots import RobotOptions, make_robot
 from singingbot.sim.hobbs import SimHobbs
 from singingbot.sim.report import TrackingReport, tracking_report
 from singingbot.sim.song_fit import fit_to_song
@@ -63,6 +64,7 @@ def play(
     quiet: bool = False,
     settle_seconds: float = 0.5,
     companion: "AvatarCompanion | None" = None,
+    robot: SimHobbs | None = None,
 ) -> PlayResult:
     """Drive the simulated head with ``motors`` and write ``out_mp4`` with ``song`` muxed as audio.
 
@@ -83,6 +85,8 @@ def play(
     settle_seconds : the head moves to the first command for this long before recording starts
     companion : an :class:`~singingbot.avatar3d.side_by_side.AvatarCompanion`: its avatar frame goes left of
         the robot's (the video is 2 x ``size`` wide) and its busy time is ``seconds["avatar"]``
+    robot : the stepped sim to drive, not yet connected (default: ``make_robot("sim", RobotOptions(size=size,
+        fps=fps, seed=seed, realtime=False))``); it must render (``play`` writes what it sees)
     """
     song_seconds = audio_info(song).duration  # also fails early on a missing or broken song
     if fps is not None and abs(fps - motors.fps) > 1e-9:
@@ -109,6 +113,7 @@ def play(
             quiet,
             settle_seconds,
             companion,
+            robot,
         )
     except BaseException:
         if recorder is not None:
@@ -129,6 +134,7 @@ def _play(
     quiet: bool,
     settle_seconds: float,
     companion: "AvatarCompanion | None" = None,
+    robot: SimHobbs | None = None,
 ) -> PlayResult:
     fps = motors.fps
     n = motors.n_frames
@@ -136,7 +142,9 @@ def _play(
     saturated = np.zeros((n, motors.values.shape[1]), dtype=bool)
     timing = {"physics": 0.0, "render": 0.0, "encode": 0.0, "log": 0.0}
     t_start = time.perf_counter()
-    with SimHobbs(size=size, fps=fps, seed=seed) as sim, ThreadPoolExecutor(max_workers=2) as pool:
+    if robot is None:
+        robot = make_robot("sim", RobotOptions(size=size, fps=fps, seed=seed, realtime=False))
+    with robot as sim, ThreadPoolExecutor(max_workers=2) as pool:
         sim.settle(motors.values[0], settle_seconds)
         width = 2 * size if companion is not None else size
         with Mp4Writer(out_mp4, fps, width, size, audio=song) as writer:

@@ -7,7 +7,7 @@ A longer track is kept whole (the video ends in silence). Either way one line sa
 
 import numpy as np
 
-from singingbot.mapping.slew import limit_slew
+from singingbot.mapping.slew import safe_commands
 from singingbot.robot import RobotConfig, load_robot_config
 from singingbot.tracks import MotorTrack
 
@@ -60,4 +60,4 @@ def _ease_to_rest(last: np.ndarray, robot: RobotConfig, n_frames: int, fps: floa
     k = np.arange(1, n_frames + 1)
     weight = 0.5 - 0.5 * np.cos(np.pi * np.minimum(k / ease, 1.0))  # 0 -> 1 over the ease
     target = last[None] + weight[:, None] * (robot.rest - last)[None]
-    return np.clip(limit_slew(target, fps, robot.max_slew_per_s, start=last), 0.0, 1.0)
+    return safe_commands(target, fps, robot.max_slew_per_s, last)

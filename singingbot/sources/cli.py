@@ -9,8 +9,9 @@ from pathlib import Path
 from singingbot.cli_types import frame_rate
 from singingbot.io.outputs import check_outputs
 from singingbot.tracks import write_blendshape_csv
+from singingbot.vocabulary import EXPRESSION_STYLES
 
-EMOTIONS = ("neutral", "happy", "sad", "tender", "powerful")
+EMOTIONS = EXPRESSION_STYLES
 
 
 def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:

@@ -2,7 +2,7 @@
 
 from dataclasses import dataclass
 
-from singingbot.robot import NECK_MOTORS, Motor
+from singingbot.robot import Motor
 
 GEAR_DAMPING = 0.02
 """N m s/rad of viscous friction in each servo gearbox (the servo's own damping is the actuator's kv)."""
@@ -27,21 +27,11 @@ SERVOS = {
     "neck": ServoClass(kp=190.0, torque=10.0, armature=0.02),  # ~100 kg cm high-torque servo
 }
 
-LIP_MOTOR_PREFIXES = ("mouth_", "lip_", "upper_lip_", "lower_lip_")
-"""Fallback for robot configs without ``servo_class``: motors on the lips and mouth corners are "lips"."""
-
 
 def servo_class_name(motor: Motor) -> str:
-    """The motor's servo class: its ``servo_class`` in the robot YAML, else the class its name implies."""
-    named = getattr(motor, "servo_class", None)
-    if named:
-        return named
-    if motor.name in NECK_MOTORS:
-        return "neck"
-    if motor.name.startswith("jaw_"):
-        return "jaw"
-    # the lip and corner linkages stretch the most skin: 10 kg cm servos stalled at full stretch
-    return "lips" if motor.name.startswith(LIP_MOTOR_PREFIXES) else "face"
+    """The motor's servo class, as the robot YAML's ``servo_class`` names it (e.g. "lips": the lip and corner
+    linkages stretch the most skin, and 10 kg cm servos stalled at full stretch)."""
+    return motor.servo_class
 
 
 def servo_class(motor: Motor) -> ServoClass:

@@ -1,0 +1,149 @@
+"""``--robot sim``: the MuJoCo head, stepped in real time in its own thread (for ``perform``).
+
+:meth:`RealtimeSim.send_action` only stores the command in shared memory (microseconds), so the sender is
+never held up by physics. A physics *process* (:mod:`singingbot.robots.sim_physics`; a process, not a
+thread, so stepping never holds the sender's GIL) advances the model one frame (1/fps s) per frame of
+wall-clock time with the latest command and logs the achieved state per wall-clock frame slot.
+``--viewer`` shows MuJoCo's passive viewer, synced from that process (needs a display; works under Xvfb).
+``--record`` renders the audience's view *after* the run from the logged states (off the send
+path, so a starved machine still sends on time) and muxes the song; ``--achieved-out`` writes the
+achieved positions. With ``RobotOptions(realtime=False)`` the factory returns the stepped
+:class:`~singingbot.sim.hobbs.SimHobbs` instead (``play``, ``calibrate``, ``latency``, ``dataset``).
+"""
+
+import threading
+import time
+from typing import Any
+
+import numpy as np
+
+from singingbot.errors import RobotError
+from singingbot.robots.base import Robot
+from singingbot.robots.options import RobotOptions
+
+
+def make_sim(options: RobotOptions) -> Robot:
+    """The ``sim`` backend: :class:`RealtimeSim` if ``options.realtime`` else a stepped ``SimHobbs``."""
+    if options.realtime:
+        return RealtimeSim(options)
+    from singingbot.sim.hobbs import SimHobbs
+
+    return SimHobbs.from_options(options)
+
+
+class RealtimeSim(Robot):
+    """The simulated head in real time; physics runs in a child process (:mod:`singingbot.robots.sim_physics`).
+
+    Attributes (after :meth:`disconnect`)
+    ----------
+    achieved : (F, n_motors) achieved positions, one row per 1/fps of wall-clock time from the song's start
+    commands : (F, n_motors) the command each of those frames ran with
+    late_frames : frame slots the physics missed (it fell behind; the log repeats the state)
+    recorded : frames written to ``record``
+    """
+
+    name = "sim"
+    START_TIMEOUT_S = 300.0
+
+    def __init__(self, options: RobotOptions | None = None):
+        super().__init__(options)
+        import multiprocessing as mp
+
+        self._mp = mp.get_context("spawn")
+        n = self.layout.n_motors
+        self._command = self._mp.RawArray("d", n)
+        self._achieved_now = self._mp.RawArray("d", n)
+        self._t0 = self._mp.RawValue("d", 0.0)
+        self._song_start = self._mp.RawValue("d", 0.0)
+        self._stop = self._mp.Event()
+        self._process: Any = None
+        self._conn: Any = None
+        self.achieved = np.zeros((0, n))
+        self.commands = np.zeros((0, n))
+        self.late_frames = 0
+        self.song_start_frame = 0
+        self.recorded = 0
+
+    @property
+    def is_connected(self) -> bool:
+        return self._process is not None
+
+    def connect(self) -> None:
+        """Start the physics process (loads and settles the model at rest, opens the viewer if asked)."""
+        import signal
+
+        np.frombuffer(self._command, dtype=np.float64)[:] = self.layout.rest
+        parent, child = self._mp.Pipe()
+        self._process = self._mp.Process(
+            target=_physics_entry,
+            args=(child, self.options, self._command, self._achieved_now, self._stop, self._t0, self._song_start),
+            name="singingbot-sim-physics",
+            daemon=True,
+        )
+        # the child starts with Ctrl-C ignored (inherited), so a Ctrl-C while it imports cannot kill it mid-way
+        previous = signal.signal(signal.SIGINT, signal.SIG_IGN) if _main_thread() else None
+        try:
+            self._process.start()
+        finally:
+            if previous is not None:
+                signal.signal(signal.SIGINT, previous)
+        self._conn = parent
+        message = self._receive(self.START_TIMEOUT_S, "starting")
+        if message[0] != "ready":
+            self._process.join(timeout=5)
+            self._process = None
+            raise RobotError(f"--robot sim: the physics process failed: {message[1].splitlines()[0]}")
+
+    def _receive(self, timeout: float, what: str) -> tuple:
+        if not self._conn.poll(timeout):
+            self._process.kill()
+            raise RobotError(f"--robot sim: the physics process did not answer within {timeout:g} s ({what})")
+        try:
+            return self._conn.recv()
+        except EOFError:
+            return ("error", f"the physics process exited with code {self._process.exitcode}")
+
+    def send_action(self, command: np.ndarray) -> np.ndarray:
+        """Set the command the physics runs with from its next frame on (no lock: see sim_physics); returns it."""
+        command = np.array(command, dtype=float)
+        if self._process is None or not self._process.is_alive():
+            raise RobotError("--robot sim: the physics process is not running")
+        np.frombuffer(self._command, dtype=np.float64)[:] = command
+        return command
+
+    def on_song_start(self) -> None:
+        """Called by the runtime when the song starts: the recording and ``achieved_out`` begin here."""
+        self._song_start.value = time.monotonic()
+
+    def get_observation(self) -> dict[str, Any]:
+        """``{"motor_positions": (n_motors,)}`` achieved at the last physics frame."""
+        return {"motor_positions": np.frombuffer(self._achieved_now, dtype=np.float64).copy()}
+
+    def disconnect(self) -> None:
+        """Stop physics; the child writes ``achieved_out`` and renders ``record`` from its log, then exits."""
+        if self._process is None:
+            return
+        self._stop.set()
+        try:
+            message = self._receive(self.START_TIMEOUT_S + 10 * self.options.fps, "finishing")
+            if message[0] == "done":
+                result = message[1]
+                self.achieved, self.commands = result["achieved"], result["commands"]
+                self.late_frames, self.song_start_frame = result["late_frames"], result["song_start_frame"]
+                self.recorded = result.get("recorded", 0)
+        finally:
+            self._process.join(timeout=30)
+            self._process = None
+            self._conn.close()
+        if message[0] != "done":
+            raise RobotError(f"--robot sim: the physics process failed: {message[1].splitlines()[0]}")
+
+
+def _main_thread() -> bool:
+    return threading.current_thread() is threading.main_thread()
+
+
+def _physics_entry(*args: Any) -> None:
+    from singingbot.robots.sim_physics import run_physics
+
+    run_physics(*args)
