@@ -122,3 +122,17 @@ def test_zero_time_constant_is_identity_and_bad_settings_are_named():
         CausalSmoother(30.0, time_constants={"mouth": -1})
     with pytest.raises(ValueError, match="expected 52 weights and 3 head-pose angles, got 54 values"):
         CausalSmoother(30.0).step(np.zeros(51), np.zeros(3))
+
+
+def test_uneven_frames_follow_the_same_continuous_time_filter():
+    # Two frames of 1/30 s equal one step of 2/30 s when the input is held (exp(-dt/tau) composes).
+    a, b = CausalSmoother(FPS), CausalSmoother(FPS)
+    for s in (a, b):
+        s.step(np.zeros(52), np.zeros(3))
+    a.step(np.ones(52), np.ones(3))
+    wa, pa = a.step(np.ones(52), np.ones(3))
+    wb, pb = b.step(np.ones(52), np.ones(3), dt_s=2 / FPS)
+    np.testing.assert_allclose(wa, wb, atol=1e-12)
+    np.testing.assert_allclose(pa, pb, atol=1e-12)
+    w1, _ = CausalSmoother(FPS).step(np.ones(52), np.ones(3), dt_s=1 / FPS)
+    np.testing.assert_allclose(w1, 1.0)

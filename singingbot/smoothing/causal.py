@@ -88,13 +88,18 @@ def delay_s(tau_s: float, fps: float) -> float:
     return a / ((1.0 - a) * fps)
 
 
+def _column_taus(taus: Mapping[str, float]) -> np.ndarray:
+    """Per-column time constants (s) for the 52 weights followed by the 3 head-pose angles, shape (55,)."""
+    out = np.empty(_N_WEIGHTS + 3)
+    for group, names in BLENDSHAPE_GROUPS.items():
+        out[[ARKIT_INDEX[n] for n in names]] = taus[group]
+    out[_N_WEIGHTS:] = taus[HEAD_POSE_GROUP]
+    return out
+
+
 def _column_factors(taus: Mapping[str, float], fps: float) -> np.ndarray:
     """Per-column decay factors for the 52 weights followed by the 3 head-pose angles, shape (55,)."""
-    factors = np.empty(_N_WEIGHTS + 3)
-    for group, names in BLENDSHAPE_GROUPS.items():
-        factors[[ARKIT_INDEX[n] for n in names]] = decay_factor(taus[group], fps)
-    factors[_N_WEIGHTS:] = decay_factor(taus[HEAD_POSE_GROUP], fps)
-    return factors
+    return np.array([decay_factor(float(tau), fps) for tau in _column_taus(taus)])
 
 
 class CausalSmoother:
@@ -111,6 +116,7 @@ class CausalSmoother:
     def __init__(self, fps: float, *, time_constants: Mapping[str, float] | None = None):
         self.fps = float(fps)
         self.time_constants = resolve_time_constants(time_constants)
+        self._taus = _column_taus(self.time_constants)
         self._a = _column_factors(self.time_constants, self.fps)
         self._state: np.ndarray | None = None
 
@@ -119,17 +125,29 @@ class CausalSmoother:
         """Group delay in seconds of each channel group (see :func:`delay_s`)."""
         return {g: delay_s(tau, self.fps) for g, tau in self.time_constants.items()}
 
+    def _ratio(self, dt_s: float) -> np.ndarray:
+        if not dt_s > 0:
+            raise ValueError(f"dt_s must be positive, got {dt_s}")
+        with np.errstate(divide="ignore"):
+            return np.where(self._taus > 0, np.exp(-dt_s / np.where(self._taus > 0, self._taus, 1.0)), 0.0)
+
     def reset(self) -> None:
         """Forget the past: the next frame is passed through unchanged."""
         self._state = None
 
-    def step(self, weights: np.ndarray, head_pose: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def step(
+        self, weights: np.ndarray, head_pose: np.ndarray, *, dt_s: float | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Smooth one frame.
 
         Parameters
         ----------
         weights : np.ndarray, shape (52,), in [0, 1]
         head_pose : np.ndarray, shape (3,), radians
+        dt_s : float, optional
+            Seconds since the previous frame, when frames are not evenly spaced (a live loop that
+            dropped frames): the kernel's ratio becomes ``exp(-dt / tau)``, the same continuous-time
+            filter. Default ``1 / fps``.
 
         Returns
         -------
@@ -141,7 +159,8 @@ class CausalSmoother:
         if self._state is None:
             self._state = x
         else:
-            self._state = self._a * self._state + (1.0 - self._a) * x
+            a = self._a if dt_s is None else self._ratio(dt_s)
+            self._state = a * self._state + (1.0 - a) * x
         return np.clip(self._state[:_N_WEIGHTS], 0.0, 1.0), self._state[_N_WEIGHTS:].copy()
 
 

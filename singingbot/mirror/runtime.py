@@ -1,0 +1,218 @@
+"""The mirror loop: newest frame -> MediaPipe -> causal smoothing -> BS2Action -> safety -> robot, per frame.
+
+Timing. One clock (seconds from the start of the run) paces the stream source, the simulated head's
+ticks and the audio. The loop always takes the newest frame; frames that arrived while it was busy
+are dropped and counted. Latency is measured per processed frame from its arrival (the moment the
+source made it available) to the moment the command was handed to the robot (``send_action``
+returned). Latency compensation (sending commands earlier by the robot's measured lag) is not
+applied: a live source has no future frames to send early.
+
+Lockstep (``--lockstep``, stream only): every frame is processed and the run's clock is a virtual one
+set to each frame's source time, so the run is deterministic (same input -> same commands and
+recording) whatever the machine's load; latencies are then processing times only.
+
+Stopping. At the end of the source, on an error (a camera that stops, a stream without a face) and on
+Ctrl-C the head is ramped to rest within the slew limit and the robot disconnected; the error is then
+re-raised (one line, exit 2, by the CLI).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from singingbot.errors import VideoInputError
+from singingbot.mapping.bs2action import BS2Action
+from singingbot.mirror.clock import VirtualClock, WallClock
+from singingbot.mirror.latency import LatencySummary, summarize
+from singingbot.mirror.safety import SlewGuard
+from singingbot.smoothing.causal import CausalSmoother
+from singingbot.sources.live.face import FACE, LiveFaceReader
+from singingbot.sources.live.frames import FrameSource
+from singingbot.tracks import BlendshapeTrack
+
+STALL_S = 2.0
+"""A live source that delivers no frame for this long is treated as gone."""
+
+
+@dataclass
+class FrameLog:
+    """Per processed frame, in processing order (for the rerun trace and the report)."""
+
+    index: list[int] = field(default_factory=list)
+    t: list[float] = field(default_factory=list)
+    latency_s: list[float] = field(default_factory=list)
+    weights: list[np.ndarray] = field(default_factory=list)
+    head_pose: list[np.ndarray] = field(default_factory=list)
+    state: list[str] = field(default_factory=list)
+    command: list[np.ndarray] = field(default_factory=list)
+
+
+@dataclass
+class MirrorResult:
+    """What a mirror run did.
+
+    Attributes
+    ----------
+    frames_arrived, frames_processed, frames_dropped : int
+        Frames the source delivered, that went through the pipeline, and that were replaced by a newer one.
+    source_seconds : float
+        Source time covered: last processed frame's time + one frame.
+    loop_seconds : float
+        Time on the run's clock from its start to the last command of the source (before the ramp to
+        rest): wall seconds, or source seconds in a lockstep run.
+    latency : LatencySummary
+    frames_limited : int
+        Commands the safety layer had to clip or rate-limit.
+    ramp_frames : int
+        Commands of the final ramp to rest.
+    states : dict
+        Processed frames per lost-face state (``face``, ``held``, ``easing``, ``rest``).
+    delays_s : dict
+        The causal smoother's group delays.
+    log : FrameLog
+    """
+
+    frames_arrived: int
+    frames_processed: int
+    frames_dropped: int
+    source_seconds: float
+    loop_seconds: float
+    latency: LatencySummary
+    frames_limited: int
+    ramp_frames: int
+    states: dict[str, int]
+    delays_s: dict[str, float]
+    log: FrameLog
+
+    def format(self) -> str:
+        return (
+            f"{self.frames_processed} frames processed of {self.frames_arrived} arrived, "
+            f"{self.frames_dropped} dropped; {self.loop_seconds:.2f} s wall for {self.source_seconds:.2f} s of source; "
+            f"face in {self.states.get(FACE, 0)} frames; {self.frames_limited} commands slew-limited\n"
+            f"{self.latency.format()}"
+        )
+
+
+def map_frame(mapper: BS2Action, weights: np.ndarray, head_pose: np.ndarray, fps: float) -> np.ndarray:
+    """BS2Action on one frame (Eq. 4 + neck map + clip, no slew limit: the safety layer does that), shape (32,)."""
+    return mapper.unlimited(BlendshapeTrack(weights[None, :], head_pose[None, :], fps))[0]
+
+
+def _default_extractor() -> Any:
+    from singingbot.sources.face_extractor import FaceExtractor
+
+    return FaceExtractor()
+
+
+def run_mirror(
+    source: FrameSource,
+    robot: Any,
+    mapper: BS2Action,
+    *,
+    extractor_factory: Callable[[], Any] | None = None,
+    time_constants: Mapping[str, float] | None = None,
+    on_frame: Callable[[int, float, np.ndarray], None] | None = None,
+    clock_started: Callable[[Callable[[], float]], None] | None = None,
+) -> MirrorResult:
+    """Mirror ``source`` onto ``robot`` until the source ends.
+
+    Parameters
+    ----------
+    source : FrameSource
+        Already opened (``open()`` / ``__enter__``); started here.
+    robot : object with ``connect``, ``send_action``, ``disconnect`` (and optionally ``start(clock)``)
+        Connected here, disconnected here (also on errors).
+    mapper : BS2Action
+    extractor_factory : callable, optional
+        Returns a context manager with ``detect(rgb, timestamp_ms)``; default FaceExtractor.
+    time_constants : mapping, optional
+        Causal smoothing time constants (s) per group.
+    on_frame : callable(index, t, rgb), optional
+        Called with each processed frame after its command was sent (e.g. the rerun trace).
+    clock_started : callable(clock), optional
+        Called with the run's clock right after it starts (e.g. to start audio playback).
+
+    Raises
+    ------
+    VideoInputError, NoFaceError
+        The source failed or showed no face; the head was ramped to rest first.
+    """
+    factory = extractor_factory or _default_extractor
+    fps = source.fps
+    lockstep = bool(getattr(source, "lockstep", False))
+    clock: WallClock | VirtualClock = VirtualClock() if lockstep else WallClock()
+    smoother = CausalSmoother(fps, time_constants=time_constants)
+    log = FrameLog()
+    robot.connect()
+    guard: SlewGuard | None = None
+    ramp_frames = 0
+    loop_end = 0.0
+    failed = True
+    try:
+        with factory() as extractor:
+            reader = LiveFaceReader(extractor, name=source.name)
+            reader.warm_up(source.preview())
+            clock.start()
+            guard = SlewGuard(mapper.config.robot, robot.send_action, clock=clock)
+            if callable(getattr(robot, "start", None)):
+                robot.start(clock)
+            if clock_started is not None:
+                clock_started(clock)
+            source.start(clock)
+            prev_t: float | None = None
+            while True:
+                frame = source.take(timeout=STALL_S)
+                if frame is None:
+                    if source.slot.closed:
+                        break
+                    raise VideoInputError(f"{source.name}: no frame for {STALL_S:g} s (disconnected?)")
+                if isinstance(clock, VirtualClock):
+                    clock.advance_to(frame.t)
+                reading = reader.read(frame)
+                dt = None if prev_t is None else max(frame.t - prev_t, 1e-3)
+                prev_t = frame.t
+                weights, pose = smoother.step(reading.weights, reading.head_pose, dt_s=dt)
+                sent = guard.send(map_frame(mapper, weights, pose, fps))
+                latency = time.perf_counter() - frame.arrival
+                loop_end = clock()
+                log.index.append(frame.index)
+                log.t.append(frame.t)
+                log.latency_s.append(latency)
+                log.weights.append(reading.weights)
+                log.head_pose.append(reading.head_pose)
+                log.state.append(reading.state)
+                log.command.append(sent)
+                if on_frame is not None:
+                    on_frame(frame.index, frame.t, frame.rgb)
+            reader.finish()
+        failed = False
+    finally:
+        source.stop()
+        try:
+            if guard is not None:
+                ramp_frames = guard.ramp_to_rest(fps)
+        finally:
+            if failed and callable(getattr(robot, "discard_recording", None)):
+                robot.discard_recording()
+            robot.disconnect()
+    states: dict[str, int] = {}
+    for s in log.state:
+        states[s] = states.get(s, 0) + 1
+    return MirrorResult(
+        frames_arrived=source.delivered,
+        frames_processed=len(log.t),
+        frames_dropped=source.dropped,
+        source_seconds=(log.t[-1] + 1.0 / fps) if log.t else 0.0,
+        loop_seconds=loop_end,
+        latency=summarize(np.array(log.latency_s)),
+        frames_limited=guard.frames_limited,
+        ramp_frames=ramp_frames,
+        states=states,
+        delays_s=smoother.delays_s,
+        log=log,
+    )
