@@ -7,7 +7,10 @@ import os
 import sys
 from pathlib import Path
 
+import numpy as np
+
 from singingbot.errors import ConfigError
+from singingbot.robots.base import Robot
 
 
 def _camera(text: str) -> int | str:
@@ -44,30 +47,31 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     src = p.add_mutually_exclusive_group(required=True)
     src.add_argument("--camera", type=_camera, metavar="N", help="camera index (or device path) for OpenCV")
     src.add_argument("--stream", type=Path, metavar="VIDEO", help="a video file fed at its own frame rate in real time")
-    p.add_argument("--robot", default="sim", help="sim (default) or MODULE:CLASS")
+    p.add_argument("--robot", default="sim", help="sim, maestro or MODULE:CLASS (default sim)")
+    p.add_argument("--robot-config", type=Path, default=None, help="robot YAML (default configs/hobbs.yaml)")
+    p.add_argument("--port", default=None, help="serial port of --robot maestro (e.g. /dev/ttyACM0)")
+    p.add_argument("--baud", type=int, default=None, help="serial baud rate (default: the channel table's)")
     p.add_argument(
-        "--record", type=Path, metavar="OUT.mp4", help="render what the audience sees (sim), with the stream's audio"
+        "--record", type=Path, metavar="OUT.mp4", help="sim: render what the audience sees, with the stream's audio"
     )
     p.add_argument("--mapping", type=Path, default=None, help="BS2Action YAML (default configs/bs2action.yaml)")
-    p.add_argument(
-        "--viewer", action="store_true", help="open MuJoCo's viewer window on the simulated head (needs a display)"
-    )
+    p.add_argument("--viewer", action="store_true", help="sim: open MuJoCo's viewer window (needs a display)")
     p.add_argument(
         "--rrd", type=Path, metavar="TRACE.rrd", help="rerun recording: frames, blendshapes, commands, latency"
     )
     p.add_argument(
         "--audio-out",
-        default="none",
-        metavar="none|FILE.wav",
-        help="the stream's audio: none (default; software clock) or a WAV file of the samples played",
+        default="device",
+        help="the stream's audio: device (PortAudio, default), none (software clock) or FILE.wav",
     )
+    p.add_argument("--audio-device", default=None, help="PortAudio output device index or name")
     p.add_argument(
         "--lockstep",
         action="store_true",
         help="--stream only: process every frame, on a clock that follows the frames instead of real time "
         "(nothing dropped, deterministic; for tests and machines too slow for real time)",
     )
-    p.add_argument("--size", type=_size, default=256, help="rendered frame size of the sim head (default 256)")
+    p.add_argument("--size", type=_size, default=256, help="sim: --record frame size in pixels (default 256)")
     p.add_argument("--seed", type=int, default=0, help="sim seed (default 0)")
     p.set_defaults(func=run)
 
@@ -84,62 +88,106 @@ def _check_output(path: Path | None, option: str, suffix: str, inputs: list[Path
             raise ConfigError(f"{path}: {option}: would overwrite the input {src}")
 
 
+def _device(text: str | None) -> int | str | None:
+    if text is None:
+        return None
+    return int(text) if text.isdigit() else text
+
+
+def _robot(args: argparse.Namespace, fps: float, audio: Path | None) -> Robot:
+    from singingbot.robots import RobotOptions, make_robot
+
+    options = RobotOptions(
+        robot_config=args.robot_config,
+        fps=fps,
+        port=args.port,
+        baud=args.baud,
+        size=args.size,
+        seed=args.seed,
+        realtime=not args.lockstep,
+        viewer=args.viewer,
+        record=args.record,
+        record_audio=audio,
+    )
+    if args.robot != "sim" and (args.record is not None or args.viewer):
+        option = "--record" if args.record is not None else "--viewer"
+        raise ConfigError(f"{option}: needs --robot sim (only the simulated head renders)")
+    if args.viewer and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        raise ConfigError("--viewer: needs a display (DISPLAY/WAYLAND_DISPLAY unset); run under Xvfb or drop it")
+    if args.robot == "sim" and args.lockstep:
+        if args.viewer:
+            raise ConfigError("--viewer: not with --lockstep (the lockstep head is not in real time)")
+        from singingbot.mirror.recording_sim import RecordingSim
+
+        return RecordingSim(options)
+    return make_robot(args.robot, options)
+
+
 def run(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
+    from singingbot.io.audio import load_audio
     from singingbot.mapping import load_mapping
-    from singingbot.mirror.audio_out import AudioOut
-    from singingbot.mirror.robot_factory import make_robot
     from singingbot.mirror.runtime import run_mirror
+    from singingbot.perform.clocks import make_clock
     from singingbot.sources.live.camera import CameraSource
     from singingbot.sources.live.stream import StreamSource
 
-    inputs = [p for p in (args.stream, args.mapping) if p is not None]
+    inputs = [p for p in (args.stream, args.mapping, args.robot_config) if p is not None]
     _check_output(args.record, "--record", ".mp4", inputs)
     _check_output(args.rrd, "--rrd", ".rrd", inputs)
-    audio_file = None if args.audio_out == "none" else Path(args.audio_out)
-    _check_output(audio_file, "--audio-out", ".wav", inputs)
-    if args.camera is not None and audio_file is not None:
-        raise ConfigError("--audio-out: a camera has no audio; use it with --stream")
+    if args.audio_out not in ("device", "none"):
+        _check_output(Path(args.audio_out), "--audio-out", ".wav", inputs)
     if args.lockstep and args.stream is None:
         raise ConfigError("--lockstep: only with --stream (a camera cannot wait)")
     mapper = load_mapping(args.mapping)
+    source: StreamSource | CameraSource
     if args.stream is not None:
         source = StreamSource(args.stream, lockstep=args.lockstep)
     else:
         source = CameraSource(args.camera)
     with source:
-        audio = args.stream if args.stream is not None and source.has_audio else None  # type: ignore[attr-defined]
-        robot = make_robot(args.robot, fps=source.fps, record=args.record, audio=audio, size=args.size,
-                           seed=args.seed, viewer=args.viewer)  # fmt: skip
-        audio_out = AudioOut(audio, audio_file)
+        audio = args.stream if isinstance(source, StreamSource) and source.has_audio else None
+        if audio is None and args.audio_out not in ("device", "none"):
+            raise ConfigError(f"--audio-out {args.audio_out}: the source has no audio track to play")
+        clock = None
+        if audio is not None and not args.lockstep:
+            sr = int(audio_info_rate(audio))
+            clock = make_clock(args.audio_out, load_audio(audio, sr), sr, device=_device(args.audio_device))
+        robot = _robot(args, source.fps, audio)
         trace = None
         if args.rrd is not None:
             from singingbot.mirror.trace import MirrorTrace
 
             trace = MirrorTrace(args.rrd)
-        total = int(round(source.duration * source.fps)) if args.stream is not None else None  # type: ignore[attr-defined]
+        total = int(round(source.duration * source.fps)) if isinstance(source, StreamSource) else None
         quiet = args.quiet or os.environ.get("SINGINGBOT_QUIET") == "1"
         bar = tqdm(total=total, desc="mirror", disable=quiet, unit="frame", leave=False, dynamic_ncols=True)
 
-        def on_frame(index: int, t: float, rgb: object) -> None:
+        def on_frame(index: int, t: float, rgb: np.ndarray) -> None:
             if trace is not None:
-                trace.log_frame(index, t, rgb)  # type: ignore[arg-type]
+                trace.log_frame(index, t, rgb)
             bar.update(index + 1 - bar.n)
 
         ok = False
         try:
-            result = run_mirror(source, robot, mapper, on_frame=on_frame, clock_started=audio_out.start)
+            result = run_mirror(source, robot, mapper, clock=clock, on_frame=on_frame)
             ok = True
         finally:
             bar.close()
-            audio_out.close(keep=ok)
             if trace is not None:
                 if ok:
                     trace.log_run(result.log)
                 trace.close(keep=ok)
     if not args.quiet:
-        print(result.format(), file=sys.stderr)
+        print(f"mirror ({args.robot}): {result.format()}", file=sys.stderr)
         if args.record is not None:
-            print(f"recorded {args.record}", file=sys.stderr)
+            print(f"mirror: recorded {args.record}", file=sys.stderr)
     return 0
+
+
+def audio_info_rate(path: Path) -> int:
+    """The sample rate of ``path``'s audio track."""
+    from singingbot.io.audio import audio_info
+
+    return audio_info(path).sample_rate

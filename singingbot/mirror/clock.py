@@ -1,41 +1,32 @@
-"""The run's clock: seconds since the run started, either the wall clock or a virtual one (``--lockstep``)."""
+"""The virtual clock of a lockstep run: it moves only when the runtime sets it to a frame's source time.
+
+Real-time runs use the perform audio clocks (:mod:`singingbot.perform.clocks`): the stream's audio
+playback position, or the software clock when there is no audio to play.
+"""
 
 from __future__ import annotations
 
-import time
+import numpy as np
+
+from singingbot.perform.clocks import Clock
 
 
-class WallClock:
-    """Monotonic seconds since :meth:`start` (``time.perf_counter``)."""
-
-    def __init__(self) -> None:
-        self._t0 = time.perf_counter()
-
-    def start(self) -> None:
-        self._t0 = time.perf_counter()
-
-    def __call__(self) -> float:
-        return time.perf_counter() - self._t0
-
-    def sleep(self, seconds: float) -> None:
-        if seconds > 0:
-            time.sleep(seconds)
-
-
-class VirtualClock:
-    """A clock that only moves when told: the runtime sets it to each frame's source time (lockstep runs)."""
+class VirtualClock(Clock):
+    """A :class:`~singingbot.perform.clocks.Clock` that plays nothing and stands still until told."""
 
     def __init__(self) -> None:
+        super().__init__(np.zeros(0, dtype=np.float32), 1)
         self._t = 0.0
 
     def start(self) -> None:
         self._t = 0.0
 
-    def __call__(self) -> float:
+    def position_s(self) -> float:
         return self._t
 
     def advance_to(self, t: float) -> None:
+        """Move to ``t`` seconds (never backwards)."""
         self._t = max(self._t, float(t))
 
-    def sleep(self, seconds: float) -> None:
-        self._t += max(seconds, 0.0)
+    def stop(self) -> None:
+        pass

@@ -11,9 +11,11 @@ Lockstep (``--lockstep``, stream only): every frame is processed and the run's c
 set to each frame's source time, so the run is deterministic (same input -> same commands and
 recording) whatever the machine's load; latencies are then processing times only.
 
-Stopping. At the end of the source, on an error (a camera that stops, a stream without a face) and on
-Ctrl-C the head is ramped to rest within the slew limit and the robot disconnected; the error is then
-re-raised (one line, exit 2, by the CLI).
+Safety and stopping. Every command goes through the perform branch's safety layer
+(:class:`~singingbot.robots.safety.SafeRobot`: clip to [0, 1], slew limit per command, watchdog). At the
+end of the source, on an error (a camera that stops, a stream without a face), on Ctrl-C and on SIGTERM
+the head is ramped to rest and the robot disconnected; the error is then re-raised (one line, exit 2,
+by the CLI; 130 for Ctrl-C). A failed run leaves no recording.
 """
 
 from __future__ import annotations
@@ -27,9 +29,12 @@ import numpy as np
 
 from singingbot.errors import VideoInputError
 from singingbot.mapping.bs2action import BS2Action
-from singingbot.mirror.clock import VirtualClock, WallClock
+from singingbot.mirror.clock import VirtualClock
 from singingbot.mirror.latency import LatencySummary, summarize
-from singingbot.mirror.safety import SlewGuard
+from singingbot.perform.clocks import Clock, SoftwareClock
+from singingbot.perform.run import GIL_SWITCH_S, _gil_switch_interval, _no_interrupts, _sigterm_as_interrupt
+from singingbot.robots.base import Robot
+from singingbot.robots.safety import WATCHDOG_S, SafeRobot
 from singingbot.smoothing.causal import CausalSmoother
 from singingbot.sources.live.face import FACE, LiveFaceReader
 from singingbot.sources.live.frames import FrameSource
@@ -111,31 +116,35 @@ def _default_extractor() -> Any:
 
 def run_mirror(
     source: FrameSource,
-    robot: Any,
+    robot: Robot,
     mapper: BS2Action,
     *,
+    clock: Clock | None = None,
     extractor_factory: Callable[[], Any] | None = None,
     time_constants: Mapping[str, float] | None = None,
     on_frame: Callable[[int, float, np.ndarray], None] | None = None,
-    clock_started: Callable[[Callable[[], float]], None] | None = None,
 ) -> MirrorResult:
     """Mirror ``source`` onto ``robot`` until the source ends.
 
     Parameters
     ----------
     source : FrameSource
-        Already opened (``open()`` / ``__enter__``); started here.
-    robot : object with ``connect``, ``send_action``, ``disconnect`` (and optionally ``start(clock)``)
-        Connected here, disconnected here (also on errors).
+        Already opened (``open()`` / ``__enter__``); started here. A lockstep source runs on a
+        :class:`~singingbot.mirror.clock.VirtualClock` and without the watchdog.
+    robot : Robot
+        A not yet connected backend (:func:`singingbot.robots.make_robot`); it is driven through the
+        safety layer (:class:`~singingbot.robots.safety.SafeRobot`), which ramps it to rest and
+        disconnects it at the end, on Ctrl-C and on any error.
     mapper : BS2Action
+    clock : Clock, optional
+        The playback clock (e.g. the stream's audio, :func:`singingbot.perform.clocks.make_clock`);
+        default the software clock. Started and stopped here.
     extractor_factory : callable, optional
         Returns a context manager with ``detect(rgb, timestamp_ms)``; default FaceExtractor.
     time_constants : mapping, optional
         Causal smoothing time constants (s) per group.
     on_frame : callable(index, t, rgb), optional
         Called with each processed frame after its command was sent (e.g. the rerun trace).
-    clock_started : callable(clock), optional
-        Called with the run's clock right after it starts (e.g. to start audio playback).
 
     Raises
     ------
@@ -145,61 +154,69 @@ def run_mirror(
     factory = extractor_factory or _default_extractor
     fps = source.fps
     lockstep = bool(getattr(source, "lockstep", False))
-    clock: WallClock | VirtualClock = VirtualClock() if lockstep else WallClock()
+    if lockstep:
+        clock = VirtualClock()
+    elif clock is None:
+        clock = SoftwareClock(np.zeros(0, dtype=np.float32), 1)
     smoother = CausalSmoother(fps, time_constants=time_constants)
     log = FrameLog()
-    robot.connect()
-    guard: SlewGuard | None = None
+    safe = SafeRobot(robot, fps=fps, watchdog_s=None if lockstep else WATCHDOG_S)
     ramp_frames = 0
     loop_end = 0.0
     failed = True
-    try:
-        with factory() as extractor:
-            reader = LiveFaceReader(extractor, name=source.name)
-            reader.warm_up(source.preview())
-            clock.start()
-            guard = SlewGuard(mapper.config.robot, robot.send_action, clock=clock)
-            if callable(getattr(robot, "start", None)):
-                robot.start(clock)
-            if clock_started is not None:
-                clock_started(clock)
-            source.start(clock)
-            prev_t: float | None = None
-            while True:
-                frame = source.take(timeout=STALL_S)
-                if frame is None:
-                    if source.slot.closed:
-                        break
-                    raise VideoInputError(f"{source.name}: no frame for {STALL_S:g} s (disconnected?)")
-                if isinstance(clock, VirtualClock):
-                    clock.advance_to(frame.t)
-                reading = reader.read(frame)
-                dt = None if prev_t is None else max(frame.t - prev_t, 1e-3)
-                prev_t = frame.t
-                weights, pose = smoother.step(reading.weights, reading.head_pose, dt_s=dt)
-                sent = guard.send(map_frame(mapper, weights, pose, fps))
-                latency = time.perf_counter() - frame.arrival
-                loop_end = clock()
-                log.index.append(frame.index)
-                log.t.append(frame.t)
-                log.latency_s.append(latency)
-                log.weights.append(reading.weights)
-                log.head_pose.append(reading.head_pose)
-                log.state.append(reading.state)
-                log.command.append(sent)
-                if on_frame is not None:
-                    on_frame(frame.index, frame.t, frame.rgb)
-            reader.finish()
-        failed = False
-    finally:
-        source.stop()
+    with _sigterm_as_interrupt(), _gil_switch_interval(GIL_SWITCH_S):
         try:
-            if guard is not None:
-                ramp_frames = guard.ramp_to_rest(fps)
+            safe.connect()
+            with factory() as extractor:
+                reader = LiveFaceReader(extractor, name=source.name)
+                reader.warm_up(source.preview())
+                clock.start()
+                if callable(getattr(robot, "on_song_start", None)):
+                    robot.on_song_start()
+                source.start(clock.position_s)
+                prev_t: float | None = None
+                while True:
+                    frame = source.take(timeout=STALL_S)
+                    if frame is None:
+                        if source.slot.closed:
+                            break
+                        raise VideoInputError(f"{source.name}: no frame for {STALL_S:g} s (disconnected?)")
+                    if isinstance(clock, VirtualClock):
+                        clock.advance_to(frame.t)
+                    reading = reader.read(frame)
+                    dt = None if prev_t is None else max(frame.t - prev_t, 1e-3)
+                    prev_t = frame.t
+                    weights, pose = smoother.step(reading.weights, reading.head_pose, dt_s=dt)
+                    sent = safe.send_action(map_frame(mapper, weights, pose, fps))
+                    latency = time.perf_counter() - frame.arrival
+                    loop_end = clock.position_s()
+                    log.index.append(frame.index)
+                    log.t.append(frame.t)
+                    log.latency_s.append(latency)
+                    log.weights.append(reading.weights)
+                    log.head_pose.append(reading.head_pose)
+                    log.state.append(reading.state)
+                    log.command.append(sent)
+                    if on_frame is not None:
+                        on_frame(frame.index, frame.t, frame.rgb)
+                reader.finish()
+            failed = False
         finally:
-            if failed and callable(getattr(robot, "discard_recording", None)):
-                robot.discard_recording()
-            robot.disconnect()
+            with _no_interrupts():
+                source.stop()
+                clock.stop()
+                if failed:  # an incomplete run leaves no recording behind
+                    _discard_recording(robot)
+                before = safe.counts.sent
+                try:
+                    safe.close()
+                except Exception:
+                    if not failed:
+                        raise
+                    safe.close(ramp=False)  # the device may be what failed: still release it
+                ramp_frames = safe.counts.sent - before
+    if safe.watchdog_error is not None:
+        raise safe.watchdog_error
     states: dict[str, int] = {}
     for s in log.state:
         states[s] = states.get(s, 0) + 1
@@ -210,9 +227,17 @@ def run_mirror(
         source_seconds=(log.t[-1] + 1.0 / fps) if log.t else 0.0,
         loop_seconds=loop_end,
         latency=summarize(np.array(log.latency_s)),
-        frames_limited=guard.frames_limited,
+        frames_limited=safe.counts.slew_limited,
         ramp_frames=ramp_frames,
         states=states,
         delays_s=smoother.delays_s,
         log=log,
     )
+
+
+def _discard_recording(robot: Robot) -> None:
+    if hasattr(robot, "keep_recording"):
+        robot.keep_recording = False  # type: ignore[attr-defined]
+    options = getattr(robot, "options", None)
+    if options is not None and getattr(options, "record", None) is not None and not hasattr(robot, "keep_recording"):
+        options.record = None  # the real-time sim renders after the run: skip it
