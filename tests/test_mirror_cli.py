@@ -44,7 +44,9 @@ def jaw_video(tmp_path_factory):
     t = np.arange(n) / FPS
     values = np.tile(REST, (n, 1))
     jaw = MOTOR_INDEX["jaw_open"]
-    values[:, jaw] = REST[jaw] + 0.7 * (0.5 - 0.5 * np.cos(2 * np.pi * 0.8 * t)) * (0.6 + 0.4 * np.sin(2 * np.pi * 0.3 * t))
+    values[:, jaw] = REST[jaw] + 0.7 * (0.5 - 0.5 * np.cos(2 * np.pi * 0.8 * t)) * (
+        0.6 + 0.4 * np.sin(2 * np.pi * 0.3 * t)
+    )
     song = folder / "tone.wav"
     sr = 16000
     sf.write(song, (0.2 * np.sin(2 * np.pi * 220 * np.arange(4 * sr) / sr)).astype(np.float32), sr)
@@ -119,25 +121,25 @@ def _at_rest(probe):
     return len(sent)
 
 
-def test_no_camera(probe, capsys):
+def test_no_camera(probe, capfd):
     rc = main(["mirror", "--camera", "97", "--robot", "mirror_probe:Probe", "-q"])
-    line = _one_error_line(capsys.readouterr().err)
+    line = _one_error_line(capfd.readouterr().err)
     assert rc == 2
     assert line == "singingbot mirror: error: camera 97: cannot open it (no such device, or it is busy)"
     assert _at_rest(probe) == 0  # nothing was ever sent
 
 
-def test_unreadable_stream(probe, tmp_path, capsys):
+def test_unreadable_stream(probe, tmp_path, capfd):
     junk = tmp_path / "junk.mp4"
     junk.write_bytes(b"\x00not a video" * 100)
     rc = main(["mirror", "--stream", str(junk), "--robot", "mirror_probe:Probe", "-q"])
-    line = _one_error_line(capsys.readouterr().err)
+    line = _one_error_line(capfd.readouterr().err)
     assert rc == 2
     assert line.startswith(f"singingbot mirror: error: {junk}: cannot open as video")
     assert _at_rest(probe) == 0
 
 
-def test_stream_without_a_face(probe, tmp_path, capsys):
+def test_stream_without_a_face(probe, tmp_path, capfd):
     blank = tmp_path / "blank.mp4"
     rng = np.random.default_rng(0)
     with Mp4Writer(blank, FPS, 64, 64) as w:
@@ -145,19 +147,19 @@ def test_stream_without_a_face(probe, tmp_path, capsys):
             w.write(rng.integers(100, 140, (64, 64, 3), dtype=np.uint8))
     out = tmp_path / "never.mp4"
     rc = main(["mirror", "--stream", str(blank), "--robot", "mirror_probe:Probe", "-q"])
-    line = _one_error_line(capsys.readouterr().err)
+    line = _one_error_line(capfd.readouterr().err)
     assert rc == 2
     assert line == "singingbot mirror: error: stream blank.mp4: no face in the first 3 s of frames"
     assert _at_rest(probe) >= 1  # the head was commanded, and left at rest
     rc = main(["mirror", "--stream", str(blank), "--record", str(out), "--lockstep", "-q"])
     assert rc == 2 and not out.exists() and not list(tmp_path.glob(".never*"))  # a failed run leaves no file
-    capsys.readouterr()
+    capfd.readouterr()
 
 
-def test_camera_that_disappears_returns_the_head_to_rest(probe, jaw_video, capsys):
+def test_camera_that_disappears_returns_the_head_to_rest(probe, jaw_video, capfd):
     # OpenCV reads the file as a device; at its end the "camera" stops delivering frames.
     rc = main(["mirror", "--camera", str(jaw_video), "--robot", "mirror_probe:Probe", "-q"])
-    line = _one_error_line(capsys.readouterr().err)
+    line = _one_error_line(capfd.readouterr().err)
     assert rc == 2
     assert re.fullmatch(
         rf"singingbot mirror: error: camera {re.escape(str(jaw_video))}: stopped delivering frames after \d+ "
@@ -184,3 +186,18 @@ def test_lost_face_eases_the_commands_to_rest(probe, jaw_video, tmp_path, capsys
     np.testing.assert_allclose(held, held[-1], atol=0.02)
     assert abs(held[-1] - REST[jaw]) > 0.02  # and it was not the rest pose
     np.testing.assert_allclose(sent[60 + 24 : 105], np.tile(REST, (21, 1)), atol=0.01)  # after 0.8 s: rest
+
+
+def test_lockstep_is_deterministic(probe, jaw_video, tmp_path, capsys):
+    clip = tmp_path / "one_second.mp4"
+    with Mp4Writer(clip, FPS, 256, 256) as w:
+        for i, (_, rgb) in enumerate(iter_frames(jaw_video)):
+            if 15 <= i < 45:
+                w.write(rgb)
+    runs = []
+    for _ in range(2):
+        assert main(["mirror", "--stream", str(clip), "--robot", "mirror_probe:Probe", "--lockstep", "-q"]) == 0
+        runs.append(np.array(probe.SENT))
+    capsys.readouterr()
+    assert runs[0].shape[0] >= 30
+    np.testing.assert_array_equal(runs[0], runs[1])

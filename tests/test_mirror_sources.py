@@ -162,3 +162,24 @@ def test_latency_summary():
     assert s.p99_ms == pytest.approx(40 + 0.96 * 960)
     assert "p50 30.0 ms" in s.format()
     assert np.isnan(summarize(np.zeros(0)).p50_ms)
+
+
+@pytest.mark.parametrize(
+    ("extra", "message"),
+    [
+        (["--camera", "0", "--lockstep"], "--lockstep: only with --stream (a camera cannot wait)"),
+        (["--stream", "{video}", "--record", "{tmp}/x.mp4", "--robot", "pkg:Cls"],
+         "--record: needs --robot sim (only the simulated head renders)"),
+        (["--stream", "{video}", "--record", "{tmp}/no/x.mp4"], "{tmp}/no/x.mp4: --record: folder {tmp}/no does not exist"),
+        (["--stream", "{video}", "--record", "{video}"], "{video}: --record: would overwrite the input {video}"),
+        (["--stream", "{video}", "--rrd", "{tmp}/t.txt"], "{tmp}/t.txt: --rrd: expected a .rrd file name"),
+        (["--stream", "{video}", "--audio-out", "{tmp}/a.wav"], "--audio-out {tmp}/a.wav: the source has no audio track to play"),
+    ],
+)  # fmt: skip
+def test_mirror_option_errors_are_one_line(small_video, tmp_path, capfd, extra, message):
+    from singingbot.cli import main
+
+    args = [a.format(video=small_video, tmp=tmp_path) for a in extra]
+    assert main(["mirror", *args, "-q"]) == 2
+    err = capfd.readouterr().err
+    assert err == f"singingbot mirror: error: {message.format(video=small_video, tmp=tmp_path)}\n"

@@ -6,10 +6,12 @@ a URL). A camera that cannot be opened, or that stops delivering frames, raises 
 
 from __future__ import annotations
 
+import os
 import time
 from typing import Any
 
 from singingbot.errors import VideoInputError
+from singingbot.native_logs import silence_native_stderr
 from singingbot.sources.live.frames import FrameSource, LiveFrame
 
 DEFAULT_CAMERA_FPS = 30.0
@@ -34,7 +36,10 @@ class CameraSource(FrameSource):
     def open(self) -> None:
         import cv2
 
-        capture = cv2.VideoCapture(self.device)
+        if os.environ.get("SINGINGBOT_NATIVE_LOGS") != "1":  # OpenCV's own warnings would bury our one line
+            cv2.utils.logging.setLogLevel(cv2.utils.logging.LOG_LEVEL_SILENT)
+        with silence_native_stderr():  # FFmpeg's probing of a missing device prints regardless
+            capture = cv2.VideoCapture(self.device)
         if not capture.isOpened():
             capture.release()
             raise VideoInputError(f"camera {self.device}: cannot open it (no such device, or it is busy)")
