@@ -69,7 +69,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
         "--lockstep",
         action="store_true",
         help="--stream only: process every frame, on a clock that follows the frames instead of real time "
-        "(nothing dropped, deterministic; for tests and machines too slow for real time)",
+        "(nothing dropped, deterministic, no audio played; for tests and machines too slow for real time)",
     )
     p.add_argument("--size", type=_size, default=256, help="sim: --record frame size in pixels (default 256)")
     p.add_argument("--seed", type=int, default=0, help="sim seed (default 0)")
@@ -140,6 +140,8 @@ def run(args: argparse.Namespace) -> int:
         _check_output(Path(args.audio_out), "--audio-out", ".wav", inputs)
     if args.lockstep and args.stream is None:
         raise ConfigError("--lockstep: only with --stream (a camera cannot wait)")
+    if args.lockstep and args.audio_out not in ("device", "none"):
+        raise ConfigError("--audio-out: not with --lockstep (a lockstep run plays no audio; --record still has it)")
     mapper = load_mapping(args.mapping)
     source: StreamSource | CameraSource
     if args.stream is not None:
@@ -181,6 +183,13 @@ def run(args: argparse.Namespace) -> int:
                 trace.close(keep=ok)
     if not args.quiet:
         print(f"mirror ({args.robot}): {result.format()}", file=sys.stderr)
+        missed = getattr(robot, "late_frames", 0)
+        if missed:
+            print(
+                f"mirror: the sim's physics missed {missed} frame slots (this machine could not step it in real "
+                "time; the recording repeats those frames)",
+                file=sys.stderr,
+            )
         if args.record is not None:
             print(f"mirror: recorded {args.record}", file=sys.stderr)
     return 0

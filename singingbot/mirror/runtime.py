@@ -74,7 +74,9 @@ class MirrorResult:
     frames_limited : int
         Commands the safety layer had to clip or rate-limit.
     ramp_frames : int
-        Commands of the final ramp to rest.
+        Commands of the final ramp to rest (and the rest held before disconnecting).
+    watchdog_trips : int
+        Times the safety layer's watchdog returned the head toward rest (no command for 0.25 s).
     states : dict
         Processed frames per lost-face state (``face``, ``held``, ``easing``, ``rest``).
     delays_s : dict
@@ -90,6 +92,7 @@ class MirrorResult:
     latency: LatencySummary
     frames_limited: int
     ramp_frames: int
+    watchdog_trips: int
     states: dict[str, int]
     delays_s: dict[str, float]
     log: FrameLog
@@ -98,7 +101,8 @@ class MirrorResult:
         return (
             f"{self.frames_processed} frames processed of {self.frames_arrived} arrived, "
             f"{self.frames_dropped} dropped; {self.loop_seconds:.2f} s wall for {self.source_seconds:.2f} s of source; "
-            f"face in {self.states.get(FACE, 0)} frames; {self.frames_limited} commands slew-limited\n"
+            f"face in {self.states.get(FACE, 0)} frames; {self.frames_limited} commands slew-limited, "
+            f"watchdog trips {self.watchdog_trips}\n"
             f"{self.latency.format()}"
         )
 
@@ -229,6 +233,7 @@ def run_mirror(
         latency=summarize(np.array(log.latency_s)),
         frames_limited=safe.counts.slew_limited,
         ramp_frames=ramp_frames,
+        watchdog_trips=safe.counts.watchdog_trips,
         states=states,
         delays_s=smoother.delays_s,
         log=log,
