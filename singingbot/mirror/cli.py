@@ -126,7 +126,7 @@ def _robot(args: argparse.Namespace, fps: float, audio: Path | None) -> Robot:
 def run(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
-    from singingbot.io.audio import load_audio
+    from singingbot.io.audio import audio_info, load_audio
     from singingbot.mapping import load_mapping
     from singingbot.mirror.runtime import run_mirror
     from singingbot.perform.clocks import make_clock
@@ -154,7 +154,7 @@ def run(args: argparse.Namespace) -> int:
             raise ConfigError(f"--audio-out {args.audio_out}: the source has no audio track to play")
         clock = None
         if audio is not None and not args.lockstep:
-            sr = int(audio_info_rate(audio))
+            sr = audio_info(audio).sample_rate
             clock = make_clock(args.audio_out, load_audio(audio, sr), sr, device=_device(args.audio_device))
         robot = _robot(args, source.fps, audio)
         trace = None
@@ -193,10 +193,3 @@ def run(args: argparse.Namespace) -> int:
         if args.record is not None:
             print(f"mirror: recorded {args.record}", file=sys.stderr)
     return 0
-
-
-def audio_info_rate(path: Path) -> int:
-    """The sample rate of ``path``'s audio track."""
-    from singingbot.io.audio import audio_info
-
-    return audio_info(path).sample_rate
