@@ -37,7 +37,9 @@ def render_input(folder: Path, seconds: float) -> Path:
     t = np.arange(n) / FPS
     values = np.tile(rest, (n, 1))
     jaw = MOTOR_INDEX["jaw_open"]
-    values[:, jaw] = rest[jaw] + 0.7 * (0.5 - 0.5 * np.cos(2 * np.pi * 0.8 * t)) * (0.6 + 0.4 * np.sin(2 * np.pi * 0.3 * t))
+    values[:, jaw] = rest[jaw] + 0.7 * (0.5 - 0.5 * np.cos(2 * np.pi * 0.8 * t)) * (
+        0.6 + 0.4 * np.sin(2 * np.pi * 0.3 * t)
+    )
     sr = 16000
     song = folder / "tone.wav"
     sf.write(song, (0.2 * np.sin(2 * np.pi * 220 * np.arange(int(seconds * sr)) / sr)).astype(np.float32), sr)
@@ -61,14 +63,14 @@ def detector_ms(video: Path, n: int = 150) -> tuple[float, float]:
     return float(np.percentile(ms, 50)), float(np.percentile(ms, 99))
 
 
-def jaw_correlation(a: Path, b: Path) -> tuple[float, int]:
+def jaw_correlation(a: Path, b: Path) -> tuple[float, tuple[float, int]]:
     from singingbot.sources import extract_video
 
     x = extract_video(a, quiet=True).channel("jawOpen")
     y = extract_video(b, quiet=True).channel("jawOpen")
     n = min(len(x), len(y))
     best = max(((float(np.corrcoef(x[: n - k], y[k:n])[0, 1]), k) for k in range(0, 16)), key=lambda p: p[0])
-    return float(np.corrcoef(x[:n], y[:n])[0, 1]), best[1]
+    return float(np.corrcoef(x[:n], y[:n])[0, 1]), best
 
 
 def main() -> None:
@@ -94,15 +96,20 @@ def main() -> None:
     processed, arrived, dropped = (int(v) for v in m.groups()[:3])
     loop_s, source_s = float(m.group(4)), float(m.group(5))
     p50, p99, pmax = (float(v) for v in lat.groups())
+    trips = re.search(r"watchdog trips (\d+)", err)
     det50, det99 = detector_ms(video)
     r0, lag = jaw_correlation(video, record)
     print(f"input: {video} ({args.seconds:g} s, {arrived} frames at {FPS:g} fps, 256 px)")
-    print(f"live loop wall {loop_s:.2f} s for {source_s:.2f} s of video ({100 * (loop_s - source_s) / source_s:+.1f} %)")
+    print(
+        f"live loop wall {loop_s:.2f} s for {source_s:.2f} s of video ({100 * (loop_s - source_s) / source_s:+.1f} %)"
+    )
     print(f"whole command {total:.1f} s (start-up, the ramp to rest and rendering the recording included)")
     print(f"latency frame arrival -> command sent: p50 {p50:.1f} ms, p99 {p99:.1f} ms, max {pmax:.1f} ms")
     print(f"frames: {processed} processed, {dropped} dropped of {arrived} ({100 * dropped / arrived:.1f} %)")
+    if trips:
+        print(f"watchdog trips (no command for 0.25 s): {trips.group(1)}")
     print(f"MediaPipe alone on the same frames, same run: p50 {det50:.1f} ms, p99 {det99:.1f} ms per frame")
-    print(f"jaw correlation input vs recording: {r0:.3f} at lag 0; best at lag {lag} frames")
+    print(f"jaw correlation input vs recording: {r0:.3f} at lag 0; best {lag[0]:.3f} at lag {lag[1]} frames")
     print(f"load average before {load_before[0]:.2f}, after {load_after[0]:.2f} (1 min; {os.cpu_count()} cores)")
 
 
