@@ -1,7 +1,8 @@
 """Benchmark ``singingbot mirror --stream VIDEO --robot sim --record OUT.mp4`` in real time.
 
 Renders a face video of the sim head (jaw cycles, ``--seconds`` long, 30 fps, 256 px, a tone as audio),
-then runs the mirror on it as a child process and prints: the live loop's wall time against the video's
+then runs the mirror on it as a child process, once on the sim with ``--record`` and once on a null plug-in
+robot (no physics competing for the cores), and prints: the live loop's wall time against the video's
 length (target: within 5 %), the latency from frame arrival to command sent (p50 / p99 / max; target p99
 < 50 ms), frames dropped, the whole command's wall time (start-up and the recording's render included),
 the jaw correlation between the input video and the recording, MediaPipe's own per-frame time on the same
@@ -73,6 +74,44 @@ def jaw_correlation(a: Path, b: Path) -> tuple[float, tuple[float, int]]:
     return float(np.corrcoef(x[:n], y[:n])[0, 1]), best
 
 
+NULL_ROBOT = """
+class NullRobot:
+    \"\"\"A plug-in robot that takes commands and does nothing (no physics competing for the cores).\"\"\"
+    def connect(self): pass
+    def send_action(self, command): return command
+    def get_observation(self): return {}
+    def disconnect(self): pass
+"""
+
+
+def run_mirror_cli(video: Path, robot: str, extra: list[str], env: dict) -> tuple[dict, float]:
+    cmd = [sys.executable, "-m", "singingbot.cli", "mirror", "--stream", str(video), "--robot", robot,
+           "--audio-out", "none", *extra]  # fmt: skip
+    t0 = time.perf_counter()
+    proc = subprocess.run(cmd, capture_output=True, text=True, env=dict(env, SINGINGBOT_QUIET="1"))
+    total = time.perf_counter() - t0
+    err = proc.stderr.replace("\r", "\n")
+    if proc.returncode != 0:
+        sys.exit(f"mirror failed ({proc.returncode}): {err.strip().splitlines()[-1]}")
+    m = re.search(r"(\d+) frames processed of (\d+) arrived, (\d+) dropped; ([\d.]+) s wall for ([\d.]+) s", err)
+    lat = re.search(r"p50 ([\d.]+) ms, p99 ([\d.]+) ms, max ([\d.]+) ms", err)
+    trips = re.search(r"watchdog trips (\d+)", err)
+    out = dict(zip(("processed", "arrived", "dropped"), (int(v) for v in m.groups()[:3]), strict=True))
+    out.update(loop_s=float(m.group(4)), source_s=float(m.group(5)), trips=int(trips.group(1)) if trips else 0)
+    out.update(zip(("p50", "p99", "max"), (float(v) for v in lat.groups()), strict=True))
+    return out, total
+
+
+def report(label: str, r: dict, total: float) -> None:
+    rel = 100 * (r["loop_s"] - r["source_s"]) / r["source_s"]
+    print(f"[{label}] live loop wall {r['loop_s']:.2f} s for {r['source_s']:.2f} s of video ({rel:+.1f} %); "
+          f"whole command {total:.1f} s (start-up, ramp to rest and rendering the recording included)")  # fmt: skip
+    print(f"[{label}] latency frame arrival -> command sent: p50 {r['p50']:.1f} ms, p99 {r['p99']:.1f} ms, "
+          f"max {r['max']:.1f} ms")  # fmt: skip
+    print(f"[{label}] frames: {r['processed']} processed, {r['dropped']} dropped of {r['arrived']} "
+          f"({100 * r['dropped'] / r['arrived']:.1f} %); watchdog trips {r['trips']}")  # fmt: skip
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seconds", type=float, default=20.0)
@@ -81,35 +120,19 @@ def main() -> None:
     args.out.mkdir(parents=True, exist_ok=True)
     video = render_input(args.out, args.seconds)
     record = args.out / "mirror.mp4"
+    (args.out / "bench_null_robot.py").write_text(NULL_ROBOT)
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [str(args.out), os.environ.get("PYTHONPATH")])))
     load_before = os.getloadavg()
-    cmd = [sys.executable, "-m", "singingbot.cli", "mirror", "--stream", str(video), "--robot", "sim",
-           "--record", str(record), "--audio-out", "none"]  # fmt: skip
-    t0 = time.perf_counter()
-    proc = subprocess.run(cmd, capture_output=True, text=True, env=dict(os.environ, SINGINGBOT_QUIET="1"))
-    total = time.perf_counter() - t0
+    sim, sim_total = run_mirror_cli(video, "sim", ["--record", str(record)], env)
+    null, null_total = run_mirror_cli(video, "bench_null_robot:NullRobot", [], env)
     load_after = os.getloadavg()
-    err = proc.stderr.replace("\r", "\n")
-    if proc.returncode != 0:
-        sys.exit(f"mirror failed ({proc.returncode}): {err.strip().splitlines()[-1]}")
-    m = re.search(r"(\d+) frames processed of (\d+) arrived, (\d+) dropped; ([\d.]+) s wall for ([\d.]+) s", err)
-    lat = re.search(r"p50 ([\d.]+) ms, p99 ([\d.]+) ms, max ([\d.]+) ms", err)
-    processed, arrived, dropped = (int(v) for v in m.groups()[:3])
-    loop_s, source_s = float(m.group(4)), float(m.group(5))
-    p50, p99, pmax = (float(v) for v in lat.groups())
-    trips = re.search(r"watchdog trips (\d+)", err)
     det50, det99 = detector_ms(video)
-    r0, lag = jaw_correlation(video, record)
-    print(f"input: {video} ({args.seconds:g} s, {arrived} frames at {FPS:g} fps, 256 px)")
-    print(
-        f"live loop wall {loop_s:.2f} s for {source_s:.2f} s of video ({100 * (loop_s - source_s) / source_s:+.1f} %)"
-    )
-    print(f"whole command {total:.1f} s (start-up, the ramp to rest and rendering the recording included)")
-    print(f"latency frame arrival -> command sent: p50 {p50:.1f} ms, p99 {p99:.1f} ms, max {pmax:.1f} ms")
-    print(f"frames: {processed} processed, {dropped} dropped of {arrived} ({100 * dropped / arrived:.1f} %)")
-    if trips:
-        print(f"watchdog trips (no command for 0.25 s): {trips.group(1)}")
+    r0, (best, lag) = jaw_correlation(video, record)
+    print(f"input: {video} ({args.seconds:g} s, {sim['arrived']} frames at {FPS:g} fps, 256 px)")
+    report("sim + --record", sim, sim_total)
+    report("null robot", null, null_total)
     print(f"MediaPipe alone on the same frames, same run: p50 {det50:.1f} ms, p99 {det99:.1f} ms per frame")
-    print(f"jaw correlation input vs recording: {r0:.3f} at lag 0; best {lag[0]:.3f} at lag {lag[1]} frames")
+    print(f"jaw correlation input vs recording: {r0:.3f} at lag 0; best {best:.3f} at lag {lag} frames")
     print(f"load average before {load_before[0]:.2f}, after {load_after[0]:.2f} (1 min; {os.cpu_count()} cores)")
 
 
