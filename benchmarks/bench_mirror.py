@@ -2,7 +2,7 @@
 
 Renders a face video of the sim head (jaw cycles, ``--seconds`` long, 30 fps, 256 px, a tone as audio),
 then runs the mirror on it as a child process, once on the sim with ``--record`` and once on a null plug-in
-robot (no physics competing for the cores), and prints: the live loop's wall time against the video's
+robot (no physics competing for the cores), once on the sim with ``--realtime-priority``, and prints: the live loop's wall time against the video's
 length (target: within 5 %), the latency from frame arrival to command sent (p50 / p99 / max; target p99
 < 50 ms), frames dropped, the whole command's wall time (start-up and the recording's render included),
 the jaw correlation between the input video and the recording, MediaPipe's own per-frame time on the same
@@ -125,12 +125,14 @@ def main() -> None:
     load_before = os.getloadavg()
     sim, sim_total = run_mirror_cli(video, "sim", ["--record", str(record)], env)
     null, null_total = run_mirror_cli(video, "bench_null_robot:NullRobot", [], env)
+    fifo, fifo_total = run_mirror_cli(video, "sim", ["--realtime-priority"], env)
     load_after = os.getloadavg()
     det50, det99 = detector_ms(video)
     r0, (best, lag) = jaw_correlation(video, record)
     print(f"input: {video} ({args.seconds:g} s, {sim['arrived']} frames at {FPS:g} fps, 256 px)")
     report("sim + --record", sim, sim_total)
     report("null robot", null, null_total)
+    report("sim, --realtime-priority", fifo, fifo_total)
     print(f"MediaPipe alone on the same frames, same run: p50 {det50:.1f} ms, p99 {det99:.1f} ms per frame")
     print(f"jaw correlation input vs recording: {r0:.3f} at lag 0; best {best:.3f} at lag {lag} frames")
     print(f"load average before {load_before[0]:.2f}, after {load_after[0]:.2f} (1 min; {os.cpu_count()} cores)")

@@ -92,9 +92,11 @@ def test_lockstep_mirror_follows_the_input_jaw(jaw_video, tmp_path, capsys):
 
 def test_realtime_mirror_runs_and_reports(jaw_video, tmp_path, capsys):
     out = tmp_path / "live.mp4"
-    rc = main(["mirror", "--stream", str(jaw_video), "--record", str(out), "--audio-out", str(tmp_path / "a.wav")])
+    rc = main(["mirror", "--stream", str(jaw_video), "--record", str(out), "--audio-out", str(tmp_path / "a.wav"),
+               "--realtime-priority"])  # fmt: skip
     err = capsys.readouterr().err
     assert rc == 0, err
+    assert re.search(r"scheduling (SCHED_FIFO|normal)\n", err)  # FIFO where permitted
     m = re.search(r"(\d+) frames processed of (\d+) arrived, (\d+) dropped", err)
     processed, arrived, dropped = map(int, m.groups())
     assert arrived == 120 and processed + dropped == arrived and processed >= 1

@@ -12,6 +12,9 @@ import numpy as np
 from singingbot.errors import ConfigError
 from singingbot.robots.base import Robot
 
+MIRROR_PRIORITY = 5
+"""SCHED_FIFO priority of ``--realtime-priority``: below perform's sender (10), which only wakes to send."""
+
 
 def _camera(text: str) -> int | str:
     """A camera index (0, 1, ...) or a device path / URL for OpenCV."""
@@ -70,6 +73,12 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
         action="store_true",
         help="--stream only: process every frame, on a clock that follows the frames instead of real time "
         "(nothing dropped, deterministic, no audio played; for tests and machines too slow for real time)",
+    )
+    p.add_argument(
+        "--realtime-priority",
+        action="store_true",
+        help="run the pipeline (MediaPipe included) under SCHED_FIFO where permitted: fewer drops and lower "
+        "latency on a loaded machine, at the expense of everything else on it",
     )
     p.add_argument("--size", type=_size, default=256, help="sim: --record frame size in pixels (default 256)")
     p.add_argument("--seed", type=int, default=0, help="sim seed (default 0)")
@@ -173,7 +182,8 @@ def run(args: argparse.Namespace) -> int:
 
         ok = False
         try:
-            result = run_mirror(source, robot, mapper, clock=clock, on_frame=on_frame)
+            priority = MIRROR_PRIORITY if args.realtime_priority else None
+            result = run_mirror(source, robot, mapper, clock=clock, on_frame=on_frame, realtime_priority=priority)
             ok = True
         finally:
             bar.close()

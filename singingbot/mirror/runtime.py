@@ -21,7 +21,8 @@ by the CLI; 130 for Ctrl-C). A failed run leaves no recording.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -33,6 +34,7 @@ from singingbot.mirror.clock import VirtualClock
 from singingbot.mirror.latency import LatencySummary, summarize
 from singingbot.perform.clocks import Clock, SoftwareClock
 from singingbot.perform.run import GIL_SWITCH_S, _gil_switch_interval, _no_interrupts, _sigterm_as_interrupt
+from singingbot.perform.scheduler import sender_priority
 from singingbot.robots.base import Robot
 from singingbot.robots.safety import WATCHDOG_S, SafeRobot
 from singingbot.smoothing.causal import CausalSmoother
@@ -63,6 +65,8 @@ class MirrorResult:
 
     Attributes
     ----------
+    policy : str
+        Scheduling policy the pipeline ran under (``"normal"`` or ``"SCHED_FIFO"``).
     frames_arrived, frames_processed, frames_dropped : int
         Frames the source delivered, that went through the pipeline, and that were replaced by a newer one.
     source_seconds : float
@@ -84,6 +88,7 @@ class MirrorResult:
     log : FrameLog
     """
 
+    policy: str
     frames_arrived: int
     frames_processed: int
     frames_dropped: int
@@ -102,7 +107,7 @@ class MirrorResult:
             f"{self.frames_processed} frames processed of {self.frames_arrived} arrived, "
             f"{self.frames_dropped} dropped; {self.loop_seconds:.2f} s wall for {self.source_seconds:.2f} s of source; "
             f"face in {self.states.get(FACE, 0)} frames; {self.frames_limited} commands slew-limited, "
-            f"watchdog trips {self.watchdog_trips}\n"
+            f"watchdog trips {self.watchdog_trips}; scheduling {self.policy}\n"
             f"{self.latency.format()}"
         )
 
@@ -127,6 +132,7 @@ def run_mirror(
     extractor_factory: Callable[[], Any] | None = None,
     time_constants: Mapping[str, float] | None = None,
     on_frame: Callable[[int, float, np.ndarray], None] | None = None,
+    realtime_priority: int | None = None,
 ) -> MirrorResult:
     """Mirror ``source`` onto ``robot`` until the source ends.
 
@@ -149,6 +155,12 @@ def run_mirror(
         Causal smoothing time constants (s) per group.
     on_frame : callable(index, t, rgb), optional
         Called with each processed frame after its command was sent (e.g. the rerun trace).
+    realtime_priority : int, optional
+        Run the pipeline under SCHED_FIFO with this priority (Linux, where permitted; otherwise the
+        normal policy): the calling thread switches before MediaPipe's graphs are made, so their threads
+        inherit it. The simulated head's physics thread (made earlier) keeps the normal policy. Default
+        off: on a shared machine it takes the CPU it needs from everything else (the kernel's RT
+        throttling still leaves others 5 %).
 
     Raises
     ------
@@ -167,11 +179,12 @@ def run_mirror(
     safe = SafeRobot(robot, fps=fps, watchdog_s=None if lockstep else WATCHDOG_S)
     ramp_frames = 0
     loop_end = 0.0
+    policy = "normal"
     failed = True
     with _sigterm_as_interrupt(), _gil_switch_interval(GIL_SWITCH_S):
         try:
             safe.connect()
-            with factory() as extractor:
+            with _priority(realtime_priority) as policy, factory() as extractor:
                 reader = LiveFaceReader(extractor, name=source.name)
                 reader.warm_up(source.preview())
                 clock.start()
@@ -225,6 +238,7 @@ def run_mirror(
     for s in log.state:
         states[s] = states.get(s, 0) + 1
     return MirrorResult(
+        policy=policy,
         frames_arrived=source.delivered,
         frames_processed=len(log.t),
         frames_dropped=source.dropped,
@@ -238,6 +252,15 @@ def run_mirror(
         delays_s=smoother.delays_s,
         log=log,
     )
+
+
+@contextmanager
+def _priority(priority: int | None) -> Iterator[str]:
+    if priority is None:
+        yield "normal"
+        return
+    with sender_priority(priority) as policy:
+        yield policy
 
 
 def _discard_recording(robot: Robot) -> None:
