@@ -154,8 +154,9 @@ def test_stream_without_a_face(probe, tmp_path, capfd):
     assert rc == 2
     assert line == "singingbot mirror: error: stream blank.mp4: no face in the first 3 s of frames"
     assert _at_rest(probe) >= 1  # the head was commanded, and left at rest
-    rc = main(["mirror", "--stream", str(blank), "--record", str(out), "--lockstep", "-q"])
-    assert rc == 2 and not out.exists() and not list(tmp_path.glob(".never*"))  # a failed run leaves no file
+    for extra in (["--lockstep"], ["--audio-out", "none"]):  # the stepped and the real-time sim
+        rc = main(["mirror", "--stream", str(blank), "--record", str(out), *extra, "-q"])
+        assert rc == 2 and not out.exists() and not list(tmp_path.glob(".never*"))  # a failed run leaves no file
     capfd.readouterr()
 
 

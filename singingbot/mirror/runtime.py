@@ -24,6 +24,7 @@ import time
 from collections.abc import Callable, Iterator, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -181,6 +182,7 @@ def run_mirror(
     loop_end = 0.0
     policy = "normal"
     failed = True
+    started = time.time()
     with _sigterm_as_interrupt(), _gil_switch_interval(GIL_SWITCH_S):
         try:
             safe.connect()
@@ -222,8 +224,8 @@ def run_mirror(
             with _no_interrupts():
                 source.stop()
                 clock.stop()
-                if failed:  # an incomplete run leaves no recording behind
-                    _discard_recording(robot)
+                if failed and hasattr(robot, "keep_recording"):  # an incomplete run leaves no recording behind
+                    robot.keep_recording = False  # type: ignore[attr-defined]
                 before = safe.counts.sent
                 try:
                     safe.close()
@@ -231,6 +233,9 @@ def run_mirror(
                     if not failed:
                         raise
                     safe.close(ramp=False)  # the device may be what failed: still release it
+                finally:
+                    if failed:
+                        _remove_new_recording(robot, started)
                 ramp_frames = safe.counts.sent - before
     if safe.watchdog_error is not None:
         raise safe.watchdog_error
@@ -263,9 +268,10 @@ def _priority(priority: int | None) -> Iterator[str]:
         yield policy
 
 
-def _discard_recording(robot: Robot) -> None:
-    if hasattr(robot, "keep_recording"):
-        robot.keep_recording = False  # type: ignore[attr-defined]
-    options = getattr(robot, "options", None)
-    if options is not None and getattr(options, "record", None) is not None and not hasattr(robot, "keep_recording"):
-        options.record = None  # the real-time sim renders after the run: skip it
+def _remove_new_recording(robot: Robot, started: float) -> None:
+    """After a failed run: delete a recording the robot wrote during it (the real-time sim renders at disconnect)."""
+    record = getattr(getattr(robot, "options", None), "record", None)
+    if record is not None and not hasattr(robot, "keep_recording"):
+        path = Path(record)
+        if path.is_file() and path.stat().st_mtime >= started - 1.0:
+            path.unlink()
