@@ -30,6 +30,12 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     src.add_argument("--video", type=Path, help="a face video (avatar) to extract blendshapes from")
     src.add_argument("--track", type=Path, help="a BlendshapeTrack CSV (ours or Live Link Face)")
     src.add_argument("--motors", type=Path, help="a MotorTrack CSV to perform as is (slew-limited again at the wire)")
+    p.add_argument(
+        "--timecode-fps",
+        type=frame_rate,
+        default=None,
+        help="Live Link Face timecode rate of --track (default: inferred)",
+    )
     p.add_argument("--robot", default="sim", help="sim, maestro or MODULE:CLASS (default sim)")
     p.add_argument("--robot-config", type=Path, default=None, help="robot YAML (default configs/hobbs.yaml)")
     p.add_argument("--port", default=None, help="serial port of --robot maestro (e.g. /dev/ttyACM0)")
@@ -72,13 +78,14 @@ def run(args: argparse.Namespace) -> int:
     from singingbot.perform.run import perform
     from singingbot.robots import RobotOptions, make_robot
     from singingbot.sim.cli import source_tracks
+    from singingbot.sim.song_fit import fit_to_song
 
     if args.record is not None and args.record.suffix.lower() != ".mp4":
         raise ConfigError(f"{args.record}: --record: expected a .mp4 file name")
     for option, path in (("--record", args.record), ("--achieved-out", args.achieved_out)):
         if path is not None and not path.parent.is_dir():
             raise ConfigError(f"{path}: {option}: folder {path.parent} does not exist")
-    audio_info(args.song)  # a missing or broken song fails before the driver runs
+    song_seconds = audio_info(args.song).duration  # a missing or broken song fails before the driver runs
     options = RobotOptions(
         robot_config=args.robot_config,
         fps=args.fps,
@@ -96,6 +103,7 @@ def run(args: argparse.Namespace) -> int:
     motors, _ = source_tracks(args)
     if abs(motors.fps - args.fps) > 1e-9:
         motors = motors.resampled(args.fps)
+    motors, _ = fit_to_song(motors, song_seconds)  # a shorter track eases to rest and holds it to the song's end
     result = perform(
         args.song,
         motors,
