@@ -84,7 +84,10 @@ def test_lockstep_mirror_follows_the_input_jaw(jaw_video, tmp_path, capsys):
     info = video_info(out)
     assert info.has_audio and info.fps == pytest.approx(FPS)
     assert 120 <= info.n_frames <= 120 + 30  # one frame per command: the source, then the ramp to rest
-    assert rrd.stat().st_size > 10_000
+    data = rrd.read_bytes()
+    assert data[:4] == b"RRF2"
+    for entity in (b"source/frame", b"latency/ms", b"blendshapes/jawOpen", b"head_pose/", b"motors/command/jaw_open"):
+        assert entity in data, entity
     corr = _jaw_correlation(jaw_video, out)
     print(f"jaw correlation input vs mirrored robot (lockstep), by lag in frames: {corr}")
     assert corr[0] > 0.9
