@@ -26,6 +26,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "singingbot.calibration.cli",
     "singingbot.sim.cli",
     "singingbot.perform.cli",
+    "singingbot.mirror.cli",
 )
 
 
