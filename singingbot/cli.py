@@ -20,6 +20,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "singingbot.metrics.cli",
     "singingbot.calibration.cli",
     "singingbot.sim.cli",
+    "singingbot.study.cli",
 )
 
 
