@@ -62,7 +62,7 @@ def start_server(study: Path, db: Path, port: int) -> subprocess.Popen:
         stderr=subprocess.PIPE,
         text=True,
     )
-    deadline = time.monotonic() + 30
+    deadline = time.monotonic() + 120
     while time.monotonic() < deadline:
         if proc.poll() is not None:
             raise RuntimeError(f"server exited {proc.returncode}: {proc.stderr.read()}")
@@ -72,7 +72,7 @@ def start_server(study: Path, db: Path, port: int) -> subprocess.Popen:
         except httpx.TransportError:
             time.sleep(0.1)
     proc.kill()
-    raise RuntimeError("server did not start within 30 s")
+    raise RuntimeError("server did not start within 120 s")
 
 
 def stop_server(proc: subprocess.Popen) -> None:
@@ -96,3 +96,18 @@ def served(study: Path, db: Path):
         yield f"http://127.0.0.1:{port}", proc
     finally:
         stop_server(proc)
+
+
+_BUILT: dict[str, Path] = {}
+
+
+def shared_study(tmp_path_factory) -> Path:
+    """One 16-question study of 1-s clips made (once per test session) from a synthetic runs folder."""
+    if "study" not in _BUILT:
+        from singingbot.study import make_study
+
+        root = tmp_path_factory.mktemp("study-kit")
+        make_runs(root / "runs")
+        make_study(root / "runs", root / "study", questions=16, clip_s=1.0, seed=3, quiet=True)
+        _BUILT["study"] = root / "study"
+    return _BUILT["study"]

@@ -6,24 +6,29 @@ Data flow: ``runs/<method>/<song>.mp4`` -> :func:`make_study` (excerpts with aud
 -> :func:`table2` / :func:`criterion_tests` -> Markdown, JSON, CSV and a plot.
 """
 
-from singingbot.study.errors import StudyInputError
-from singingbot.study.kit import make_study
-from singingbot.study.manifest import Manifest, Question, read_manifest
-from singingbot.study.ratings import Ratings, load_ratings, read_ratings_csv, write_ratings_csv
-from singingbot.study.stats import CRITERIA, criterion_tests, holm, table2
+import importlib
+from typing import Any
 
-__all__ = [
-    "CRITERIA",
-    "Manifest",
-    "Question",
-    "Ratings",
-    "StudyInputError",
-    "criterion_tests",
-    "holm",
-    "load_ratings",
-    "make_study",
-    "read_manifest",
-    "read_ratings_csv",
-    "table2",
-    "write_ratings_csv",
-]
+# Imported on first use: the web server needs none of the video or statistics stack (scipy, PyAV).
+_EXPORTS = {
+    "CRITERIA": "stats",
+    "Manifest": "manifest",
+    "Question": "manifest",
+    "Ratings": "ratings",
+    "StudyInputError": "errors",
+    "criterion_tests": "stats",
+    "holm": "stats",
+    "load_ratings": "ratings",
+    "make_study": "kit",
+    "read_manifest": "manifest",
+    "read_ratings_csv": "ratings",
+    "table2": "stats",
+    "write_ratings_csv": "ratings",
+}
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str) -> Any:  # noqa: ANN401
+    if name not in _EXPORTS:
+        raise AttributeError(f"module 'singingbot.study' has no attribute {name!r}")
+    return getattr(importlib.import_module(f"singingbot.study.{_EXPORTS[name]}"), name)
