@@ -74,8 +74,12 @@ def criterion_tests(ratings: Ratings) -> dict[str, dict]:
         if len(ratings.methods) < 3 or len(full) < 2:
             friedman = {"statistic": None, "p": None, "reason": "needs at least 3 methods and 2 participants"}
         else:
-            res = sps.friedmanchisquare(*full.T)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", RuntimeWarning)
+                res = sps.friedmanchisquare(*full.T)
             friedman = {"statistic": _finite_or_none(res.statistic), "p": _finite_or_none(res.pvalue)}
+            if friedman["statistic"] is None:
+                friedman["reason"] = "every participant gave all methods the same rating"
         pairs = []
         for (ia, a), (ib, b) in itertools.combinations(enumerate(ratings.methods), 2):
             both = np.isfinite(means[:, ia]) & np.isfinite(means[:, ib])
