@@ -6,10 +6,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 APT_PACKAGES=(libegl1 libegl-mesa0 libopengl0 libgbm1 libgl1-mesa-dri libosmesa6
-              festival festvox-kallpc16k espeak-ng sox)
+              festival festvox-kallpc16k espeak-ng sox
+              chromium chromium-driver)  # chromium: the study survey's real-browser test
 PYTHON=${PYTHON:-python3.11}
 VENV=${VENV:-.venv}
-EXTRAS=${EXTRAS:-dev,lyrics,songs,ray,metrics-lse,metrics-emotion}
+EXTRAS=${EXTRAS:-dev,lyrics,songs,ray,metrics-lse,metrics-emotion,study}
 
 missing=()
 for pkg in "${APT_PACKAGES[@]}"; do

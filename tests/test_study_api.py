@@ -49,7 +49,8 @@ def test_answers_are_checked(server):
     url, _db = server
     c = _participant(url)
     assert c.post("/api/answer", json={"position": 0, **GOOD}).json() == {
-        "error": "question 1 was never served to this participant"}
+        "error": "question 1 was never served to this participant"
+    }
     state = c.get("/api/state").json()
     assert state["position"] == 0 and state["total"] == 16 and not state["done"]
     r = c.post("/api/answer", json={"position": 0, **GOOD})
@@ -86,14 +87,20 @@ def test_consent_and_identity(server):
     assert anon.get("/api/state").status_code == 401
     assert anon.post("/api/answer", json={"position": 0, **GOOD}).status_code == 401
     r = anon.post("/api/consent", json={"consent": False})
-    assert (r.status_code, r.json()["error"]) == (422, 'consent: the study needs your consent ("consent": true) to start')
+    assert (r.status_code, r.json()["error"]) == (
+        422,
+        'consent: the study needs your consent ("consent": true) to start',
+    )
     assert anon.post("/api/consent", content=b"{", headers={"content-type": "application/json"}).status_code == 400
     assert anon.get("/survey", follow_redirects=False).status_code == 303
     for guess in ("1", "admin", "x" * 32, "' OR 1=1 --"):
         forged = httpx.Client(base_url=url, timeout=30, cookies={"sb_participant": guess})
         assert forged.get("/api/state").status_code == 401
         r = forged.post("/api/answer", json={"position": 0, **GOOD})
-        assert (r.status_code, r.json()) == (401, {"error": "unknown participant: open the consent page to start the study"})
+        assert (r.status_code, r.json()) == (
+            401,
+            {"error": "unknown participant: open the consent page to start the study"},
+        )
     c = _participant(url)
     pid = c.cookies["sb_participant"]
     assert len(pid) == 32
@@ -112,10 +119,24 @@ def test_nothing_else_is_reachable(server, study):
     assert a.get(sa["clip"]).status_code == 200
     assert b.get("/api/answer").status_code == 405  # no way to read answers back
     clip = sa["clip"].removeprefix("/media/")
-    for path in ("/manifest.json", "/media/manifest.json", "/media/../manifest.json", "/media/..%2fmanifest.json",
-                 "/media/%2e%2e%2fmanifest.json", "/media/%2e%2e/manifest.json", f"/media/{clip}/../../manifest.json",
-                 "/media/..%2f..%2fresponses.sqlite", "/responses.sqlite", "/media/", "/media", "/media/%00",
-                 "/media/" + "0" * 32 + ".mp4", "/static/manifest.json", "//etc/passwd", "/media/....//manifest.json"):
+    for path in (
+        "/manifest.json",
+        "/media/manifest.json",
+        "/media/../manifest.json",
+        "/media/..%2fmanifest.json",
+        "/media/%2e%2e%2fmanifest.json",
+        "/media/%2e%2e/manifest.json",
+        f"/media/{clip}/../../manifest.json",
+        "/media/..%2f..%2fresponses.sqlite",
+        "/responses.sqlite",
+        "/media/",
+        "/media",
+        "/media/%00",
+        "/media/" + "0" * 32 + ".mp4",
+        "/static/manifest.json",
+        "//etc/passwd",
+        "/media/....//manifest.json",
+    ):
         status, body = _raw_get(url, path)
         assert status == 404, (path, status)
         assert b"method" not in body and b"clip_a" not in body
@@ -139,28 +160,37 @@ def test_admin_needs_the_token(server):
 
 
 def _serve_fails(args, message):
-    proc = subprocess.run(study_command("serve", *args, "--port", "0"), env=_env(), capture_output=True, text=True,
-                          timeout=120)
+    proc = subprocess.run(
+        study_command("serve", *args, "--port", "0"), env=_env(), capture_output=True, text=True, timeout=120
+    )
     assert (proc.returncode, proc.stderr) == (2, f"singingbot study: error: {message}\n")
 
 
 def test_serve_bad_input(study, tmp_path):
     empty = tmp_path / "empty"
     empty.mkdir()
-    _serve_fails([str(empty), "--db", str(tmp_path / "r.sqlite")],
-                 f"{empty}: no manifest.json; make the study first with `singingbot study make`")
+    _serve_fails(
+        [str(empty), "--db", str(tmp_path / "r.sqlite")],
+        f"{empty}: no manifest.json; make the study first with `singingbot study make`",
+    )
     corrupt = tmp_path / "corrupt.sqlite"
     corrupt.write_bytes(b"this is not a database" * 100)
-    _serve_fails([str(study), "--db", str(corrupt)],
-                 f"{corrupt}: not a usable SQLite responses database (file is not a database)")
-    _serve_fails([str(study), "--db", str(study / "media" / "r.sqlite")],
-                 f"--db {study / 'media' / 'r.sqlite'}: must not be inside the served folder {study / 'media'}")
+    _serve_fails(
+        [str(study), "--db", str(corrupt)],
+        f"{corrupt}: not a usable SQLite responses database (file is not a database)",
+    )
+    _serve_fails(
+        [str(study), "--db", str(study / "media" / "r.sqlite")],
+        f"--db {study / 'media' / 'r.sqlite'}: must not be inside the served folder {study / 'media'}",
+    )
     broken = tmp_path / "broken"
     shutil.copytree(study, broken)
     first = read_manifest(broken).questions[0]
     (broken / "media" / first.clip).unlink()
-    _serve_fails([str(broken), "--db", str(tmp_path / "r2.sqlite")],
-                 f"{broken / 'media' / first.clip}: clip of question 1 is missing")
+    _serve_fails(
+        [str(broken), "--db", str(tmp_path / "r2.sqlite")],
+        f"{broken / 'media' / first.clip}: clip of question 1 is missing",
+    )
 
 
 def test_report_bad_input(tmp_path, capsys):
@@ -170,14 +200,21 @@ def test_report_bad_input(tmp_path, capsys):
     corrupt.write_bytes(b"\x00garbage" * 200)
     assert main(["study", "report", "--db", str(corrupt)]) == 2
     assert capsys.readouterr().err == (
-        f"singingbot study: error: {corrupt}: not a usable SQLite responses database (file is not a database)\n")
+        f"singingbot study: error: {corrupt}: not a usable SQLite responses database (file is not a database)\n"
+    )
     assert main(["study", "report", "--db", str(tmp_path / "none.sqlite")]) == 2
-    assert capsys.readouterr().err == f"singingbot study: error: {tmp_path / 'none.sqlite'}: responses database not found\n"
+    assert (
+        capsys.readouterr().err
+        == f"singingbot study: error: {tmp_path / 'none.sqlite'}: responses database not found\n"
+    )
     bad = tmp_path / "bad.csv"
-    bad.write_text("participant,question,song,method,realism,resonance,lipsync,watched_s,submitted_at\n"
-                   "p1,1,s,rt,7,3,3,7.0,2026-12-01T00:00:00Z\n")
+    bad.write_text(
+        "participant,question,song,method,realism,resonance,lipsync,watched_s,submitted_at\n"
+        "p1,1,s,rt,7,3,3,7.0,2026-12-01T00:00:00Z\n"
+    )
     assert main(["study", "report", "--from-csv", str(bad)]) == 2
     assert capsys.readouterr().err == f"singingbot study: error: {bad} line 2: realism 7 is outside 1-5\n"
     assert main(["study", "report", "--from-csv", str(bad), "--export-csv", str(bad)]) == 2
     assert capsys.readouterr().err == (
-        f"singingbot study: error: {bad}: is also an input of this command; choose another output file\n")
+        f"singingbot study: error: {bad}: is also an input of this command; choose another output file\n"
+    )

@@ -111,7 +111,9 @@ def test_hundred_participants_survive_a_server_kill(study, tmp_path):
         complete = con.execute("SELECT COUNT(*) FROM participants WHERE completed_at IS NOT NULL").fetchone()[0]
         stored = {
             (pid, pos): {"realism": a, "resonance": b, "lipsync": c}
-            for pid, pos, a, b, c in con.execute("SELECT participant, position, realism, resonance, lipsync FROM answers")
+            for pid, pos, a, b, c in con.execute(
+                "SELECT participant, position, realism, resonance, lipsync FROM answers"
+            )
         }
         per_participant = con.execute("SELECT COUNT(*) FROM answers GROUP BY participant").fetchall()
     print(

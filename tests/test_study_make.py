@@ -67,8 +67,27 @@ def test_plan_is_seeded(study):
 
 def test_reference_shown_left_of_each_clip(small_runs, tmp_path):
     out = tmp_path / "study"
-    assert main(["study", "make", str(small_runs), "-o", str(out), "--questions", "3", "--clip-s", "1",
-                 "--methods", "rt,nnr,ours", "--reference", str(small_runs / "ours"), "-q"]) == 0
+    assert (
+        main(
+            [
+                "study",
+                "make",
+                str(small_runs),
+                "-o",
+                str(out),
+                "--questions",
+                "3",
+                "--clip-s",
+                "1",
+                "--methods",
+                "rt,nnr,ours",
+                "--reference",
+                str(small_runs / "ours"),
+                "-q",
+            ]
+        )
+        == 0
+    )
     manifest = read_manifest(out)
     assert manifest.reference
     for q in manifest.questions:

@@ -55,8 +55,23 @@ def test_holm_step_down():
 def test_planted_means_and_scipy_tests_reproduced(tmp_path, capsys):
     path, values = plant(tmp_path)
     out = tmp_path / "t2.json"
-    assert main(["study", "report", "--from-csv", str(path), "--json", str(out), "--plot", str(tmp_path / "t2.png"),
-                 "--export-csv", str(tmp_path / "again.csv")]) == 0
+    assert (
+        main(
+            [
+                "study",
+                "report",
+                "--from-csv",
+                str(path),
+                "--json",
+                str(out),
+                "--plot",
+                str(tmp_path / "t2.png"),
+                "--export-csv",
+                str(tmp_path / "again.csv"),
+            ]
+        )
+        == 0
+    )
     md = capsys.readouterr().out
     doc = json.loads(out.read_text())
     assert set(doc) == {"table2", "tests"}
@@ -70,11 +85,19 @@ def test_planted_means_and_scipy_tests_reproduced(tmp_path, capsys):
     for c in CRITERIA:
         per_participant = np.stack([values[m, c].mean(axis=1) for m in METHODS], axis=1)
         fr = stats.friedmanchisquare(*per_participant.T)
-        assert doc["tests"][c]["friedman"] == {"statistic": pytest.approx(fr.statistic, rel=1e-12),
-                                               "p": pytest.approx(fr.pvalue, rel=1e-9)}
+        assert doc["tests"][c]["friedman"] == {
+            "statistic": pytest.approx(fr.statistic, rel=1e-12),
+            "p": pytest.approx(fr.pvalue, rel=1e-9),
+        }
         pairs = doc["tests"][c]["pairs"]
         assert [(p["a"], p["b"]) for p in pairs] == [
-            ("rt", "nnr"), ("rt", "zhu"), ("rt", "ours"), ("nnr", "zhu"), ("nnr", "ours"), ("zhu", "ours")]
+            ("rt", "nnr"),
+            ("rt", "zhu"),
+            ("rt", "ours"),
+            ("nnr", "zhu"),
+            ("nnr", "ours"),
+            ("zhu", "ours"),
+        ]
         raw = []
         for p in pairs:
             w = stats.wilcoxon(per_participant[:, METHODS.index(p["a"])], per_participant[:, METHODS.index(p["b"])])
@@ -84,7 +107,7 @@ def test_planted_means_and_scipy_tests_reproduced(tmp_path, capsys):
             raw.append(w.pvalue)
         assert [p["p_holm"] for p in pairs] == pytest.approx(holm(raw), rel=1e-9)
     # the Markdown puts the paper's Table II beside the measured one (planted = paper here)
-    assert f"50 complete submissions of 16 questions; paper: 40" in md
+    assert "50 complete submissions of 16 questions; paper: 40" in md
     rt_line = next(line for line in md.splitlines() if line.startswith("| RT |"))
     cells = [c.strip() for c in rt_line.strip("|").split("|")]
     assert cells[1].startswith("1.21 ± ") and cells[1].endswith("(n=200)")
@@ -95,7 +118,8 @@ def test_planted_means_and_scipy_tests_reproduced(tmp_path, capsys):
     # CSV round trip: the export reads back as the same ratings
     a, b = read_ratings_csv(path), read_ratings_csv(tmp_path / "again.csv")
     assert [r[:8] for r in map(tuple, (x.__dict__.values() for x in a.rows))] == [
-        r[:8] for r in map(tuple, (x.__dict__.values() for x in b.rows))]
+        r[:8] for r in map(tuple, (x.__dict__.values() for x in b.rows))
+    ]
     assert [x.submitted_at for x in a.rows] == pytest.approx([x.submitted_at for x in b.rows], abs=1e-3)
 
 
@@ -130,8 +154,21 @@ def test_report_from_database_counts_complete_submissions_only(tmp_path, capsys)
             store.submit(pid, pos, {"realism": r, "resonance": 2, "lipsync": 5}, 0.0)
             if k < 3:
                 expected[manifest.questions[number - 1].method].append(r)
-    assert main(["study", "report", "--db", str(db), "--json", str(tmp_path / "t.json"),
-                 "--export-csv", str(tmp_path / "r.csv")]) == 0
+    assert (
+        main(
+            [
+                "study",
+                "report",
+                "--db",
+                str(db),
+                "--json",
+                str(tmp_path / "t.json"),
+                "--export-csv",
+                str(tmp_path / "r.csv"),
+            ]
+        )
+        == 0
+    )
     md = capsys.readouterr().out
     assert "3 complete submissions of 6 questions" in md
     doc = json.loads((tmp_path / "t.json").read_text())
@@ -141,7 +178,16 @@ def test_report_from_database_counts_complete_submissions_only(tmp_path, capsys)
         assert doc["table2"][m]["lipsync"] == {"mean": 5.0, "std": 0.0, "n": 6}
     rows = list(csv.DictReader((tmp_path / "r.csv").open()))
     assert len(rows) == 18 and list(rows[0]) == [
-        "participant", "question", "song", "method", "realism", "resonance", "lipsync", "watched_s", "submitted_at"]
+        "participant",
+        "question",
+        "song",
+        "method",
+        "realism",
+        "resonance",
+        "lipsync",
+        "watched_s",
+        "submitted_at",
+    ]
     assert all(r["participant"].startswith("p") and len(r["participant"]) == 11 for r in rows)
     assert rows[0]["submitted_at"].endswith("Z")
     # the exported CSV gives the same JSON as the database

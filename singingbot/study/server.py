@@ -45,9 +45,14 @@ def serve_study(
 
     The admin token is ``$SINGINGBOT_STUDY_ADMIN_TOKEN`` or, if unset, a random one printed at start.
     """
-    import uvicorn
+    try:
+        import uvicorn
 
-    from singingbot.study.app import create_app
+        from singingbot.study.app import create_app
+    except ImportError as exc:
+        raise StudyInputError(
+            f"study serve needs starlette and uvicorn ({exc}): pip install 'singingbot[study]'"
+        ) from None
 
     manifest = read_manifest(study_dir)
     db_path = Path(db_path)
