@@ -46,7 +46,7 @@ def study_command(*args: str) -> list[str]:
     return [sys.executable, "-m", "singingbot.cli", "study", *args]
 
 
-def _env() -> dict:
+def child_env() -> dict:
     root = Path(__file__).resolve().parents[1]
     env = {**os.environ, "SINGINGBOT_STUDY_ADMIN_TOKEN": ADMIN_TOKEN, "SINGINGBOT_QUIET": "1"}
     env["PYTHONPATH"] = os.pathsep.join([str(root), env.get("PYTHONPATH", "")])
@@ -57,7 +57,7 @@ def start_server(study: Path, db: Path, port: int) -> subprocess.Popen:
     """``singingbot study serve`` as a child process (this interpreter), waiting until it answers."""
     proc = subprocess.Popen(
         study_command("serve", str(study), "--db", str(db), "--port", str(port)),
-        env=_env(),
+        env=child_env(),
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,

@@ -7,7 +7,7 @@ import time
 
 import httpx
 import pytest
-from study_support import ADMIN_TOKEN, _env, served, shared_study, study_command
+from study_support import ADMIN_TOKEN, child_env, served, shared_study, study_command
 
 from singingbot.study.manifest import read_manifest
 
@@ -161,7 +161,7 @@ def test_admin_needs_the_token(server):
 
 def _serve_fails(args, message):
     proc = subprocess.run(
-        study_command("serve", *args, "--port", "0"), env=_env(), capture_output=True, text=True, timeout=120
+        study_command("serve", *args, "--port", "0"), env=child_env(), capture_output=True, text=True, timeout=120
     )
     assert (proc.returncode, proc.stderr) == (2, f"singingbot study: error: {message}\n")
 

@@ -10,7 +10,7 @@ CRITERIA_TEXT = (
 
 _STYLE = """
 body { font-family: system-ui, sans-serif; max-width: 56rem; margin: 2rem auto; padding: 0 1rem; line-height: 1.45; }
-video { max-width: 100%; background: #000; display: block; margin: 0.5rem 0; }
+video { width: 100%; max-width: 40rem; background: #000; display: block; margin: 0.5rem 0; }
 fieldset { border: 1px solid #bbb; margin: 0.6rem 0; }
 label { margin-right: 1rem; }
 button { font-size: 1rem; padding: 0.4rem 1.2rem; }

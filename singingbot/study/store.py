@@ -113,6 +113,7 @@ class StudyStore:
         db = sqlite3.connect(self.path, timeout=30.0, isolation_level=None, check_same_thread=False)
         db.execute("PRAGMA busy_timeout = 30000")
         db.execute("PRAGMA foreign_keys = ON")
+        db.execute("PRAGMA synchronous = FULL")  # per connection: a commit is on disk before the 201 goes out
         return db
 
     @contextmanager
@@ -135,8 +136,7 @@ class StudyStore:
         if not tables:
             if manifest is None:
                 raise StudyInputError(f"{self.path}: empty database, no study responses in it")
-            db.execute("PRAGMA journal_mode = WAL")
-            db.execute("PRAGMA synchronous = FULL")
+            db.execute("PRAGMA journal_mode = WAL")  # persistent: stored in the file
             db.execute("BEGIN IMMEDIATE")
             for statement in filter(str.strip, _SCHEMA.split(";")):
                 db.execute(statement)
