@@ -54,25 +54,31 @@ def child_env() -> dict:
 
 
 def start_server(study: Path, db: Path, port: int) -> subprocess.Popen:
-    """``singingbot study serve`` as a child process (this interpreter), waiting until it answers."""
+    """``singingbot study serve`` as a child process (this interpreter), waiting until it answers.
+
+    Its output goes to ``<db>.serve.log`` (a pipe nobody reads could fill up and stall the server).
+    """
+    log = open(db.with_name(db.name + ".serve.log"), "ab")  # closed by stop_server
     proc = subprocess.Popen(
         study_command("serve", str(study), "--db", str(db), "--port", str(port)),
         env=child_env(),
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
+        stdout=log,
+        stderr=subprocess.STDOUT,
     )
-    deadline = time.monotonic() + 120
+    proc.log = log
+    deadline = time.monotonic() + 180
     while time.monotonic() < deadline:
         if proc.poll() is not None:
-            raise RuntimeError(f"server exited {proc.returncode}: {proc.stderr.read()}")
+            log.close()
+            raise RuntimeError(f"server exited {proc.returncode}: {Path(log.name).read_text()}")
         try:
-            httpx.get(f"http://127.0.0.1:{port}/", timeout=1.0)
+            httpx.get(f"http://127.0.0.1:{port}/", timeout=10.0)
             return proc
         except httpx.TransportError:
-            time.sleep(0.1)
+            time.sleep(0.2)
     proc.kill()
-    raise RuntimeError("server did not start within 120 s")
+    log.close()
+    raise RuntimeError(f"server did not start within 180 s: {Path(log.name).read_text()}")
 
 
 def stop_server(proc: subprocess.Popen) -> None:
@@ -83,9 +89,7 @@ def stop_server(proc: subprocess.Popen) -> None:
         except subprocess.TimeoutExpired:
             proc.kill()
             proc.wait(10)
-    for stream in (proc.stdout, proc.stderr):
-        if stream:
-            stream.close()
+    proc.log.close()
 
 
 @contextmanager

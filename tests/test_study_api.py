@@ -218,3 +218,19 @@ def test_report_bad_input(tmp_path, capsys):
     assert capsys.readouterr().err == (
         f"singingbot study: error: {bad}: is also an input of this command; choose another output file\n"
     )
+
+
+def test_each_participant_has_a_stored_seeded_order(server):
+    import json
+    import random
+    import sqlite3
+
+    url, db = server
+    for _ in range(5):
+        _participant(url)
+    with sqlite3.connect(db) as con:
+        rows = con.execute("SELECT order_seed, question_order FROM participants").fetchall()
+    orders = [json.loads(o) for _, o in rows]
+    assert len(rows) >= 5 and all(sorted(o) == list(range(1, 17)) for o in orders)
+    assert all(random.Random(seed).sample(range(1, 17), 16) == o for (seed, _), o in zip(rows, orders, strict=True))
+    assert len({tuple(o) for o in orders}) == len(orders)

@@ -3,7 +3,6 @@
 import os
 import shutil
 import sqlite3
-import time
 
 import pytest
 
@@ -64,10 +63,8 @@ def _warning(driver) -> str:
 
 
 def _watch(driver) -> None:
-    """Let the clip play to its end (pressing Play if autoplay did not start it), as a participant would."""
-    time.sleep(0.2)
-    if driver.execute_script("return document.getElementById('clip').paused && !document.getElementById('clip').ended"):
-        driver.find_element(By.ID, "play").click()
+    """Press Play and let the clip play to its end, as a participant would (the page never autoplays)."""
+    driver.find_element(By.ID, "play").click()
     WebDriverWait(driver, 20).until(lambda d: d.find_element(By.ID, "watch-status").text == "Clip watched.")
 
 

@@ -56,7 +56,7 @@ def participant(k: int, base: str, tally: Tally, stop_at: float) -> str:
                 except httpx.TransportError:
                     with tally.lock:
                         tally.transport_errors += 1
-                    time.sleep(min(0.05 * 2**attempt, 0.5))
+                    time.sleep(min(0.05 * 2**attempt, 2.0))
                     continue
                 tally.status(r.status_code)
                 return r

@@ -73,7 +73,7 @@ def survey_page(reference: bool) -> str:
 <p id="progress">Question <span id="qnum">-</span> of <span id="qtotal">-</span></p>
 {hint}
 <video id="clip" playsinline preload="auto"></video>
-<p><button id="play">Play clip</button> <span id="watch-status">Watch the whole clip, then rate it.</span></p>
+<p><button id="play">Play clip</button> <span id="watch-status">Press "Play clip", watch the whole clip, then rate it.</span></p>
 {"".join(fields)}
 <p id="warning" role="alert" hidden></p>
 <button id="next" aria-disabled="true">Next</button>
@@ -125,10 +125,10 @@ async function load() {{
   }}
   document.getElementById('qnum').textContent = state.position + 1;
   document.body.dataset.position = state.position;
-  ended = false; warning.hidden = true; status.textContent = 'Watch the whole clip, then rate it.';
+  ended = false; warning.hidden = true;
   document.querySelectorAll('input[type=radio]').forEach(el => el.checked = false);
   video.src = state.clip; video.load(); refresh();
-  video.play().catch(() => {{ status.textContent = 'Press "Play clip" to start.'; }});
+  status.textContent = 'Press "Play clip", watch the whole clip, then rate it.';
 }}
 load();
 </script>"""
