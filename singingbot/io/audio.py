@@ -21,6 +21,7 @@ import soundfile as sf
 from scipy.signal import resample_poly
 
 from singingbot.errors import AudioInputError
+from singingbot.io.outputs import atomic_output
 
 
 @dataclass(frozen=True)
@@ -85,6 +86,16 @@ def _say_truncated(path: Path, header_s: float, real_s: float) -> None:
     )
 
 
+def _last_frame_readable(path: Path, frames: int) -> bool:
+    """Whether the frame the header says is last can be read (a cheap seek for formats with a seek table)."""
+    try:
+        with sf.SoundFile(str(path)) as f:
+            f.seek(frames - 1)
+            return len(f.read(1)) == 1
+    except (sf.LibsndfileError, RuntimeError):
+        return False
+
+
 def audio_info(path: str | Path) -> AudioInfo:
     """Sample rate, channel count and length of an audio file (the samples present, if it is truncated)."""
     path = Path(path)
@@ -95,6 +106,10 @@ def audio_info(path: str | Path) -> AudioInfo:
         declared = declared_wav_frames(path)
         if declared is not None and declared > result.frames:
             _say_truncated(path, declared / result.sample_rate, result.duration)
+        if info.format == "FLAC" and result.frames and not _last_frame_readable(path, result.frames):
+            samples, sr = _decode_with_av(path)  # a cut FLAC: its STREAMINFO length is not there
+            _say_truncated(path, result.duration, len(samples) / sr)
+            return AudioInfo(sr, result.channels, len(samples))
         return result
     except (sf.LibsndfileError, RuntimeError, TypeError):
         samples, sr = _decode_with_av(path)
@@ -223,6 +238,5 @@ def iter_audio_blocks(path: str | Path, sample_rate: int = 16000, block_seconds:
 
 def write_wav(path: str | Path, samples: np.ndarray, sample_rate: int) -> None:
     """Write mono float samples as 16-bit PCM WAV (clipped to [-1, 1])."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    sf.write(str(path), np.clip(np.asarray(samples, dtype=np.float32), -1, 1), sample_rate, subtype="PCM_16")
+    with atomic_output(path) as tmp:
+        sf.write(str(tmp), np.clip(np.asarray(samples, dtype=np.float32), -1, 1), sample_rate, subtype="PCM_16")

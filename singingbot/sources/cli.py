@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 from singingbot.cli_types import frame_rate
+from singingbot.io.outputs import check_outputs
 from singingbot.tracks import write_blendshape_csv
 
 EMOTIONS = ("neutral", "happy", "sad", "tender", "powerful")
@@ -62,6 +63,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
 def _run_extract(args: argparse.Namespace) -> int:
     from singingbot.sources.video_source import extract_video
 
+    check_outputs({"-o/--output": args.output}, inputs={"VIDEO": args.video})
     track = extract_video(args.video, fps=args.fps, quiet=args.quiet)
     write_blendshape_csv(track, args.output)
     if not args.quiet:
@@ -83,6 +85,7 @@ def _run_drive(args: argparse.Namespace) -> int:
 
         read_lyrics_file(args.lyrics_file)  # a missing, empty or unreadable file fails before the analysis
         lyrics = str(args.lyrics_file)
+    check_outputs({"-o/--output": args.output}, inputs={"SONG": args.song, "--lyrics-file": args.lyrics_file})
     track = drive_audio(args.song, fps=args.fps, seed=args.seed, emotion=args.emotion, lyrics=lyrics, quiet=args.quiet)
     write_blendshape_csv(track, args.output)
     if not args.quiet:
@@ -93,6 +96,7 @@ def _run_drive(args: argparse.Namespace) -> int:
 def _run_avatar(args: argparse.Namespace) -> int:
     from singingbot.sources.hallo3 import run_hallo3
 
+    check_outputs({"-o/--output": args.output}, inputs={"SONG": args.song, "--portrait": args.portrait})
     out = run_hallo3(args.song, args.portrait, args.prompt, args.output, hallo3_dir=args.hallo3_dir, quiet=args.quiet)
     print(out)
     return 0
