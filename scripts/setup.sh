@@ -7,12 +7,14 @@ cd "$(dirname "$0")/.."
 
 APT_PACKAGES=(libegl1 libegl-mesa0 libopengl0 libgbm1 libgl1-mesa-dri libosmesa6
               festival festvox-kallpc16k espeak-ng sox
-              libportaudio2 libasound2-plugins pulseaudio pulseaudio-utils xvfb libgl1 libglx-mesa0 imagemagick)
+              libportaudio2 libasound2-plugins pulseaudio pulseaudio-utils xvfb libgl1 libglx-mesa0 imagemagick
+              chromium chromium-driver)
 # perform: PortAudio (sounddevice) + ALSA's pulse plugin; the tests start a PulseAudio null sink and an
 # Xvfb display for MuJoCo's viewer and screenshot it with ImageMagick's `import`.
+# study: Debian's chromium + chromium-driver for the survey's real-browser test.
 PYTHON=${PYTHON:-python3.11}
 VENV=${VENV:-.venv}
-EXTRAS=${EXTRAS:-dev,lyrics,songs,ray,metrics-lse,metrics-emotion}
+EXTRAS=${EXTRAS:-dev,lyrics,songs,ray,metrics-lse,metrics-emotion,study}
 
 missing=()
 for pkg in "${APT_PACKAGES[@]}"; do

@@ -27,6 +27,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "singingbot.sim.cli",
     "singingbot.perform.cli",
     "singingbot.mirror.cli",
+    "singingbot.study.cli",
 )
 
 
