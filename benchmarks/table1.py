@@ -4,7 +4,10 @@ Every method drives the simulated head on every clip of the song corpus; each pe
 in-process by ``singingbot.metrics.evaluate`` (what ``singingbot eval`` runs). Rows of Table I: RT, NNR,
 Zhu et al. (``singingbot.baselines``, trained on sim pairs from ``singingbot.dataset``), Ours audio-driven
 (``drive_audio`` -> ``retarget``), Ours avatar-driven (``extract_video`` of ``--avatars DIR/<clip>.mp4``;
-"needs avatar videos" without them) and one row per ``--mapping NAME=PATH``. All audio-driven rows share
+"needs avatar videos" without them; labelled by what made the videos) and one row per ``--mapping NAME=PATH``.
+Table III's "w/o Diffusion Prior" is computed as the paper defines it: the driver's blendshapes rendered on
+the 3D ICT-FaceKit avatar (``singingbot.avatar3d``, with the song) -> ``extract_video`` -> ``retarget`` -> sim
+-> eval (needs the ICT face model: ``--face-model`` / ``SINGINGBOT_FACE_MODEL``). All audio-driven rows share
 the same ``drive_audio(clip, fps=30, seed, style="neutral")`` track, so they differ only in the
 blendshape -> motor step; that track is also the reference for closed-loop fidelity. Ours goes through
 ``retarget`` (smoothing, mapping, slew limit, the robot's measured latency compensation); the baselines
@@ -27,6 +30,11 @@ Full run (40 clips, 10,000 pairs, Zhu up to 300 epochs; > 40 min here, resumable
 
 Options: ``--avatars DIR``, ``--mapping calibrated=configs/bs2action_calibrated.yaml`` (repeatable),
 ``--syncnet-weights syncnet_v2.model`` (LSE-D/LSE-C), ``--emotion-model <HSEmotion VA onnx>``.
+
+Parallelism: the paired data and the play + eval runs both go through :func:`singingbot.executor.run_tasks`
+on ``--workers`` workers (spawned processes; ``--executor ray`` for Ray, ``--ray-address HOST:PORT`` for a
+cluster). Each worker builds the methods once; the per-run cache makes the order irrelevant. The log line
+after the runs gives the wall time, the speed-up over the runs' summed busy time and each worker's peak memory.
 """
 
 from __future__ import annotations
@@ -65,11 +73,12 @@ from singingbot.errors import ConfigError, SingingBotError  # noqa: E402
 from singingbot.paths import configs_dir, models_dir, project_root  # noqa: E402
 from singingbot.progress import progress  # noqa: E402
 from singingbot.tracks import BlendshapeTrack, MotorTrack  # noqa: E402
+from singingbot.vocabulary import EXPRESSION_STYLES  # noqa: E402
 
 N_CORPUS = 40
-STYLES = ("neutral", "happy", "sad", "tender", "powerful")
+STYLES = EXPRESSION_STYLES
 FPS = 30.0
-SIM_MODEL = models_dir() / "hobbs.xml"
+SIM_MODEL = models_dir() / "hobbs" / "hobbs.xml"
 
 
 @dataclass
@@ -82,7 +91,9 @@ class Method:
     spec: dict[str, Any]
     style: str = "neutral"
     avatar: bool = False
+    via_ict: bool = False
     results: dict[str, dict] = field(default_factory=dict)
+    status: str = ""
 
 
 def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
@@ -94,7 +105,9 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--pairs", type=Path, default=None, help="existing pairs.npz (default: build it)")
     p.add_argument("--n-pairs", type=int, default=None, help="pairs to build (default 10000; quick 500)")
     p.add_argument("--zhu-epochs", type=int, default=None, help="Zhu et al. max epochs (default 300; quick 60)")
-    p.add_argument("--workers", type=int, default=2, help="dataset worker processes (default 2)")
+    p.add_argument("--workers", type=int, default=2, help="worker processes for pairs and runs (default 2)")
+    p.add_argument("--executor", choices=("process", "ray"), default="process", help="where workers run")
+    p.add_argument("--ray-address", default=None, help="with --executor ray: a running cluster, e.g. auto")
     p.add_argument("--avatars", type=Path, default=None, help="folder of <clip stem>.mp4 avatar videos")
     p.add_argument(
         "--mapping",
@@ -106,6 +119,10 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--styles", default=",".join(STYLES), help=f"drive_audio styles (default {','.join(STYLES)})")
     p.add_argument("--syncnet-weights", type=Path, default=None, help="syncnet_v2.model for LSE-D/LSE-C")
     p.add_argument("--emotion-model", type=Path, default=None, help="HSEmotion VA ONNX (else the fer backend)")
+    p.add_argument(
+        "--face-model", type=Path, default=None, help="ICT face model for the 'w/o Diffusion Prior' row (npz or folder)"
+    )
+    p.add_argument("--identity", type=int, default=0, help="ICT avatar identity for that row (default 0)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--size", type=int, default=256, help="render size in pixels")
     p.add_argument("--quiet", action="store_true")
@@ -128,6 +145,19 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
             raise ConfigError(f"--mapping {name}: mapping config {path} not found")
         args.mappings.append((name, Path(path)))
     return args
+
+
+def load_face(args: argparse.Namespace) -> None:
+    """The ICT face model for the 'w/o Diffusion Prior' row, or the reason it is unavailable (in ``args``)."""
+    from singingbot.avatar3d.face_model import load_face_model, locate_face_model
+
+    args.face, args.face_model_hash, args.face_model_reason = None, None, ""
+    try:
+        where = locate_face_model(args.face_model)
+        args.face = load_face_model(where)
+        args.face_model_hash = file_sha256(where) if where.is_file() else f"folder:{where}"
+    except SingingBotError as exc:
+        args.face_model_reason = str(exc)
 
 
 def log(args: argparse.Namespace, text: str) -> None:
@@ -202,7 +232,9 @@ def ensure_baselines(args: argparse.Namespace, sim_hash: str) -> tuple[dict[str,
             seed=args.seed,
             resume=True,
             chunk_size=50 if args.n_pairs <= 1000 else 100,
+            executor=args.executor,
             quiet=args.quiet,
+            ray_address=args.ray_address,
         )
     t_data = time.perf_counter() - t0
     reports = train_baselines(data, model_dir, ("rt", "nnr"), args.seed)
@@ -245,6 +277,13 @@ def build_methods(args: argparse.Namespace, baseline_paths: dict[str, Path]) -> 
         {**ours_spec, "source": "avatar"},
         avatar=True,
     )
+    methods["wo_diffusion"] = Method(
+        "wo_diffusion",
+        "w/o Diffusion Prior (driver -> 3D ICT avatar video -> extract)",
+        lambda t: retarget(t, config=mapper),
+        {**ours_spec, "source": "ict_avatar", "face_model": args.face_model_hash, "identity": args.identity},
+        via_ict=True,
+    )
     for name, path in args.mappings:
         m = load_mapping(path)
         spec = {**ours_spec, "mapping": file_sha256(path), "name": name}
@@ -277,13 +316,97 @@ def driving_track(args: argparse.Namespace, wav: Path, stem: str, method: Method
             return None
         path = args.out / "runs" / "_drivers" / "avatar" / f"{stem}.csv"
         if not path.is_file() or path.stat().st_mtime < video.stat().st_mtime:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            write_blendshape_csv(extract_video(video, quiet=True), path)
+            _write_atomic(extract_video(video, quiet=True), path, write_blendshape_csv)
+        method.label = f"Ours (avatar-driven: {avatar_origin(video)})"
         return path
     path = args.out / "runs" / "_drivers" / method.style / f"{stem}.csv"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    write_blendshape_csv(drive_audio(wav, fps=FPS, seed=args.seed, style=method.style, quiet=True), path)
+    _write_atomic(drive_audio(wav, fps=FPS, seed=args.seed, style=method.style, quiet=True), path, write_blendshape_csv)
+    if method.via_ict:
+        return ict_avatar_track(args, wav, path, method)
     return path
+
+
+def avatar_origin(video: Path) -> str:
+    """What made an avatar video, from the tag ``singingbot avatar --renderer ict`` writes into the mp4."""
+    from singingbot.avatar3d.video import video_origin
+
+    return video_origin(video) or "given videos (origin not tagged; e.g. Hallo3)"
+
+
+def ict_avatar_track(args: argparse.Namespace, wav: Path, driver_csv: Path, method: Method) -> Path | None:
+    """Table III 'w/o Diffusion Prior': the driver track rendered on the ICT avatar (with the song), re-read.
+
+    The video (``runs/_drivers/ict_avatar/<clip>.mp4``, usable as an ``--avatars`` folder) and its extracted
+    track are reused while the driver track, face model and renderer settings are unchanged.
+    """
+    import json
+
+    from singingbot.avatar3d.video import render_avatar_video
+    from singingbot.sources import extract_video
+    from singingbot.tracks import read_blendshape_csv, write_blendshape_csv
+
+    if args.face is None:
+        method.status = f"needs the ICT face model ({short_reason(args.face_model_reason)})"
+        return None
+    folder = args.out / "runs" / "_drivers" / "ict_avatar"
+    folder.mkdir(parents=True, exist_ok=True)
+    video, track, key_file = folder / f"{wav.stem}.mp4", folder / f"{wav.stem}.csv", folder / f"{wav.stem}.key.json"
+    key = {"driver": file_sha256(driver_csv), "wav": file_sha256(wav), "face_model": args.face_model_hash,
+           "identity": args.identity, "size": args.size}  # fmt: skip
+    old = json.loads(key_file.read_text()) if key_file.is_file() else None
+    if old != key or not video.is_file() or not track.is_file():
+        render_avatar_video(
+            read_blendshape_csv(driver_csv), video, song=wav, face=args.face, identity=args.identity,
+            size=args.size, quiet=True,
+        )  # fmt: skip
+        write_blendshape_csv(extract_video(video, quiet=True), track)
+        key_file.write_text(json.dumps(key))
+    return track
+
+
+def _write_atomic(track: BlendshapeTrack, path: Path, writer: Callable[[BlendshapeTrack, Path], Any]) -> None:
+    """Write to a per-process temporary name and rename: parallel workers may write the same (identical) file."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp{path.suffix}")
+    writer(track, tmp)
+    os.replace(tmp, path)
+
+
+@dataclass(frozen=True)
+class RunTask:
+    """One (method, clip) run as a worker receives it."""
+
+    method: str
+    wav: str
+    common: dict
+
+
+@dataclass
+class _Worker:
+    args: argparse.Namespace
+    methods: dict[str, Method]
+
+
+def _init_run_worker(args: argparse.Namespace, baseline_paths: dict[str, Path]) -> _Worker:
+    return _Worker(args, build_methods(args, baseline_paths))
+
+
+def _run_task(task: RunTask) -> tuple[str, str, dict | None, bool, float, str, str]:
+    """In a worker: driving track, then :func:`run_one`.
+
+    Returns (method, clip stem, result, computed?, seconds, label, status): the label and status a worker's
+    :func:`driving_track` sets (e.g. what made the avatar videos) travel back with the result.
+    """
+    from singingbot.executor import worker_context
+
+    ctx = worker_context()
+    method, wav = ctx.methods[task.method], Path(task.wav)
+    t0 = time.perf_counter()
+    track = driving_track(ctx.args, wav, wav.stem, method)
+    if track is None:
+        return task.method, wav.stem, None, False, 0.0, method.label, method.status
+    result, computed = run_one(ctx.args, method, wav, track, task.common)
+    return task.method, wav.stem, result, computed, time.perf_counter() - t0, method.label, method.status
 
 
 def run_one(args: argparse.Namespace, method: Method, wav: Path, track_csv: Path, common: dict) -> tuple[dict, bool]:
@@ -327,7 +450,7 @@ def run_one(args: argparse.Namespace, method: Method, wav: Path, track_csv: Path
 # -- tables ---------------------------------------------------------------------------------------------------------
 def summarize(methods: dict[str, Method], key: str, label: str | None = None, paper: dict | None = None) -> dict:
     m = methods[key]
-    status = "needs avatar videos" if m.avatar and not m.results else ""
+    status = "needs avatar videos" if m.avatar and not m.results else (m.status if not m.results else "")
     return summarize_row(label or m.label, list(m.results.values()), status, paper)
 
 
@@ -417,6 +540,11 @@ def header_lines(args, corpus_dir, clips, reports, all_results, sim_hash, wall, 
         "wall_seconds": round(wall, 1),
         "runs_computed": counts["computed"],
         "runs_cached": counts["cached"],
+        "runs_wall_seconds": counts.get("runs_wall_seconds"),
+        "runs_busy_seconds": counts.get("runs_busy_seconds"),
+        "workers": f"{args.workers} {args.executor}",
+        "worker_peak_rss_mb": counts.get("worker_peak_rss_mb"),
+        "load_average_1min": round(os.getloadavg()[0], 1),
         "clips": len(clips),
         "corpus": str(corpus_dir),
         "languages": sorted({c["language"] for c in clips}),
@@ -441,12 +569,14 @@ def header_lines(args, corpus_dir, clips, reports, all_results, sim_hash, wall, 
     zrmse = f"{info['zhu_val_rmse']:.3f}" if info["zhu_val_rmse"] is not None else "n/a"
     lines = [
         f"- run {info['date_utc']}, mode {info['mode']}, wall time {info['wall_seconds']:.1f} s measured for this "
-        f"invocation ({counts['computed']} runs computed, {counts['cached']} reused from cache)",
+        f"invocation ({counts['computed']} runs computed, {counts['cached']} reused from cache; runs "
+        f"{info['runs_wall_seconds']} s wall on {info['workers']} workers for {info['runs_busy_seconds']} s busy, peak "
+        f"memory per worker {info['worker_peak_rss_mb']} MB; load average {info['load_average_1min']})",
         f"- clips: {len(clips)} from {corpus_dir} (languages {','.join(info['languages'])}; styles "
         f"{','.join(info['corpus_styles'])}); driver drive_audio(fps={FPS:g}, seed={args.seed}, style=neutral)",
         f"- paired data: {info['pairs_n']} pairs, {info['pairs_with_face']} with a face ({info['pairs']}); "
         f"Zhu et al. validation RMSE {zrmse} (max {args.zhu_epochs} epochs, ran {info['zhu_epochs_run']})",
-        f"- sim: models/hobbs.xml sha256 {sim_hash[:12]} at start (paired data + baselines), {args.size} px; "
+        f"- sim: models/hobbs/hobbs.xml sha256 {sim_hash[:12]} at start (paired data + baselines), {args.size} px; "
         + (
             f"runs rendered on {len(sims)} model versions ({', '.join(s[:12] for s in sims)}): the file changed "
             "during or between runs, so rows may mix sim versions"
@@ -467,6 +597,7 @@ def header_lines(args, corpus_dir, clips, reports, all_results, sim_hash, wall, 
 def main(argv: list[str] | None = None) -> int:
     t_start = time.perf_counter()
     args = parse_args(argv)
+    load_face(args)
     args.out.mkdir(parents=True, exist_ok=True)
     sim_hash = file_sha256(SIM_MODEL) or "missing"
     corpus_dir, clips = ensure_corpus(args)
@@ -482,17 +613,44 @@ def main(argv: list[str] | None = None) -> int:
         "syncnet": file_sha256(args.syncnet_weights),
         "emotion_model": file_sha256(args.emotion_model),
     }
-    jobs = [(m, c) for m in methods.values() for c in clips]
-    counts = {"computed": 0, "cached": 0}
-    for method, clip in progress(jobs, len(jobs), "table1 runs", args.quiet, "run"):
+    from singingbot.executor import run_tasks, summarize_workers
+
+    tasks = []
+    for clip in clips:  # clip-major: the workers start on different songs
         wav = corpus_dir / clip["file"]
-        track = driving_track(args, wav, wav.stem, method)
-        if track is None:
+        tasks += [RunTask(m.key, str(wav), {**common, "wav": file_sha256(wav)}) for m in methods.values()]
+    counts = {"computed": 0, "cached": 0}
+    t_runs, busy, finished = time.perf_counter(), 0.0, []
+    results = run_tasks(
+        _run_task,
+        tasks,
+        workers=args.workers,
+        executor=args.executor,
+        initializer=_init_run_worker,
+        initargs=(args, baseline_paths),
+        ray_address=args.ray_address,
+    )
+    for res in progress(results, len(tasks), "table1 runs", args.quiet, "run"):
+        key, stem, result, computed, seconds, label, status = res.value
+        finished.append(res)
+        busy += seconds
+        methods[key].label, methods[key].status = label, status or methods[key].status
+        if result is None:
             continue
-        result, computed = run_one(args, method, wav, track, {**common, "wav": file_sha256(wav)})
-        method.results[wav.stem] = result
+        methods[key].results[stem] = result
         counts["computed" if computed else "cached"] += 1
-    log(args, f"runs done ({counts}; {time.perf_counter() - t_start:.1f} s)")
+    runs_wall = time.perf_counter() - t_runs
+    peaks = summarize_workers(finished)
+    counts["runs_wall_seconds"] = round(runs_wall, 1)
+    counts["runs_busy_seconds"] = round(busy, 1)
+    counts["worker_peak_rss_mb"] = [round(mb) for mb in peaks.values()]
+    log(
+        args,
+        f"runs done ({counts['computed']} computed, {counts['cached']} cached) in {runs_wall:.1f} s on {args.workers} "
+        f"{args.executor} worker(s): busy {busy:.1f} s, speed-up vs 1 worker {busy / max(runs_wall, 1e-9):.2f}x; "
+        f"peak memory per worker {', '.join(f'{mb:.0f}' for mb in peaks.values()) or '-'} MB; load average "
+        f"{os.getloadavg()[0]:.1f} ({time.perf_counter() - t_start:.1f} s since start)",
+    )
 
     table_keys = ["rt", "nnr", "zhu", "ours", "ours_avatar", *[f"map_{n}" for n, _ in args.mappings]]
     paper = {**PAPER_TABLE1, "ours": PAPER_AUDIO_DRIVEN}
@@ -501,7 +659,7 @@ def main(argv: list[str] | None = None) -> int:
         summarize(methods, "ours", "Ours audio-driven, with smoothing (paper: w/o Avatar-driven)", PAPER_AUDIO_DRIVEN),
         summarize(methods, "ours_nosmooth", "Ours audio-driven, w/o smoothing"),
         summarize(methods, "ours_avatar", "Ours avatar-driven (paper: Ours)", PAPER_TABLE3["Ours"]),
-        summarize_row("w/o Diffusion Prior", [], "not reproducible offline", PAPER_TABLE3["w/o Diffusion Prior"]),
+        summarize(methods, "wo_diffusion", None, PAPER_TABLE3["w/o Diffusion Prior"]),
     ]
     styles = style_rows(methods, args.styles)
     checks = check_ordering(table1, "ours", ["rt", "nnr", "zhu"], "rt")

@@ -25,6 +25,9 @@ COMMAND_MODULES: tuple[str, ...] = (
     "singingbot.metrics.cli",
     "singingbot.calibration.cli",
     "singingbot.sim.cli",
+    "singingbot.perform.cli",
+    "singingbot.mirror.cli",
+    "singingbot.study.cli",
 )
 
 

@@ -39,3 +39,15 @@ class RenderBackendError(SingingBotError):
 
 class SongInputError(SingingBotError):
     """A song specification (lyrics, melody, language, style) is malformed or unsupported."""
+
+
+class RobotError(SingingBotError):
+    """A robot cannot be made, reached or commanded: unknown backend, bad plug-in, unopenable or lost port."""
+
+
+class AudioDeviceError(SingingBotError):
+    """An audio output device does not exist or cannot play (PortAudio)."""
+
+
+class FaceModelError(SingingBotError):
+    """A face-model file or folder exists but is not a usable ICT Face Model."""

@@ -42,7 +42,7 @@ def run_calibrate(args: argparse.Namespace) -> int:
     from singingbot.calibration.perception import SimPerception
     from singingbot.mapping.config import load_mapping_config
     from singingbot.mapping.writer import write_mapping_config
-    from singingbot.sim import SimHobbs
+    from singingbot.robots import RobotOptions, make_robot
     from singingbot.sources.face_extractor import FaceExtractor
 
     work = args.work_dir or args.output.with_suffix(".d")
@@ -54,7 +54,7 @@ def run_calibrate(args: argparse.Namespace) -> int:
     config = load_mapping_config(args.config)
     check_output(args.output, inputs={"--config": config.path, "robot config (named by --config)": config.robot.path})
     only = [s.strip() for s in args.only.split(",")] if args.only else None
-    sim = SimHobbs(size=args.size)
+    sim = make_robot("sim", RobotOptions(size=args.size, realtime=False))
     sim.connect()
     try:
         with FaceExtractor() as extractor:
@@ -86,14 +86,14 @@ def run_latency(args: argparse.Namespace) -> int:
     from singingbot.calibration.perception import ExtractorClock
     from singingbot.mapping.config import load_mapping_config
     from singingbot.robot import load_robot_config
-    from singingbot.sim import SimHobbs
+    from singingbot.robots import RobotOptions, make_robot
     from singingbot.sources.face_extractor import FaceExtractor
 
     if args.write is not None:
         check_output(args.write, option="--write")
         load_robot_config(args.write)  # the file the lags go into must be a robot config: say so before the work
     config = load_mapping_config(args.config)
-    sim = SimHobbs(size=args.size, fps=args.fps)
+    sim = make_robot("sim", RobotOptions(size=args.size, fps=args.fps, realtime=False))
     sim.connect()
     lags = {}
     try:

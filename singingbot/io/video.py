@@ -1,6 +1,7 @@
 """Video reading (streamed, RGB uint8) and H.264 mp4 writing with an optional audio track (PyAV)."""
 
 from collections.abc import Iterator
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
@@ -92,27 +93,51 @@ class Mp4Writer:
     Width and height must be even (H.264 4:2:0). The video is written to a temporary name in the same folder
     and renamed onto ``path`` only when :meth:`close` completes; an exception (or Ctrl-C) inside the ``with``
     removes it, leaving ``path`` as it was.
+
+    Encoder settings: libx264 ``preset`` ``ultrafast`` at ``crf`` 20. Measured on sim frames
+    (docs/performance.md): 2.4 ms CPU per 256 px frame against 5.7 ms for ``veryfast`` (6.6 vs 16.0 at 512 px),
+    with a higher PSNR (37.8 vs 36.1 dB: the rate control spends more bits) and ~2x the file size
+    (~100 kB per second at 256 px). It is still H.264 in yuv420p with AAC audio, and ``movflags=+faststart``
+    puts the index first so browsers start playing before the whole file has loaded. The song is decoded,
+    resampled and AAC-encoded in a background thread while the frames come in; its packets are muxed at
+    :meth:`close` (before, all of that ran serially after the last frame).
     """
 
     AUDIO_RATE = 44100
+    PRESET = "ultrafast"
 
     def __init__(
-        self, path: str | Path, fps: float, width: int, height: int, audio: str | Path | None = None, crf: int = 20
+        self,
+        path: str | Path,
+        fps: float,
+        width: int,
+        height: int,
+        audio: str | Path | None = None,
+        crf: int = 20,
+        metadata: dict[str, str] | None = None,
+        preset: str = PRESET,
     ):
         if width % 2 or height % 2:
             raise ValueError(f"H.264 needs even frame sizes, got {width}x{height}")
         self.path = Path(path)
         self._audio = Path(audio) if audio is not None else None
         self._file = AtomicFile(self.path)
-        self._container = av.open(str(self._file.tmp), mode="w")
+        self._container = av.open(str(self._file.tmp), mode="w", options={"movflags": "+faststart"})
+        for key, value in (metadata or {}).items():  # container tags, e.g. {"comment": "what made this video"}
+            self._container.metadata[key] = value
         self._video = self._container.add_stream("libx264", rate=Fraction(fps).limit_denominator(1001))
         self._video.width, self._video.height = width, height
         self._video.pix_fmt = "yuv420p"
-        self._video.options = {"crf": str(crf), "preset": "veryfast"}
+        self._video.options = {"crf": str(crf), "preset": preset}
         self._audio_stream = None
         if self._audio is not None:  # streams must all exist before the first packet is muxed
             self._audio_stream = self._container.add_stream("aac", rate=self.AUDIO_RATE)
             self._audio_stream.layout = "mono"
+        self._audio_pool: ThreadPoolExecutor | None = None
+        self._audio_packets: Future | None = None
+        if self._audio_stream is not None:
+            self._audio_pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="aac")
+            self._audio_packets = self._audio_pool.submit(self._encode_audio)
         self.frames_written = 0
 
     def write(self, rgb: np.ndarray) -> None:
@@ -122,28 +147,38 @@ class Mp4Writer:
             self._container.mux(packet)
         self.frames_written += 1
 
-    def _mux_audio(self) -> None:
+    def _encode_audio(self) -> list:
+        """Decode, resample and AAC-encode the song (runs in the audio thread); returns the packets."""
         sr = self.AUDIO_RATE
-        samples = load_audio(self._audio, sr)
+        samples = load_audio(self._audio, sr).astype(np.float32)
         stream = self._audio_stream
         chunk = 1024
+        packets = []
         for start in range(0, len(samples), chunk):
-            block = samples[start : start + chunk].astype(np.float32)[None, :]
-            frame = av.AudioFrame.from_ndarray(block, format="fltp", layout="mono")
+            frame = av.AudioFrame.from_ndarray(samples[None, start : start + chunk], format="fltp", layout="mono")
             frame.sample_rate = sr
             frame.pts = start
-            for packet in stream.encode(frame):
-                self._container.mux(packet)
-        for packet in stream.encode(None):
-            self._container.mux(packet)
+            packets += stream.encode(frame)
+        packets += stream.encode(None)
+        return packets
+
+    def _finish_audio(self, *, cancel: bool = False) -> list:
+        """The audio packets (waiting for the thread), or none when cancelling."""
+        if self._audio_pool is None:
+            return []
+        try:
+            return [] if cancel else self._audio_packets.result()
+        finally:
+            self._audio_pool.shutdown(cancel_futures=cancel)
+            self._audio_pool = None
 
     def close(self) -> None:
         """Flush the encoder, mux the audio and rename the finished file onto ``path``."""
         try:
             for packet in self._video.encode(None):
                 self._container.mux(packet)
-            if self._audio_stream is not None:
-                self._mux_audio()
+            for packet in self._finish_audio():
+                self._container.mux(packet)
             self._container.close()
         except BaseException:
             self.abort()
@@ -152,6 +187,10 @@ class Mp4Writer:
 
     def abort(self) -> None:
         """Stop writing and remove the temporary file; ``path`` keeps its old content (or stays absent)."""
+        try:
+            self._finish_audio(cancel=True)
+        except Exception:  # the song's own error already surfaced, or will not matter
+            pass
         try:
             self._container.close()
         except Exception:  # closing a half-written container may fail; the file is removed anyway

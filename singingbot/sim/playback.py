@@ -13,12 +13,14 @@ import numpy as np
 from singingbot.io.audio import audio_info
 from singingbot.io.video import Mp4Writer
 from singingbot.progress import progress
+from singingbot.robots import RobotOptions, make_robot
 from singingbot.sim.hobbs import SimHobbs
 from singingbot.sim.song_fit import fit_to_song
 from singingbot.sim.tracking import TrackingReport, tracking_report
 from singingbot.tracks import BlendshapeTrack, MotorTrack, write_motor_csv
 
 if TYPE_CHECKING:
+    from singingbot.avatar3d.side_by_side import AvatarCompanion
     from singingbot.viz.rerun_log import RerunRecorder
 
 
@@ -62,6 +64,8 @@ def play(
     seed: int = 0,
     quiet: bool = False,
     settle_seconds: float = 0.5,
+    companion: "AvatarCompanion | None" = None,
+    robot: SimHobbs | None = None,
 ) -> PlayResult:
     """Drive the simulated head with ``motors`` and write ``out_mp4`` with ``song`` muxed as audio.
 
@@ -80,6 +84,10 @@ def play(
     seed : SimHobbs seed
     quiet : no progress bar
     settle_seconds : the head moves to the first command for this long before recording starts
+    companion : an :class:`~singingbot.avatar3d.side_by_side.AvatarCompanion`: its avatar frame goes left of
+        the robot's (the video is 2 x ``size`` wide) and its busy time is ``seconds["avatar"]``
+    robot : the stepped sim to drive, not yet connected (default: ``make_robot("sim", RobotOptions(size=size,
+        fps=fps, seed=seed, realtime=False))``); it must render (``play`` writes what it sees)
     """
     song_seconds = audio_info(song).duration  # also fails early on a missing or broken song
     if fps is not None and abs(fps - motors.fps) > 1e-9:
@@ -94,7 +102,19 @@ def play(
         recorder = RerunRecorder(rrd, spawn=spawn)
     try:
         return _play(
-            song, motors, out_mp4, size, motors_out, achieved_out, recorder, blendshapes, seed, quiet, settle_seconds
+            song,
+            motors,
+            out_mp4,
+            size,
+            motors_out,
+            achieved_out,
+            recorder,
+            blendshapes,
+            seed,
+            quiet,
+            settle_seconds,
+            companion,
+            robot,
         )
     except BaseException:
         if recorder is not None:
@@ -114,6 +134,8 @@ def _play(
     seed: int,
     quiet: bool,
     settle_seconds: float,
+    companion: "AvatarCompanion | None" = None,
+    robot: SimHobbs | None = None,
 ) -> PlayResult:
     fps = motors.fps
     n = motors.n_frames
@@ -121,9 +143,12 @@ def _play(
     saturated = np.zeros((n, motors.values.shape[1]), dtype=bool)
     timing = {"physics": 0.0, "render": 0.0, "encode": 0.0, "log": 0.0}
     t_start = time.perf_counter()
-    with SimHobbs(size=size, fps=fps, seed=seed) as sim, ThreadPoolExecutor(max_workers=2) as pool:
+    if robot is None:
+        robot = make_robot("sim", RobotOptions(size=size, fps=fps, seed=seed, realtime=False))
+    with robot as sim, ThreadPoolExecutor(max_workers=2) as pool:
         sim.settle(motors.values[0], settle_seconds)
-        with Mp4Writer(out_mp4, fps, size, size, audio=song) as writer:
+        width = 2 * size if companion is not None else size
+        with Mp4Writer(out_mp4, fps, width, size, audio=song) as writer:
             # Three-stage pipeline: while the GL thread rasterises frame i, a worker steps the physics of
             # frame i + 1 and another encodes frame i - 1 (MuJoCo and libx264 release the GIL).
             busy = {"physics": 0.0, "encode": 0.0}
@@ -140,12 +165,15 @@ def _play(
                 physics.result()
                 achieved[i] = sim.motor_positions()
                 saturated[i] = sim.torque_saturated()
+                avatar = companion.submit(i) if companion is not None else None
                 t0 = time.perf_counter()
                 sim.renderer.update_scene(sim.data)
                 if i + 1 < n:
                     physics = pool.submit(timed, "physics", sim.send_action, motors.values[i + 1])
                 frame = sim.renderer.draw()
                 t1 = time.perf_counter()
+                if avatar is not None:
+                    frame = np.hstack([avatar.result(), frame])
                 if encoding is not None:
                     encoding.result()
                 encoding = pool.submit(timed, "encode", writer.write, frame)
@@ -174,5 +202,7 @@ def _play(
         write_motor_csv(motors, motors_out)
     if achieved_out is not None:
         write_motor_csv(achieved_track, achieved_out)
+    if companion is not None:
+        timing["avatar"] = companion.busy_seconds
     timing["total"] = time.perf_counter() - t_start
     return PlayResult(achieved_track, report, timing, n)
