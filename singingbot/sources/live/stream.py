@@ -15,9 +15,9 @@ from pathlib import Path
 import numpy as np
 
 from singingbot.errors import VideoInputError
+from singingbot.io.frames import display_rotation, upright
 from singingbot.io.video import iter_frames, video_info
 from singingbot.sources.live.frames import FrameSource, LiveFrame
-from singingbot.sources.video_source import display_rotation, upright
 
 MAX_SLEEP_S = 0.005
 """Longest sleep between clock checks while waiting for a frame's time (bounds the release jitter)."""
