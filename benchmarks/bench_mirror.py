@@ -27,7 +27,7 @@ FPS = 30.0
 
 def render_input(folder: Path, seconds: float) -> Path:
     from singingbot.robot import MOTOR_INDEX, load_robot_config
-    from singingbot.sim.play import play
+    from singingbot.sim.playback import play
     from singingbot.tracks import MotorTrack
 
     video = folder / f"jaw_{seconds:g}s.mp4"

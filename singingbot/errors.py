@@ -47,3 +47,7 @@ class RobotError(SingingBotError):
 
 class AudioDeviceError(SingingBotError):
     """An audio output device does not exist or cannot play (PortAudio)."""
+
+
+class FaceModelError(SingingBotError):
+    """A face-model file or folder exists but is not a usable ICT Face Model."""

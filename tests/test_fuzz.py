@@ -170,7 +170,7 @@ def finite_tracks(draw):
 @settings(max_examples=100, deadline=None)
 @given(finite_tracks(), st.booleans(), st.booleans())
 def test_map_keeps_motors_in_range_and_within_the_slew_limit(track, smooth, compensate):
-    motors = retarget(track, MAPPER, smooth=smooth, compensate_latency=compensate)
+    motors = retarget(track, config=MAPPER, smooth=smooth, compensate_latency=compensate)
     values = motors.values
     assert values.shape == (track.n_frames, 32)
     assert np.all(np.isfinite(values)) and values.min() >= 0.0 and values.max() <= 1.0

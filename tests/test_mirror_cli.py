@@ -37,7 +37,7 @@ class Probe:
 @pytest.fixture(scope="module")
 def jaw_video(tmp_path_factory):
     """4 s of the sim head opening and closing its jaw (0.8 Hz, varying depth), with a tone as audio."""
-    from singingbot.sim.play import play
+    from singingbot.sim.playback import play
 
     folder = tmp_path_factory.mktemp("mirror")
     n = int(4 * FPS)

@@ -111,11 +111,11 @@ def test_one_rest_pose():
 
 
 def test_one_list_of_expression_style_names():
-    from singingbot.sources.audio_driver.emotion import STYLES
-    from singingbot.sources.cli import EMOTIONS
+    from singingbot.sources.audio_driver.style import STYLES
+    from singingbot.sources.cli import STYLE_CHOICES
     from singingbot.vocabulary import EXPRESSION_STYLES
 
-    assert tuple(STYLES) == EXPRESSION_STYLES and EMOTIONS is EXPRESSION_STYLES
+    assert tuple(STYLES) == EXPRESSION_STYLES and STYLE_CHOICES is EXPRESSION_STYLES
 
 
 # ---------------------------------------------------------------------------------------------- one clip + slew

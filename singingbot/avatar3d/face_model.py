@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from singingbot.avatar3d.names import ICT_EXPRESSION_NAMES
-from singingbot.errors import MissingResourceError, SingingBotError
+from singingbot.errors import FaceModelError, MissingResourceError
 from singingbot.paths import project_root
 
 ENV_VAR = "SINGINGBOT_FACE_MODEL"
@@ -32,10 +32,6 @@ MATERIALS = (
     "M_IrisRight", "M_LacrimalFluid", "M_EyeBlend", "M_EyeOcclusion", "M_EyeLashes",
 )  # fmt: skip
 """ICT's ``usemtl`` groups (the order of our npz's ``materials``)."""
-
-
-class FaceModelError(SingingBotError):
-    """A face-model file or folder exists but is not a usable ICT Face Model."""
 
 
 @dataclass(frozen=True)
@@ -121,7 +117,7 @@ def load_face_model(path: str | Path | None = None) -> FaceModel:
     if where.is_dir():
         from singingbot.avatar3d.obj_reader import read_facekit_folder
 
-        model = read_facekit_folder(where)
+        model = FaceModel(**read_facekit_folder(where))
     else:
         model = _read_npz(where)
     _check(model)

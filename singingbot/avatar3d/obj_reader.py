@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from singingbot.avatar3d.names import ICT_EXPRESSION_NAMES
+from singingbot.errors import FaceModelError
 
 NEUTRAL_OBJ = "generic_neutral_mesh.obj"
 IDENTITY_PATTERN = "identity{:03d}.obj"
@@ -20,8 +21,6 @@ N_IDENTITIES = 10
 
 
 def _error(text: str) -> Exception:
-    from singingbot.avatar3d.face_model import FaceModelError
-
     return FaceModelError(text)
 
 
@@ -77,10 +76,9 @@ def read_obj_faces(path: Path) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]
     return np.array(tris, dtype=np.int32), np.array(mat_of, dtype=np.int16), tuple(materials)
 
 
-def read_facekit_folder(folder: Path):  # noqa: ANN201 - returns FaceModel (import cycle otherwise)
-    """An ICT-FaceKit clone (its root or its ``FaceXModel/``) -> FaceModel (expressions and 10 identities)."""
-    from singingbot.avatar3d.face_model import FaceModel
-
+def read_facekit_folder(folder: Path) -> dict:
+    """An ICT-FaceKit clone (its root or its ``FaceXModel/``) -> the fields of a
+    :class:`~singingbot.avatar3d.face_model.FaceModel` (expressions and 10 identities)."""
     folder = Path(folder)
     if (folder / "FaceXModel").is_dir():
         folder = folder / "FaceXModel"
@@ -113,7 +111,7 @@ def read_facekit_folder(folder: Path):  # noqa: ANN201 - returns FaceModel (impo
             landmarks = np.asarray(json.loads(index_file.read_text())["idx_to_landmark_verts"], np.int64)
         except (ValueError, KeyError, TypeError, OSError):
             pass
-    return FaceModel(
+    return dict(
         neutral=neutral,
         triangles=triangles,
         triangle_material=material,

@@ -25,6 +25,8 @@ from singingbot.smoothing import smooth_track
 from singingbot.tracks import BlendshapeTrack, MotorTrack
 
 FORMAT_VERSION = 1
+BASELINES: dict[str, type["Baseline"]] = {}
+"""Kind -> class of every baseline, filled in by :mod:`singingbot.baselines.registry` (in the paper's row order)."""
 
 
 class Baseline(ABC):
@@ -77,7 +79,10 @@ class Baseline(ABC):
         feats = features_of(src.weights, src.head_pose, self.include_head_pose)
         raw = np.asarray(self.predict_values(feats, src.fps), dtype=np.float64)
         if raw.shape != (src.n_frames, N_MOTORS):
-            raise AssertionError(f"{self.kind}: predicted shape {raw.shape}, expected {(src.n_frames, N_MOTORS)}")
+            raise ConfigError(
+                f"{self.kind}: the model predicts motor arrays of shape {raw.shape[1:]}, expected ({N_MOTORS},) "
+                "(a model file for another robot?)"
+            )
         values = safe_commands(raw, src.fps, DEFAULT_LAYOUT.max_slew_per_s, DEFAULT_LAYOUT.rest)
         return MotorTrack(values, src.fps, {"baseline": self.kind, "smooth": smooth, "fps": src.fps})
 
@@ -96,8 +101,6 @@ class Baseline(ABC):
 
 def load_baseline(path: str | Path) -> Baseline:
     """Load any saved baseline (the class is chosen by the file's ``kind``); no retraining."""
-    from singingbot.baselines.registry import BASELINES
-
     path = Path(path)
     if not path.is_file():
         raise MissingResourceError(f"{path}: baseline model not found (train one with `singingbot baselines train`)")

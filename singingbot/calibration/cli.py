@@ -38,7 +38,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
 
 
 def run_calibrate(args: argparse.Namespace) -> int:
-    from singingbot.calibration.calibrate import calibrate, summarize, write_report
+    from singingbot.calibration.anchor_calibration import calibrate, summarize, write_report
     from singingbot.calibration.perception import SimPerception
     from singingbot.mapping.config import load_mapping_config
     from singingbot.mapping.writer import write_mapping_config
@@ -62,9 +62,9 @@ def run_calibrate(args: argparse.Namespace) -> int:
                 config,
                 SimPerception(sim, extractor, args.settle, rest_command=config.rest),
                 work,
-                args.budget,
-                only,
-                args.quiet,
+                budget=args.budget,
+                functions=only,
+                quiet=args.quiet,
                 settings={"size": args.size, "settle": args.settle},
             )
     finally:

@@ -59,8 +59,8 @@ def run(args: argparse.Namespace) -> int:
             "--emotion-model": args.emotion_model,
         },
     )
+    from singingbot.metrics.eval_report import format_report
     from singingbot.metrics.evaluator import evaluate
-    from singingbot.metrics.report import format_report
 
     res = evaluate(
         args.video,

@@ -133,7 +133,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _play(args: argparse.Namespace, motors: MotorTrack, track: BlendshapeTrack | None, companion: object) -> object:
-    from singingbot.sim.play import play
+    from singingbot.sim.playback import play
 
     return play(
         args.song,

@@ -68,11 +68,11 @@ def calibrate(
     config: MappingConfig,
     perception: Perception,
     work_dir: str | Path,
+    *,
     budget: int = 40,
     functions: list[str] | None = None,
     quiet: bool = False,
     move_unreachable: bool = True,
-    *,
     settings: dict[str, float | int | str] | None = None,
 ) -> tuple[MappingConfig, list[AnchorResult]]:
     """Search every anchor's pose so that the perceived face reads as its blendshape at its intensity.

@@ -15,8 +15,8 @@ from singingbot.io.video import Mp4Writer
 from singingbot.progress import progress
 from singingbot.robots import RobotOptions, make_robot
 from singingbot.sim.hobbs import SimHobbs
-from singingbot.sim.report import TrackingReport, tracking_report
 from singingbot.sim.song_fit import fit_to_song
+from singingbot.sim.tracking import TrackingReport, tracking_report
 from singingbot.tracks import BlendshapeTrack, MotorTrack, write_motor_csv
 
 if TYPE_CHECKING:
@@ -53,6 +53,7 @@ def play(
     song: str | Path,
     motors: MotorTrack,
     out_mp4: str | Path,
+    *,
     size: int = 256,
     fps: float | None = None,
     motors_out: str | Path | None = None,
