@@ -2,7 +2,14 @@
 
 
 class SingingBotError(Exception):
-    """Base class: a user-facing problem with input, configuration or environment."""
+    """Base class: a user-facing problem with input, configuration or environment.
+
+    Its message is always one line: line breaks that come from the input itself (e.g. a YAML key that holds a
+    newline) are shown escaped as ``\\n``.
+    """
+
+    def __str__(self) -> str:
+        return super().__str__().replace("\r", "\\r").replace("\n", "\\n")
 
 
 class ConfigError(SingingBotError):

@@ -22,7 +22,8 @@ from singingbot.tracks import BlendshapeTrack, MotorTrack, read_blendshape_csv, 
 from singingbot.tracks.csv_io import BLENDSHAPE_COLUMNS, MOTOR_COLUMNS
 from singingbot.yaml_io import load_yaml
 
-FUZZ = settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+# derandomize: CI explores the same examples every run (a red CI names a reproducible input)
+FUZZ = settings(max_examples=100, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 CELLS = st.one_of(
     st.floats(allow_nan=True, allow_infinity=True).map(repr),
     st.floats(0, 1).map(lambda x: f"{x:.6f}"),
@@ -167,7 +168,7 @@ def finite_tracks(draw):
     return BlendshapeTrack(weights, pose, fps)
 
 
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=100, deadline=None, derandomize=True)
 @given(finite_tracks(), st.booleans(), st.booleans())
 def test_map_keeps_motors_in_range_and_within_the_slew_limit(track, smooth, compensate):
     motors = retarget(track, config=MAPPER, smooth=smooth, compensate_latency=compensate)
@@ -185,3 +186,14 @@ def test_the_readers_reject_what_the_fuzzers_feed():
     assert isinstance(got, SingingBotError)
     with pytest.raises(SingingBotError):
         read_motor_csv(Path("/nonexistent/fuzz.csv"))
+
+
+def test_a_key_holding_line_breaks_is_reported_on_one_line(tmp_path):
+    # found by test_mapping_config_reader_any_text: a YAML key made of two newlines
+    from singingbot.mapping import load_mapping
+
+    path = tmp_path / "fuzz.yaml"
+    path.write_text("? '\n\n'", encoding="utf-8")
+    with pytest.raises(SingingBotError) as err:
+        load_mapping(path)
+    assert str(err.value).startswith(f"{path}: key '\\n': unknown key; expected some of blendshapes,")

@@ -170,7 +170,7 @@ def load_mapping_config(path: str | Path | None = None) -> MappingConfig:
     unknown = set(doc) - _TOP_KEYS
     if unknown:
         raise ConfigError(
-            f"{path}: key '{sorted(unknown)[0]}': unknown key; expected some of {', '.join(sorted(_TOP_KEYS))}"
+            f"{path}: key {str(sorted(unknown)[0])!r}: unknown key; expected some of {', '.join(sorted(_TOP_KEYS))}"
         )
     robot = load_robot_config(base / doc["robot"] if "robot" in doc else None)
     units = doc.get("units", "normalized")
