@@ -195,3 +195,19 @@ def test_sim_performance_records_what_the_audience_saw(tmp_path):
     jaw = MOTOR_INDEX["jaw_open"]
     assert np.corrcoef(robot.achieved[6:, jaw], robot.commands[5:-1, jaw])[0, 1] > 0.9
     assert np.abs(robot.achieved[-1] - REST).max() < 0.05  # back at rest at the end
+
+
+@pytest.mark.parametrize("command", ["perform", "mirror"])
+def test_size_uses_the_shared_render_size_type(command, capsys):
+    # perform's --size once imported a helper that had moved: an ImportError traceback for any --size
+    from singingbot.cli import build_parser
+
+    head = ["perform", "song.wav"] if command == "perform" else ["mirror", "--stream", "v.mp4"]
+    assert build_parser().parse_args([*head, "--size", "64"]).size == 64
+    with pytest.raises(SystemExit) as exit_info:
+        build_parser().parse_args([*head, "--size", "7"])
+    assert exit_info.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [
+        f"singingbot {command}: error: argument --size: expected an even number of pixels in [16, 1024], got 7 (see --help)"
+    ]

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from singingbot.cli_types import render_size
 from singingbot.errors import ConfigError
 from singingbot.robots.base import Robot
 
@@ -24,16 +25,6 @@ def _camera(text: str) -> int | str:
         return text
     if value < 0:
         raise argparse.ArgumentTypeError(f"expected a camera index >= 0 or a device path, got {value}")
-    return value
-
-
-def _size(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an even number of pixels, got {text!r}") from None
-    if value < 16 or value > 1024 or value % 2:
-        raise argparse.ArgumentTypeError(f"expected an even number of pixels in [16, 1024], got {value}")
     return value
 
 
@@ -80,7 +71,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
         help="run the pipeline (MediaPipe included) under SCHED_FIFO where permitted: fewer drops and lower "
         "latency on a loaded machine, at the expense of everything else on it",
     )
-    p.add_argument("--size", type=_size, default=256, help="sim: --record frame size in pixels (default 256)")
+    p.add_argument("--size", type=render_size, default=256, help="sim: --record frame size in pixels (default 256)")
     p.add_argument("--seed", type=int, default=0, help="sim seed (default 0)")
     p.set_defaults(func=run)
 

@@ -4,14 +4,8 @@ import argparse
 import sys
 from pathlib import Path
 
-from singingbot.cli_types import frame_rate
+from singingbot.cli_types import frame_rate, render_size
 from singingbot.errors import ConfigError
-
-
-def _size(text: str) -> int:
-    from singingbot.sim.cli import _size as size
-
-    return size(text)
 
 
 def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
@@ -43,7 +37,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     p.add_argument("--viewer", action="store_true", help="sim: open MuJoCo's viewer window (needs a display)")
     p.add_argument("--record", type=Path, default=None, help="sim: render what the audience saw to this .mp4")
     p.add_argument("--achieved-out", type=Path, default=None, help="sim: write the achieved MotorTrack CSV here")
-    p.add_argument("--size", type=_size, default=256, help="sim: --record frame size in pixels (default 256)")
+    p.add_argument("--size", type=render_size, default=256, help="sim: --record frame size in pixels (default 256)")
     p.add_argument("--audio-out", default="device", help="device (PortAudio, default), none (no sound) or FILE.wav")
     p.add_argument("--audio-device", default=None, help="PortAudio output device index or name")
     p.add_argument("--dry-run", action="store_true", help="print the commands that would be sent; move nothing")
