@@ -17,9 +17,12 @@ import multiprocessing
 import multiprocessing.util
 import os
 import resource
+import signal
 import sys
+import threading
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any
 
@@ -130,14 +133,44 @@ def run_tasks(
         with ProcessPoolExecutor(
             workers, mp_context=ctx, initializer=_init_pool, initargs=(initializer, initargs)
         ) as pool:
-            futures = [pool.submit(_call, func, task) for task in tasks]
+            with _sigint_ignored():  # the pool spawns its workers on submit: they inherit SIGINT ignored
+                futures = [pool.submit(_call, func, task) for task in tasks]
             try:
                 for fut in as_completed(futures):
                     yield fut.result()
             except BaseException:
                 for fut in futures:
                     fut.cancel()
+                _terminate_workers(pool)
                 raise
+
+
+@contextmanager
+def _sigint_ignored() -> Iterator[None]:
+    """Ignore SIGINT in this (main) thread while worker processes are started, so they start with it ignored.
+
+    A terminal's Ctrl-C reaches the whole process group. Workers that took it themselves would die wherever they
+    were, printing a KeyboardInterrupt traceback from inside ``concurrent.futures``; instead only this process
+    sees it, and :func:`_terminate_workers` stops them. Python keeps an inherited ignored SIGINT (it installs its
+    KeyboardInterrupt handler only when the parent left SIGINT at its default).
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _terminate_workers(pool: ProcessPoolExecutor) -> None:
+    """SIGTERM every worker of ``pool`` (they ignore SIGINT): an interrupted run ends now, not after its tasks."""
+    processes = list((getattr(pool, "_processes", None) or {}).values())  # shutdown() forgets them
+    pool.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        if process.is_alive():
+            process.terminate()
 
 
 def _run_ray(

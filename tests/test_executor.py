@@ -2,6 +2,7 @@
 
 import os
 import shutil
+import signal
 import socket
 import subprocess
 import sys
@@ -9,6 +10,7 @@ import time
 from pathlib import Path
 
 import pytest
+from signal_support import default_sigint
 
 from singingbot.errors import ConfigError
 from singingbot.executor import run_tasks, summarize_workers, worker_context
@@ -106,3 +108,58 @@ def test_ray_cluster_address_runs_the_same_tasks(ray_cluster):
     assert sorted(r.value[0] for r in results) == [7, 8, 9, 10, 11, 12]
     assert os.getpid() not in {r.pid for r in results}  # ran in the cluster's worker processes
     assert all(r.peak_rss_mb > 20 for r in results)
+
+
+_INTERRUPTED_RUN = """
+import sys, time
+from pathlib import Path
+from singingbot.executor import run_tasks
+
+def work(task):
+    folder, name, seconds = task
+    Path(folder, name + ".started").touch()
+    time.sleep(seconds)
+    Path(folder, name + ".done").touch()
+    return name
+
+if __name__ == "__main__":
+    try:
+        for result in run_tasks(work, [(sys.argv[1], "long", 60.0), (sys.argv[1], "quick", 0.0)], workers=2):
+            print(result.value, flush=True)
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        sys.exit(130)
+"""
+
+
+def test_ctrl_c_to_the_group_stops_the_pool_now_without_worker_tracebacks(tmp_path):
+    """Ctrl-C reaches every process of the group: one worker idle (waiting for work), one mid-task.
+
+    Workers must not print a KeyboardInterrupt traceback of their own, and the run must end without waiting
+    for the 60 s task (its ``.done`` marker never appears).
+    """
+    script = tmp_path / "run.py"
+    script.write_text(_INTERRUPTED_RUN)
+    proc = subprocess.Popen(
+        [sys.executable, str(script), str(tmp_path)],
+        env=dict(os.environ, PYTHONPATH=str(ROOT)),
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+        preexec_fn=default_sigint,
+    )
+    deadline = time.monotonic() + 300
+    while not ((tmp_path / "quick.done").exists() and (tmp_path / "long.started").exists()):
+        assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()
+        time.sleep(0.05)
+    time.sleep(0.5)  # let the quick worker return to waiting on the call queue
+    os.killpg(proc.pid, signal.SIGINT)
+    try:
+        out, err = proc.communicate(timeout=50)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        pytest.fail("the run did not stop after Ctrl-C")
+    assert proc.returncode == 130, err
+    assert "Traceback" not in err and err.strip().splitlines()[-1] == "interrupted"
+    assert not (tmp_path / "long.done").exists()

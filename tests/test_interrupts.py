@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from signal_support import default_sigint
 
 from singingbot.dataset.pairs import load_pairs
 from singingbot.io.audio import write_wav
@@ -45,6 +46,7 @@ def _start(argv: list[str], tmp_path: Path, env: dict | None = None) -> tuple[su
         env=full_env,
         stdout=subprocess.DEVNULL,
         stderr=open(err, "w"),  # noqa: SIM115 - closed with the child
+        preexec_fn=default_sigint,
         start_new_session=True,  # its own process group, so the signal can go to the group like Ctrl-C's
     )
     return proc, err

@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import soundfile as sf
+from signal_support import default_sigint
 
 from singingbot.cli import main
 from singingbot.io.audio import write_wav
@@ -95,7 +96,12 @@ def _start(tmp_path: Path, *extra: str) -> subprocess.Popen:
     env = dict(os.environ, PYTHONPATH=str(project_root()), PYTHONUNBUFFERED="1")
     cmd = [sys.executable, "-m", "singingbot.cli", "perform", str(song), "--motors", str(tmp_path / "m.csv")]
     return subprocess.Popen(
-        [*cmd, "--audio-out", "none", *extra], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env
+        [*cmd, "--audio-out", "none", *extra],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=env,
+        preexec_fn=default_sigint,
     )
 
 
