@@ -116,6 +116,14 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seconds", type=float, default=20.0)
     ap.add_argument("--out", type=Path, default=Path("out/bench_mirror"))
+    ap.add_argument(
+        "--repeat",
+        type=int,
+        default=0,
+        metavar="N",
+        help="then run sim + --record N more times and print the medians and each run's p99 (latency tails vary "
+        "from run to run on a shared machine)",
+    )
     args = ap.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
     video = render_input(args.out, args.seconds)
@@ -136,6 +144,18 @@ def main() -> None:
     print(f"MediaPipe alone on the same frames, same run: p50 {det50:.1f} ms, p99 {det99:.1f} ms per frame")
     print(f"jaw correlation input vs recording: {r0:.3f} at lag 0; best {best:.3f} at lag {lag} frames")
     print(f"load average before {load_before[0]:.2f}, after {load_after[0]:.2f} (1 min; {os.cpu_count()} cores)")
+    if args.repeat > 0:
+        repeat_sim_record(video, record, env, args.repeat)
+
+
+def repeat_sim_record(video: Path, record: Path, env: dict, repeat: int) -> None:
+    """sim + --record ``repeat`` more times: the spread of p99 on this machine, and the medians."""
+    rs = [run_mirror_cli(video, "sim", ["--record", str(record)], env)[0] for _ in range(repeat)]
+    med = {k: float(np.median([r[k] for r in rs])) for k in ("p50", "p99", "max", "dropped")}
+    p99s = ", ".join(f"{r['p99']:.1f}" for r in rs)
+    print(f"[sim + --record] median of {repeat} more runs: p50 {med['p50']:.1f} ms, p99 {med['p99']:.1f} ms "
+          f"(each run: {p99s}), max {med['max']:.1f} ms, dropped {med['dropped']:.0f} frames; "
+          f"load average after {os.getloadavg()[0]:.2f}")  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -321,6 +321,25 @@ def test_watchdog_returns_a_stalled_head_to_rest():
     safe.close()
 
 
+def test_watchdog_waits_for_the_first_command_then_guards():
+    """A head found away from rest holds that pose through start-up work (no trip), and is guarded once
+    commands have begun: the first stall after them trips the watchdog."""
+    found = DEFAULT_LAYOUT.rest.copy()
+    found[MOTOR_INDEX["jaw_open"]] = 0.2
+    robot = RecordingRobot(pose=found)
+    safe = SafeRobot(robot, fps=FPS)
+    assert np.array_equal(safe.connect(), found)
+    time.sleep(0.5)  # twice the timeout, e.g. MediaPipe building its graphs
+    assert robot.sent == [] and safe.counts.watchdog_trips == 0
+    safe.send_action(found)
+    deadline = time.monotonic() + 3.0
+    while time.monotonic() < deadline and not np.array_equal(robot.sent[-1][1], DEFAULT_LAYOUT.rest):
+        time.sleep(0.01)
+    assert safe.counts.watchdog_trips == 1 and np.array_equal(robot.sent[-1][1], DEFAULT_LAYOUT.rest)
+    assert 0.25 <= robot.sent[1][0] - robot.sent[0][0] <= 0.3
+    safe.close(ramp=False)
+
+
 def test_watchdog_is_quiet_while_commands_flow():
     robot = RecordingRobot()
     safe = SafeRobot(robot, fps=FPS)

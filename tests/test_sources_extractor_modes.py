@@ -47,3 +47,20 @@ def test_video_mode_still_needs_increasing_timestamps():
         fx.detect(_rotated(0), 10)
         with pytest.raises(ValueError, match="timestamp 10 ms does not increase after 10 ms"):
             fx.detect(_rotated(0), 10)
+
+
+@pytest.mark.parametrize("mode", ["video", "image"])
+def test_without_detection_confidence_the_readings_are_the_same_and_confidence_is_nan(mode):
+    """Skipping the per-frame face detector changes nothing but the confidence (NaN instead of a score)."""
+    frames = [_rotated(d) for d in (0, 10, -5)]
+    with FaceExtractor(options=FaceExtractorOptions(running_mode=mode)) as fx:
+        full = [fx.detect(f, 100 * (i + 1)) for i, f in enumerate(frames)]
+    with FaceExtractor(options=FaceExtractorOptions(running_mode=mode, detection_confidence=False)) as fx:
+        assert fx._detector is None
+        lean = [fx.detect(f, 100 * (i + 1)) for i, f in enumerate(frames)]
+    for a, b in zip(full, lean, strict=True):
+        assert a is not None and b is not None
+        assert 0.5 <= a.confidence <= 1.0 and np.isnan(b.confidence)
+        assert np.abs(a.weights - b.weights).max() < 1e-4
+        assert np.abs(a.head_pose - b.head_pose).max() < 1e-4
+        assert np.abs(a.landmarks - b.landmarks).max() < 1e-5

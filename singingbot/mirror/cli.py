@@ -15,6 +15,9 @@ from singingbot.robots.base import Robot
 
 MIRROR_PRIORITY = 5
 """SCHED_FIFO priority of ``--realtime-priority``: below perform's sender (10), which only wakes to send."""
+MIRROR_PHYSICS_NICE = 0
+"""Nice value of the ``--robot sim`` physics process in a mirror run: level with the pipeline, not ahead of it
+(see :class:`~singingbot.robots.options.RobotOptions`); the sim stands in for the head's own controller."""
 
 
 def _camera(text: str) -> int | str:
@@ -108,6 +111,7 @@ def _robot(args: argparse.Namespace, fps: float, audio: Path | None) -> Robot:
         viewer=args.viewer,
         record=args.record,
         record_audio=audio,
+        physics_nice=MIRROR_PHYSICS_NICE,
     )
     if args.robot != "sim" and (args.record is not None or args.viewer):
         option = "--record" if args.record is not None else "--viewer"
@@ -174,7 +178,14 @@ def run(args: argparse.Namespace) -> int:
         ok = False
         try:
             priority = MIRROR_PRIORITY if args.realtime_priority else None
-            result = run_mirror(source, robot, mapper, clock=clock, on_frame=on_frame, realtime_priority=priority)
+            result = run_mirror(
+                source,
+                robot,
+                mapper,
+                clock=clock,
+                on_frame=on_frame,
+                realtime_priority=priority,
+            )
             ok = True
         finally:
             bar.close()

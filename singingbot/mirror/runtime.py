@@ -119,9 +119,9 @@ def map_frame(mapper: BS2Action, weights: np.ndarray, head_pose: np.ndarray, fps
 
 
 def _default_extractor() -> Any:
-    from singingbot.sources.face_extractor import FaceExtractor
+    from singingbot.sources.face_extractor import FaceExtractor, FaceExtractorOptions
 
-    return FaceExtractor()
+    return FaceExtractor(options=FaceExtractorOptions(detection_confidence=False))  # the mirror never uses it
 
 
 def run_mirror(

@@ -22,6 +22,10 @@ class RobotOptions:
     record : sim only: write what the audience saw to this mp4 (rendered from the achieved-state log)
     record_audio : the song muxed into ``record``
     achieved_out : sim only: write the achieved positions as a MotorTrack CSV (one row per frame)
+    physics_nice : sim only: nice value of the real-time physics process. -10 (default) puts it ahead of
+        everything, where permitted (root), so it keeps real time on a busy machine while ``perform``'s light
+        sender waits; ``mirror`` uses 0, so the sim's stepping (~0.7 of a core) does not pre-empt the
+        MediaPipe pipeline whose latency it measures (p99 38 vs 56 ms on the 2-core machine)
     """
 
     robot_config: Path | None = None
@@ -36,3 +40,4 @@ class RobotOptions:
     record: Path | None = None
     record_audio: Path | None = None
     achieved_out: Path | None = None
+    physics_nice: int = -10

@@ -7,7 +7,9 @@
 - :meth:`ramp_to` moves from the current pose to a target within the slew limit, in real time
   (used on start: current pose or rest -> first frame; and on stop: -> rest);
 - runs a watchdog thread that ramps the head back to rest if no command went out for
-  ``watchdog_s`` (0.25 s: a stalled process or a blocked producer);
+  ``watchdog_s`` (0.25 s: a stalled process or a blocked producer). It is armed by the caller's first
+  command (``send_action``, ``ramp_to`` or ``keepalive``): until then the head holds the pose it was found
+  in, so start-up work after :meth:`connect` (e.g. building MediaPipe's graphs) is not a stall;
 - :meth:`close` ramps to rest and disconnects (call it from ``finally``: end of song, Ctrl-C,
   SIGTERM, any exception);
 - with ``dry_run`` prints each command instead of sending it (the backend is never connected).
@@ -87,6 +89,7 @@ class SafeRobot:
         self.last_sent: np.ndarray | None = None
         self._lock = threading.RLock()
         self._last_command_time = 0.0  # last command from the caller (not from the watchdog)
+        self._armed = False  # the watchdog waits for the caller's first command (module docstring)
         self._watchdog: threading.Thread | None = None
         self._stop = threading.Event()
         self._t0 = 0.0
@@ -108,6 +111,7 @@ class SafeRobot:
         self._t0 = self.clock()
         self.last_sent = pose
         self._last_command_time = self.clock()
+        self._armed = False
         if self.watchdog_s is not None:
             self._stop.clear()
             self._watchdog = threading.Thread(target=self._watch, name="singingbot-watchdog", daemon=True)
@@ -183,6 +187,7 @@ class SafeRobot:
                 self.counts.slew_limited += 1
             sent = self._emit(safe)
             self._last_command_time = self.clock()
+            self._armed = True
             return sent
 
     def idle_s(self) -> float:
@@ -195,6 +200,7 @@ class SafeRobot:
             if self.last_sent is not None:
                 self._emit(self.last_sent)
                 self._last_command_time = self.clock()
+                self._armed = True
 
     def ramp_to(self, target: np.ndarray, *, sleep: Any = time.sleep) -> int:
         """Move to ``target`` within the slew limit, one command per 1/fps in real time; returns commands sent."""
@@ -209,6 +215,7 @@ class SafeRobot:
                     return n
                 self._emit(limit_step(self.last_sent, target, self.max_step))
                 self._last_command_time = self.clock()
+                self._armed = True
             n += 1
             next_t += 1.0 / self.fps
             delay = next_t - self.clock()
@@ -234,7 +241,7 @@ class SafeRobot:
                     if self.last_sent is None:
                         return
                     now = self.clock()
-                    if now - self._last_command_time < self.watchdog_s:
+                    if not self._armed or now - self._last_command_time < self.watchdog_s:
                         tripped = False
                         continue
                     if np.all(np.abs(self.last_sent - self.rest) <= _EPS):

@@ -15,16 +15,13 @@ from typing import Any
 
 import numpy as np
 
-PHYSICS_NICE = -10
-"""Nice value of the physics process (about 9x the CPU share of a nice-0 process; ignored where not permitted)."""
-
 
 def run_physics(conn: Any, options: Any, command: Any, achieved: Any, stop: Any, t0: Any, song_start: Any) -> None:
     """Child-process entry: load, settle, step one frame per 1/fps of wall-clock time until ``stop``."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent decides when to stop (ramps to rest first)
     signal.signal(signal.SIGTERM, signal.SIG_IGN)
-    try:  # physics must keep real time on a busy machine: a larger CPU share where permitted
-        os.setpriority(os.PRIO_PROCESS, 0, PHYSICS_NICE)
+    try:  # RobotOptions.physics_nice (-10 is ~9x the CPU share of a nice-0 process); ignored where not permitted
+        os.setpriority(os.PRIO_PROCESS, 0, int(options.physics_nice))
     except (OSError, AttributeError):
         pass
     try:

@@ -17,10 +17,13 @@ toward the subject's left (the image right for a face looking at the camera), + 
 counter-clockwise in the image (head tilts toward the subject's right shoulder).
 
 Confidence: MediaPipe's landmarker does not report its face-presence score, so each frame also runs the
-BlazeFace short-range detector (the ``face_detector.tflite`` inside the same ``.task``, ~2 ms) and the
+BlazeFace short-range detector (the ``face_detector.tflite`` inside the same ``.task``) and the
 confidence is its score for the detection whose box centre lies inside the landmarks' bounding box. When
 the landmarker tracked a face that the detector did not re-detect, the confidence is 0.5, the
 landmarker's own minimum presence threshold (``min_face_presence_confidence``), i.e. a lower bound.
+``FaceExtractorOptions(detection_confidence=False)`` skips the detector (its ~6 ms per frame, measured on
+the 2-core machine, is a quarter of a live frame's budget) and reports the confidence as NaN; the live
+mirror does that, as it never uses the confidence.
 """
 
 from __future__ import annotations
@@ -64,11 +67,15 @@ class FaceExtractorOptions:
         MediaPipe's detection / presence / tracking thresholds, in (0, 1).
     running_mode : str
         ``"video"`` (track across frames; timestamps must increase) or ``"image"`` (each frame on its own).
+    detection_confidence : bool
+        Run the face detector on every frame for :attr:`FaceObservation.confidence` (default); False skips
+        it and the confidence is NaN.
     """
 
     model_path: str | Path | None = None
     min_confidence: float = 0.5
     running_mode: str = "video"
+    detection_confidence: bool = True
 
     def __post_init__(self) -> None:
         if self.running_mode not in RUNNING_MODES:
@@ -87,8 +94,8 @@ class FaceObservation:
         ARKit blendshape weights in :data:`~singingbot.vocabulary.ARKIT_NAMES` order (``tongueOut`` = 0).
     head_pose : np.ndarray, shape (3,), radians
         Absolute pitch, yaw, roll of the head relative to the camera (signs: see module docstring).
-    confidence : float in [0, 1]
-        Face detection confidence (see module docstring).
+    confidence : float in [0, 1], or NaN
+        Face detection confidence (see module docstring); NaN when the options skip the detector.
     landmarks : np.ndarray, shape (478, 3)
         Normalized image coordinates: x, y in [0, 1] (may leave it slightly near the border), z as MediaPipe gives.
     """
@@ -229,6 +236,8 @@ class FaceExtractor:
                 output_facial_transformation_matrixes=True,
             )
         )
+        if not self.options.detection_confidence:
+            return
         with zipfile.ZipFile(self.model_path) as z:
             detector_bytes = z.read("face_detector.tflite")
         self._detector = vision.FaceDetector.create_from_options(
@@ -300,18 +309,18 @@ class FaceExtractor:
             result = self._landmarker.detect(image)
             if not result.face_landmarks or not result.face_blendshapes:
                 return None
-            detections = self._detector.detect(image)
+            detections = self._detector.detect(image) if self._detector is not None else None
         else:
             result = self._landmarker.detect_for_video(image, timestamp_ms)
             # the detector runs on every frame (found or not) to keep its clock in step
-            detections = self._detector.detect_for_video(image, timestamp_ms)
+            detections = self._detector.detect_for_video(image, timestamp_ms) if self._detector is not None else None
             if not result.face_landmarks or not result.face_blendshapes:
                 return None
         landmarks = np.array([(p.x, p.y, p.z) for p in result.face_landmarks[0]], dtype=np.float64)
         cats = result.face_blendshapes[0]
         weights = np.clip(reorder(np.array([c.score for c in cats]), [c.category_name for c in cats]), 0.0, 1.0)
         pose = head_pose_from_matrix(np.asarray(result.facial_transformation_matrixes[0]))
-        confidence = self._confidence(detections, landmarks, rgb.shape)
+        confidence = float("nan") if detections is None else self._confidence(detections, landmarks, rgb.shape)
         return FaceObservation(weights, pose, confidence, landmarks)
 
     @staticmethod
