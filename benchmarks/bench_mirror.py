@@ -96,8 +96,10 @@ def run_mirror_cli(video: Path, robot: str, extra: list[str], env: dict) -> tupl
     m = re.search(r"(\d+) frames processed of (\d+) arrived, (\d+) dropped; ([\d.]+) s wall for ([\d.]+) s", err)
     lat = re.search(r"p50 ([\d.]+) ms, p99 ([\d.]+) ms, max ([\d.]+) ms", err)
     trips = re.search(r"watchdog trips (\d+)", err)
+    missed = re.search(r"physics missed (\d+) frame slots", err)
     out = dict(zip(("processed", "arrived", "dropped"), (int(v) for v in m.groups()[:3]), strict=True))
     out.update(loop_s=float(m.group(4)), source_s=float(m.group(5)), trips=int(trips.group(1)) if trips else 0)
+    out.update(physics_missed=int(missed.group(1)) if missed else 0)
     out.update(zip(("p50", "p99", "max"), (float(v) for v in lat.groups()), strict=True))
     return out, total
 
@@ -109,7 +111,8 @@ def report(label: str, r: dict, total: float) -> None:
     print(f"[{label}] latency frame arrival -> command sent: p50 {r['p50']:.1f} ms, p99 {r['p99']:.1f} ms, "
           f"max {r['max']:.1f} ms")  # fmt: skip
     print(f"[{label}] frames: {r['processed']} processed, {r['dropped']} dropped of {r['arrived']} "
-          f"({100 * r['dropped'] / r['arrived']:.1f} %); watchdog trips {r['trips']}")  # fmt: skip
+          f"({100 * r['dropped'] / r['arrived']:.1f} %); watchdog trips {r['trips']}; "
+          f"sim physics missed {r['physics_missed']} frame slots")  # fmt: skip
 
 
 def main() -> None:
@@ -151,10 +154,11 @@ def main() -> None:
 def repeat_sim_record(video: Path, record: Path, env: dict, repeat: int) -> None:
     """sim + --record ``repeat`` more times: the spread of p99 on this machine, and the medians."""
     rs = [run_mirror_cli(video, "sim", ["--record", str(record)], env)[0] for _ in range(repeat)]
-    med = {k: float(np.median([r[k] for r in rs])) for k in ("p50", "p99", "max", "dropped")}
+    med = {k: float(np.median([r[k] for r in rs])) for k in ("p50", "p99", "max", "dropped", "physics_missed")}
     p99s = ", ".join(f"{r['p99']:.1f}" for r in rs)
     print(f"[sim + --record] median of {repeat} more runs: p50 {med['p50']:.1f} ms, p99 {med['p99']:.1f} ms "
-          f"(each run: {p99s}), max {med['max']:.1f} ms, dropped {med['dropped']:.0f} frames; "
+          f"(each run: {p99s}), max {med['max']:.1f} ms, dropped {med['dropped']:.0f} frames, "
+          f"sim physics missed {med['physics_missed']:.0f} frame slots; "
           f"load average after {os.getloadavg()[0]:.2f}")  # fmt: skip
 
 
