@@ -138,9 +138,7 @@ def run_tasks(
             try:
                 for fut in as_completed(futures):
                     yield fut.result()
-            except BaseException:
-                for fut in futures:
-                    fut.cancel()
+            except BaseException:  # an interrupt or a failed task: the remaining tasks are not wanted
                 _terminate_workers(pool)
                 raise
 
@@ -165,10 +163,13 @@ def _sigint_ignored() -> Iterator[None]:
 
 
 def _terminate_workers(pool: ProcessPoolExecutor) -> None:
-    """SIGTERM every worker of ``pool`` (they ignore SIGINT): an interrupted run ends now, not after its tasks."""
-    processes = list((getattr(pool, "_processes", None) or {}).values())  # shutdown() forgets them
-    pool.shutdown(wait=False, cancel_futures=True)
-    for process in processes:
+    """SIGTERM every worker of ``pool`` (they ignore SIGINT): an interrupted run ends now, not after its tasks.
+
+    The pool's manager thread then finds its workers gone and fails the pending futures itself. They must not be
+    cancelled first: on Python 3.11 the manager then raises ``InvalidStateError`` (a traceback from "Thread-1")
+    when it sets the exception of a cancelled future.
+    """
+    for process in list((getattr(pool, "_processes", None) or {}).values()):
         if process.is_alive():
             process.terminate()
 
