@@ -216,7 +216,7 @@ def test_report_bad_input(tmp_path, capsys):
     assert capsys.readouterr().err == f"singingbot study: error: {bad} line 2: realism 7 is outside 1-5\n"
     assert main(["study", "report", "--from-csv", str(bad), "--export-csv", str(bad)]) == 2
     assert capsys.readouterr().err == (
-        f"singingbot study: error: {bad}: is also an input of this command; choose another output file\n"
+        f"singingbot study: error: {bad}: --export-csv is also the input --from-csv; refusing to write over it\n"
     )
 
 

@@ -120,44 +120,39 @@ def render_avatar_video(
     n = track.n_frames
     timing = {"blend": 0.0, "render": 0.0, "encode": 0.0}
     t_start = time.perf_counter()
-    tmp = output.with_name(f".{output.stem}.partial-{os.getpid()}.mp4")
-    try:
-        with AvatarRenderer(model, size, identity) as renderer, ThreadPoolExecutor(max_workers=2) as pool:
+    # Mp4Writer writes a temporary file and renames it onto ``output`` only when complete
+    with AvatarRenderer(model, size, identity) as renderer, ThreadPoolExecutor(max_workers=2) as pool:
 
-            def blend(i: int) -> list:
+        def blend(i: int) -> list:
+            t0 = time.perf_counter()
+            out = renderer.pose(track.weights[i])
+            timing["blend"] += time.perf_counter() - t0
+            return out
+
+        def encode(writer: Mp4Writer, frame: np.ndarray) -> None:
+            t0 = time.perf_counter()
+            writer.write(frame)
+            timing["encode"] += time.perf_counter() - t0
+
+        tag = {"comment": f"{ORIGIN_TAG} (identity {identity})"}
+        with Mp4Writer(output, track.fps, size, size, audio=song, metadata=tag) as writer:
+            posed = pool.submit(blend, 0)
+            encoding = None
+            for i in progress(range(n), total=n, desc="avatar", quiet=quiet):
+                meshes = posed.result()
+                if i + 1 < n:
+                    posed = pool.submit(blend, i + 1)
                 t0 = time.perf_counter()
-                out = renderer.pose(track.weights[i])
-                timing["blend"] += time.perf_counter() - t0
-                return out
-
-            def encode(writer: Mp4Writer, frame: np.ndarray) -> None:
-                t0 = time.perf_counter()
-                writer.write(frame)
-                timing["encode"] += time.perf_counter() - t0
-
-            tag = {"comment": f"{ORIGIN_TAG} (identity {identity})"}
-            with Mp4Writer(tmp, track.fps, size, size, audio=song, metadata=tag) as writer:
-                posed = pool.submit(blend, 0)
-                encoding = None
-                for i in progress(range(n), total=n, desc="avatar", quiet=quiet):
-                    meshes = posed.result()
-                    if i + 1 < n:
-                        posed = pool.submit(blend, i + 1)
-                    t0 = time.perf_counter()
-                    renderer.upload(meshes)
-                    renderer.set_head_pose(track.head_pose[i])
-                    frame = renderer.draw()
-                    timing["render"] += time.perf_counter() - t0
-                    if encoding is not None:
-                        encoding.result()
-                    encoding = pool.submit(encode, writer, frame)
+                renderer.upload(meshes)
+                renderer.set_head_pose(track.head_pose[i])
+                frame = renderer.draw()
+                timing["render"] += time.perf_counter() - t0
                 if encoding is not None:
                     encoding.result()
-                t_close = time.perf_counter()
-            timing["encode"] += time.perf_counter() - t_close
-        os.replace(tmp, output)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
+                encoding = pool.submit(encode, writer, frame)
+            if encoding is not None:
+                encoding.result()
+            t_close = time.perf_counter()
+        timing["encode"] += time.perf_counter() - t_close
     timing["total"] = time.perf_counter() - t_start
     return AvatarResult(n, n / track.fps, timing)

@@ -3,13 +3,12 @@
 In lockstep (``--lockstep``) one command is sent per source frame and the stepped
 :class:`~singingbot.sim.hobbs.SimHobbs` advances exactly one frame (1/fps s) of physics per command, so
 frame k of the recording is the head after the command of source frame k (the ramp to rest follows).
-The mp4 is written under a temporary name in the same folder and renamed when the run completes.
+The mp4 is written by :class:`~singingbot.io.video.Mp4Writer` under a temporary name in the same folder and
+renamed when the run completes (discarded when ``keep_recording`` was cleared: a failed run).
 """
 
 from __future__ import annotations
 
-import os
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -29,7 +28,6 @@ class RecordingSim(Robot):
 
         self.sim = SimHobbs.from_options(options, render=options.record is not None)
         self._writer: Any = None
-        self._tmp: Path | None = None
         self.keep_recording = True
 
     @property
@@ -42,9 +40,8 @@ class RecordingSim(Robot):
         if record is not None:
             from singingbot.io.video import Mp4Writer
 
-            self._tmp = record.with_name(f".{record.stem}.partial-{os.getpid()}{record.suffix}")
             size = self.options.size
-            self._writer = Mp4Writer(self._tmp, self.options.fps, size, size, audio=self.options.record_audio)
+            self._writer = Mp4Writer(record, self.options.fps, size, size, audio=self.options.record_audio)
 
     def send_action(self, command: np.ndarray) -> np.ndarray:
         sent = self.sim.send_action(command)
@@ -59,10 +56,9 @@ class RecordingSim(Robot):
         try:
             if self._writer is not None:
                 writer, self._writer = self._writer, None
-                writer.close()
                 if self.keep_recording:
-                    os.replace(self._tmp, self.options.record)
+                    writer.close()
+                else:
+                    writer.abort()
         finally:
-            if self._tmp is not None and self._tmp.exists():
-                self._tmp.unlink()
             self.sim.disconnect()

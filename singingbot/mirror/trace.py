@@ -13,12 +13,12 @@ The file is written under a temporary name in the same folder and renamed by :me
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import numpy as np
 import rerun as rr
 
+from singingbot.io.outputs import AtomicFile
 from singingbot.mirror.runtime import FrameLog
 from singingbot.robot import MOTOR_NAMES
 from singingbot.viz.rerun_log import APP_ID
@@ -30,9 +30,9 @@ class MirrorTrace:
 
     def __init__(self, path: str | Path, *, jpeg_quality: int = 75):
         self.path = Path(path)
-        self._tmp = self.path.with_name(f".{self.path.stem}.partial-{os.getpid()}{self.path.suffix}")
+        self._file = AtomicFile(self.path)
         self.rec = rr.RecordingStream(APP_ID)
-        self.rec.save(str(self._tmp))
+        self.rec.save(str(self._file.tmp))
         self.jpeg_quality = jpeg_quality
 
     def log_frame(self, index: int, t: float, rgb: np.ndarray) -> None:
@@ -64,6 +64,6 @@ class MirrorTrace:
         self.rec.flush()
         self.rec.disconnect()
         if keep:
-            os.replace(self._tmp, self.path)
-        elif self._tmp.exists():
-            self._tmp.unlink()
+            self._file.commit()
+        else:
+            self._file.discard()

@@ -3,8 +3,6 @@
 import argparse
 from pathlib import Path
 
-from singingbot.study.errors import StudyInputError
-
 
 def _positive_int(text: str) -> int:
     try:
@@ -110,17 +108,15 @@ def run_serve(args: argparse.Namespace) -> int:
 
 
 def run_report(args: argparse.Namespace) -> int:
-    from singingbot.study.atomic import check_output
+    from singingbot.io.outputs import check_outputs
     from singingbot.study.ratings import load_ratings, write_ratings_csv
     from singingbot.study.report import markdown_report, report_json, write_json
     from singingbot.study.stats import criterion_tests, table2
 
-    inputs = tuple(p for p in (args.db, args.from_csv) if p is not None)
-    outputs = [p for p in (args.export_csv, args.json, args.plot) if p is not None]
-    for out in outputs:
-        check_output(out, inputs=inputs)
-    if len({p.resolve() for p in outputs}) != len(outputs):
-        raise StudyInputError("--export-csv, --json and --plot must name different files")
+    check_outputs(
+        {"--export-csv": args.export_csv, "--json": args.json, "--plot": args.plot},
+        inputs={"--db": args.db, "--from-csv": args.from_csv},
+    )
     ratings = load_ratings(db=args.db, csv_path=args.from_csv)
     table, tests = table2(ratings), criterion_tests(ratings)
     if args.export_csv is not None:

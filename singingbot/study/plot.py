@@ -4,7 +4,7 @@ from pathlib import Path
 
 import numpy as np
 
-from singingbot.study.atomic import atomic_path
+from singingbot.io.outputs import atomic_output
 from singingbot.study.paper import METHOD_LABELS, PAPER_ROW, PAPER_TABLE2
 from singingbot.study.ratings import Ratings
 from singingbot.study.stats import CRITERIA, participant_means
@@ -39,6 +39,6 @@ def plot_table2(ratings: Ratings, path: str | Path) -> None:
         ax.grid(axis="y", alpha=0.3)
     axes[0].set_ylabel("mean rating per participant (1-5)")
     fig.tight_layout()
-    with atomic_path(path) as tmp:
+    with atomic_output(path) as tmp:
         fig.savefig(tmp, dpi=110, format="png")
     plt.close(fig)

@@ -11,7 +11,7 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from singingbot.study.atomic import atomic_path
+from singingbot.io.outputs import atomic_output
 from singingbot.study.errors import StudyInputError
 from singingbot.study.paper import method_order
 from singingbot.study.store import Answer, StudyStore
@@ -140,7 +140,7 @@ def read_ratings_csv(path: str | Path) -> Ratings:
 def write_ratings_csv(ratings: Ratings, path: str | Path) -> None:
     """Write one row per rating (written under a temporary name, renamed when complete)."""
     path = Path(path)
-    with atomic_path(path) as tmp, tmp.open("w", newline="", encoding="utf-8") as f:
+    with atomic_output(path) as tmp, tmp.open("w", newline="", encoding="utf-8") as f:
         writer = csv.writer(f, lineterminator="\n")
         writer.writerow(CSV_COLUMNS)
         for r in ratings.rows:

@@ -3,7 +3,7 @@
 import json
 from pathlib import Path
 
-from singingbot.study.atomic import atomic_path
+from singingbot.io.outputs import atomic_output
 from singingbot.study.paper import METHOD_LABELS, PAPER_N_SUBMISSIONS, PAPER_ROW, PAPER_TABLE2
 from singingbot.study.ratings import Ratings
 from singingbot.study.stats import CRITERIA
@@ -18,7 +18,7 @@ def report_json(table: dict, tests: dict) -> dict:
 
 def write_json(doc: dict, path: str | Path) -> None:
     path = Path(path)
-    with atomic_path(path) as tmp:
+    with atomic_output(path) as tmp:
         tmp.write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
 
 
