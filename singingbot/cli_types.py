@@ -5,6 +5,8 @@ argparse turns their ``ArgumentTypeError`` into one line on stderr and exit code
 
 import argparse
 import math
+from collections.abc import Callable
+from pathlib import Path
 
 MIN_FPS, MAX_FPS = 1.0, 240.0
 MIN_SIZE, MAX_SIZE = 16, 1024
@@ -51,3 +53,39 @@ def settle_seconds(text: str) -> float:
     if not 0.0 < value <= MAX_SETTLE_S:
         raise argparse.ArgumentTypeError(f"expected seconds in (0, {MAX_SETTLE_S:g}], got {value}")
     return value
+
+
+def bounded(kind: type, low: float, high: float, what: str) -> Callable[[str], float | int]:
+    """An argparse type: a ``kind`` (int or float) within [low, high], named ``what`` in the message."""
+
+    def parse(text: str) -> float | int:
+        value = _number(text, kind, what)
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(f"expected {what} in [{low:g}, {high:g}], got {value:g}")
+        return value
+
+    parse.__name__ = what.replace(" ", "_")
+    return parse
+
+
+def add_face_source_arguments(parser: argparse.ArgumentParser, *, motors_help: str) -> None:
+    """The face source of ``play`` and ``perform``: one of ``--video`` / ``--track`` / ``--motors`` (none: the
+    audio-only driver), and ``--timecode-fps`` for a Live Link Face ``--track``."""
+    src = parser.add_mutually_exclusive_group()
+    src.add_argument("--video", type=Path, help="a face video (avatar) to extract blendshapes from")
+    src.add_argument("--track", type=Path, help="a BlendshapeTrack CSV (ours or Live Link Face)")
+    src.add_argument("--motors", type=Path, help=motors_help)
+    parser.add_argument(
+        "--timecode-fps",
+        type=frame_rate,
+        default=None,
+        help="Live Link Face timecode rate of --track (default: inferred)",
+    )
+
+
+def add_robot_arguments(parser: argparse.ArgumentParser) -> None:
+    """Which head a live command drives and how to reach it (``perform``, ``mirror``)."""
+    parser.add_argument("--robot", default="sim", help="sim, maestro or MODULE:CLASS (default sim)")
+    parser.add_argument("--robot-config", type=Path, default=None, help="robot YAML (default configs/hobbs.yaml)")
+    parser.add_argument("--port", default=None, help="serial port of --robot maestro (e.g. /dev/ttyACM0)")
+    parser.add_argument("--baud", type=int, default=None, help="serial baud rate (default: the channel table's)")

@@ -9,9 +9,10 @@ from pathlib import Path
 
 import numpy as np
 
-from singingbot.cli_types import render_size
+from singingbot.cli_types import add_robot_arguments, render_size
 from singingbot.errors import ConfigError
 from singingbot.robots.base import Robot
+from singingbot.robots.sim import missed_frames_note
 
 MIRROR_PRIORITY = 5
 """SCHED_FIFO priority of ``--realtime-priority``: below perform's sender (10), which only wakes to send."""
@@ -44,10 +45,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     src = p.add_mutually_exclusive_group(required=True)
     src.add_argument("--camera", type=_camera, metavar="N", help="camera index (or device path) for OpenCV")
     src.add_argument("--stream", type=Path, metavar="VIDEO", help="a video file fed at its own frame rate in real time")
-    p.add_argument("--robot", default="sim", help="sim, maestro or MODULE:CLASS (default sim)")
-    p.add_argument("--robot-config", type=Path, default=None, help="robot YAML (default configs/hobbs.yaml)")
-    p.add_argument("--port", default=None, help="serial port of --robot maestro (e.g. /dev/ttyACM0)")
-    p.add_argument("--baud", type=int, default=None, help="serial baud rate (default: the channel table's)")
+    add_robot_arguments(p)
     p.add_argument(
         "--record", type=Path, metavar="OUT.mp4", help="sim: render what the audience sees, with the stream's audio"
     )
@@ -195,13 +193,9 @@ def run(args: argparse.Namespace) -> int:
                 trace.close(keep=ok)
     if not args.quiet:
         print(f"mirror ({args.robot}): {result.format()}", file=sys.stderr)
-        missed = getattr(robot, "late_frames", 0)
+        missed = missed_frames_note(robot, "mirror")
         if missed:
-            print(
-                f"mirror: the sim's physics missed {missed} frame slots (this machine could not step it in real "
-                "time; the recording repeats those frames)",
-                file=sys.stderr,
-            )
+            print(missed, file=sys.stderr)
         if args.record is not None:
             print(f"mirror: recorded {args.record}", file=sys.stderr)
     return 0

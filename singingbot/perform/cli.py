@@ -4,8 +4,9 @@ import argparse
 import sys
 from pathlib import Path
 
-from singingbot.cli_types import frame_rate, render_size
+from singingbot.cli_types import add_face_source_arguments, add_robot_arguments, frame_rate, render_size
 from singingbot.errors import ConfigError
+from singingbot.robots.sim import missed_frames_note
 
 
 def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
@@ -20,20 +21,8 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
         "no command goes out for 0.25 s.",
     )
     p.add_argument("song", type=Path, help="the song (wav, flac, mp3, ...)")
-    src = p.add_mutually_exclusive_group()
-    src.add_argument("--video", type=Path, help="a face video (avatar) to extract blendshapes from")
-    src.add_argument("--track", type=Path, help="a BlendshapeTrack CSV (ours or Live Link Face)")
-    src.add_argument("--motors", type=Path, help="a MotorTrack CSV to perform as is (slew-limited again at the wire)")
-    p.add_argument(
-        "--timecode-fps",
-        type=frame_rate,
-        default=None,
-        help="Live Link Face timecode rate of --track (default: inferred)",
-    )
-    p.add_argument("--robot", default="sim", help="sim, maestro or MODULE:CLASS (default sim)")
-    p.add_argument("--robot-config", type=Path, default=None, help="robot YAML (default configs/hobbs.yaml)")
-    p.add_argument("--port", default=None, help="serial port of --robot maestro (e.g. /dev/ttyACM0)")
-    p.add_argument("--baud", type=int, default=None, help="serial baud rate (default: the channel table's)")
+    add_face_source_arguments(p, motors_help="a MotorTrack CSV to perform as is (slew-limited again at the wire)")
+    add_robot_arguments(p)
     p.add_argument("--viewer", action="store_true", help="sim: open MuJoCo's viewer window (needs a display)")
     p.add_argument("--record", type=Path, default=None, help="sim: render what the audience saw to this .mp4")
     p.add_argument("--achieved-out", type=Path, default=None, help="sim: write the achieved MotorTrack CSV here")
@@ -113,11 +102,7 @@ def run(args: argparse.Namespace) -> int:
     )
     if not args.quiet:
         print(f"perform ({args.robot}): {result.format()}", file=sys.stderr)
-        missed = getattr(robot, "late_frames", 0)
+        missed = missed_frames_note(robot, "perform")
         if missed:
-            print(
-                f"perform: the sim's physics missed {missed} frame slots (this machine could not step it in real "
-                "time; the recording repeats those frames)",
-                file=sys.stderr,
-            )
+            print(missed, file=sys.stderr)
     return 0

@@ -139,6 +139,17 @@ class RealtimeSim(Robot):
             raise RobotError(f"--robot sim: the physics process failed: {message[1].splitlines()[0]}")
 
 
+def missed_frames_note(robot: Robot, prog: str) -> str | None:
+    """The line a live command prints when the real-time sim fell behind (None when it did not, or not a sim)."""
+    missed = getattr(robot, "late_frames", 0)
+    if not missed:
+        return None
+    return (
+        f"{prog}: the sim's physics missed {missed} frame slots (this machine could not step it in real time; "
+        "the recording repeats those frames)"
+    )
+
+
 def _main_thread() -> bool:
     return threading.current_thread() is threading.main_thread()
 

@@ -7,7 +7,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from singingbot.cli_types import frame_rate, render_size
+from singingbot.cli_types import add_face_source_arguments, frame_rate, render_size
 from singingbot.errors import ConfigError
 from singingbot.io.outputs import check_outputs
 from singingbot.mapping.config import mapping_path
@@ -24,16 +24,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
         "--video (face video, extracted and retargeted) or, with none of them, the audio-only driver.",
     )
     p.add_argument("song", type=Path, help="the song (wav, flac, mp3, ...)")
-    src = p.add_mutually_exclusive_group()
-    src.add_argument("--video", type=Path, help="a face video (avatar) to extract blendshapes from")
-    src.add_argument("--track", type=Path, help="a BlendshapeTrack CSV (ours or Live Link Face)")
-    src.add_argument("--motors", type=Path, help="a MotorTrack CSV to play directly")
-    p.add_argument(
-        "--timecode-fps",
-        type=frame_rate,
-        default=None,
-        help="Live Link Face timecode rate of --track (default: inferred)",
-    )
+    add_face_source_arguments(p, motors_help="a MotorTrack CSV to play directly")
     p.add_argument("-o", "--output", type=Path, required=True, help="robot video to write (.mp4)")
     p.add_argument("--motors-out", type=Path, help="write the commanded MotorTrack CSV here")
     p.add_argument("--achieved-out", type=Path, help="write the achieved MotorTrack CSV here and print a report")

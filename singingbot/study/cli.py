@@ -3,35 +3,10 @@
 import argparse
 from pathlib import Path
 
+from singingbot.cli_types import bounded, positive_int
 
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a positive integer, got {value}")
-    return value
-
-
-def _seconds(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected seconds, got {text!r}") from None
-    if not 0.5 <= value <= 600:
-        raise argparse.ArgumentTypeError(f"expected seconds in [0.5, 600], got {value:g}")
-    return value
-
-
-def _port(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a TCP port, got {text!r}") from None
-    if not 0 <= value <= 65535:
-        raise argparse.ArgumentTypeError(f"expected a TCP port in [0, 65535], got {value}")
-    return value
+CLIP_SECONDS = bounded(float, 0.5, 600, "seconds")
+TCP_PORT = bounded(int, 0, 65535, "a TCP port")
 
 
 def _methods(text: str) -> tuple[str, ...]:
@@ -53,8 +28,8 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     m = sub.add_parser("make", parents=[common], help="cut anonymous clips with audio and write the manifest")
     m.add_argument("runs", type=Path, metavar="RUNS_DIR", help="folder of <method>/<song>.mp4 (table1.py's runs/)")
     m.add_argument("-o", "--output", type=Path, required=True, help="study folder to create")
-    m.add_argument("--questions", type=_positive_int, default=16, help="questions (multiple of the methods; 16)")
-    m.add_argument("--clip-s", type=_seconds, default=7.0, help="clip length in seconds (default 7)")
+    m.add_argument("--questions", type=positive_int, default=16, help="questions (multiple of the methods; 16)")
+    m.add_argument("--clip-s", type=CLIP_SECONDS, default=7.0, help="clip length in seconds (default 7)")
     m.add_argument("--seed", type=int, default=0, help="seeds songs, excerpts and question order (default 0)")
     m.add_argument("--methods", type=_methods, default=None, help="method folders (default rt,nnr,zhu,ours or all)")
     m.add_argument("--reference", type=Path, default=None, help="folder of <song>.mp4 shown left of each clip")
@@ -64,7 +39,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     s.add_argument("study", type=Path, help="study folder made by `study make`")
     s.add_argument("--db", type=Path, required=True, help="responses SQLite file (created if absent)")
     s.add_argument("--host", default="127.0.0.1", help="address to listen on (default 127.0.0.1)")
-    s.add_argument("--port", type=_port, default=8000, help="TCP port (default 8000)")
+    s.add_argument("--port", type=TCP_PORT, default=8000, help="TCP port (default 8000)")
     s.set_defaults(func=run_serve)
 
     r = sub.add_parser("report", parents=[common], help="Table II, Friedman + Wilcoxon/Holm, plot")
