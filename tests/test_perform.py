@@ -81,13 +81,13 @@ def test_a_step_over_the_slew_limit_is_limited_and_counted(tmp_path, capsys):
 def test_wav_out_holds_exactly_the_samples_that_were_played(tmp_path, capsys):
     song = _song(tmp_path / "song.wav", 1.0, sr=22050)
     _smooth_motors(tmp_path / "m.csv", 1.0)
-    played = tmp_path / "played.wav"
+    played = tmp_path / "new" / "played.wav"  # a folder that does not exist yet is made, as for every output
     args = ["perform", str(song), "--motors", str(tmp_path / "m.csv"), "--dry-run", "--audio-out", str(played)]
     assert main(args) == 0
     got, sr = sf.read(played, dtype="float32")
     want, _ = sf.read(song, dtype="float32")
     assert sr == 22050 and np.array_equal(got, want)
-    assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == []  # no temp file left
+    assert [p.name for p in played.parent.iterdir()] == ["played.wav"]  # no temp file left
 
 
 def _start(tmp_path: Path, *extra: str) -> subprocess.Popen:
@@ -159,7 +159,7 @@ def test_sim_interrupt_leaves_the_simulated_head_at_rest(tmp_path):
         ),
         (["--audio-out", "song.mp3"], "--audio-out 'song.mp3': expected device, none or a .wav file name"),
         (["--robot", "maestro"], "--robot maestro: needs --port (the Maestro's command port, e.g. /dev/ttyACM0)"),
-        (["--audio-out", "{song}"], "{song}: --audio-out: is an input of this command; choose another file name"),
+        (["--audio-out", "{song}"], "{song}: --audio-out is also the input SONG; refusing to write over it"),
     ],
 )
 def test_bad_input_is_one_line_exit_2(tmp_path, capsys, extra, message):

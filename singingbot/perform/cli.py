@@ -58,6 +58,7 @@ def _announce(args: argparse.Namespace, motors: object) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from singingbot.io.audio import audio_info
+    from singingbot.io.outputs import check_outputs
     from singingbot.perform.run import perform
     from singingbot.robots import RobotOptions, make_robot
     from singingbot.sim.cli import source_tracks
@@ -65,13 +66,11 @@ def run(args: argparse.Namespace) -> int:
 
     if args.record is not None and args.record.suffix.lower() != ".mp4":
         raise ConfigError(f"{args.record}: --record: expected a .mp4 file name")
-    inputs = [p.resolve() for p in (args.song, args.motors, args.track, args.video) if p is not None]
     wav_out = Path(args.audio_out) if args.audio_out not in ("device", "none") else None
-    for option, path in (("--record", args.record), ("--achieved-out", args.achieved_out), ("--audio-out", wav_out)):
-        if path is not None and not path.parent.is_dir():
-            raise ConfigError(f"{path}: {option}: folder {path.parent} does not exist")
-        if path is not None and path.resolve() in inputs:
-            raise ConfigError(f"{path}: {option}: is an input of this command; choose another file name")
+    check_outputs(
+        {"--record": args.record, "--achieved-out": args.achieved_out, "--audio-out": wav_out},
+        inputs={"SONG": args.song, "--motors": args.motors, "--track": args.track, "--video": args.video},
+    )
     song_seconds = audio_info(args.song).duration  # a missing or broken song fails before the driver runs
     options = RobotOptions(
         robot_config=args.robot_config,

@@ -12,7 +12,6 @@
 Positions before the first sample is heard are negative; after the song they keep growing.
 """
 
-import os
 import threading
 import time
 from abc import ABC, abstractmethod
@@ -90,10 +89,11 @@ class WavOutClock(SoftwareClock):
         super().stop()
         import soundfile as sf
 
+        from singingbot.io.outputs import atomic_output
+
         n = int(np.clip(round(self.position_s() * self.sample_rate), 0, len(self.samples)))
-        tmp = self.path.with_name(f".{self.path.name}.{os.getpid()}.tmp")
-        sf.write(str(tmp), self.samples[:n], self.sample_rate, format="WAV", subtype="FLOAT")
-        tmp.replace(self.path)
+        with atomic_output(self.path) as tmp:
+            sf.write(str(tmp), self.samples[:n], self.sample_rate, format="WAV", subtype="FLOAT")
         self.samples_written = n
 
 
