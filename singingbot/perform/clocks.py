@@ -194,7 +194,8 @@ def make_clock(audio_out: str, samples: np.ndarray, sample_rate: int, *, device:
     AudioDeviceError
         PortAudio missing, or the device does not exist or cannot play mono float32 at ``sample_rate``.
     ConfigError
-        ``audio_out`` is none of the above, or its folder does not exist.
+        ``audio_out`` is none of the above. (Its folder is the caller's to check, with the command's other
+        outputs: :func:`singingbot.io.outputs.check_outputs`; a missing one is made when the file is written.)
     """
     if audio_out == "device":
         return PortAudioClock(samples, sample_rate, device=device)
@@ -203,6 +204,4 @@ def make_clock(audio_out: str, samples: np.ndarray, sample_rate: int, *, device:
     path = Path(audio_out)
     if path.suffix.lower() != ".wav":
         raise ConfigError(f"--audio-out {audio_out!r}: expected device, none or a .wav file name")
-    if not path.parent.is_dir():
-        raise ConfigError(f"--audio-out {audio_out}: folder {path.parent} does not exist")
     return WavOutClock(samples, sample_rate, path)
