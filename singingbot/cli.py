@@ -5,16 +5,14 @@ every :class:`~singingbot.errors.SingingBotError` into one line on stderr and ex
 """
 
 import argparse
-import contextlib
 import importlib
-import signal
 import sys
-import threading
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Sequence
 from typing import NoReturn
 
 from singingbot.errors import SingingBotError
 from singingbot.io.outputs import Terminated
+from singingbot.signals import sigterm_as_interrupt
 
 COMMAND_MODULES: tuple[str, ...] = (
     "singingbot.mapping.cli",
@@ -60,23 +58,6 @@ def run_guarded(prog: str, func: Callable[[argparse.Namespace], int | None], arg
         return 130
 
 
-def _raise_terminated(signum: int, frame: object) -> None:
-    raise Terminated()
-
-
-@contextlib.contextmanager
-def sigterm_as_exception() -> Iterator[None]:
-    """While running a command, SIGTERM raises Terminated (a KeyboardInterrupt) so temporary outputs are removed."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    previous = signal.signal(signal.SIGTERM, _raise_terminated)
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGTERM, previous)
-
-
 def build_parser() -> argparse.ArgumentParser:
     parser = OneLineParser(
         prog="singingbot",
@@ -94,7 +75,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    with sigterm_as_exception():
+    with sigterm_as_interrupt():  # temporary outputs are removed on SIGTERM too
         return run_guarded(f"singingbot {args.command}", args.func, args)
 
 

@@ -17,16 +17,14 @@ import multiprocessing
 import multiprocessing.util
 import os
 import resource
-import signal
 import sys
-import threading
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import ProcessPoolExecutor, as_completed
-from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any
 
 from singingbot.errors import ConfigError, MissingResourceError
+from singingbot.signals import sigint_ignored
 
 EXECUTORS = ("process", "ray")
 
@@ -133,7 +131,7 @@ def run_tasks(
         with ProcessPoolExecutor(
             workers, mp_context=ctx, initializer=_init_pool, initargs=(initializer, initargs)
         ) as pool:
-            with _sigint_ignored():  # the pool spawns its workers on submit: they inherit SIGINT ignored
+            with sigint_ignored():  # workers are spawned on submit and inherit it: Ctrl-C stops only this process
                 futures = [pool.submit(_call, func, task) for task in tasks]
             try:
                 for fut in as_completed(futures):
@@ -141,25 +139,6 @@ def run_tasks(
             except BaseException:  # an interrupt or a failed task: the remaining tasks are not wanted
                 _terminate_workers(pool)
                 raise
-
-
-@contextmanager
-def _sigint_ignored() -> Iterator[None]:
-    """Ignore SIGINT in this (main) thread while worker processes are started, so they start with it ignored.
-
-    A terminal's Ctrl-C reaches the whole process group. Workers that took it themselves would die wherever they
-    were, printing a KeyboardInterrupt traceback from inside ``concurrent.futures``; instead only this process
-    sees it, and :func:`_terminate_workers` stops them. Python keeps an inherited ignored SIGINT (it installs its
-    KeyboardInterrupt handler only when the parent left SIGINT at its default).
-    """
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, previous)
 
 
 def _terminate_workers(pool: ProcessPoolExecutor) -> None:

@@ -176,14 +176,7 @@ def run(args: argparse.Namespace) -> int:
         ok = False
         try:
             priority = MIRROR_PRIORITY if args.realtime_priority else None
-            result = run_mirror(
-                source,
-                robot,
-                mapper,
-                clock=clock,
-                on_frame=on_frame,
-                realtime_priority=priority,
-            )
+            result = run_mirror(source, robot, mapper, clock=clock, on_frame=on_frame, realtime_priority=priority)
             ok = True
         finally:
             bar.close()

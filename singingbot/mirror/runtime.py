@@ -34,10 +34,11 @@ from singingbot.mapping.bs2action import BS2Action
 from singingbot.mirror.clock import VirtualClock
 from singingbot.mirror.latency import LatencySummary, summarize
 from singingbot.perform.clocks import Clock, SoftwareClock
-from singingbot.perform.run import GIL_SWITCH_S, _gil_switch_interval, _no_interrupts, _sigterm_as_interrupt
+from singingbot.perform.run import GIL_SWITCH_S, _gil_switch_interval
 from singingbot.perform.scheduler import sender_priority
 from singingbot.robots.base import Robot
 from singingbot.robots.safety import WATCHDOG_S, SafeRobot
+from singingbot.signals import interrupts_ignored, sigterm_as_interrupt
 from singingbot.smoothing.causal import CausalSmoother
 from singingbot.sources.live.face import FACE, LiveFaceReader
 from singingbot.sources.live.frames import FrameSource
@@ -183,7 +184,7 @@ def run_mirror(
     policy = "normal"
     failed = True
     started = time.time()
-    with _sigterm_as_interrupt(), _gil_switch_interval(GIL_SWITCH_S):
+    with sigterm_as_interrupt(), _gil_switch_interval(GIL_SWITCH_S):
         try:
             safe.connect()
             with _priority(realtime_priority) as policy, factory() as extractor:
@@ -221,7 +222,7 @@ def run_mirror(
                 reader.finish()
             failed = False
         finally:
-            with _no_interrupts():
+            with interrupts_ignored():
                 source.stop()
                 clock.stop()
                 if failed and hasattr(robot, "keep_recording"):  # an incomplete run leaves no recording behind

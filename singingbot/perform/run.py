@@ -7,9 +7,7 @@ sends one frame per 1/fps of audio; then the robot ramps to rest and disconnects
 and any exception take the same way out (ramp to rest, disconnect) before the error propagates.
 """
 
-import signal
 import sys
-import threading
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -17,11 +15,11 @@ from pathlib import Path
 from typing import TextIO
 
 from singingbot.io.audio import audio_info, load_audio
-from singingbot.io.outputs import Terminated
 from singingbot.perform.clocks import Clock, make_clock
 from singingbot.perform.scheduler import ScheduleStats, run_schedule
 from singingbot.robots.base import Robot
 from singingbot.robots.safety import WATCHDOG_S, SafeRobot, SafetyCounts
+from singingbot.signals import interrupts_ignored, sigterm_as_interrupt
 from singingbot.tracks import MotorTrack
 
 
@@ -42,24 +40,6 @@ class PerformResult:
         )
 
 
-@contextmanager
-def _sigterm_as_interrupt() -> Iterator[None]:
-    """Inside, SIGTERM raises :class:`~singingbot.io.outputs.Terminated` (a KeyboardInterrupt) in the main thread:
-    the same safe way out as Ctrl-C (the CLI then exits 143)."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-
-    def handler(signum: int, frame: object) -> None:
-        raise Terminated()
-
-    previous = signal.signal(signal.SIGTERM, handler)
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGTERM, previous)
-
-
 GIL_SWITCH_S = 0.0005
 """While performing, a thread holding the GIL (sim physics, rendering) hands it over after 0.5 ms instead
 of Python's default 5 ms, so the sender wakes on time (measured: p50 send jitter 5.5 ms -> see README)."""
@@ -73,20 +53,6 @@ def _gil_switch_interval(seconds: float) -> Iterator[None]:
         yield
     finally:
         sys.setswitchinterval(previous)
-
-
-@contextmanager
-def _no_interrupts() -> Iterator[None]:
-    """Inside, Ctrl-C and SIGTERM are ignored (the return to rest must finish)."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    previous = {s: signal.signal(s, signal.SIG_IGN) for s in (signal.SIGINT, signal.SIGTERM)}
-    try:
-        yield
-    finally:
-        for s, h in previous.items():
-            signal.signal(s, h)
 
 
 def perform(
@@ -119,21 +85,21 @@ def perform(
     samples = load_audio(song, sample_rate=info.sample_rate)
     clock = make_clock(audio_out, samples, info.sample_rate, device=audio_device)
     safe = SafeRobot(robot, fps=motors.fps, watchdog_s=watchdog_s, dry_run=dry_run, out=out)
-    with _sigterm_as_interrupt(), _gil_switch_interval(GIL_SWITCH_S):
+    with sigterm_as_interrupt(), _gil_switch_interval(GIL_SWITCH_S):
         try:
             safe.connect()
             ramp_in = safe.ramp_to(motors.values[0])
             hooks = [h for h in (getattr(robot, "on_song_start", None), on_start) if h is not None]
             stats = run_schedule(motors.values, motors.fps, clock, safe, on_start=lambda: [h() for h in hooks])
         except BaseException:
-            with _no_interrupts():
+            with interrupts_ignored():
                 clock.stop()
                 try:
                     safe.close()
                 except Exception:  # the port may be the thing that failed: still release it
                     safe.close(ramp=False)
             raise
-        with _no_interrupts():
+        with interrupts_ignored():
             clock.stop()
             safe.close()
     if safe.watchdog_error is not None:

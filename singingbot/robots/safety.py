@@ -186,9 +186,13 @@ class SafeRobot:
             if np.any(np.abs(safe - np.clip(command, 0.0, 1.0)) > _EPS):
                 self.counts.slew_limited += 1
             sent = self._emit(safe)
-            self._last_command_time = self.clock()
-            self._armed = True
+            self._commanded()
             return sent
+
+    def _commanded(self) -> None:
+        """A command from the caller went out: restart the watchdog's timeout, and arm it (module docstring)."""
+        self._last_command_time = self.clock()
+        self._armed = True
 
     def idle_s(self) -> float:
         """Seconds since the caller's last command (or keepalive)."""
@@ -199,8 +203,7 @@ class SafeRobot:
         with self._lock:
             if self.last_sent is not None:
                 self._emit(self.last_sent)
-                self._last_command_time = self.clock()
-                self._armed = True
+                self._commanded()
 
     def ramp_to(self, target: np.ndarray, *, sleep: Any = time.sleep) -> int:
         """Move to ``target`` within the slew limit, one command per 1/fps in real time; returns commands sent."""
@@ -214,8 +217,7 @@ class SafeRobot:
                 if np.all(np.abs(self.last_sent - target) <= _EPS):
                     return n
                 self._emit(limit_step(self.last_sent, target, self.max_step))
-                self._last_command_time = self.clock()
-                self._armed = True
+                self._commanded()
             n += 1
             next_t += 1.0 / self.fps
             delay = next_t - self.clock()

@@ -11,7 +11,6 @@ achieved positions. With ``RobotOptions(realtime=False)`` the factory returns th
 :class:`~singingbot.sim.hobbs.SimHobbs` instead (``play``, ``calibrate``, ``latency``, ``dataset``).
 """
 
-import threading
 import time
 from typing import Any
 
@@ -20,6 +19,7 @@ import numpy as np
 from singingbot.errors import RobotError
 from singingbot.robots.base import Robot
 from singingbot.robots.options import RobotOptions
+from singingbot.signals import sigint_ignored
 
 
 def make_sim(options: RobotOptions) -> Robot:
@@ -70,8 +70,6 @@ class RealtimeSim(Robot):
 
     def connect(self) -> None:
         """Start the physics process (loads and settles the model at rest, opens the viewer if asked)."""
-        import signal
-
         np.frombuffer(self._command, dtype=np.float64)[:] = self.layout.rest
         parent, child = self._mp.Pipe()
         self._process = self._mp.Process(
@@ -81,12 +79,8 @@ class RealtimeSim(Robot):
             daemon=True,
         )
         # the child starts with Ctrl-C ignored (inherited), so a Ctrl-C while it imports cannot kill it mid-way
-        previous = signal.signal(signal.SIGINT, signal.SIG_IGN) if _main_thread() else None
-        try:
+        with sigint_ignored():
             self._process.start()
-        finally:
-            if previous is not None:
-                signal.signal(signal.SIGINT, previous)
         self._conn = parent
         message = self._receive(self.START_TIMEOUT_S, "starting")
         if message[0] != "ready":
@@ -148,10 +142,6 @@ def missed_frames_note(robot: Robot, prog: str) -> str | None:
         f"{prog}: the sim's physics missed {missed} frame slots (this machine could not step it in real time; "
         "the recording repeats those frames)"
     )
-
-
-def _main_thread() -> bool:
-    return threading.current_thread() is threading.main_thread()
 
 
 def _physics_entry(*args: Any) -> None:

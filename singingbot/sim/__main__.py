@@ -3,7 +3,8 @@
 import sys
 from collections.abc import Sequence
 
-from singingbot.cli import OneLineParser, common_options, run_guarded, sigterm_as_exception
+from singingbot.cli import OneLineParser, common_options, run_guarded
+from singingbot.signals import sigterm_as_interrupt
 from singingbot.sim import cli
 
 
@@ -12,7 +13,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     cli.register(sub, common_options())
     args = parser.parse_args(argv)
-    with sigterm_as_exception():
+    with sigterm_as_interrupt():
         return run_guarded(f"singingbot.sim {args.command}", args.func, args)
 
 
