@@ -31,6 +31,7 @@ import numpy as np  # noqa: E402
 from singingbot.avatar3d.face_model import load_face_model  # noqa: E402
 from singingbot.avatar3d.names import UNSUPPORTED  # noqa: E402
 from singingbot.avatar3d.renderer import AvatarRenderer  # noqa: E402
+from singingbot.avatar3d.scene import MSAA_SAMPLES  # noqa: E402
 from singingbot.progress import progress  # noqa: E402
 from singingbot.sources.face_extractor import FaceExtractor  # noqa: E402
 from singingbot.vocabulary import ARKIT_NAMES  # noqa: E402
@@ -58,11 +59,19 @@ def stats(truth: np.ndarray, read: np.ndarray) -> dict:
 
 
 def read_frames(
-    face, identity: int, weights: np.ndarray, poses: np.ndarray, fx: FaceExtractor, clock: list, quiet: bool, desc: str
+    face,
+    identity: int,
+    weights: np.ndarray,
+    poses: np.ndarray,
+    fx: FaceExtractor,
+    clock: list,
+    quiet: bool,
+    desc: str,
+    msaa: int,
 ) -> np.ndarray:
     """Render each (weights, pose) row and return MediaPipe's 52 readings per frame (NaN when no face)."""
     out = np.full((len(weights), len(ARKIT_NAMES)), np.nan)
-    with AvatarRenderer(face, 256, identity) as renderer:
+    with AvatarRenderer(face, 256, identity, samples=msaa) as renderer:
         for i in progress(range(len(weights)), len(weights), desc, quiet):
             img = renderer.render(weights[i], poses[i])
             clock[0] += 1000  # far apart: each frame is judged on its own
@@ -80,6 +89,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--identities", default="0,5,17", help="identities for the mixtures (default 0,5,17)")
     p.add_argument("--max-angle", type=float, default=0.25, help="head pose range for identities > 0, radians")
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--msaa", type=int, default=MSAA_SAMPLES, help=f"anti-aliasing samples (default {MSAA_SAMPLES})")
     p.add_argument("--json", type=Path, default=None)
     p.add_argument("--quiet", action="store_true")
     args = p.parse_args(argv)
@@ -93,7 +103,9 @@ def main(argv: list[str] | None = None) -> int:
         single_w[c * len(LEVELS) : (c + 1) * len(LEVELS), c] = LEVELS
     truth_parts, read_parts = [], []
     with FaceExtractor() as fx:
-        single_r = read_frames(face, 0, single_w, np.zeros((len(single_w), 3)), fx, clock, args.quiet, "single")
+        single_r = read_frames(
+            face, 0, single_w, np.zeros((len(single_w), 3)), fx, clock, args.quiet, "single", args.msaa
+        )
         truth_parts.append(single_w)
         read_parts.append(single_r)
         for k, identity in enumerate(int(x) for x in args.identities.split(",")):
@@ -105,7 +117,9 @@ def main(argv: list[str] | None = None) -> int:
                 row[chosen] = rng.uniform(0.0, 1.0, args.active)
             angle = 0.0 if k == 0 else args.max_angle
             poses = rng.uniform(-angle, angle, (args.mixtures, 3))
-            read_parts.append(read_frames(face, identity, w, poses, fx, clock, args.quiet, f"mix id {identity}"))
+            read_parts.append(
+                read_frames(face, identity, w, poses, fx, clock, args.quiet, f"mix id {identity}", args.msaa)
+            )
             truth_parts.append(w)
     truth, read = np.concatenate(truth_parts), np.concatenate(read_parts)
     found = np.isfinite(read[:, 0])
@@ -120,7 +134,7 @@ def main(argv: list[str] | None = None) -> int:
     wall = time.perf_counter() - t_start
     lines = [
         f"ICT avatar -> MediaPipe read-back: {len(truth)} frames, face found in {int(found.sum())} "
-        f"({found.mean():.1%}); identities {args.identities}; {wall:.0f} s",
+        f"({found.mean():.1%}); identities {args.identities}; msaa {args.msaa}; {wall:.0f} s",
         f"{'channel':22s} {'sweep r':>8s} {'slope':>6s} {'MAE':>6s}  readings at 0..1 in 0.25 steps      "
         f"{'pooled r':>8s} {'slope':>6s} {'MAE':>6s} carried",
     ]
@@ -140,7 +154,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.json is not None:
         args.json.parent.mkdir(parents=True, exist_ok=True)
         tmp = args.json.with_name(args.json.name + ".partial")
-        tmp.write_text(json.dumps({"frames": len(truth), "face_found": int(found.sum()), "wall_seconds": wall,
+        tmp.write_text(json.dumps({"msaa": args.msaa, "frames": len(truth), "face_found": int(found.sum()), "wall_seconds": wall,
                                    "channels": rows, "carried": carried}, indent=1))  # fmt: skip
         tmp.replace(args.json)
     return 0

@@ -123,6 +123,7 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
         "--face-model", type=Path, default=None, help="ICT face model for the 'w/o Diffusion Prior' row (npz or folder)"
     )
     p.add_argument("--identity", type=int, default=0, help="ICT avatar identity for that row (default 0)")
+    p.add_argument("--msaa", type=int, default=None, help="ICT avatar anti-aliasing samples (default the renderer's)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--size", type=int, default=256, help="render size in pixels")
     p.add_argument("--quiet", action="store_true")
@@ -130,6 +131,10 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     args.n_clips = args.n_clips or (4 if args.quick else N_CORPUS)
     args.n_pairs = args.n_pairs or (500 if args.quick else 10000)
     args.zhu_epochs = args.zhu_epochs or (60 if args.quick else 300)
+    from singingbot.avatar3d.scene import MSAA_SAMPLES, RENDER_VERSION
+
+    args.msaa = MSAA_SAMPLES if args.msaa is None else args.msaa
+    args.render_version = RENDER_VERSION
     args.styles = tuple(s.strip() for s in args.styles.split(",") if s.strip())
     if "neutral" not in args.styles:
         args.styles = ("neutral", *args.styles)
@@ -281,7 +286,14 @@ def build_methods(args: argparse.Namespace, baseline_paths: dict[str, Path]) -> 
         "wo_diffusion",
         "w/o Diffusion Prior (driver -> 3D ICT avatar video -> extract)",
         lambda t: retarget(t, config=mapper),
-        {**ours_spec, "source": "ict_avatar", "face_model": args.face_model_hash, "identity": args.identity},
+        {
+            **ours_spec,
+            "source": "ict_avatar",
+            "face_model": args.face_model_hash,
+            "identity": args.identity,
+            "renderer": args.render_version,
+            "msaa": args.msaa,
+        },
         via_ict=True,
     )
     for name, path in args.mappings:
@@ -352,12 +364,12 @@ def ict_avatar_track(args: argparse.Namespace, wav: Path, driver_csv: Path, meth
     folder.mkdir(parents=True, exist_ok=True)
     video, track, key_file = folder / f"{wav.stem}.mp4", folder / f"{wav.stem}.csv", folder / f"{wav.stem}.key.json"
     key = {"driver": file_sha256(driver_csv), "wav": file_sha256(wav), "face_model": args.face_model_hash,
-           "identity": args.identity, "size": args.size}  # fmt: skip
+           "identity": args.identity, "size": args.size, "renderer": args.render_version, "msaa": args.msaa}  # fmt: skip
     old = json.loads(key_file.read_text()) if key_file.is_file() else None
     if old != key or not video.is_file() or not track.is_file():
         render_avatar_video(
             read_blendshape_csv(driver_csv), video, song=wav, face=args.face, identity=args.identity,
-            size=args.size, quiet=True,
+            size=args.size, msaa=args.msaa, quiet=True,
         )  # fmt: skip
         write_blendshape_csv(extract_video(video, quiet=True), track)
         key_file.write_text(json.dumps(key))

@@ -52,7 +52,8 @@ def test_track_to_video_with_song(face_path, inputs, tmp_path, capsys):
     captured = capsys.readouterr()
     assert captured.out.strip() == str(out)
     assert (
-        "avatar: 15 frames (0.50 s at 30 fps, 64 px, identity 0) in " in captured.err and "x real time" in captured.err
+        "avatar: 15 frames (0.50 s at 30 fps, 64 px, identity 0, msaa 0) in " in captured.err
+        and "x real time" in captured.err
     )
     info = video_info(out)
     assert (info.n_frames, info.width, info.height, info.has_audio) == (15, 64, 64, True)
@@ -107,6 +108,18 @@ def test_identity_out_of_range(inputs, tmp_path, capsys, identity):
     assert one_error_line(capsys) == (
         f"singingbot avatar: error: --identity: expected an integer in 0..999 (0 = ICT's generic face), got {identity}"
     )
+
+
+def test_msaa_must_be_a_sample_count(inputs, tmp_path, capsys):
+    song, track = inputs
+    args = ["avatar", str(song), "--renderer", "ict", "--track", str(track), "-o", str(tmp_path / "a.mp4")]
+    with pytest.raises(SystemExit) as exc:
+        cli_main([*args, "--msaa", "3"])
+    assert exc.value.code == 2
+    assert one_error_line(capsys) == (
+        "singingbot avatar: error: argument --msaa: invalid choice: 3 (choose from 0, 2, 4, 8) (see --help)"
+    )
+    assert not (tmp_path / "a.mp4").exists()
 
 
 def test_hallo3_options_rejected_with_ict(inputs, tmp_path, capsys):

@@ -22,7 +22,10 @@ from singingbot.errors import MissingResourceError  # noqa: E402
 from singingbot.paths import project_root  # noqa: E402
 from singingbot.vocabulary import ARKIT_INDEX  # noqa: E402
 
-GOLDEN = project_root() / "tests" / "golden" / "avatar" / "region_stats.json"
+GOLDEN_DIR = project_root() / "tests" / "golden" / "avatar"
+GOLDEN = {4: GOLDEN_DIR / "region_stats.json", 0: GOLDEN_DIR / "region_stats_msaa0.json"}
+"""Per multisampling setting. The 4x golden was made with MuJoCo's renderer (the first version), which the
+OpenGL renderer must still match."""
 UPDATE = os.environ.get("SINGINGBOT_UPDATE_GOLDEN") == "1"
 SIZE = 128
 STAT_TOL = 1.0  # grey levels: Mesa versions differ by a few levels on edge pixels, far less on a region mean
@@ -161,15 +164,52 @@ def test_frames_are_deterministic_per_identity(face):
     assert np.abs(frames["a"].astype(int) - frames["c"]).mean() > 1.0
 
 
-def test_region_statistics_match_golden(renderer):
+@pytest.mark.parametrize("samples", [0, 4])
+def test_only_camera_facing_triangles_are_sent_and_the_frame_is_the_same(face, samples):
+    """The CPU's facing test drops what OpenGL's back-face culling would: the same frame with ~40 % fewer triangles.
+
+    Byte-equal without multisampling; with it, a triangle seen exactly edge-on may cover one sample that
+    float32 rounding gives to the other side (measured: 1 pixel of 9,216 in one of the poses)."""
+    import dataclasses
+
+    from singingbot.avatar3d.renderer import AvatarRenderer
+
+    w = weights({"jawOpen": 0.7, "eyeLookOutLeft": 0.5, "mouthSmileRight": 0.4})
+    with AvatarRenderer(face, 96, 0, samples=samples) as r:
+        for pose in ([0.0, 0.0, 0.0], [0.0, 0.35, 0.0], [0.3, -0.4, 0.2]):
+            posed = r.pose(w, np.array(pose))
+            r.upload(posed)
+            culled = r.draw()
+            r.upload(dataclasses.replace(posed, faces=r._draw_faces))  # every triangle, culled by OpenGL
+            differ = int((culled != r.draw()).any(axis=2).sum())
+            assert differ == 0 if samples == 0 else differ <= 3, (pose, differ)
+            assert 0.5 < len(posed.faces) / len(r._draw_faces) < 0.7, len(posed.faces)
+
+
+def test_multisampling_only_softens_edges(face):
+    from singingbot.avatar3d.renderer import AvatarRenderer
+
+    with AvatarRenderer(face, SIZE, 0, samples=0) as plain, AvatarRenderer(face, SIZE, 0, samples=4) as smooth:
+        assert (plain.samples, smooth.samples) == (0, 4)
+        a, b = plain.render(weights({})).astype(float), smooth.render(weights({})).astype(float)
+    assert 0.3 < np.abs(a - b).mean() < 3.0  # the same picture, different edge pixels
+    partial = [int(((g > 5) & (g < 60)).sum()) for g in (a.mean(axis=2), b.mean(axis=2))]  # face against black
+    assert partial[1] > 1.3 * partial[0], partial
+
+
+@pytest.mark.parametrize("samples", [0, 4])
+def test_region_statistics_match_golden(face, samples):
+    from singingbot.avatar3d.renderer import AvatarRenderer
+
     stats = {}
-    for name, (spec, pose) in POSES.items():
-        img = renderer.render(weights(spec), np.array(pose, float))
-        stats[name] = {r: region_stats(img, r) for r in REGIONS}
+    with AvatarRenderer(face, SIZE, 0, samples=samples) as renderer:
+        for name, (spec, pose) in POSES.items():
+            img = renderer.render(weights(spec), np.array(pose, float))
+            stats[name] = {r: region_stats(img, r) for r in REGIONS}
     if UPDATE:
-        GOLDEN.parent.mkdir(parents=True, exist_ok=True)
-        GOLDEN.write_text(json.dumps(stats, indent=1, sort_keys=True) + "\n")
-    golden = json.loads(GOLDEN.read_text())
+        GOLDEN_DIR.mkdir(parents=True, exist_ok=True)
+        GOLDEN[samples].write_text(json.dumps(stats, indent=1, sort_keys=True) + "\n")
+    golden = json.loads(GOLDEN[samples].read_text())
     for name in POSES:
         for r in REGIONS:
             diff = np.abs(np.subtract(stats[name][r], golden[name][r])).max()

@@ -158,3 +158,6 @@ def test_hallo3_needs_portrait_and_prompt(tmp_path, capsys):
     code = cli_main(["avatar", "s.wav", "--portrait", "p.png", "--prompt", "x", "--identity", "3", "-o", "o.mp4"])
     assert code == 2
     assert capsys.readouterr().err.strip() == "singingbot avatar: error: --identity: only used by --renderer ict"
+    code = cli_main(["avatar", "s.wav", "--portrait", "p.png", "--prompt", "x", "--msaa", "4", "-o", "o.mp4"])
+    assert code == 2
+    assert capsys.readouterr().err.strip() == "singingbot avatar: error: --msaa: only used by --renderer ict"

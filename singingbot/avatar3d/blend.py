@@ -41,38 +41,18 @@ def gaze_angles(weights: np.ndarray, eye: str) -> tuple[float, float]:
     return np.radians(GAZE_YAW_DEG) * horizontal, np.radians(GAZE_PITCH_DEG) * (w["Up"] - w["Down"])
 
 
-CHANNEL_GROUPS: dict[str, tuple[str, ...]] = {
-    "mouth": tuple(n for n in ARKIT_NAMES if n.startswith(("mouth", "jaw", "cheek", "nose", "tongue"))),
-    "eyelids": tuple(n for n in ARKIT_NAMES if n.startswith("eye") and not n.startswith("eyeLook")),
-    "gaze": tuple(n for n in ARKIT_NAMES if n.startswith("eyeLook")),
-    "brows": tuple(n for n in ARKIT_NAMES if n.startswith("brow")),
-}
-"""Channels that change together in a song; each mesh chunk is re-uploaded only when its groups change."""
-MIN_MOTION_CM = 0.02
-"""Expression deltas shorter than this (0.2 mm, a quarter pixel at 256 px) are dropped: ICT's shapes move
-almost every vertex by tiny amounts, which would make every mesh depend on every channel."""
-
-
 @dataclass(frozen=True)
-class MeshChunk:
-    """A piece of one render part whose vertices are moved by the same channel groups.
-
-    ``vertices`` index the blended array; ``faces`` index ``vertices``; ``channels`` (52,) bool are the
-    ARKit channels that move it (none: it never changes); ``ring`` are the indices (into the drawn faces)
-    of every face touching the chunk, for its normals.
-    """
+class DrawnPart:
+    """One flat-coloured render part over the blended vertices: ``faces`` (f, 3) index :attr:`FaceBlender.base`."""
 
     name: str
     colour: tuple[float, float, float, float]
-    vertices: np.ndarray
     faces: np.ndarray
-    channels: np.ndarray
-    ring: np.ndarray
     eye: str
 
 
 class FaceBlender:
-    """Blend one face: per-chunk vertex positions and normals for ARKit weights.
+    """Blend one face: positions and normals of every drawn vertex for ARKit weights.
 
     Parameters
     ----------
@@ -81,15 +61,15 @@ class FaceBlender:
 
     Attributes
     ----------
-    chunks : list of MeshChunk (one mesh geom each)
+    parts : list of DrawnPart (every drawn triangle in exactly one part)
     base : np.ndarray, (n, 3) float32 cm, the identity's neutral drawn vertices
     """
 
     def __init__(self, face: FaceModel, identity: int = 0):
         coeffs = identity_coefficients(identity, face.identity_deltas.shape[0])
         base = face.neutral + np.tensordot(coeffs, face.identity_deltas, axes=1) if coeffs.any() else face.neutral
-        parts, eyes = build_parts(face, base)
-        drawn = np.concatenate([p.triangles for p in parts])
+        render_parts, eyes = build_parts(face, base)
+        drawn = np.concatenate([p.triangles for p in render_parts])
         used = np.unique(face.triangles[drawn])
         to_local = np.full(face.n_vertices, -1, dtype=np.int64)
         to_local[used] = np.arange(len(used))
@@ -97,108 +77,72 @@ class FaceBlender:
         self.base = base[used].astype(np.float32)
         ict = arkit_to_ict_matrix(face.expression_names)  # (52, 53)
         deltas = np.tensordot(ict, face.expression_deltas[:, used, :], axes=1)  # (52, n, 3)
-        deltas[np.linalg.norm(deltas, axis=2) < MIN_MOTION_CM] = 0.0
-        self._deltas = np.ascontiguousarray(deltas, dtype=np.float32)
-        moving = np.abs(deltas).max(axis=2) > 0  # (52, n)
-        group_of = {name: g for g, names in enumerate(CHANNEL_GROUPS.values()) for name in names}
-        group_channels = np.zeros((len(CHANNEL_GROUPS), len(ARKIT_NAMES)), dtype=bool)
-        for c, name in enumerate(ARKIT_NAMES):
-            group_channels[group_of[name], c] = True
-        vertex_groups = np.zeros(n, dtype=np.int64)
-        for g in range(len(CHANNEL_GROUPS)):
-            vertex_groups |= moving[group_channels[g]].any(axis=0).astype(np.int64) << g
-        gaze_bit = 1 << list(CHANNEL_GROUPS).index("gaze")
+        # blended as x, y, z planes (3, n): the normals' gathers and products then run on contiguous rows
+        self._base_planes = np.ascontiguousarray(self.base.T)
+        self._deltas = np.ascontiguousarray(deltas.transpose(0, 2, 1).reshape(len(ARKIT_NAMES), 3 * n), np.float32)
         self.eyes: dict[str, tuple[EyeGeometry, np.ndarray]] = {}
         for key, eye in eyes.items():
             idx = to_local[eye.vertices]
-            idx = idx[idx >= 0]
-            vertex_groups[idx] |= gaze_bit
-            self.eyes[key] = (eye, idx)
+            self.eyes[key] = (eye, idx[idx >= 0])
         self._faces = to_local[face.triangles[drawn]]  # every drawn face, blended indices
-        face_start = np.cumsum([0] + [len(p.triangles) for p in parts])
-        vertex_faces = sp.csr_matrix(
-            (np.ones(self._faces.size, bool), (self._faces.reshape(-1), np.repeat(np.arange(len(self._faces)), 3))),
+        self.parts: list[DrawnPart] = []
+        start = 0
+        for p in render_parts:
+            stop = start + len(p.triangles)
+            self.parts.append(DrawnPart(p.name, p.colour, self._faces[start:stop], p.eye))
+            start = stop
+        self._corners = tuple(np.ascontiguousarray(self._faces[:, k]) for k in range(3))
+        corners = self._faces.reshape(-1)
+        self._incidence = sp.csr_matrix(
+            (np.ones(corners.size, np.float32), (corners, np.repeat(np.arange(len(self._faces)), 3))),
             shape=(n, len(self._faces)),
         )
-        self.chunks: list[MeshChunk] = []
-        self._chunk_incidence: list[sp.csr_matrix] = []
-        self._chunk_deltas: list[tuple[np.ndarray, np.ndarray]] = []
-        for k, p in enumerate(parts):
-            tris = self._faces[face_start[k] : face_start[k + 1]]
-            tri_groups = np.bitwise_or.reduce(vertex_groups[tris], axis=1)
-            for mask in np.unique(tri_groups):
-                sel = tris[tri_groups == mask]
-                verts = np.unique(sel)
-                remap = np.full(n, -1, dtype=np.int64)
-                remap[verts] = np.arange(len(verts))
-                channels = group_channels[[g for g in range(len(CHANNEL_GROUPS)) if mask >> g & 1]].any(axis=0)
-                ring = np.unique(vertex_faces[verts].indices)
-                ring_faces = self._faces[ring]
-                inc = sp.csr_matrix(
-                    (
-                        np.ones(ring_faces.size, np.float32),
-                        (ring_faces.reshape(-1), np.repeat(np.arange(len(ring)), 3)),
-                    ),
-                    shape=(n, len(ring)),
-                )[verts]
-                self._chunk_incidence.append(inc.tocsr())
-                cidx = np.flatnonzero(channels)
-                self._chunk_deltas.append(
-                    (
-                        cidx,
-                        np.ascontiguousarray(
-                            deltas[cidx][:, verts, :].reshape(len(cidx), len(verts) * 3), dtype=np.float32
-                        ),
-                    )
-                )
-                suffix = "+".join(g for i, g in enumerate(CHANNEL_GROUPS) if mask >> i & 1) or "static"
-                self.chunks.append(
-                    MeshChunk(f"{p.name}:{suffix}", p.colour, verts, remap[sel].astype(np.int32), channels, ring, p.eye)
-                )
-        self.current = self.base.copy()
 
-    def pose(self, weights: np.ndarray, chunks: list[int]) -> list[tuple[int, np.ndarray, np.ndarray]]:
-        """Blend the given chunks at ARKit ``weights`` (52,); returns ``(chunk, vertices cm, normals)`` each.
+    def pose(self, weights: np.ndarray, *, viewpoint: np.ndarray | None = None) -> BlendedFace:
+        """Blend the face at ARKit ``weights`` (52,) in [0, 1].
 
-        Keeps the posed face in :attr:`current` (calls must come in frame order).
+        ``viewpoint`` (3,) cm in the face model's frame: also say which faces turn their front (counter-
+        clockwise) side towards it, the test OpenGL's back-face culling makes.
         """
         w = np.asarray(weights, dtype=np.float32)
         if w.shape != (len(ARKIT_NAMES),):
             raise ValueError(f"expected 52 ARKit weights, got shape {w.shape}")
-        for c in chunks:
-            ch = self.chunks[c]
-            cidx, d = self._chunk_deltas[c]
-            wc = w[cidx]
-            nz = np.flatnonzero(wc)
-            v = self.base[ch.vertices]
-            if len(nz):
-                v = v + (wc[nz] @ d[nz]).reshape(-1, 3)
-            if ch.eye:
-                eye = self.eyes[ch.eye][0]
-                yaw, pitch = gaze_angles(w, ch.eye)
-                c0 = eye.centre.astype(np.float32)
-                v = (v - c0) @ _rotation(yaw, pitch).astype(np.float32).T + c0
-            self.current[ch.vertices] = v
-        out = []
-        for c in chunks:
-            out.append((c, self.current[self.chunks[c].vertices].copy(), self._normals(c)))
-        return out
-
-    def _normals(self, c: int) -> np.ndarray:
-        """Area-weighted unit normals of chunk ``c``'s vertices over every face around them."""
-        p = self.current[self._faces[self.chunks[c].ring]]
-        face_n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
-        n = self._chunk_incidence[c] @ face_n
-        return (n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-12)).astype(np.float32)
-
-    def neutral_normals(self, chunk: int) -> np.ndarray:
-        """Normals of a chunk on the neutral face (for compiling the scene)."""
-        saved = self.current
-        self.current = self.base
-        try:
-            return self._normals(chunk)
-        finally:
-            self.current = saved
+        nz = np.flatnonzero(w)
+        planes = self._base_planes.copy()
+        if len(nz):
+            planes += (w[nz] @ self._deltas[nz]).reshape(3, -1)
+        for key, (eye, idx) in self.eyes.items():
+            yaw, pitch = gaze_angles(w, key)
+            if yaw or pitch:
+                c0 = eye.centre.astype(np.float32)[:, None]
+                planes[:, idx] = _rotation(yaw, pitch).astype(np.float32) @ (planes[:, idx] - c0) + c0
+        x, y, z = planes
+        i0, i1, i2 = self._corners
+        x0, y0, z0 = x[i0], y[i0], z[i0]
+        ax, ay, az = x[i1] - x0, y[i1] - y0, z[i1] - z0
+        bx, by, bz = x[i2] - x0, y[i2] - y0, z[i2] - z0
+        nx, ny, nz_ = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx  # |n| = 2 x area
+        n = self._incidence @ np.stack([nx, ny, nz_], axis=1)
+        normals = (n / np.sqrt(np.maximum(np.einsum("ij,ij->i", n, n), 1e-24))[:, None]).astype(np.float32)
+        facing = None
+        if viewpoint is not None:
+            vx, vy, vz = (float(c) for c in viewpoint)
+            facing = nx * (vx - x0) + ny * (vy - y0) + nz_ * (vz - z0) > 0
+        return BlendedFace(planes.T, normals, facing)
 
 
-__all__ = ["CHANNEL_GROUPS", "FaceBlender", "MeshChunk", "gaze_angles"]
+@dataclass(frozen=True)
+class BlendedFace:
+    """:meth:`FaceBlender.pose`'s result.
+
+    ``vertices`` (n, 3) float32 cm and ``normals`` (n, 3) float32 unit (area-weighted over every drawn face
+    around each vertex), in the face model's frame; ``facing`` (f,) bool per drawn face (the parts' faces in
+    order) or None when no viewpoint was given.
+    """
+
+    vertices: np.ndarray
+    normals: np.ndarray
+    facing: np.ndarray | None
+
+
+__all__ = ["BlendedFace", "DrawnPart", "FaceBlender", "gaze_angles"]

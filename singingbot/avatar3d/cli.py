@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 from singingbot.avatar3d.identity import MAX_IDENTITY
+from singingbot.avatar3d.scene import MSAA_SAMPLES
 
 
 def add_ict_options(parser: argparse.ArgumentParser) -> None:
@@ -26,6 +27,13 @@ def add_ict_options(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--identity", type=int, default=0, help=f"face identity 0..{MAX_IDENTITY} (0 = generic)")
     g.add_argument("--size", type=_size, default=256, help="frame size in pixels (even, default 256)")
     g.add_argument("--fps", type=frame_rate, default=30.0, help="frame rate (default 30)")
+    g.add_argument(
+        "--msaa",
+        type=int,
+        choices=(0, 2, 4, 8),
+        default=MSAA_SAMPLES,
+        help=f"anti-aliasing samples per pixel (default {MSAA_SAMPLES}; 4 = smoother edges, ~2x slower on a CPU)",
+    )
     g.add_argument("--seed", type=int, default=0, help="audio-only driver seed (default 0)")
 
 
@@ -59,13 +67,13 @@ def run_ict(args: argparse.Namespace) -> int:
         track = drive_audio(args.song, fps=args.fps, seed=args.seed, quiet=args.quiet)
     result = render_avatar_video(
         track, args.output, song=args.song, face=face, identity=args.identity, size=args.size, fps=args.fps,
-        quiet=args.quiet,
+        msaa=args.msaa, quiet=args.quiet,
     )  # fmt: skip
     if not args.quiet:
         s = result.seconds
         print(
             f"avatar: {result.n_frames} frames ({result.duration:.2f} s at {args.fps:g} fps, {args.size} px, identity "
-            f"{args.identity}) in {s['total']:.1f} s ({result.realtime_factor:.2f}x real time; busy: blend "
+            f"{args.identity}, msaa {args.msaa}) in {s['total']:.1f} s ({result.realtime_factor:.2f}x real time; busy: blend "
             f"{s['blend']:.1f} s, render {s['render']:.1f} s, encode {s['encode']:.1f} s) -> {args.output}",
             file=sys.stderr,
         )

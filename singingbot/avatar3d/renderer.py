@@ -1,37 +1,84 @@
-"""Off-screen renderer of the ICT avatar: compile the MuJoCo scene once, then per frame blend the vertices,
-write them into ``model.mesh_vert`` / ``model.mesh_normal`` and re-upload only the meshes that changed
-(``mujoco.mjr_uploadMesh``).
+"""Off-screen renderer of the ICT avatar: OpenGL vertex buffers updated in place each frame.
 
-MuJoCo moves each mesh into its inertial frame at compile time (``mesh_pos``, ``mesh_quat``), so new
-vertex positions are written in that frame: ``(v - mesh_pos) @ R(mesh_quat)``.
+The face is one vertex buffer (each render part's vertices copied once, so colours stay flat per part)
+drawn with one indexed call under fixed-function lighting set up as MuJoCo's classic renderer sets it
+(:mod:`singingbot.avatar3d.scene`: headlight + two spot lights, local viewer, specular 0.5, shininess 64,
+back faces culled, 4x multisampling resolved into a plain framebuffer before the read). Per frame only
+the positions and normals are copied into the buffer (``glBufferSubData``, ~0.7 MB); the head pose is a
+model-view transform. The GL context is the one :mod:`singingbot.sim.render` makes (EGL, else OSMesa)
+and belongs to the thread that created the renderer: use one renderer per thread.
 
-The GL context belongs to the thread that created the renderer; use one renderer per thread.
+Why not MuJoCo's renderer, which the first version used: ``mjr_uploadMesh`` rebuilds an immediate-mode
+display list per mesh (28 ms a frame for this face on llvmpipe), which alone ruled out real time.
 """
 
 from __future__ import annotations
 
-import mujoco
+import ctypes
+from dataclasses import dataclass
+from types import ModuleType
+
 import numpy as np
 
 from singingbot.avatar3d.blend import FaceBlender
 from singingbot.avatar3d.face_model import FaceModel
-from singingbot.avatar3d.scene import CM, NECK_PIVOT_M, build_scene
-from singingbot.errors import InvalidTrackError
+from singingbot.avatar3d.scene import (
+    CAMERA_FOVY_DEG,
+    CAMERA_POS_M,
+    CM,
+    LIGHTS,
+    MSAA_SAMPLES,
+    NECK_PIVOT_M,
+    SHININESS,
+    SPECULAR,
+    Z_FAR_M,
+    Z_NEAR_M,
+)
+from singingbot.errors import InvalidTrackError, RenderBackendError
 from singingbot.sim.render import _gl_context
 from singingbot.sources.head_pose import rotation_from_pose
 from singingbot.vocabulary import ARKIT_NAMES
 
 
-def _quat_to_mat(q: np.ndarray) -> np.ndarray:
-    m = np.zeros(9)
-    mujoco.mju_quat2Mat(m, np.asarray(q, dtype=np.float64))
-    return m.reshape(3, 3)
+@dataclass(frozen=True)
+class PosedFrame:
+    """What :meth:`AvatarRenderer.pose` returns, ready to :meth:`~AvatarRenderer.upload`.
+
+    ``positions`` (m, 3) and ``normals`` (m, 3) float32 in the head's frame (metres, origin at the neck
+    pivot) in draw order; ``faces`` (k, 3) uint32, the triangles that face the camera at ``head_pose``
+    (pitch, yaw, roll radians), the only ones sent to OpenGL.
+    """
+
+    positions: np.ndarray
+    normals: np.ndarray
+    faces: np.ndarray
+    head_pose: np.ndarray
 
 
-def _mat_to_quat(m: np.ndarray) -> np.ndarray:
-    q = np.zeros(4)
-    mujoco.mju_mat2Quat(q, np.asarray(m, dtype=np.float64).reshape(9))
-    return q
+def _gl() -> ModuleType:  # imported late: PyOpenGL binds its platform (EGL/OSMesa) at import
+    from OpenGL import GL
+
+    return GL
+
+
+def _framebuffer(gl: ModuleType, size: int, samples: int) -> tuple[int, list[int]]:
+    """A colour (RGBA8) + depth framebuffer of ``size`` x ``size``, multisampled if ``samples`` > 0."""
+    fbo = int(gl.glGenFramebuffers(1))
+    gl.glBindFramebuffer(gl.GL_FRAMEBUFFER, fbo)
+    buffers = []
+    for fmt, attachment in ((gl.GL_RGBA8, gl.GL_COLOR_ATTACHMENT0), (gl.GL_DEPTH_COMPONENT24, gl.GL_DEPTH_ATTACHMENT)):
+        rb = int(gl.glGenRenderbuffers(1))
+        gl.glBindRenderbuffer(gl.GL_RENDERBUFFER, rb)
+        if samples:
+            gl.glRenderbufferStorageMultisample(gl.GL_RENDERBUFFER, samples, fmt, size, size)
+        else:
+            gl.glRenderbufferStorage(gl.GL_RENDERBUFFER, fmt, size, size)
+        gl.glFramebufferRenderbuffer(gl.GL_FRAMEBUFFER, attachment, gl.GL_RENDERBUFFER, rb)
+        buffers.append(rb)
+    status = gl.glCheckFramebufferStatus(gl.GL_FRAMEBUFFER)
+    if status != gl.GL_FRAMEBUFFER_COMPLETE:
+        raise RenderBackendError(f"avatar: off-screen framebuffer incomplete ({size} px, {samples} samples): {status}")
+    return fbo, buffers
 
 
 class AvatarRenderer:
@@ -42,105 +89,176 @@ class AvatarRenderer:
     face : FaceModel
     size : int, frame width and height in pixels (even)
     identity : int, 0 = ICT's generic face, 1..999 a seeded identity
+    samples : int, multisampling samples per pixel (0 = none; clamped to what the GL allows)
 
     Use as a context manager (or call :meth:`close`).
     """
 
-    def __init__(self, face: FaceModel, size: int = 256, identity: int = 0):
+    def __init__(self, face: FaceModel, size: int = 256, identity: int = 0, *, samples: int = MSAA_SAMPLES):
         self.size = int(size)
         self.blender = FaceBlender(face, identity)
-        self.model = build_scene(self.blender, self.size)
-        self.data = mujoco.MjData(self.model)
+        draw_index, faces, colours, start = [], [], [], 0  # each part's vertices, copied once
+        for part in self.blender.parts:
+            verts, local = np.unique(part.faces, return_inverse=True)
+            draw_index.append(verts)
+            faces.append(local.reshape(-1, 3) + start)
+            colours.append(np.tile(np.asarray(part.colour, np.float32), (len(verts), 1)))
+            start += len(verts)
+        self._draw_index = np.concatenate(draw_index)
+        self._draw_faces = np.concatenate(faces).astype(np.uint32)  # (f, 3), the blender's faces in order
+        self._n_indices = self._draw_faces.size
+        n = len(self._draw_index)
+        self._pivot = NECK_PIVOT_M.astype(np.float32)
         self._ctx = _gl_context(self.size, self.size)
-        self._scene = mujoco.MjvScene(self.model, maxgeom=100)
-        self._con = mujoco.MjrContext(self.model, mujoco.mjtFontScale.mjFONTSCALE_100)
-        mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN, self._con)
-        self._cam = mujoco.MjvCamera()
-        self._cam.type = mujoco.mjtCamera.mjCAMERA_FIXED
-        self._cam.fixedcamid = 0
-        self._opt = mujoco.MjvOption()
-        self._rect = mujoco.MjrRect(0, 0, self.size, self.size)
+        gl = self._gl = _gl()
+        self.samples = min(int(samples), int(gl.glGetIntegerv(gl.GL_MAX_SAMPLES))) if samples > 0 else 0
+        self._fbo, self._rbs = _framebuffer(gl, self.size, self.samples)
+        self._resolve, rbs = _framebuffer(gl, self.size, 0) if self.samples else (self._fbo, [])
+        self._rbs += rbs
+        self._vbo, self._ibo = (int(b) for b in gl.glGenBuffers(2))
+        self._bytes = n * 3 * 4  # one (m, 3) float32 block
+        gl.glBindBuffer(gl.GL_ARRAY_BUFFER, self._vbo)
+        gl.glBufferData(gl.GL_ARRAY_BUFFER, 2 * self._bytes + n * 16, None, gl.GL_DYNAMIC_DRAW)
+        gl.glBufferSubData(gl.GL_ARRAY_BUFFER, 2 * self._bytes, n * 16, np.concatenate(colours))
+        gl.glBindBuffer(gl.GL_ELEMENT_ARRAY_BUFFER, self._ibo)
+        gl.glBufferData(gl.GL_ELEMENT_ARRAY_BUFFER, self._n_indices * 4, self._draw_faces, gl.GL_DYNAMIC_DRAW)
+        self._init_state()
         self._rgb = np.empty((self.size, self.size, 3), dtype=np.uint8)
-        m = self.model
-        self._frames = []  # per mesh: (vert slice, normal slice, pos (3,), R (3, 3)) in the mesh's frame
-        for i in range(m.nmesh):
-            va, vn = m.mesh_vertadr[i], m.mesh_vertnum[i]
-            na, nn = m.mesh_normaladr[i], m.mesh_normalnum[i]
-            if vn != len(self.blender.chunks[i].vertices) or nn != vn:
-                raise RuntimeError(
-                    f"MuJoCo changed mesh {i}'s vertices ({vn} vs {len(self.blender.chunks[i].vertices)})"
-                )
-            pos = (m.mesh_pos[i] + NECK_PIVOT_M).astype(np.float32)  # mesh frame in ICT-metre coordinates
-            rot = _quat_to_mat(m.mesh_quat[i]).astype(np.float32)
-            self._frames.append((slice(va, va + vn), slice(na, na + nn), pos, rot))
-        self._last: list[np.ndarray | None] = [None] * m.nmesh
-        self.set_head_pose(np.zeros(3))
+        view = np.eye(4)
+        view[:3, 3] = -CAMERA_POS_M  # the camera looks down -z with +y up
+        self._view = view.astype(np.float32)
+        self._model_view = self._view
+        self._n_draw = 0
+        self.upload(self.pose(np.zeros(len(ARKIT_NAMES))))
 
-    def pose(self, weights: np.ndarray) -> list[tuple[int, np.ndarray, np.ndarray]]:
-        """The meshes that change for ARKit ``weights`` (52,) since the previous call, ready to upload.
+    def _init_state(self) -> None:
+        gl = self._gl
+        gl.glViewport(0, 0, self.size, self.size)
+        gl.glPixelStorei(gl.GL_PACK_ALIGNMENT, 1)
+        gl.glEnable(gl.GL_DEPTH_TEST)
+        gl.glDepthFunc(gl.GL_LESS)
+        gl.glEnable(gl.GL_CULL_FACE)
+        gl.glFrontFace(gl.GL_CCW)
+        gl.glCullFace(gl.GL_BACK)
+        if self.samples:
+            gl.glEnable(gl.GL_MULTISAMPLE)
+        gl.glEnable(gl.GL_LIGHTING)
+        gl.glEnable(gl.GL_NORMALIZE)
+        gl.glShadeModel(gl.GL_SMOOTH)
+        gl.glLightModelfv(gl.GL_LIGHT_MODEL_AMBIENT, (0.0, 0.0, 0.0, 1.0))
+        gl.glLightModeli(gl.GL_LIGHT_MODEL_LOCAL_VIEWER, 1)
+        gl.glLightModeli(gl.GL_LIGHT_MODEL_TWO_SIDE, 0)
+        gl.glEnable(gl.GL_COLOR_MATERIAL)
+        gl.glColorMaterial(gl.GL_FRONT_AND_BACK, gl.GL_AMBIENT_AND_DIFFUSE)
+        gl.glMaterialfv(gl.GL_FRONT_AND_BACK, gl.GL_SPECULAR, (SPECULAR, SPECULAR, SPECULAR, 1.0))
+        gl.glMaterialf(gl.GL_FRONT_AND_BACK, gl.GL_SHININESS, SHININESS)
+        gl.glMaterialfv(gl.GL_FRONT_AND_BACK, gl.GL_EMISSION, (0.0, 0.0, 0.0, 1.0))
+        for k, light in enumerate(LIGHTS):
+            lid = gl.GL_LIGHT0 + k
+            gl.glEnable(lid)
+            gl.glLightfv(lid, gl.GL_AMBIENT, (*light.ambient, 1.0))
+            gl.glLightfv(lid, gl.GL_DIFFUSE, (*light.diffuse, 1.0))
+            gl.glLightfv(lid, gl.GL_SPECULAR, (*light.specular, 1.0))
+            gl.glLightf(lid, gl.GL_SPOT_CUTOFF, light.cutoff_deg if light.spot else 180.0)
+            gl.glLightf(lid, gl.GL_SPOT_EXPONENT, light.exponent if light.spot else 0.0)
+            gl.glLightf(lid, gl.GL_CONSTANT_ATTENUATION, 1.0)
+        gl.glMatrixMode(gl.GL_PROJECTION)
+        gl.glLoadIdentity()
+        top = Z_NEAR_M * np.tan(np.radians(CAMERA_FOVY_DEG) / 2)
+        gl.glFrustum(-top, top, -top, top, Z_NEAR_M, Z_FAR_M)
+        gl.glMatrixMode(gl.GL_MODELVIEW)
+        gl.glClearColor(0.0, 0.0, 0.0, 1.0)
+        gl.glBindBuffer(gl.GL_ARRAY_BUFFER, self._vbo)
+        gl.glBindBuffer(gl.GL_ELEMENT_ARRAY_BUFFER, self._ibo)
+        gl.glEnableClientState(gl.GL_VERTEX_ARRAY)
+        gl.glEnableClientState(gl.GL_NORMAL_ARRAY)
+        gl.glEnableClientState(gl.GL_COLOR_ARRAY)
+        gl.glVertexPointer(3, gl.GL_FLOAT, 0, ctypes.c_void_p(0))
+        gl.glNormalPointer(gl.GL_FLOAT, 0, ctypes.c_void_p(self._bytes))
+        gl.glColorPointer(4, gl.GL_FLOAT, 0, ctypes.c_void_p(2 * self._bytes))
 
-        Needs no GL (may run in another thread, but calls must come in frame order). Returns a list of
-        ``(mesh id, vertices (m, 3) float32, normals (m, 3) float32)`` in each mesh's compiled frame.
+    def pose(self, weights: np.ndarray, head_pose: np.ndarray | None = None) -> PosedFrame:
+        """The face at ARKit ``weights`` (52,) and ``head_pose`` (3,) radians (default facing the camera).
+
+        Needs no GL (may run in another thread). Weights are clipped to [0, 1]; non-finite weights or head
+        poses raise :class:`~singingbot.errors.InvalidTrackError`.
         """
         w = np.asarray(weights, dtype=np.float64)
         if w.shape != (len(ARKIT_NAMES),) or not np.isfinite(w).all():
             raise InvalidTrackError(f"avatar: expected 52 finite ARKit weights, got shape {w.shape}")
-        w = np.clip(w, 0.0, 1.0).astype(np.float32)
-        changed = []
-        for i, chunk in enumerate(self.blender.chunks):
-            if not chunk.channels.any():
-                continue
-            key = w[chunk.channels]
-            if self._last[i] is None or not np.array_equal(self._last[i], key):
-                self._last[i] = key
-                changed.append(i)
-        out = []
-        for i, v, n in self.blender.pose(w, changed):
-            _, _, pos, rot = self._frames[i]
-            out.append((i, (v * CM - pos) @ rot, n @ rot))
-        return out
-
-    def upload(self, posed: list[tuple[int, np.ndarray, np.ndarray]]) -> int:
-        """Write :meth:`pose`'s meshes into the model and upload them to the GL context; returns how many."""
-        m = self.model
-        self._ctx.make_current()
-        for i, verts, normals in posed:
-            vs, ns, _, _ = self._frames[i]
-            m.mesh_vert[vs] = verts
-            m.mesh_normal[ns] = normals
-            mujoco.mjr_uploadMesh(m, self._con, i)
-        return len(posed)
-
-    def set_head_pose(self, head_pose: np.ndarray) -> None:
-        """Head pitch, yaw, roll in radians (signs of :data:`singingbot.vocabulary.HEAD_POSE_NAMES`)."""
-        pose = np.asarray(head_pose, dtype=np.float64)
+        pose = np.zeros(3) if head_pose is None else np.asarray(head_pose, dtype=np.float64)
         if pose.shape != (3,) or not np.isfinite(pose).all():
             raise InvalidTrackError(f"avatar: expected a finite head pose (pitch, yaw, roll), got {pose}")
-        self.data.mocap_quat[0] = _mat_to_quat(rotation_from_pose(pose))
-        mujoco.mj_kinematics(self.model, self.data)
-        mujoco.mj_camlight(self.model, self.data)
+        rotation = rotation_from_pose(pose)
+        camera = (rotation.T @ (CAMERA_POS_M - NECK_PIVOT_M) + NECK_PIVOT_M) / CM  # in the face model's frame
+        face = self.blender.pose(np.clip(w, 0.0, 1.0), viewpoint=camera)
+        return PosedFrame(
+            face.vertices[self._draw_index] * CM - self._pivot,
+            face.normals[self._draw_index],
+            self._draw_faces[face.facing],
+            pose,
+        )
+
+    def upload(self, posed: PosedFrame) -> None:
+        """Copy :meth:`pose`'s positions, normals and camera-facing triangles into the GL buffers."""
+        gl = self._gl
+        self._ctx.make_current()
+        gl.glBindBuffer(gl.GL_ARRAY_BUFFER, self._vbo)
+        gl.glBufferSubData(gl.GL_ARRAY_BUFFER, 0, self._bytes, np.ascontiguousarray(posed.positions, np.float32))
+        gl.glBufferSubData(
+            gl.GL_ARRAY_BUFFER, self._bytes, self._bytes, np.ascontiguousarray(posed.normals, np.float32)
+        )
+        faces = np.ascontiguousarray(posed.faces, np.uint32)
+        if faces.size:
+            gl.glBindBuffer(gl.GL_ELEMENT_ARRAY_BUFFER, self._ibo)
+            gl.glBufferSubData(gl.GL_ELEMENT_ARRAY_BUFFER, 0, faces.nbytes, faces)
+        self._n_draw = faces.size
+        model = np.eye(4)
+        model[:3, :3] = rotation_from_pose(posed.head_pose)
+        model[:3, 3] = NECK_PIVOT_M
+        self._model_view = (self._view @ model).astype(np.float32)
 
     def draw(self) -> np.ndarray:
         """Rasterise the current state; returns (size, size, 3) uint8 (a new array)."""
+        gl = self._gl
         self._ctx.make_current()
-        mujoco.mjv_updateScene(
-            self.model, self.data, self._opt, None, self._cam, mujoco.mjtCatBit.mjCAT_ALL, self._scene
-        )
-        mujoco.mjr_render(self._rect, self._scene, self._con)
-        mujoco.mjr_readPixels(self._rgb, None, self._rect, self._con)
+        gl.glBindFramebuffer(gl.GL_FRAMEBUFFER, self._fbo)
+        gl.glClear(gl.GL_COLOR_BUFFER_BIT | gl.GL_DEPTH_BUFFER_BIT)
+        gl.glLoadMatrixf(self._view.T)  # lights are placed in world coordinates
+        for k, light in enumerate(LIGHTS):
+            d = np.asarray(light.direction, np.float64)
+            d = d / np.linalg.norm(d)
+            if light.spot:
+                gl.glLightfv(gl.GL_LIGHT0 + k, gl.GL_POSITION, (*light.pos, 1.0))
+                gl.glLightfv(gl.GL_LIGHT0 + k, gl.GL_SPOT_DIRECTION, tuple(d))
+            else:
+                gl.glLightfv(gl.GL_LIGHT0 + k, gl.GL_POSITION, (*(-d), 0.0))
+        gl.glLoadMatrixf(self._model_view.T)
+        if self._n_draw:
+            gl.glDrawElements(gl.GL_TRIANGLES, self._n_draw, gl.GL_UNSIGNED_INT, ctypes.c_void_p(0))
+        if self.samples:
+            gl.glBindFramebuffer(gl.GL_READ_FRAMEBUFFER, self._fbo)
+            gl.glBindFramebuffer(gl.GL_DRAW_FRAMEBUFFER, self._resolve)
+            s = self.size
+            gl.glBlitFramebuffer(0, 0, s, s, 0, 0, s, s, gl.GL_COLOR_BUFFER_BIT, gl.GL_NEAREST)
+            gl.glBindFramebuffer(gl.GL_READ_FRAMEBUFFER, self._resolve)
+        gl.glReadPixels(0, 0, self.size, self.size, gl.GL_RGB, gl.GL_UNSIGNED_BYTE, self._rgb)
         return np.flipud(self._rgb).copy()
 
     def render(self, weights: np.ndarray, head_pose: np.ndarray | None = None) -> np.ndarray:
         """One frame at ARKit ``weights`` (52,) and ``head_pose`` (3,) radians (default: facing the camera)."""
-        self.upload(self.pose(weights))
-        self.set_head_pose(np.zeros(3) if head_pose is None else head_pose)
+        self.upload(self.pose(weights, head_pose))
         return self.draw()
 
     def close(self) -> None:
-        """Free the GL context."""
+        """Free the buffers and the GL context."""
         if self._ctx is not None:
+            gl = self._gl
             self._ctx.make_current()
-            self._con.free()
+            gl.glBindFramebuffer(gl.GL_FRAMEBUFFER, 0)
+            gl.glDeleteBuffers(2, [self._vbo, self._ibo])
+            gl.glDeleteRenderbuffers(len(self._rbs), self._rbs)
+            gl.glDeleteFramebuffers(2 if self.samples else 1, [self._fbo, self._resolve][: 2 if self.samples else 1])
             self._ctx.free()
             self._ctx = None
 

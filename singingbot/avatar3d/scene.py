@@ -1,60 +1,59 @@
-"""The avatar's MuJoCo scene: one mesh geom per mesh chunk (render part x channel groups) on a mocap "head" body, a camera and two lights.
+"""The avatar's scene: where the head, the camera and the lights are, and how surfaces shine.
 
-Compiled once per renderer. Units are metres (ICT's centimetres x 0.01) with the head body at the neck
-pivot :data:`NECK_PIVOT_M`, so the track's head pitch/yaw/roll rotate the head about the neck.
-No shadows (``shadowsize = 0``): llvmpipe is ~5x slower with the default shadow map.
+Units are metres (ICT's centimetres x :data:`CM`) in a world whose camera looks down -z with +y up. The
+head rotates about the neck pivot :data:`NECK_PIVOT_M` by the track's head pitch/yaw/roll.
+
+These are the values the first version of the avatar compiled into a MuJoCo scene and rendered with
+MuJoCo's classic renderer (a headlight plus two spot lights, MuJoCo's default geom material, no shadows);
+:mod:`singingbot.avatar3d.renderer` draws the same scene with OpenGL's fixed-function lighting, set up
+the way MuJoCo sets it, so the faces look as before and MediaPipe reads them as before.
 """
 
 from __future__ import annotations
 
-import mujoco
-import numpy as np
+from dataclasses import dataclass
 
-from singingbot.avatar3d.blend import FaceBlender
+import numpy as np
 
 CM = 0.01
 NECK_PIVOT_M = np.array([0.0, -0.07, -0.01])
 """Rotation centre of the head, in the face model's frame (ICT's origin is between the ears)."""
 CAMERA_POS_M = np.array([0.0, 0.01, 0.60])
 CAMERA_FOVY_DEG = 25.0
+Z_NEAR_M = 0.05
+Z_FAR_M = 5.0
 
 
-def build_scene(blender: FaceBlender, size: int) -> mujoco.MjModel:
-    """Compile the scene: one mesh geom per chunk of ``blender`` at its neutral pose."""
-    spec = mujoco.MjSpec()
-    spec.modelname = "ict_avatar"
-    spec.compiler.inertiafromgeom = mujoco.mjtInertiaFromGeom.mjINERTIAFROMGEOM_FALSE
-    vis = spec.visual
-    vis.global_.offwidth = max(int(size), 640)
-    vis.global_.offheight = max(int(size), 640)
-    vis.quality.shadowsize = 0
-    vis.headlight.ambient = [0.25, 0.25, 0.25]
-    vis.headlight.diffuse = [0.35, 0.35, 0.35]
-    vis.headlight.specular = [0.05, 0.05, 0.05]
-    vis.map.znear = 0.05
-    world = spec.worldbody
-    world.add_light(name="key", pos=[0.35, 0.35, 0.9], dir=[-0.35, -0.35, -0.9], diffuse=[0.55, 0.53, 0.5],
-                    specular=[0.1, 0.1, 0.1], castshadow=False)  # fmt: skip
-    world.add_light(name="fill", pos=[-0.4, 0.1, 0.8], dir=[0.4, -0.1, -0.8], diffuse=[0.3, 0.3, 0.32],
-                    specular=[0.0, 0.0, 0.0], castshadow=False)  # fmt: skip
-    world.add_camera(name="front", pos=CAMERA_POS_M.tolist(), fovy=CAMERA_FOVY_DEG)
-    head = world.add_body(name="head", pos=NECK_PIVOT_M.tolist(), mocap=True)
-    verts = blender.base * CM - NECK_PIVOT_M.astype(np.float32)
-    for i, chunk in enumerate(blender.chunks):
-        mesh = spec.add_mesh(name=chunk.name)
-        mesh.uservert = verts[chunk.vertices].reshape(-1).tolist()
-        mesh.usernormal = blender.neutral_normals(i).reshape(-1).tolist()
-        mesh.userface = chunk.faces.reshape(-1).tolist()
-        mesh.userfacenormal = chunk.faces.reshape(-1).tolist()
-        mesh.inertia = mujoco.mjtMeshInertia.mjMESH_INERTIA_SHELL
-        head.add_geom(
-            name=chunk.name,
-            type=mujoco.mjtGeom.mjGEOM_MESH,
-            meshname=chunk.name,
-            rgba=list(chunk.colour),
-            contype=0,
-            conaffinity=0,
-        )
-    head.mass = 1.0
-    head.inertia = [0.01, 0.01, 0.01]
-    return spec.compile()
+@dataclass(frozen=True)
+class Light:
+    """A light: ``spot`` at ``pos`` shining along ``direction`` (cutoff and exponent in OpenGL's sense), or
+    directional along ``direction`` (``spot=False``); colours are RGB in [0, 1]."""
+
+    ambient: tuple[float, float, float]
+    diffuse: tuple[float, float, float]
+    specular: tuple[float, float, float]
+    direction: tuple[float, float, float]
+    pos: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    spot: bool = True
+    cutoff_deg: float = 45.0
+    exponent: float = 10.0
+
+
+LIGHTS: tuple[Light, ...] = (
+    # MuJoCo's headlight: directional, along the camera's view
+    Light((0.25, 0.25, 0.25), (0.35, 0.35, 0.35), (0.05, 0.05, 0.05), (0.0, 0.0, -1.0), spot=False),
+    Light((0.0, 0.0, 0.0), (0.55, 0.53, 0.5), (0.1, 0.1, 0.1), (-0.35, -0.35, -0.9), pos=(0.35, 0.35, 0.9)),  # key
+    Light((0.0, 0.0, 0.0), (0.3, 0.3, 0.32), (0.0, 0.0, 0.0), (0.4, -0.1, -0.8), pos=(-0.4, 0.1, 0.8)),  # fill
+)
+SPECULAR = 0.5
+"""Specular reflectance of every surface (MuJoCo's default geom material)."""
+SHININESS = 64.0
+"""OpenGL specular exponent (MuJoCo's default shininess 0.5 x 128)."""
+MSAA_SAMPLES = 0
+"""Multisampling anti-aliasing samples per pixel by default: none. On Mesa's CPU rasteriser 4x costs ~2x the
+frame time (0.62x instead of 1.23x real time at 256 px here), and MediaPipe reads the face the same either way
+(17 of 52 channels carried at 0 and at 4; key channels' read-back r within 0.01); ``--msaa 4`` is MuJoCo's
+default look."""
+RENDER_VERSION = 2
+"""Bumped whenever the same inputs would render different frames (caches of avatar videos key on it):
+1 = MuJoCo's renderer with per-mesh uploads, 2 = OpenGL vertex buffers (same look, within 0.2 grey levels)."""

@@ -17,7 +17,8 @@ import numpy as np
 
 from singingbot.avatar3d.face_model import FaceModel, load_face_model
 from singingbot.avatar3d.identity import identity_coefficients
-from singingbot.avatar3d.renderer import AvatarRenderer
+from singingbot.avatar3d.renderer import AvatarRenderer, PosedFrame
+from singingbot.avatar3d.scene import MSAA_SAMPLES
 from singingbot.errors import ConfigError
 from singingbot.io.audio import audio_info
 from singingbot.io.video import Mp4Writer
@@ -85,6 +86,7 @@ def render_avatar_video(
     identity: int = 0,
     size: int = 256,
     fps: float | None = None,
+    msaa: int = MSAA_SAMPLES,
     quiet: bool = False,
 ) -> AvatarResult:
     """Render ``track`` on the ICT avatar into ``output`` (H.264 mp4, ``size`` x ``size``, AAC song).
@@ -98,6 +100,8 @@ def render_avatar_video(
     identity : 0 = ICT's generic face, 1..999 a seeded identity
     size : frame size in pixels (even)
     fps : output frame rate; default the track's (the track is resampled to it)
+    msaa : multisampling anti-aliasing samples per pixel (0 = none, the default: the CPU renderer's
+        4x multisampling costs ~2x the frame time)
     quiet : no progress bar
 
     Raises
@@ -121,11 +125,11 @@ def render_avatar_video(
     timing = {"blend": 0.0, "render": 0.0, "encode": 0.0}
     t_start = time.perf_counter()
     # Mp4Writer writes a temporary file and renames it onto ``output`` only when complete
-    with AvatarRenderer(model, size, identity) as renderer, ThreadPoolExecutor(max_workers=2) as pool:
+    with AvatarRenderer(model, size, identity, samples=msaa) as renderer, ThreadPoolExecutor(max_workers=2) as pool:
 
-        def blend(i: int) -> list:
+        def blend(i: int) -> PosedFrame:
             t0 = time.perf_counter()
-            out = renderer.pose(track.weights[i])
+            out = renderer.pose(track.weights[i], track.head_pose[i])
             timing["blend"] += time.perf_counter() - t0
             return out
 
@@ -139,12 +143,11 @@ def render_avatar_video(
             posed = pool.submit(blend, 0)
             encoding = None
             for i in progress(range(n), total=n, desc="avatar", quiet=quiet):
-                meshes = posed.result()
+                frame_data = posed.result()
                 if i + 1 < n:
                     posed = pool.submit(blend, i + 1)
                 t0 = time.perf_counter()
-                renderer.upload(meshes)
-                renderer.set_head_pose(track.head_pose[i])
+                renderer.upload(frame_data)
                 frame = renderer.draw()
                 timing["render"] += time.perf_counter() - t0
                 if encoding is not None:

@@ -6,6 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from singingbot.avatar3d.scene import MSAA_SAMPLES
 from singingbot.cli_types import frame_rate
 from singingbot.io.outputs import check_outputs
 from singingbot.tracks import write_blendshape_csv
@@ -116,7 +117,7 @@ def _run_drive(args: argparse.Namespace) -> int:
 
 
 HALLO3_ONLY = ("portrait", "prompt", "hallo3_dir")
-ICT_ONLY = {"track": None, "face_model": None, "identity": 0, "size": 256, "fps": 30.0, "seed": 0}
+ICT_ONLY = {"track": None, "face_model": None, "identity": 0, "size": 256, "fps": 30.0, "seed": 0, "msaa": MSAA_SAMPLES}
 
 
 def _flag(dest: str) -> str:
