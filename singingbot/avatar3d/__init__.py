@@ -1,8 +1,8 @@
-"""A 3D human avatar that sings: ARKit blendshapes on ICT-FaceKit's scanned face, rendered off-screen in MuJoCo.
+"""A 3D human avatar that sings: ARKit blendshapes on ICT-FaceKit's scanned face, rendered off-screen with OpenGL.
 
 Data flow: :mod:`face_model` (npz or ICT-FaceKit folder, :mod:`obj_reader`) -> :mod:`names` (ARKit -> ICT)
--> :mod:`identity` + :mod:`blend` (vertices, gaze) with :mod:`parts` (materials) -> :mod:`scene` (compiled
-once) -> :mod:`renderer` (per-frame vertex upload) -> :mod:`video` (mp4 + song) and :mod:`side_by_side`.
+-> :mod:`identity` + :mod:`blend` (vertices, normals, gaze) with :mod:`parts` (materials) -> :mod:`scene` (camera,
+lights, material) -> :mod:`renderer` (vertex buffers updated in place) -> :mod:`video` (mp4 + song) and :mod:`side_by_side`.
 """
 
 from singingbot.avatar3d.face_model import FaceModel, FaceModelError, load_face_model, locate_face_model
