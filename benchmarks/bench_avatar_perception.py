@@ -67,6 +67,7 @@ def read_frames(
     clock: list,
     quiet: bool,
     desc: str,
+    *,
     msaa: int,
 ) -> np.ndarray:
     """Render each (weights, pose) row and return MediaPipe's 52 readings per frame (NaN when no face)."""
@@ -104,7 +105,7 @@ def main(argv: list[str] | None = None) -> int:
     truth_parts, read_parts = [], []
     with FaceExtractor() as fx:
         single_r = read_frames(
-            face, 0, single_w, np.zeros((len(single_w), 3)), fx, clock, args.quiet, "single", args.msaa
+            face, 0, single_w, np.zeros((len(single_w), 3)), fx, clock, args.quiet, "single", msaa=args.msaa
         )
         truth_parts.append(single_w)
         read_parts.append(single_r)
@@ -118,7 +119,7 @@ def main(argv: list[str] | None = None) -> int:
             angle = 0.0 if k == 0 else args.max_angle
             poses = rng.uniform(-angle, angle, (args.mixtures, 3))
             read_parts.append(
-                read_frames(face, identity, w, poses, fx, clock, args.quiet, f"mix id {identity}", args.msaa)
+                read_frames(face, identity, w, poses, fx, clock, args.quiet, f"mix id {identity}", msaa=args.msaa)
             )
             truth_parts.append(w)
     truth, read = np.concatenate(truth_parts), np.concatenate(read_parts)

@@ -45,14 +45,19 @@ class PosedFrame:
     """What :meth:`AvatarRenderer.pose` returns, ready to :meth:`~AvatarRenderer.upload`.
 
     ``positions`` (m, 3) and ``normals`` (m, 3) float32 in the head's frame (metres, origin at the neck
-    pivot) in draw order; ``faces`` (k, 3) uint32, the triangles that face the camera at ``head_pose``
-    (pitch, yaw, roll radians), the only ones sent to OpenGL.
+    pivot) in draw order; ``faces`` (k, 3) uint32, the triangles that face the camera at the head pose, the
+    only ones sent to OpenGL; ``model_view`` (4, 4) float32, the head pose's rotation about the neck pivot
+    seen from the camera.
     """
 
     positions: np.ndarray
     normals: np.ndarray
     faces: np.ndarray
-    head_pose: np.ndarray
+    model_view: np.ndarray
+
+
+_VIEW = np.eye(4)
+_VIEW[:3, 3] = -CAMERA_POS_M  # the camera looks down -z with +y up
 
 
 def _gl() -> ModuleType:  # imported late: PyOpenGL binds its platform (EGL/OSMesa) at import
@@ -124,10 +129,7 @@ class AvatarRenderer:
         gl.glBufferData(gl.GL_ELEMENT_ARRAY_BUFFER, self._n_indices * 4, self._draw_faces, gl.GL_DYNAMIC_DRAW)
         self._init_state()
         self._rgb = np.empty((self.size, self.size, 3), dtype=np.uint8)
-        view = np.eye(4)
-        view[:3, 3] = -CAMERA_POS_M  # the camera looks down -z with +y up
-        self._view = view.astype(np.float32)
-        self._model_view = self._view
+        self._model_view = _VIEW.astype(np.float32)
         self._n_draw = 0
         self.upload(self.pose(np.zeros(len(ARKIT_NAMES))))
 
@@ -153,6 +155,13 @@ class AvatarRenderer:
         gl.glMaterialfv(gl.GL_FRONT_AND_BACK, gl.GL_SPECULAR, (SPECULAR, SPECULAR, SPECULAR, 1.0))
         gl.glMaterialf(gl.GL_FRONT_AND_BACK, gl.GL_SHININESS, SHININESS)
         gl.glMaterialfv(gl.GL_FRONT_AND_BACK, gl.GL_EMISSION, (0.0, 0.0, 0.0, 1.0))
+        gl.glMatrixMode(gl.GL_PROJECTION)
+        gl.glLoadIdentity()
+        top = Z_NEAR_M * np.tan(np.radians(CAMERA_FOVY_DEG) / 2)
+        gl.glFrustum(-top, top, -top, top, Z_NEAR_M, Z_FAR_M)
+        gl.glMatrixMode(gl.GL_MODELVIEW)
+        # lights are placed once, in world coordinates: OpenGL stores them through the (fixed) view matrix
+        gl.glLoadMatrixf(_VIEW.astype(np.float32).T)
         for k, light in enumerate(LIGHTS):
             lid = gl.GL_LIGHT0 + k
             gl.glEnable(lid)
@@ -162,11 +171,13 @@ class AvatarRenderer:
             gl.glLightf(lid, gl.GL_SPOT_CUTOFF, light.cutoff_deg if light.spot else 180.0)
             gl.glLightf(lid, gl.GL_SPOT_EXPONENT, light.exponent if light.spot else 0.0)
             gl.glLightf(lid, gl.GL_CONSTANT_ATTENUATION, 1.0)
-        gl.glMatrixMode(gl.GL_PROJECTION)
-        gl.glLoadIdentity()
-        top = Z_NEAR_M * np.tan(np.radians(CAMERA_FOVY_DEG) / 2)
-        gl.glFrustum(-top, top, -top, top, Z_NEAR_M, Z_FAR_M)
-        gl.glMatrixMode(gl.GL_MODELVIEW)
+            d = np.asarray(light.direction, np.float64)
+            d = d / np.linalg.norm(d)
+            if light.spot:
+                gl.glLightfv(lid, gl.GL_POSITION, (*light.pos, 1.0))
+                gl.glLightfv(lid, gl.GL_SPOT_DIRECTION, tuple(d))
+            else:
+                gl.glLightfv(lid, gl.GL_POSITION, (*(-d), 0.0))
         gl.glClearColor(0.0, 0.0, 0.0, 1.0)
         gl.glBindBuffer(gl.GL_ARRAY_BUFFER, self._vbo)
         gl.glBindBuffer(gl.GL_ELEMENT_ARRAY_BUFFER, self._ibo)
@@ -189,14 +200,16 @@ class AvatarRenderer:
         pose = np.zeros(3) if head_pose is None else np.asarray(head_pose, dtype=np.float64)
         if pose.shape != (3,) or not np.isfinite(pose).all():
             raise InvalidTrackError(f"avatar: expected a finite head pose (pitch, yaw, roll), got {pose}")
-        rotation = rotation_from_pose(pose)
-        camera = (rotation.T @ (CAMERA_POS_M - NECK_PIVOT_M) + NECK_PIVOT_M) / CM  # in the face model's frame
+        model = np.eye(4)
+        model[:3, :3] = rotation_from_pose(pose)
+        model[:3, 3] = NECK_PIVOT_M
+        camera = (model[:3, :3].T @ (CAMERA_POS_M - NECK_PIVOT_M) + NECK_PIVOT_M) / CM  # in the face model's frame
         face = self.blender.pose(np.clip(w, 0.0, 1.0), viewpoint=camera)
         return PosedFrame(
             face.vertices[self._draw_index] * CM - self._pivot,
             face.normals[self._draw_index],
             self._draw_faces[face.facing],
-            pose,
+            (_VIEW @ model).astype(np.float32),
         )
 
     def upload(self, posed: PosedFrame) -> None:
@@ -213,10 +226,7 @@ class AvatarRenderer:
             gl.glBindBuffer(gl.GL_ELEMENT_ARRAY_BUFFER, self._ibo)
             gl.glBufferSubData(gl.GL_ELEMENT_ARRAY_BUFFER, 0, faces.nbytes, faces)
         self._n_draw = faces.size
-        model = np.eye(4)
-        model[:3, :3] = rotation_from_pose(posed.head_pose)
-        model[:3, 3] = NECK_PIVOT_M
-        self._model_view = (self._view @ model).astype(np.float32)
+        self._model_view = posed.model_view
 
     def draw(self) -> np.ndarray:
         """Rasterise the current state; returns (size, size, 3) uint8 (a new array)."""
@@ -224,15 +234,6 @@ class AvatarRenderer:
         self._ctx.make_current()
         gl.glBindFramebuffer(gl.GL_FRAMEBUFFER, self._fbo)
         gl.glClear(gl.GL_COLOR_BUFFER_BIT | gl.GL_DEPTH_BUFFER_BIT)
-        gl.glLoadMatrixf(self._view.T)  # lights are placed in world coordinates
-        for k, light in enumerate(LIGHTS):
-            d = np.asarray(light.direction, np.float64)
-            d = d / np.linalg.norm(d)
-            if light.spot:
-                gl.glLightfv(gl.GL_LIGHT0 + k, gl.GL_POSITION, (*light.pos, 1.0))
-                gl.glLightfv(gl.GL_LIGHT0 + k, gl.GL_SPOT_DIRECTION, tuple(d))
-            else:
-                gl.glLightfv(gl.GL_LIGHT0 + k, gl.GL_POSITION, (*(-d), 0.0))
         gl.glLoadMatrixf(self._model_view.T)
         if self._n_draw:
             gl.glDrawElements(gl.GL_TRIANGLES, self._n_draw, gl.GL_UNSIGNED_INT, ctypes.c_void_p(0))
@@ -258,7 +259,8 @@ class AvatarRenderer:
             gl.glBindFramebuffer(gl.GL_FRAMEBUFFER, 0)
             gl.glDeleteBuffers(2, [self._vbo, self._ibo])
             gl.glDeleteRenderbuffers(len(self._rbs), self._rbs)
-            gl.glDeleteFramebuffers(2 if self.samples else 1, [self._fbo, self._resolve][: 2 if self.samples else 1])
+            framebuffers = sorted({self._fbo, self._resolve})  # the same one without multisampling
+            gl.glDeleteFramebuffers(len(framebuffers), framebuffers)
             self._ctx.free()
             self._ctx = None
 
