@@ -142,8 +142,13 @@ class Registry(Generic[T]):
                     continue  # a built-in keeps its name; an outside package cannot replace it silently
                 module, _, attribute = point.value.partition(":")
                 origin = point.dist.name if point.dist is not None else "entry point"
-                found[point.name] = RegistryEntry(point.name, module.strip(), attribute.strip() or self.attribute,
-                                                  _entry_point_summary(module.strip()), origin)
+                found[point.name] = RegistryEntry(
+                    point.name,
+                    module.strip(),
+                    attribute.strip() or self.attribute,
+                    _entry_point_summary(module.strip()),
+                    origin,
+                )
         first = [name for name in self.order if name in found]
         rest = sorted(name for name in found if name not in first)
         return {name: found[name] for name in [*first, *rest]}
@@ -197,9 +202,7 @@ class Registry(Generic[T]):
         try:
             return getattr(module, entry.attribute)
         except AttributeError:
-            raise PluginLoadError(
-                f"{self.kind} {name!r}: module {entry.module} has no {entry.attribute!r}"
-            ) from None
+            raise PluginLoadError(f"{self.kind} {name!r}: module {entry.module} has no {entry.attribute!r}") from None
 
     def help_text(self) -> str:
         """``"name: summary"`` of every plug-in, comma-separated, for an option's ``--help``."""
