@@ -16,7 +16,7 @@ from singingbot.sim.model.build import write_model
 
 
 def _main(args: argparse.Namespace) -> int:
-    path = write_model(Path(args.out), Path(args.robot_config) if args.robot_config else None)
+    path = write_model(Path(args.out), robot_config=Path(args.robot_config) if args.robot_config else None)
     print(f"wrote {path.parent}/{{hobbs.xml, scene.xml, assets/}}")
     return 0
 

@@ -1,9 +1,12 @@
 """The model folder keeps MuJoCo Menagerie's layout (after Menagerie's test/model_dir_test.py).
 
 Every folder under the bundled ``models/`` holding a ``scene.xml`` is a model: it has exactly the robot XML, the scene,
-``assets/``, a README and a CHANGELOG (plus its generator's data); the scene includes the robot; both
-compile on their own; every asset file is used and every used file exists; the robot has a ``home``
-keyframe and its actuators take their servo parameters from ``<default>`` classes.
+``assets/``, a LICENSE, a README and a CHANGELOG (plus its generator's data); the scene includes the robot; both
+compile on their own; every asset file is used and every used file exists; meshes are asset files, not inline
+vertex lists; every default class is nested in one top class named after the model, which the robot's root bodies
+use as their ``childclass``; the robot has a ``home`` keyframe and its actuators take their servo parameters from
+``<default>`` classes; every scene steps under noisy controls without a MuJoCo warning (after Menagerie's
+test/model_test.py).
 """
 
 import re
@@ -19,7 +22,7 @@ from singingbot.robot import load_robot_config
 from singingbot.sim.model.servos import SERVOS, default_class
 
 MODEL_DIRS = sorted(p.parent for p in models_dir().glob("*/scene.xml"))
-ALLOWED = {"scene.xml", "assets", "README.md", "CHANGELOG.md", "linkages.yaml"}
+ALLOWED = {"scene.xml", "assets", "LICENSE", "README.md", "CHANGELOG.md", "linkages.yaml"}
 
 
 def test_there_is_a_model_folder():
@@ -39,6 +42,7 @@ def test_folder_holds_exactly_the_menagerie_files(model_dir):
     names = {p.name for p in model_dir.iterdir()}
     assert names == ALLOWED | {_robot_xml(model_dir).name}, names
     assert (model_dir / "assets").is_dir() and any((model_dir / "assets").iterdir())
+    assert (model_dir / "LICENSE").read_text(encoding="utf-8").split()[:3] == ["Apache", "License", "Version"]
     for doc in ("README.md", "CHANGELOG.md"):
         text = (model_dir / doc).read_text(encoding="utf-8")
         assert text.startswith("# "), f"{doc} has no title"
@@ -64,10 +68,28 @@ def test_each_file_compiles_on_its_own(model_dir, which):
 
 def test_assets_are_used_and_present(model_dir):
     robot = ET.parse(_robot_xml(model_dir)).getroot()
-    texdir = robot.find("compiler").get("texturedir", "")
-    used = {(model_dir / texdir / el.get("file")).resolve() for el in robot.iter() if el.get("file")}
+    compiler = robot.find("compiler")
+    folder = {"texture": compiler.get("texturedir", ""), "mesh": compiler.get("meshdir", "")}
+    used = {(model_dir / folder[el.tag] / el.get("file")).resolve() for el in robot.iter() if el.get("file")}
     present = {p.resolve() for p in (model_dir / "assets").rglob("*") if p.is_file()}
     assert used == present, f"unused: {present - used}; missing: {used - present}"
+
+
+def test_meshes_are_asset_files(model_dir):
+    robot = ET.parse(_robot_xml(model_dir)).getroot()
+    meshes = list(robot.iter("mesh"))
+    assert meshes and all(m.get("file") and m.get("vertex") is None for m in meshes)
+
+
+def test_defaults_are_nested_in_one_top_class(model_dir):
+    robot = ET.parse(_robot_xml(model_dir)).getroot()
+    top = robot.findall("default/default")
+    assert [d.get("class") for d in top] == [model_dir.name], "one top class named after the model"
+    assert not [c for c in robot.find("default") if c.tag != "default"], "no defaults outside the top class"
+    for body in robot.find("worldbody").findall("body"):
+        joints = [j for j in body.iter("joint") if j.get("class") is None]
+        if list(body.iter("geom")) or joints:  # a root body with geoms or class-less joints takes the top class
+            assert body.get("childclass") == model_dir.name, body.get("name")
 
 
 def test_home_keyframe_is_the_rest_pose(model_dir):
@@ -94,3 +116,22 @@ def test_actuators_take_servo_parameters_from_default_classes(model_dir):
     for joint in robot.iter("joint"):
         if joint.get("name", "").endswith("_horn"):
             assert joint.get("class") in classes and "armature" not in joint.attrib, joint.get("name")
+
+
+def test_every_scene_steps_with_noisy_controls_without_warnings(model_dir):
+    """Menagerie's model test: reset to every keyframe, 100 steps of controls drawn inside ctrlrange plus noise
+    (clipped by MuJoCo), no MuJoCo warning of any kind (instability, singular inertia, bad contacts, ...)."""
+    for xml in sorted(model_dir.glob("*.xml")):
+        m = mujoco.MjModel.from_xml_path(str(xml))
+        d = mujoco.MjData(m)
+        rng = np.random.default_rng(0)
+        lo, hi = m.actuator_ctrlrange.T
+        for key in range(max(m.nkey, 1)):
+            if m.nkey:
+                mujoco.mj_resetDataKeyframe(m, d, key)
+            for _ in range(100):
+                d.ctrl[:] = rng.uniform(lo, hi) + rng.normal(0.0, 0.05 * (hi - lo))
+                mujoco.mj_step(m, d)
+            counts = {mujoco.mjtWarning(i).name: int(w.number) for i, w in enumerate(d.warning) if w.number}
+            assert counts == {}, f"{xml.name}: MuJoCo warnings {counts}"
+            assert np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all(), xml.name

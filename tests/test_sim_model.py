@@ -10,8 +10,11 @@ from singingbot.paths import models_dir  # noqa: E402
 from singingbot.robot import MOTOR_INDEX, MOTOR_NAMES, NECK_MOTORS, load_robot_config  # noqa: E402
 from singingbot.sim import canonical_mesh  # noqa: E402
 from singingbot.sim.hobbs import SimHobbs, load_model, substeps_for  # noqa: E402
-from singingbot.sim.model.build import ASSETS, build_parts, robot_statistic  # noqa: E402
-from singingbot.sim.model.mjcf import TEXTURE_NAME, build_mjcf, build_scene  # noqa: E402
+from singingbot.sim.model.build import ASSETS, robot_statistic  # noqa: E402
+from singingbot.sim.model.mesh_assets import mesh_assets  # noqa: E402
+from singingbot.sim.model.mjcf import TEXTURE_NAME, build_mjcf  # noqa: E402
+from singingbot.sim.model.parts import build_parts  # noqa: E402
+from singingbot.sim.model.scene import build_scene  # noqa: E402
 from singingbot.sim.texture import paint_skin  # noqa: E402
 
 
@@ -33,6 +36,52 @@ def test_committed_xml_matches_generator(parts):
     assert scene == build_scene(*robot_statistic(MODEL_DIR / "hobbs.xml")), (
         "singingbot/data/models/hobbs/scene.xml is stale"
     )
+
+
+def test_committed_mesh_assets_match_generator(parts):
+    """Every rigid mesh file in assets/ is the generator's, byte for byte, and reads back as the same mesh."""
+    trimesh = pytest.importorskip("trimesh")
+    meshes = mesh_assets(parts)
+    assert sorted(p.name for p in (MODEL_DIR / ASSETS).glob("*.obj")) == sorted(m.file_name for m in meshes)
+    for mesh in meshes:
+        path = MODEL_DIR / ASSETS / mesh.file_name
+        assert path.read_text() == mesh.obj_text(), f"{path} is stale: run python scripts/build_hobbs.py"
+        back = trimesh.load(path, process=False, maintain_order=True)
+        np.testing.assert_array_equal(back.faces, mesh.faces)
+        np.testing.assert_allclose(back.vertices, mesh.vertices, atol=5e-6)  # 5 decimals of a metre
+
+
+def test_mesh_files_compile_to_the_vertices_and_faces_written(parts):
+    """MuJoCo keeps an OBJ's vertex order and faces (an STL's merged vertices would be reordered): mesh_vert is
+    the file's numbers as float32, in file order."""
+    m = load_model()
+    for mesh in mesh_assets(parts):
+        k = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_MESH, mesh.name)
+        adr, n = m.mesh_vertadr[k], m.mesh_vertnum[k]
+        fadr, nf = m.mesh_faceadr[k], m.mesh_facenum[k]
+        assert n == len(mesh.vertices) and nf == len(mesh.faces), mesh.name
+        np.testing.assert_array_equal(m.mesh_face[fadr : fadr + nf], mesh.faces)
+        # MuJoCo stores the mesh about its centroid and principal axes: undo that frame to compare
+        rot = np.zeros(9)
+        mujoco.mju_quat2Mat(rot, m.mesh_quat[k])
+        world = m.mesh_vert[adr : adr + n].astype(np.float64) @ rot.reshape(3, 3).T + m.mesh_pos[k]
+        np.testing.assert_allclose(world, np.round(mesh.vertices, 5), atol=1e-7)  # float32 of the 5-decimal text
+
+
+def test_build_mjcf_takes_the_motor_layout_as_a_parameter(parts):
+    """The layout is data passed in: a layout with other ranges gives other ctrlranges, the default one the
+    committed model; without parts the default robot YAML is read at call time."""
+    from dataclasses import replace
+
+    motors = parts.motors
+    jaw = motors.motor("jaw_open")
+    wider = replace(jaw, range_deg=(jaw.range_deg[0], jaw.range_deg[1] + 10.0))
+    other = replace(motors, motors=tuple(wider if m.name == "jaw_open" else m for m in motors.motors))
+    xml = build_mjcf(replace(parts, motors=other))
+    lo, hi = np.deg2rad(wider.range_deg)
+    assert f'<position name="jaw_open" joint="jaw_open_horn" class="servo_jaw" ctrlrange="{lo:.6f} {hi:.6f}"/>' in xml
+    assert xml != build_mjcf(parts)
+    assert build_mjcf() == (MODEL_DIR / "hobbs.xml").read_text()
 
 
 def test_committed_texture_matches_generator(parts, tmp_path):
@@ -63,7 +112,7 @@ def test_task_checksum_mismatch_is_a_clear_error(tmp_path):
 
 def test_openings_cut_for_eyes_and_mouth(parts):
     # 898 canonical triangles; 18 close the mouth and 14 close each eye
-    assert len(parts.layout.triangles) == 898 - 18 - 2 * 14
+    assert len(parts.skin.triangles) == 898 - 18 - 2 * 14
 
 
 def test_actuators_are_the_motor_names_with_config_ranges():

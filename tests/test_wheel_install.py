@@ -36,6 +36,9 @@ DATA_FILES = (
     "singingbot/data/models/hobbs/hobbs.xml",
     "singingbot/data/models/hobbs/linkages.yaml",
     "singingbot/data/models/hobbs/assets/hobbs_skin.png",
+    "singingbot/data/models/hobbs/assets/cranium.obj",
+    "singingbot/data/models/hobbs/assets/lid_l.obj",
+    "singingbot/data/models/hobbs/LICENSE",
     "singingbot/data/assets/default_song.wav",
 )
 

@@ -1,10 +1,14 @@
 """The Hobbs MJCF generator, one job per module (``python scripts/build_hobbs.py`` runs it).
 
+- :mod:`.motor_layout`: the motor layout the model is built for (a parameter; default: the robot YAML's),
 - :mod:`.servos`: the physical servo classes and their MJCF ``<default>`` classes,
 - :mod:`.linkages`: the linkage table (``singingbot/data/models/hobbs/linkages.yaml``) -> effector chains,
-- :mod:`.meshes`: the generated meshes (lid shells, teeth arches, the cranium),
-- :mod:`.mjcf`: the XML text of ``hobbs.xml`` and ``scene.xml``,
-- :mod:`.build`: the parts (mesh, skin layout, robot config, chains) and writing the model folder.
+- :mod:`.parts`: what the model is made from (mesh, skin layout, motor layout, chains),
+- :mod:`.meshes`: the geometry of the generated meshes (lid shells, teeth arches, the cranium),
+- :mod:`.mesh_assets`: those meshes as ``assets/*.obj`` files,
+- :mod:`.text`: the number format of the MJCF and OBJ text,
+- :mod:`.mjcf`: the XML text of ``hobbs.xml``; :mod:`.scene`: that of ``scene.xml``,
+- :mod:`.build`: writing the model folder.
 
 Design: world frame = canonical face frame (x to the subject's left, y up, z out of the face; gravity -y).
 A static ``head`` body holds the skull, eyes, teeth, mouth cavity, 29 servo horns and the effector bodies

@@ -1,14 +1,13 @@
-"""The model's parts (mesh, skin layout, robot config, linkages) and writing the model folder ``singingbot/data/models/hobbs/``."""
+"""Writing the model folder ``singingbot/data/models/hobbs/``: ``hobbs.xml``, ``scene.xml`` and ``assets/``."""
 
 import os
-from dataclasses import replace
 from pathlib import Path
 
-from singingbot.robot import RobotConfig, load_robot_config
-from singingbot.sim.canonical_mesh import CanonicalMesh, load_canonical_mesh
-from singingbot.sim.face_regions import build_layout, close_lips
-from singingbot.sim.model.linkages import effector_chains
-from singingbot.sim.model.mjcf import TEXTURE_NAME, ModelParts, build_mjcf, build_scene
+from singingbot.sim.model.mesh_assets import mesh_assets
+from singingbot.sim.model.mjcf import TEXTURE_NAME, build_mjcf
+from singingbot.sim.model.motor_layout import load_layout
+from singingbot.sim.model.parts import build_parts
+from singingbot.sim.model.scene import build_scene
 from singingbot.sim.texture import write_skin_texture
 
 MODEL_XML = "hobbs.xml"
@@ -16,19 +15,8 @@ SCENE_XML = "scene.xml"
 ASSETS = "assets"
 
 
-def build_parts(
-    robot: RobotConfig | None = None, mesh: CanonicalMesh | None = None, linkages: str | Path | None = None
-) -> ModelParts:
-    """Mesh (lips closed to the rest shape), skin ownership, robot config and linkage chains."""
-    robot = robot or load_robot_config()
-    mesh = mesh or load_canonical_mesh()
-    mesh = replace(mesh, vertices=close_lips(mesh.vertices))
-    layout = build_layout(mesh)
-    return ModelParts(mesh, layout, robot, effector_chains(layout, mesh.vertices, robot, linkages))
-
-
 def robot_statistic(model_xml: Path) -> tuple[tuple[float, float, float], float]:
-    """MuJoCo's ``stat.center`` and ``stat.extent`` of the robot model alone (the scene pins them)."""
+    """MuJoCo's ``stat.center`` (m) and ``stat.extent`` (m) of the robot model alone (the scene pins them)."""
     import mujoco
 
     m = mujoco.MjModel.from_xml_path(str(model_xml))
@@ -41,11 +29,14 @@ def _write_text(path: Path, text: str) -> None:
     os.replace(tmp, path)
 
 
-def write_model(model_dir: Path, robot_config: Path | None = None) -> Path:
-    """Write ``hobbs.xml``, ``scene.xml`` and ``assets/hobbs_skin.png`` into ``model_dir``; return scene.xml."""
-    parts = build_parts(load_robot_config(robot_config))
-    model_dir.mkdir(parents=True, exist_ok=True)
+def write_model(model_dir: Path, *, robot_config: Path | None = None) -> Path:
+    """Write ``hobbs.xml``, ``scene.xml``, ``assets/hobbs_skin.png`` and ``assets/*.obj`` into ``model_dir`` for
+    the motor layout of ``robot_config`` (default: the default robot YAML); return the path of scene.xml."""
+    parts = build_parts(load_layout(robot_config))
+    (model_dir / ASSETS).mkdir(parents=True, exist_ok=True)
     write_skin_texture(parts.mesh.uv, model_dir / ASSETS / TEXTURE_NAME)
+    for mesh in mesh_assets(parts):
+        _write_text(model_dir / ASSETS / mesh.file_name, mesh.obj_text())
     _write_text(model_dir / MODEL_XML, build_mjcf(parts))
     _write_text(model_dir / SCENE_XML, build_scene(*robot_statistic(model_dir / MODEL_XML)))
     return model_dir / SCENE_XML

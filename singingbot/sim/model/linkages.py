@@ -13,8 +13,8 @@ import numpy as np
 
 from singingbot.errors import ConfigError
 from singingbot.paths import models_dir
-from singingbot.robot import RobotConfig
 from singingbot.sim.face_regions import EYE_LOWER, EYE_UPPER, FaceLayout
+from singingbot.sim.model.motor_layout import MotorLayout
 from singingbot.yaml_io import load_yaml
 
 CM = 0.01
@@ -109,11 +109,11 @@ def load_linkage_table(path: str | Path | None = None) -> list[dict[str, Any]]:
 
 
 def effector_chains(
-    layout: FaceLayout, vertices: np.ndarray, robot: RobotConfig, table: str | Path | None = None
+    layout: FaceLayout, vertices: np.ndarray, motors: MotorLayout, *, table: str | Path | None = None
 ) -> list[Chain]:
     """The linkages of the table ``table`` (default ``singingbot/data/models/hobbs/linkages.yaml``) as chains, in table order.
 
-    ``robot`` gives the upper lids' rest command: the canonical mesh is the rest pose, and each lid vertex
+    ``motors`` gives the upper lids' rest command: the canonical mesh is the rest pose, and each lid vertex
     must close onto its partner at command 1.
     """
     owner = np.array([o or "" for o in layout.owner])
@@ -128,7 +128,7 @@ def effector_chains(
             c = layout.eye_center[s] if s else None
             lid_travel = []
             if s:
-                rest = robot.motor(f"upper_lid_{s}").rest
+                rest = motors.motor(f"upper_lid_{s}").rest
                 lid_travel = list(np.array(lid_closing_angles(vertices, c, s)) / (1.0 - rest))
             for entry in group["chains"]:
                 name = str(entry["name"]).format(s=s)

@@ -17,6 +17,6 @@
     <light name="key" directional="true" pos="0.3 0.4 1" dir="-0.3 -0.35 -1" diffuse="0.55 0.55 0.55" specular="0.1 0.1 0.1" castshadow="false"/>
     <light name="fill" directional="true" pos="-0.5 0 0.6" dir="0.6 0 -0.8" diffuse="0.15 0.15 0.15" specular="0 0 0" castshadow="false"/>
     <camera name="front" pos="0 0.01 0.52" xyaxes="1 0 0 0 1 0" fovy="30"/>
-    <geom name="floor" type="plane" size="2 2 0.05" pos="0 -0.27 0" euler="-1.5707963 0 0" material="floor" group="3"/>
+    <geom name="floor" type="plane" size="2 2 0.05" pos="0 -0.27 0" euler="-1.5707963 0 0" material="floor" group="3" contype="0" conaffinity="0"/>
   </worldbody>
 </mujoco>
