@@ -103,6 +103,54 @@ def test_canonical_mesh_shape_and_symmetry():
     )  # chin<lip<nose<forehead
 
 
+# sha256 of the arrays the hand-written wire-format parser returned (float64 vertices/uv, int64 triangles): the
+# protobuf library must read the same numbers, bit for bit
+CANONICAL_SHA256 = {
+    "vertices": "2a58d94f30a7ffdcadd06d4940ba17d4dddf3afd4a7598a3bf80264b6f35b1f2",
+    "uv": "e31b2cd8ce78bcd6002f206551daf9e9d9a1c8e450d0cb4f3e5d9034d6322fbb",
+    "triangles": "589b531b274837485e803be9f8cf1266ecac6a3e6ef48fac14117ec58f240b88",
+}
+
+
+def _metadata_blob() -> bytes:
+    import io
+    import zipfile
+
+    with zipfile.ZipFile(io.BytesIO(canonical_mesh.verified_task_bytes())) as bundle:
+        return bundle.read(canonical_mesh.TASK_MEMBER)
+
+
+def test_canonical_mesh_arrays_equal_the_wire_format_parser_s():
+    import hashlib
+
+    mesh = canonical_mesh.load_canonical_mesh()
+    assert (mesh.vertices.dtype, mesh.uv.dtype, mesh.triangles.dtype) == (np.float64, np.float64, np.int64)
+    got = {k: hashlib.sha256(getattr(mesh, k).tobytes()).hexdigest() for k in CANONICAL_SHA256}
+    assert got == CANONICAL_SHA256
+
+
+def test_geometry_metadata_schema_covers_every_field():
+    """The message built from MediaPipe's .proto reads the whole file: no unknown fields, and it serializes back to
+    the same bytes; 33 Procrustes landmarks, the landmark pipeline as input, 468 x (x, y, z, u, v) floats."""
+    from google.protobuf.unknown_fields import UnknownFieldSet
+
+    blob = _metadata_blob()
+    message = canonical_mesh._geometry_metadata_class()()
+    message.ParseFromString(blob)
+    assert message.SerializeToString() == blob
+    assert len(UnknownFieldSet(message)) == 0 and len(UnknownFieldSet(message.canonical_mesh)) == 0
+    assert len(message.procrustes_landmark_basis) == 33 and message.input_source == 1
+    assert len(message.canonical_mesh.vertex_buffer) == 468 * 5 and len(message.canonical_mesh.index_buffer) == 898 * 3
+
+
+def test_damaged_geometry_metadata_is_a_clear_error():
+    blob = _metadata_blob()
+    with pytest.raises(MissingResourceError, match=r"binarypb: not a GeometryPipelineMetadata protobuf"):
+        canonical_mesh.parse_geometry_metadata(blob[: len(blob) // 2])
+    with pytest.raises(MissingResourceError, match=r"binarypb: no canonical_mesh \(protobuf field 1\) found"):
+        canonical_mesh.parse_geometry_metadata(b"")
+
+
 def test_task_checksum_mismatch_is_a_clear_error(tmp_path):
     fake = tmp_path / "face_landmarker.task"
     fake.write_bytes(b"not a task bundle")
