@@ -39,16 +39,12 @@ def test_committed_xml_matches_generator(parts):
 
 
 def test_committed_mesh_assets_match_generator(parts):
-    """Every rigid mesh file in assets/ is the generator's, byte for byte, and reads back as the same mesh."""
-    trimesh = pytest.importorskip("trimesh")
+    """Every rigid mesh file in assets/ is the generator's, byte for byte (MuJoCo's reading of them is checked below)."""
     meshes = mesh_assets(parts)
     assert sorted(p.name for p in (MODEL_DIR / ASSETS).glob("*.obj")) == sorted(m.file_name for m in meshes)
     for mesh in meshes:
         path = MODEL_DIR / ASSETS / mesh.file_name
         assert path.read_text() == mesh.obj_text(), f"{path} is stale: run python scripts/build_hobbs.py"
-        back = trimesh.load(path, process=False, maintain_order=True)
-        np.testing.assert_array_equal(back.faces, mesh.faces)
-        np.testing.assert_allclose(back.vertices, mesh.vertices, atol=5e-6)  # 5 decimals of a metre
 
 
 def test_mesh_files_compile_to_the_vertices_and_faces_written(parts):
