@@ -31,38 +31,23 @@ import numpy as np
 os.environ.setdefault("MUJOCO_GL", "egl")
 
 
-def flex_vertices(n_frames: int = 120, every: int = 20, seed: int = 22) -> list:
+def flex_vertices(*, n_frames: int = 120, every: int = 20, seed: int = 22) -> list:
     """flexvert_xpos (m) after every ``every``-th frame of a seeded random command sequence, as nested lists."""
-    from singingbot.sim.hobbs import SimHobbs
+    from singingbot.sim.reference_runs import flex_trajectory, seeded_commands
 
-    rng = np.random.default_rng(seed)
-    targets = np.repeat(rng.random((n_frames // every, 32)), every, axis=0)
-    commands = np.clip(targets + rng.normal(0.0, 0.05, targets.shape), 0.0, 1.0)
-    out = []
-    with SimHobbs(render=False, fps=30.0) as sim:
-        for i, cmd in enumerate(commands):
-            sim.send_action(cmd)
-            if (i + 1) % every == 0:
-                out.append(sim.data.flexvert_xpos.tolist())
-    return out
+    xpos, _ = flex_trajectory(seeded_commands(n_frames, every=every, seed=seed), every=every, fps=30.0)
+    return xpos.tolist()
 
 
 def pose_frames(size: int = 256) -> dict[str, list]:
     """The reference poses held 0.8 s after 0.5 s of rest, rendered at ``size`` px (uint8 as nested lists)."""
-    from singingbot.sim.hobbs import SimHobbs
-    from singingbot.sim.poses import POSES, pose_command
+    from singingbot.sim import reference_runs
 
-    frames = {}
-    with SimHobbs(size=size, fps=30.0) as sim:
-        rest = pose_command("rest", sim.robot)
-        for name in POSES:
-            sim.settle(rest, 0.5)
-            sim.settle(pose_command(name, sim.robot), 0.8)
-            frames[name] = sim.render().tolist()
-    return frames
+    frames, _ = reference_runs.pose_frames(size, fps=30.0)
+    return {name: frame.tolist() for name, frame in frames.items()}
 
 
-def calibrated_holds(size: int = 256, settle: float = 0.4) -> dict[str, dict[str, float]]:
+def calibrated_holds(*, size: int = 256, settle: float = 0.4) -> dict[str, dict[str, float]]:
     """Each calibrated anchor's pose held as ``singingbot calibrate`` holds it: {anchor: {target, reading}}."""
     from singingbot.calibration.perception import SimPerception
     from singingbot.calibration.search import score_pose

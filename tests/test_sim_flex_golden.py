@@ -18,7 +18,8 @@ mujoco = pytest.importorskip("mujoco")
 
 from singingbot.paths import project_root  # noqa: E402
 from singingbot.robot import MOTOR_INDEX  # noqa: E402
-from singingbot.sim.hobbs import SimHobbs  # noqa: E402
+from singingbot.sim import reference_runs  # noqa: E402
+from singingbot.sim.reference_runs import seeded_commands  # noqa: E402
 
 GOLDEN = project_root() / "tests" / "golden" / "sim" / "flex_vertices.npz"
 UPDATE = os.environ.get("SINGINGBOT_UPDATE_GOLDEN") == "1"
@@ -31,20 +32,12 @@ TOL_M = 1e-6
 
 def golden_commands() -> np.ndarray:
     """(N_FRAMES, 32) normalized commands: a random pose every EVERY frames plus per-frame noise, seeded."""
-    rng = np.random.default_rng(SEED)
-    targets = np.repeat(rng.random((N_FRAMES // EVERY, 32)), EVERY, axis=0)
-    return np.clip(targets + rng.normal(0.0, 0.05, targets.shape), 0.0, 1.0)
+    return seeded_commands(N_FRAMES, every=EVERY, seed=SEED)
 
 
 def flex_trajectory(commands: np.ndarray) -> tuple[np.ndarray, dict[str, int]]:
-    """``flexvert_xpos`` (m) after every EVERY-th frame, shape (N_FRAMES // EVERY, nflexvert, 3), and warnings."""
-    out = []
-    with SimHobbs(render=False, fps=30.0) as sim:
-        for i, cmd in enumerate(commands):
-            sim.send_action(cmd)
-            if (i + 1) % EVERY == 0:
-                out.append(sim.data.flexvert_xpos.copy())
-        return np.array(out), sim.warnings()
+    """``flexvert_xpos`` (m) after every EVERY-th frame, shape (len(commands) // EVERY, nflexvert, 3), and warnings."""
+    return reference_runs.flex_trajectory(commands, every=EVERY, fps=30.0)
 
 
 @pytest.fixture(scope="module")

@@ -13,8 +13,8 @@ pytest.importorskip("mujoco")
 os.environ.setdefault("MUJOCO_GL", "egl")
 
 from singingbot.paths import project_root  # noqa: E402
-from singingbot.sim.hobbs import SimHobbs  # noqa: E402
-from singingbot.sim.poses import POSES, pose_command  # noqa: E402
+from singingbot.sim.poses import POSES  # noqa: E402
+from singingbot.sim.reference_runs import pose_frames  # noqa: E402
 from singingbot.vocabulary import ARKIT_INDEX  # noqa: E402
 
 GOLDEN = project_root() / "tests" / "golden" / "sim"
@@ -27,14 +27,8 @@ TILE, TILE_TOL = 8, 10.0  # worst 8x8-tile mean absolute difference, grey levels
 
 
 def render_poses(size: int) -> dict[str, np.ndarray]:
-    frames = {}
-    with SimHobbs(size=size, fps=30.0) as sim:
-        rest = pose_command("rest", sim.robot)
-        for name in POSES:
-            sim.settle(rest, 0.5)
-            sim.settle(pose_command(name, sim.robot), 0.8)
-            frames[name] = sim.render()
-            assert sim.warnings() == {}
+    frames, warnings = pose_frames(size, fps=30.0)
+    assert warnings == {}
     return frames
 
 

@@ -115,71 +115,101 @@ def _eye_center(v: np.ndarray, side: str, radius: float, clearance: float) -> np
     return centroid - np.array([0.0, 0.0, 0.03])
 
 
-def build_layout(mesh: CanonicalMesh, eye_radius: float = 0.0118, clearance: float = 0.0016) -> FaceLayout:
-    """Assign every skin vertex to the skull, an effector body, or leave it free."""
-    v = mesh.vertices
+def _assign(owner: list[str | None], i: int, name: str) -> None:
+    """Give vertex ``i`` to ``name`` unless an earlier rule already owns it (rules run in priority order)."""
+    if owner[i] is None:
+        owner[i] = name
+
+
+def _side_of(v: np.ndarray, i: int) -> str:
+    return "l" if v[i, 0] > 0 else "r"
+
+
+def _assign_contours(v: np.ndarray, owner: list[str | None]) -> None:
+    """Exact contours first: the lids (upper-lid carriers, lower lid, eye corners on the skull), the mouth
+    corners, the lips."""
     x, y = v[:, 0] / _CM, v[:, 1] / _CM
-    n = len(v)
-    owner: list[str | None] = [None] * n
-    mirror = mirror_index(v)
-
-    def side_of(i: int) -> str:
-        return "l" if x[i] > 0 else "r"
-
-    def assign(i: int, name: str) -> None:
-        if owner[i] is None:
-            owner[i] = name
-
-    # 1. Exact contours: eye lids, lips.
     for s in ("l", "r"):
         for k, i in enumerate(EYE_UPPER[s][1:-1]):
-            assign(i, upper_lid_body(s, k))
+            _assign(owner, i, upper_lid_body(s, k))
         for i in EYE_LOWER[s]:
-            assign(i, f"lower_lid_{s}")
-        assign(EYE_UPPER[s][0], "head")
-        assign(EYE_UPPER[s][-1], "head")
+            _assign(owner, i, f"lower_lid_{s}")
+        _assign(owner, EYE_UPPER[s][0], "head")
+        _assign(owner, EYE_UPPER[s][-1], "head")
     corner_seed = {"l": v[291], "r": v[61]}
-    for i in range(n):
-        s = side_of(i)
+    for i in range(len(v)):
+        s = _side_of(v, i)
         if np.linalg.norm(v[i] - corner_seed[s]) < 0.0055 or i in (308, 78):
-            assign(i, f"corner_{s}")
+            _assign(owner, i, f"corner_{s}")
     upper = set(LIP_INNER_UPPER) | set(LIP_OUTER_UPPER)
     lower = set(LIP_INNER_LOWER) | set(LIP_OUTER_LOWER)
-    for i in range(n):
+    for i in range(len(v)):
         on_upper = i in upper or (-4.1 < y[i] < -3.05 and abs(x[i]) < 2.0 and v[i, 2] > 0.042)
         on_lower = i in lower or (-5.75 < y[i] < -4.4 and abs(x[i]) < 2.0 and v[i, 2] > 0.042)
         if on_upper:
-            assign(i, "upper_lip_c" if abs(x[i]) < 0.45 else f"upper_lip_{side_of(i)}")
+            _assign(owner, i, "upper_lip_c" if abs(x[i]) < 0.45 else f"upper_lip_{_side_of(v, i)}")
         elif on_lower:
-            assign(i, "lower_lip_c" if abs(x[i]) < 0.45 else f"lower_lip_{side_of(i)}")
-    # 2. Jaw: chin and the lower face oval.
+            _assign(owner, i, "lower_lip_c" if abs(x[i]) < 0.45 else f"lower_lip_{_side_of(v, i)}")
+
+
+def _assign_jaw(v: np.ndarray, owner: list[str | None]) -> None:
+    """The chin and the lower face oval move with the jaw."""
+    x, y = v[:, 0] / _CM, v[:, 1] / _CM
     oval = set(FACE_OVAL)
-    for i in range(n):
+    for i in range(len(v)):
         if (i in oval and y[i] < -0.5) or (y[i] < -6.6 and abs(x[i]) < 4.2):
-            assign(i, "jaw")
-    # 3. Seeded regions (left rules, mirrored).
+            _assign(owner, i, "jaw")
+
+
+def _assign_seeded_regions(v: np.ndarray, owner: list[str | None]) -> None:
+    """Brows, cheeks and nose wings: every vertex near a region's seed vertices (left rules, mirrored)."""
+    mirror = mirror_index(v)
     for region, seeds in _LEFT_SEEDS.items():
         radius = {"brow_in": 0.0075, "brow_out": 0.0075, "cheek": 0.0095, "nose": 0.0045}[region]
         for s, ids in (("l", seeds), ("r", tuple(int(mirror[i]) for i in seeds))):
             pts = v[list(ids)]
-            for i in range(n):
-                if side_of(i) == s and np.linalg.norm(pts - v[i], axis=1).min() < radius:
-                    assign(i, f"{region}_{s}")
-    # 4. Skull: outer ring, upper forehead, temples, nose bridge and tip.
-    for i in range(n):
+            for i in range(len(v)):
+                if _side_of(v, i) == s and np.linalg.norm(pts - v[i], axis=1).min() < radius:
+                    _assign(owner, i, f"{region}_{s}")
+
+
+def _assign_skull(v: np.ndarray, owner: list[str | None]) -> None:
+    """The skull holds the outer ring, the upper forehead, the temples, the nose bridge and tip."""
+    x, y = v[:, 0] / _CM, v[:, 1] / _CM
+    oval = set(FACE_OVAL)
+    for i in range(len(v)):
         nose = abs(x[i]) < 1.35 and -1.9 < y[i] < 3.6 and v[i, 2] > 0.05
         temple = abs(x[i]) > 5.4 and y[i] > 1.0 and np.linalg.norm(v[[300, 70]] - v[i], axis=1).min() > 0.012
         if i in oval or y[i] > 6.3 or (abs(x[i]) > 6.2 and y[i] > -0.5) or nose or temple:
-            assign(i, "head")
+            _assign(owner, i, "head")
+
+
+def _assign_after_buffers(v: np.ndarray, owner: list[str | None]) -> None:
+    """After the buffer rows are freed: the brow's middle, freed between the inner and outer carriers, gets its
+    own carrier (a free brow middle sags when the lid closes); the bony nose stays rigid even next to the sneer
+    carriers."""
+    x, y = v[:, 0] / _CM, v[:, 1] / _CM
+    for s in ("l", "r"):
+        for i in (BROW_UPPER[s][2], BROW_LOWER[s][2]):
+            _assign(owner, i, f"brow_mid_{s}")
+    for i in range(len(v)):
+        if abs(x[i]) < 0.9 and -1.0 < y[i] < 3.6 and v[i, 2] > 0.055:
+            _assign(owner, i, "head")
+
+
+def build_layout(mesh: CanonicalMesh, *, eye_radius: float = 0.0118, clearance: float = 0.0016) -> FaceLayout:
+    """Assign every skin vertex to the skull, an effector body, or leave it free; cut the eye and mouth openings.
+
+    ``eye_radius`` (m) is the eyeball's radius; each eyeball centre sits far enough behind its contour that
+    every contour vertex is at least ``eye_radius + clearance`` (m) away.
+    """
+    v = mesh.vertices
+    owner: list[str | None] = [None] * len(v)
+    for rule in (_assign_contours, _assign_jaw, _assign_seeded_regions, _assign_skull):
+        rule(v, owner)
     triangles = cut_openings(mesh.triangles)
     _buffer_regions(owner, triangles)
-    for s in ("l", "r"):  # the brow's middle, freed between the inner and outer carriers, gets its own
-        for i in (BROW_UPPER[s][2], BROW_LOWER[s][2]):  # (a free brow middle sags when the lid closes)
-            if owner[i] is None:
-                owner[i] = f"brow_mid_{s}"
-    for i in range(n):  # the bony nose stays rigid even next to the sneer carriers
-        if owner[i] is None and abs(x[i]) < 0.9 and -1.0 < y[i] < 3.6 and v[i, 2] > 0.055:
-            owner[i] = "head"
+    _assign_after_buffers(v, owner)
     centers = {s: _eye_center(v, s, eye_radius, clearance) for s in ("l", "r")}
     return FaceLayout(owner=owner, triangles=triangles, eye_center=centers, eye_radius=eye_radius)
 

@@ -65,7 +65,7 @@ def _slerp(a: np.ndarray, b: np.ndarray, t: float) -> np.ndarray:
     return (np.sin((1 - t) * omega) * a + np.sin(t * omega) * b) / np.sin(omega)
 
 
-def head_shell(ring: np.ndarray, rows: int = 10, inset: float = 0.0008) -> tuple[np.ndarray, np.ndarray]:
+def head_shell(ring: np.ndarray, *, rows: int = 10, inset: float = 0.0008) -> tuple[np.ndarray, np.ndarray]:
     """Close the head behind the face: sweep each point of the face's outer ring back to the occiput.
 
     Every ring point travels along a great circle (about :data:`HEAD_CENTER`) towards the back pole
