@@ -106,7 +106,7 @@ def test_every_pose_is_detected_as_a_face(observations):
 def test_mediapipe_reads_the_expression(observations, pose, channels):
     rest, ob = observations["rest"], observations[pose]
     # minimum rise per pose; measured on this model: jaw 0.70, smile 0.85, blink 0.59, brow 0.83, stretch 0.70,
-    # brow down 0.30 (the first model read 0.04 for brow down and 0.01 for stretch)
+    # brow down 0.30
     need = {"jaw_open": 0.5, "smile": 0.55, "blink": 0.45, "brow_raise": 0.55, "stretch": 0.35, "brow_down": 0.15}[pose]
     for ch in channels:
         rise = ob.weights[ARKIT_INDEX[ch]] - rest.weights[ARKIT_INDEX[ch]]
