@@ -131,3 +131,53 @@ def test_corrupt_and_incomplete_npz(tmp_path):
     np.savez(partial, neutral=np.zeros((3, 3), np.float32))
     with pytest.raises(FaceModelError, match=r"partial\.npz: not an ICT face model npz; missing arrays: triangles, "):
         load_face_model(partial)
+
+
+def _fan_polygons(triangles, uv_index, material):
+    """The ICT npz's triangles merged back into the OBJ's polygons: a quad (a, b, c, d) was split into the fan
+    (a, b, c), (a, c, d) with the same material and matching UV corners."""
+    polys, i = [], 0
+    while i < len(triangles):
+        t, u = triangles[i], uv_index[i]
+        if i + 1 < len(triangles):
+            t2, u2 = triangles[i + 1], uv_index[i + 1]
+            if (t2[0], t2[1], u2[0], u2[1]) == (t[0], t[2], u[0], u[2]) and material[i + 1] == material[i]:
+                polys.append(([*t, t2[2]], [*u, u2[2]], material[i]))
+                i += 2
+                continue
+        polys.append((list(t), list(u), material[i]))
+        i += 1
+    return polys
+
+
+def test_obj_reader_round_trips_the_ict_neutral_mesh(tmp_path):
+    """The ICT npz's neutral mesh written as ICT-FaceKit writes its OBJ (quads and triangles, v/vt corners, usemtl
+    groups) reads back as the same arrays: vertices in file order bit for bit, polygons split as a fan."""
+    from singingbot.avatar3d.obj_reader import read_obj_faces, read_obj_vertices
+
+    try:
+        path = locate_face_model()
+    except MissingResourceError:
+        pytest.skip("the ICT face model npz is not available")
+    if path.is_dir():
+        pytest.skip("SINGINGBOT_FACE_MODEL names an ICT-FaceKit folder, not the npz")
+    with np.load(path) as z:
+        neutral, uv, tri, tri_uv = z["neutral"], z["uv"], z["triangles"], z["triangle_uv"]
+        material, materials = z["triangle_material"], [str(m) for m in z["materials"]]
+    lines = [f"v {float(x)!r} {float(y)!r} {float(w)!r}" for x, y, w in neutral]
+    lines += [f"vt {float(a)!r} {float(b)!r}" for a, b in uv]
+    current = None
+    polys = _fan_polygons(tri, tri_uv, material)
+    assert sum(len(p) == 4 for p, _, _ in polys) > 20000  # the mesh is mostly quads
+    for poly, corners, m in polys:
+        if m != current:
+            lines.append(f"usemtl {materials[m]}")
+            current = m
+        lines.append("f " + " ".join(f"{a + 1}/{b + 1}" for a, b in zip(poly, corners, strict=True)))
+    obj = tmp_path / "generic_neutral_mesh.obj"
+    obj.write_text("\n".join(lines) + "\n")
+    assert read_obj_vertices(obj).tobytes() == neutral.astype(np.float32).tobytes()
+    triangles, tri_material, names = read_obj_faces(obj)
+    np.testing.assert_array_equal(triangles, tri)
+    np.testing.assert_array_equal(tri_material, material)
+    assert list(names) == materials
