@@ -1,4 +1,4 @@
-"""Regenerate the model folder singingbot/data/models/hobbs/: hobbs.xml, scene.xml and assets/hobbs_skin.png.
+"""Regenerate the model folder singingbot/data/models/hobbs/: hobbs.xml, scene.xml, assets/hobbs_skin.png and assets/*.obj.
 
 Usage: python scripts/build_hobbs.py [--robot-config singingbot/data/configs/hobbs.yaml] [--out singingbot/data/models/hobbs]
 
