@@ -17,9 +17,9 @@ from hypothesis.extra.numpy import arrays
 from singingbot.errors import SingingBotError
 from singingbot.mapping.bs2action import load_mapping, retarget
 from singingbot.mapping.config import load_mapping_config
-from singingbot.robot import load_robot_config
+from singingbot.motor_layout import load_motor_layout
 from singingbot.tracks import BlendshapeTrack, MotorTrack, read_blendshape_csv, read_motor_csv
-from singingbot.tracks.csv_io import BLENDSHAPE_COLUMNS, MOTOR_COLUMNS
+from singingbot.tracks.csv_io import BLENDSHAPE_COLUMNS, motor_columns
 from singingbot.yaml_io import load_yaml
 
 # derandomize: CI explores the same examples every run (a red CI names a reproducible input)
@@ -81,7 +81,7 @@ def test_blendshape_csv_reader_any_text(text):
 
 
 @FUZZ
-@given(st.one_of(TEXT, _csv_like(MOTOR_COLUMNS)))
+@given(st.one_of(TEXT, _csv_like(motor_columns())))
 def test_motor_csv_reader_any_text(text):
     got = _read_text_as(read_motor_csv, text, ".csv")
     assert isinstance(got, MotorTrack | SingingBotError)
@@ -134,7 +134,7 @@ def test_yaml_reader_any_text(text):
 def test_mapping_config_reader_any_text(text):
     def read(path):
         # the shipped config names its robot relative to singingbot/data/configs/: keep that working from the temp folder
-        robot = load_robot_config().path
+        robot = load_motor_layout().path
         path.write_text(path.read_text().replace("robot: hobbs.yaml", f"robot: {robot}"))
         return load_mapping_config(path)
 
@@ -145,7 +145,7 @@ def test_mapping_config_reader_any_text(text):
 @FUZZ
 @given(st.one_of(TEXT, YAML_DOCS.map(_yaml_text)))
 def test_robot_config_reader_any_text(text):
-    got = _read_text_as(load_robot_config, text, ".yaml")
+    got = _read_text_as(load_motor_layout, text, ".yaml")
     assert not isinstance(got, Exception) or isinstance(got, SingingBotError)
 
 

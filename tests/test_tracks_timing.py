@@ -12,9 +12,9 @@ import pytest
 
 from singingbot.cli import main
 from singingbot.errors import TrackFormatError
-from singingbot.robot import MOTOR_INDEX, load_robot_config
+from singingbot.motor_layout import default_layout, load_motor_layout
 from singingbot.tracks import read_blendshape_csv, read_motor_csv, write_blendshape_csv
-from singingbot.tracks.csv_io import BLENDSHAPE_COLUMNS, MOTOR_COLUMNS
+from singingbot.tracks.csv_io import BLENDSHAPE_COLUMNS, motor_columns
 from singingbot.vocabulary import ARKIT_INDEX
 
 FPS = 30.0
@@ -68,19 +68,19 @@ def test_offset_motor_track_reaches_play_at_its_song_time(tmp_path):
     """``play --motors`` with a motor CSV whose time starts at 1.0 s: frame 30 is its first row."""
     from singingbot.sim.cli import source_tracks
 
-    rest = load_robot_config().rest
+    rest = load_motor_layout().rest
     values = np.repeat(rest[None], 15, axis=0)
-    values[5:, MOTOR_INDEX["jaw_open"]] = 0.5
+    values[5:, default_layout().motor_index["jaw_open"]] = 0.5
     times = 1.0 + np.arange(15) / FPS
     np.savetxt(
         tmp_path / "m.csv", np.column_stack([times, values]), delimiter=",",
-        header=",".join(MOTOR_COLUMNS), comments="", fmt="%.6f",
+        header=",".join(motor_columns()), comments="", fmt="%.6f",
     )  # fmt: skip
     args = argparse.Namespace(motors=tmp_path / "m.csv", quiet=True)
     motors, _ = source_tracks(args)
     jaw = motors.motor("jaw_open")
     assert motors.n_frames == 45 and motors.metadata["lead_frames"] == 30
-    np.testing.assert_allclose(jaw[:35], rest[MOTOR_INDEX["jaw_open"]])
+    np.testing.assert_allclose(jaw[:35], rest[default_layout().motor_index["jaw_open"]])
     np.testing.assert_allclose(jaw[35:], 0.5)
 
 

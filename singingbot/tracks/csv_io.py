@@ -2,7 +2,7 @@
 
 - BlendshapeTrack: ``time,<52 ARKit names>,head_pitch,head_yaw,head_roll[,confidence]``
   (seconds, weights in [0, 1], radians).
-- MotorTrack: ``time,<32 motor names>`` (seconds, commands in [0, 1]).
+- MotorTrack: ``time,<motor names of the layout>`` (Hobbs: 32; seconds, commands in [0, 1]).
 - Live Link Face: ``Timecode,BlendShapeCount,EyeBlinkLeft,...,TongueOut,HeadYaw,HeadPitch,HeadRoll,...``
   (names matched case-insensitively: app versions write ``BlendshapeCount`` too; the eye-rotation columns
   ``LeftEyeYaw,...,RightEyeRoll`` may be there or not);
@@ -32,13 +32,12 @@ import numpy as np
 
 from singingbot.errors import InvalidTrackError, TrackFormatError
 from singingbot.io.outputs import atomic_output
-from singingbot.robot import MOTOR_NAMES
+from singingbot.motor_layout import MotorLayout, default_layout
 from singingbot.tracks.blendshape_track import BlendshapeTrack
 from singingbot.tracks.motor_track import MotorTrack
 from singingbot.vocabulary import ARKIT_NAMES, HEAD_POSE_NAMES
 
 BLENDSHAPE_COLUMNS: tuple[str, ...] = ("time",) + ARKIT_NAMES + HEAD_POSE_NAMES
-MOTOR_COLUMNS: tuple[str, ...] = ("time",) + MOTOR_NAMES
 CONFIDENCE_COLUMN = "confidence"
 LIVELINK_HEAD = ("HeadPitch", "HeadYaw", "HeadRoll")
 DEFAULT_FPS = 30.0
@@ -75,7 +74,14 @@ def _read_rows(path: Path) -> tuple[list[str], list[list[str]]]:
     return header, rows[1:]
 
 
-_LAYOUTS = {"BlendshapeTrack": ("time", ARKIT_NAMES[0]), "MotorTrack": ("time", MOTOR_NAMES[0])}
+def motor_columns(layout: MotorLayout | None = None) -> tuple[str, ...]:
+    """A motor CSV's header: ``time`` and the layout's motors (default layout: :func:`default_layout`)."""
+    return ("time",) + (layout or default_layout()).motor_names
+
+
+def _layouts(motors: tuple[str, ...]) -> dict[str, tuple[str, str]]:
+    """Each track kind's first two columns (``motors``: a motor CSV's header, which depends on the head)."""
+    return {"BlendshapeTrack": ("time", ARKIT_NAMES[0]), "MotorTrack": motors[:2]}
 
 
 def _short(name: str) -> str:
@@ -97,12 +103,19 @@ def _check_duplicates(path: Path, header: list[str]) -> None:
         seen[name] = j
 
 
-def _check_header(path: Path, header: list[str], expected: tuple[str, ...], optional: tuple[str, ...] = ()) -> None:
+def _check_header(
+    path: Path,
+    header: list[str],
+    expected: tuple[str, ...],
+    optional: tuple[str, ...] = (),
+    motors: tuple[str, ...] | None = None,
+) -> None:
     if tuple(header) == expected or tuple(header) == expected + optional:
         return
     _check_duplicates(path, header)
-    wanted = next(k for k, v in _LAYOUTS.items() if v == expected[:2])
-    for other, start in _LAYOUTS.items():
+    layouts = _layouts(motors or motor_columns())
+    wanted = "BlendshapeTrack" if expected[:2] == layouts["BlendshapeTrack"] else "MotorTrack"
+    for other, start in layouts.items():
         if other != wanted and tuple(header[:2]) == start:
             raise TrackFormatError(
                 f"{path}: this is a {other} CSV; expected a {wanted} CSV ('{','.join(expected[:2])},...')"
@@ -402,21 +415,28 @@ def write_blendshape_csv(track: BlendshapeTrack, path: str | Path) -> None:
     _write(Path(path), header, track.times, values)
 
 
-def read_motor_csv(path: str | Path, fps: float | None = None, *, quiet: bool = False) -> MotorTrack:
-    """Read a MotorTrack CSV (``time,<32 motors>``); time offset and errors as :func:`read_blendshape_csv`."""
+def read_motor_csv(
+    path: str | Path, fps: float | None = None, *, quiet: bool = False, layout: MotorLayout | None = None
+) -> MotorTrack:
+    """Read a MotorTrack CSV (``time,<layout's motors>``); time offset and errors as :func:`read_blendshape_csv`.
+
+    ``layout``: the head whose motors the columns must be (default :func:`default_layout`, Hobbs' 32).
+    """
     path = Path(path)
+    layout = layout or default_layout()
     header, rows = _read_rows(path)
-    _check_header(path, header, MOTOR_COLUMNS)
+    columns = motor_columns(layout)
+    _check_header(path, header, columns, motors=columns)
     data = _to_float(path, header, rows)
     _check_unit_rows(path, header, data, list(range(1, len(header))))
     grid = _song_grid(path, data[:, 0], data[:, 1:], fps)
     _say(grid.note(path), quiet)
     try:
-        return MotorTrack(grid.values, grid.fps, {"source": str(path), **grid.meta()})
+        return MotorTrack(grid.values, grid.fps, {"source": str(path), **grid.meta()}, layout=layout)
     except InvalidTrackError as exc:
         raise InvalidTrackError(f"{path}: {exc}") from None
 
 
 def write_motor_csv(track: MotorTrack, path: str | Path) -> None:
-    """Write a MotorTrack (6 decimals)."""
-    _write(Path(path), MOTOR_COLUMNS, track.times, track.values)
+    """Write a MotorTrack (6 decimals), one column per motor of its layout."""
+    _write(Path(path), motor_columns(track.layout), track.times, track.values)
