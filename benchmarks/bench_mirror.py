@@ -26,18 +26,18 @@ FPS = 30.0
 
 
 def render_input(folder: Path, seconds: float) -> Path:
-    from singingbot.robot import MOTOR_INDEX, load_robot_config
+    from singingbot.motor_layout import default_layout, load_motor_layout
     from singingbot.sim.playback import play
     from singingbot.tracks import MotorTrack
 
     video = folder / f"jaw_{seconds:g}s.mp4"
     if video.exists():
         return video
-    rest = load_robot_config().rest
+    rest = load_motor_layout().rest
     n = int(seconds * FPS)
     t = np.arange(n) / FPS
     values = np.tile(rest, (n, 1))
-    jaw = MOTOR_INDEX["jaw_open"]
+    jaw = default_layout().motor_index["jaw_open"]
     values[:, jaw] = rest[jaw] + 0.7 * (0.5 - 0.5 * np.cos(2 * np.pi * 0.8 * t)) * (
         0.6 + 0.4 * np.sin(2 * np.pi * 0.3 * t)
     )

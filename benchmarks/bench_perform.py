@@ -22,7 +22,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from singingbot.mapping import retarget  # noqa: E402
 from singingbot.paths import assets_dir, project_root  # noqa: E402
 from singingbot.perform import perform  # noqa: E402
-from singingbot.robots import RobotOptions, make_robot  # noqa: E402
+from singingbot.robots import SimHeadConfig, make_robot  # noqa: E402
 from singingbot.sources import drive_audio  # noqa: E402
 
 
@@ -35,7 +35,7 @@ def main() -> int:
     args = p.parse_args()
     args.record.parent.mkdir(parents=True, exist_ok=True)
     motors = retarget(drive_audio(args.song, fps=args.fps, quiet=True).resampled(args.fps))
-    options = RobotOptions(fps=args.fps, record=None if args.no_sim else args.record, record_audio=args.song)
+    options = SimHeadConfig(fps=args.fps, record=None if args.no_sim else args.record, record_audio=args.song)
     robot = make_robot("sim", options)
     load_before = os.getloadavg()
     t0 = time.perf_counter()

@@ -31,7 +31,7 @@ import numpy as np
 os.environ.setdefault("MUJOCO_GL", "egl")
 
 from singingbot.io.audio import write_wav  # noqa: E402
-from singingbot.robot import load_robot_config  # noqa: E402
+from singingbot.motor_layout import load_motor_layout  # noqa: E402
 from singingbot.sim.hobbs import substeps_for  # noqa: E402
 from singingbot.sim.playback import play  # noqa: E402
 from singingbot.tracks import MotorTrack  # noqa: E402
@@ -39,7 +39,7 @@ from singingbot.tracks import MotorTrack  # noqa: E402
 
 def busy_track(seconds: float, fps: float, seed: int = 0) -> MotorTrack:
     """All 32 motors moving: low-passed noise around rest, clipped to [0, 1] and slew-limited."""
-    robot = load_robot_config()
+    robot = load_motor_layout()
     rng = np.random.default_rng(seed)
     n = int(seconds * fps)
     noise = rng.normal(size=(n, 32))

@@ -69,11 +69,11 @@ def calibrated_holds(size: int = 256, settle: float = 0.4) -> dict[str, dict[str
     from singingbot.calibration.targets import anchor_targets
     from singingbot.mapping.config import load_mapping_config
     from singingbot.paths import configs_dir
-    from singingbot.robots import RobotOptions, make_robot
+    from singingbot.robots import SimHeadConfig, make_robot
     from singingbot.sources.face_extractor import FaceExtractor
 
     config = load_mapping_config(configs_dir() / "bs2action_calibrated.yaml")
-    sim = make_robot("sim", RobotOptions(size=size, realtime=False))
+    sim = make_robot("sim", SimHeadConfig(size=size, realtime=False))
     sim.connect()
     out = {}
     try:

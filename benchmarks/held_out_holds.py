@@ -50,11 +50,11 @@ def read_holds(configs: list[Path], intensities: list[float], size: int = 256, s
     """{config: {"group@b": reading}} for every group and intensity, read on one sim and extractor."""
     from singingbot.calibration.perception import SimPerception
     from singingbot.mapping import load_mapping
-    from singingbot.robots import RobotOptions, make_robot
+    from singingbot.robots import SimHeadConfig, make_robot
     from singingbot.sources.face_extractor import FaceExtractor
     from singingbot.vocabulary import ARKIT_INDEX
 
-    sim = make_robot("sim", RobotOptions(size=size, realtime=False))
+    sim = make_robot("sim", SimHeadConfig(size=size, realtime=False))
     sim.connect()
     out: dict = {}
     try:

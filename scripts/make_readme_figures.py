@@ -42,9 +42,11 @@ def pick_frames(values: np.ndarray, n: int) -> np.ndarray:
     whose commands differ most from the previous pick's, so the strip shows different faces, not one."""
     lo, hi = int(0.05 * len(values)), int(0.95 * len(values))
     edges = np.linspace(lo, hi, n + 1).astype(int)
-    from singingbot.robot import MOTOR_INDEX
+    from singingbot.motor_layout import default_layout
 
-    picks = [lo + int(np.argmax(values[lo : edges[1], MOTOR_INDEX["jaw_open"]]))]  # first: the widest jaw opening
+    picks = [
+        lo + int(np.argmax(values[lo : edges[1], default_layout().motor_index["jaw_open"]]))
+    ]  # first: the widest jaw opening
     for a, b in zip(edges[1:-1], edges[2:], strict=True):
         distance = np.abs(values[a:b] - values[picks[-1]]).sum(axis=1)
         picks.append(a + int(np.argmax(distance)))

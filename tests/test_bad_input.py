@@ -25,8 +25,8 @@ from singingbot.io.audio import write_wav
 from singingbot.io.video import Mp4Writer
 from singingbot.mapping.config import load_mapping_config
 from singingbot.mapping.writer import write_mapping_config
+from singingbot.motor_layout import load_motor_layout
 from singingbot.paths import configs_dir
-from singingbot.robot import load_robot_config
 from singingbot.tracks import BlendshapeTrack, MotorTrack, write_blendshape_csv, write_motor_csv
 
 PROC = "/proc/singingbot-no-such-dir"  # unwritable even for root
@@ -43,7 +43,7 @@ def kit(tmp_path_factory):
     write_wav(d / "song.wav", 0.3 * np.sin(2 * np.pi * 220 * t), sr)
     track = BlendshapeTrack(rng.uniform(0, 0.5, (30, 52)), np.zeros((30, 3)), 30.0)
     write_blendshape_csv(track, d / "track.csv")
-    rest = load_robot_config().rest
+    rest = load_motor_layout().rest
     write_motor_csv(MotorTrack(np.repeat(rest[None], 30, axis=0), 30.0), d / "motors.csv")
     write_motor_csv(MotorTrack(np.repeat(rest[None], 10, axis=0), 30.0), d / "old.csv")
     with Mp4Writer(d / "video.mp4", 25, 64, 64) as w:

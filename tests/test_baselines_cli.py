@@ -6,7 +6,7 @@ import numpy as np
 
 from singingbot.cli import main
 from singingbot.dataset.pairs import PairedData, save_pairs
-from singingbot.robot import load_robot_config
+from singingbot.motor_layout import load_motor_layout
 from singingbot.tracks import BlendshapeTrack, read_motor_csv, write_blendshape_csv
 
 
@@ -49,7 +49,7 @@ def test_train_then_map_csv(tmp_path, capsys):
     )
     motors = read_motor_csv(out)
     assert motors.n_frames == 60
-    robot = load_robot_config()
+    robot = load_motor_layout()
     reach = robot.max_slew_per_s / 30.0 * 30
     ok = np.abs(data.motors[9] - data.motors[5]) <= reach - 1e-6
     np.testing.assert_allclose(motors.values[-1, ok], data.motors[9, ok], atol=1e-5)  # CSV keeps 6 decimals

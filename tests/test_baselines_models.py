@@ -6,7 +6,7 @@ import pytest
 from singingbot.baselines import DirectRegression, NearestNeighbor, RandomTrainingSamples, load_baseline
 from singingbot.dataset.pairs import PairedData
 from singingbot.errors import ConfigError, MissingResourceError
-from singingbot.robot import load_robot_config
+from singingbot.motor_layout import load_motor_layout
 from singingbot.tracks import BlendshapeTrack
 
 
@@ -115,7 +115,7 @@ def test_save_load_same_output_and_limits(tmp_path, cls):
     track = track_from(rng.uniform(0, 1, (60, 52)), rng.uniform(-0.2, 0.2, (60, 3)))
     a, b = model.map(track), again.map(track)
     np.testing.assert_array_equal(a.values, b.values)
-    robot = load_robot_config()
+    robot = load_motor_layout()
     steps = np.abs(np.diff(np.vstack([robot.rest, a.values]), axis=0))
     assert np.all(steps <= robot.max_slew_per_s / 30.0 + 1e-9)
     assert a.values.min() >= 0 and a.values.max() <= 1
@@ -128,7 +128,7 @@ def test_map_applies_slew_limit_to_raw_predictions():
     model.fit(data)
     w, h = data.weights[[0] * 10 + [1] * 10], data.head_pose[[0] * 10 + [1] * 10]
     out = model.map(track_from(w, h), smooth=False)
-    robot = load_robot_config()
+    robot = load_motor_layout()
     # after enough frames at one target, the output reaches it exactly (within slew reach)
     reach = robot.max_slew_per_s / 30.0 * 10
     ok = np.abs(data.motors[1] - data.motors[0]) <= reach - 1e-9

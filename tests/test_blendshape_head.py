@@ -22,12 +22,12 @@ def test_wrong_shape_is_a_clear_error():
 @pytest.mark.skipif(not os.environ.get("MUJOCO_GL"), reason="needs an off-screen GL (MUJOCO_GL)")
 def test_reproduces_the_extractor_on_a_rendered_face():
     from singingbot.mapping import load_mapping_config
-    from singingbot.robot import MOTOR_INDEX
+    from singingbot.motor_layout import default_layout
     from singingbot.sim import SimHobbs
     from singingbot.sources.face_extractor import FaceExtractor
 
     command = load_mapping_config().rest.copy()
-    command[MOTOR_INDEX["jaw_open"]] = 0.6
+    command[default_layout().motor_index["jaw_open"]] = 0.6
     with SimHobbs(size=256) as sim, FaceExtractor() as extractor:
         sim.settle(command, seconds=0.5)
         image = sim.get_observation()["image"]

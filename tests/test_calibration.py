@@ -7,10 +7,14 @@ from singingbot.calibration import CameraPerception, Reading, anchor_targets, ca
 from singingbot.errors import NoFaceError
 from singingbot.mapping import load_mapping_config
 from singingbot.mapping.writer import write_mapping_config
-from singingbot.robot import MOTOR_INDEX, MOTOR_NAMES
+from singingbot.motor_layout import default_layout
 from singingbot.vocabulary import ARKIT_INDEX
 
-J, LL, LR = MOTOR_INDEX["jaw_open"], MOTOR_INDEX["lower_lip_depress_l"], MOTOR_INDEX["lower_lip_depress_r"]
+J, LL, LR = (
+    default_layout().motor_index["jaw_open"],
+    default_layout().motor_index["lower_lip_depress_l"],
+    default_layout().motor_index["lower_lip_depress_r"],
+)
 
 
 class LinearFace:
@@ -41,7 +45,7 @@ def test_targets_cover_every_anchor_and_move_only_semantic_motors():
     assert sorted(covered) == sorted((f.name, k) for f in cfg.functions for k in range(len(f.function.intensities)))
     jaw = [t for t in targets if t.functions == ("jawOpen",)]
     assert [t.intensity for t in jaw] == [0.15, 0.5, 1.0]
-    assert J in jaw[0].motors and MOTOR_INDEX["brow_down_l"] not in jaw[0].motors
+    assert J in jaw[0].motors and default_layout().motor_index["brow_down_l"] not in jaw[0].motors
     assert jaw[1].start[J] == pytest.approx(0.55)
 
 
@@ -51,10 +55,13 @@ def test_left_right_pairs_are_calibrated_together_and_split_back():
     cfg = load_mapping_config()
     (smile,) = [t for t in anchor_targets(cfg, ["mouthSmile"]) if t.anchor == 1]
     assert smile.key == "mouthSmile[L+R]@1" and smile.inputs == ("mouthSmileLeft", "mouthSmileRight")
-    pull_l, pull_r = MOTOR_INDEX["mouth_corner_pull_l"], MOTOR_INDEX["mouth_corner_pull_r"]
+    pull_l, pull_r = (
+        default_layout().motor_index["mouth_corner_pull_l"],
+        default_layout().motor_index["mouth_corner_pull_r"],
+    )
     assert {pull_l, pull_r} <= set(smile.motors.tolist())
     assert smile.start[pull_l] == smile.start[pull_r] == pytest.approx(1.0)
-    pose = {MOTOR_NAMES[m]: 0.6 for m in smile.motors}
+    pose = {default_layout().motor_names[m]: 0.6 for m in smile.motors}
     result = AnchorResult(smile.key, smile.functions, 1, 1.0, 0.4, 0.7, 0.1, 0.1, {}, pose)
     out = {f.name: f.function for f in apply_results(cfg, [smile], [result]).functions}
     assert out["mouthSmileLeft"].deltas[1, pull_l] == pytest.approx(0.6 - cfg.rest[pull_l])
@@ -177,17 +184,17 @@ def test_half_rise_lag_of_delayed_steps_and_ramps(delay):
 
 def test_write_latency_keeps_comments(tmp_path):
     from singingbot.calibration.latency import write_latency
+    from singingbot.motor_layout import load_motor_layout
     from singingbot.paths import configs_dir
-    from singingbot.robot import load_robot_config
 
     path = tmp_path / "hobbs.yaml"
     path.write_text((configs_dir() / "hobbs.yaml").read_text())
     write_latency(path, {"jaw": 0.05, "lips": 0.0667})
     write_latency(path, {"jaw": 0.04, "lids": 0.02})
-    robot = load_robot_config(path)
+    robot = load_motor_layout(path)
     assert robot.latency_s == {"jaw": 0.04, "lids": 0.02}
-    assert robot.motor_latency_s[MOTOR_INDEX["jaw_open"]] == pytest.approx(0.04)
-    assert robot.motor_latency_s[MOTOR_INDEX["brow_down_l"]] == 0.0
+    assert robot.motor_latency_s[default_layout().motor_index["jaw_open"]] == pytest.approx(0.04)
+    assert robot.motor_latency_s[default_layout().motor_index["brow_down_l"]] == 0.0
     assert path.read_text().count("latency_s:") == 1 and "# Hobbs:" in path.read_text()
 
 
@@ -195,10 +202,10 @@ def test_compensation_advances_commands_and_keeps_them_safe():
     from dataclasses import replace
 
     from singingbot.mapping.latency import compensate_latency
-    from singingbot.robot import load_robot_config
+    from singingbot.motor_layout import load_motor_layout
     from singingbot.tracks import MotorTrack
 
-    robot = replace(load_robot_config(), latency_s={"jaw": 0.1})
+    robot = replace(load_motor_layout(), latency_s={"jaw": 0.1})
     values = np.tile(robot.rest, (60, 1))
     values[:, J] = np.clip((np.arange(60) - 20) * 0.05, 0, 1)  # ramp starting at frame 20
     out = compensate_latency(MotorTrack(values, 30.0), robot)
@@ -206,7 +213,7 @@ def test_compensation_advances_commands_and_keeps_them_safe():
     np.testing.assert_allclose(np.delete(out.values, J, axis=1), np.delete(values, J, axis=1))
     steps = np.abs(np.diff(np.vstack([robot.rest, out.values]), axis=0))
     assert np.all(steps <= robot.max_slew_per_s / 30.0 + 1e-9)
-    assert compensate_latency(MotorTrack(values, 30.0), load_robot_config()).values is not None
+    assert compensate_latency(MotorTrack(values, 30.0), load_motor_layout()).values is not None
 
 
 def test_reanchor_moves_only_partly_reachable_anchors():
@@ -230,8 +237,8 @@ def test_pairs_are_searched_symmetrically():
     (blink,) = [t for t in anchor_targets(cfg, ["eyeBlink"]) if t.anchor == 0]
     groups = mirrored_groups(blink)
     assert len(groups) == 1 and sorted(blink.motors[groups[0]].tolist()) == [
-        MOTOR_INDEX["upper_lid_l"],
-        MOTOR_INDEX["upper_lid_r"],
+        default_layout().motor_index["upper_lid_l"],
+        default_layout().motor_index["upper_lid_r"],
     ]
 
     class Lids:
@@ -239,8 +246,8 @@ def test_pairs_are_searched_symmetrically():
 
         def observe(self, command):
             w = np.zeros(52)
-            w[ARKIT_INDEX["eyeBlinkLeft"]] = 0.5 * command[MOTOR_INDEX["upper_lid_l"]]
-            w[ARKIT_INDEX["eyeBlinkRight"]] = 0.4 * command[MOTOR_INDEX["upper_lid_r"]]
+            w[ARKIT_INDEX["eyeBlinkLeft"]] = 0.5 * command[default_layout().motor_index["upper_lid_l"]]
+            w[ARKIT_INDEX["eyeBlinkRight"]] = 0.4 * command[default_layout().motor_index["upper_lid_r"]]
             return Reading(w, np.zeros((4, 4, 3), np.uint8))
 
     _, results = calibrate(cfg, Lids(), tmp_dir(), budget=40, functions=["eyeBlink"], quiet=True)
@@ -260,7 +267,7 @@ def test_midline_channels_move_mirrored_motors_together_and_one_sided_ones_do_no
 
     cfg = load_mapping_config()
     (jaw,) = [t for t in anchor_targets(cfg, ["jawOpen"]) if t.anchor == 1]
-    groups = [[MOTOR_NAMES[jaw.motors[i]] for i in g] for g in mirrored_groups(jaw)]
+    groups = [[default_layout().motor_names[jaw.motors[i]] for i in g] for g in mirrored_groups(jaw)]
     assert ["lower_lip_depress_l", "lower_lip_depress_r"] in groups and ["jaw_open"] in groups
     (left,) = [t for t in anchor_targets(cfg, ["mouthSmileLeft"], pair_sides=False) if t.anchor == 1]
     assert all(len(g) == 1 for g in mirrored_groups(left))
@@ -374,7 +381,7 @@ def test_calibrate_command_resumes_and_refuses_another_size(tmp_path, capsys, mo
     """``singingbot calibrate`` end to end with the sim and extractor replaced by LinearFace."""
     pytest.importorskip("mujoco")
     import singingbot.calibration.perception as perception
-    import singingbot.robots.sim as robots_sim
+    import singingbot.robots.backends.sim as sim_backend
     import singingbot.sources.face_extractor as face_extractor
     from singingbot.cli import main
 
@@ -395,7 +402,10 @@ def test_calibrate_command_resumes_and_refuses_another_size(tmp_path, capsys, mo
         def __exit__(self, *_):
             return None
 
-    monkeypatch.setattr(robots_sim, "make_sim", lambda options: NoSim(size=options.size))  # the factory's "sim"
+    from singingbot.robots.backend import RobotBackend
+
+    no_sim = RobotBackend(sim_backend.SimHeadConfig, lambda config: NoSim(size=config.size))
+    monkeypatch.setattr(sim_backend, "PLUGIN", no_sim)  # the factory's "sim"
     monkeypatch.setattr(face_extractor, "FaceExtractor", NoExtractor)
     monkeypatch.setattr(perception, "SimPerception", lambda *_, **__: LinearFace())
     out = tmp_path / "cal.yaml"

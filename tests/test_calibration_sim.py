@@ -26,11 +26,11 @@ def sim_and_extractor(sim):
 
 def _pose(**motors: float) -> np.ndarray:
     from singingbot.mapping import load_mapping_config
-    from singingbot.robot import MOTOR_INDEX
+    from singingbot.motor_layout import default_layout
 
     command = load_mapping_config().rest.copy()
     for name, value in motors.items():
-        command[MOTOR_INDEX[name]] = value
+        command[default_layout().motor_index[name]] = value
     return command
 
 

@@ -22,7 +22,7 @@ from singingbot.dataset.pairs import load_pairs
 from singingbot.io.audio import write_wav
 from singingbot.io.outputs import TEMP_MARK
 from singingbot.io.video import Mp4Writer
-from singingbot.robot import load_robot_config
+from singingbot.motor_layout import load_motor_layout
 from singingbot.tracks import MotorTrack, read_blendshape_csv, write_motor_csv
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -90,7 +90,7 @@ def _song(path: Path, seconds: float) -> Path:
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
 def test_signal_during_play_keeps_the_old_mp4_and_leaves_no_rrd(tmp_path, sig):
     song = _song(tmp_path / "song.wav", 40.0)
-    rest = load_robot_config().rest
+    rest = load_motor_layout().rest
     write_motor_csv(MotorTrack(np.repeat(rest[None], int(40 * 30), axis=0), 30.0), tmp_path / "m.csv")
     old = tmp_path / "robot.mp4"
     with Mp4Writer(old, 30, 64, 64, audio=song) as w:

@@ -7,8 +7,8 @@ import pytest
 from singingbot.cli import main
 from singingbot.errors import ConfigError
 from singingbot.mapping import BS2Action, PiecewiseLinear, limit_slew, load_mapping, load_mapping_config
+from singingbot.motor_layout import default_layout, load_motor_layout
 from singingbot.paths import configs_dir
-from singingbot.robot import MOTOR_INDEX, load_robot_config
 from singingbot.tracks import BlendshapeTrack, read_motor_csv, write_blendshape_csv
 from singingbot.vocabulary import ARKIT_INDEX, ARKIT_NAMES
 
@@ -52,9 +52,10 @@ def test_one_segment_anchor_is_linear_from_rest(tmp_path):
     )
     m = load_mapping(cfg).map(slow(track_of(browDownLeft=[0.0, 0.25, 0.5, 1.0])))
     np.testing.assert_allclose(m.motor("brow_down_l"), [0.0, 0.2, 0.4, 0.8], atol=1e-12)
-    others = np.delete(m.values, MOTOR_INDEX["brow_down_l"], axis=1)
+    others = np.delete(m.values, default_layout().motor_index["brow_down_l"], axis=1)
     np.testing.assert_allclose(
-        others, np.delete(load_robot_config().rest[None].repeat(4, 0), MOTOR_INDEX["brow_down_l"], axis=1)
+        others,
+        np.delete(load_motor_layout().rest[None].repeat(4, 0), default_layout().motor_index["brow_down_l"], axis=1),
     )
 
 
@@ -74,7 +75,7 @@ def test_multi_segment_anchors_follow_eq3(tmp_path):
     np.testing.assert_allclose(m.motor("lower_lip_depress_l"), [0, 0, 0, 0.2, 0.4, 0.4, 0.4], atol=1e-12)
     fn = load_mapping_config(cfg).functions[0].function
     w, c = fn.segments()
-    j = MOTOR_INDEX["jaw_open"]
+    j = default_layout().motor_index["jaw_open"]
     np.testing.assert_allclose(w[:, j], [2.5, 0.5])
     np.testing.assert_allclose(c[:, j], [0.0, 0.4])
     for b in beta[beta < 0.6]:  # Eq. 3 directly: w_k * beta + c_k on the segment holding beta
@@ -113,8 +114,10 @@ def test_symmetric_pair_is_averaged_exclusions_contribute_nothing_and_sum_clips(
     np.testing.assert_allclose(m.motor("nose_sneer"), [0.5, 0.4])
     np.testing.assert_allclose(m.motor("mouth_corner_pull_l"), [1.0, 0.35])  # 0.7 + 0.6 clipped to 1
     assert "cheekPuff" in mapper.config.excluded
-    rest = load_robot_config().rest
-    untouched = [i for i, n in enumerate(MOTOR_INDEX) if n not in ("nose_sneer", "mouth_corner_pull_l")]
+    rest = load_motor_layout().rest
+    untouched = [
+        i for i, n in enumerate(default_layout().motor_index) if n not in ("nose_sneer", "mouth_corner_pull_l")
+    ]
     np.testing.assert_allclose(m.values[:, untouched], np.tile(rest[untouched], (2, 1)))
 
 
@@ -146,7 +149,7 @@ def test_slew_limit_analytic_ramp_and_catch_up():
 def test_slew_limit_holds_on_random_commands():
     rng = np.random.default_rng(0)
     values = rng.random((500, 32))
-    robot = load_robot_config()
+    robot = load_motor_layout()
     out = limit_slew(values, 30.0, robot.max_slew_per_s, robot.rest)
     step = robot.max_slew_per_s / 30.0
     assert np.all(np.abs(np.diff(np.vstack([robot.rest, out]), axis=0)) <= step + 1e-9)
@@ -160,7 +163,7 @@ def test_shipped_config_covers_every_arkit_channel():
     assert not mapped & set(cfg.excluded)
     assert {"cheekPuff", "tongueOut"} <= set(cfg.excluded)
     assert any(f.inputs == ("noseSneerLeft", "noseSneerRight") for f in cfg.functions)
-    assert cfg.rest[MOTOR_INDEX["upper_lid_l"]] == pytest.approx(0.2)  # the robot config's rest pose
+    assert cfg.rest[default_layout().motor_index["upper_lid_l"]] == pytest.approx(0.2)  # the robot config's rest pose
 
 
 def test_jaw_ramp_through_the_cli(tmp_path, capsys):
@@ -171,7 +174,7 @@ def test_jaw_ramp_through_the_cli(tmp_path, capsys):
     assert main(["map", str(tmp_path / "ramp.csv"), "-o", str(tmp_path / "motors.csv"), "--quiet"]) == 0
     motors = read_motor_csv(tmp_path / "motors.csv")
     jaw = motors.motor("jaw_open")
-    robot = load_robot_config()
+    robot = load_motor_layout()
     assert jaw[0] == pytest.approx(robot.motor("jaw_open").rest, abs=0.01)
     assert np.all(np.diff(jaw) >= -1e-6) and jaw[-1] > 0.95
     assert motors.values.min() >= 0 and motors.values.max() <= 1

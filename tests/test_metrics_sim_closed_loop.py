@@ -62,11 +62,11 @@ def _pose(**weights: float) -> np.ndarray:
 def test_fer_backend_happy_on_smile_pose_and_not_on_rest():
     pytest.importorskip("fer")
     from singingbot.metrics.emotion_recognition.fer import FerEmotion
-    from singingbot.robot import load_robot_config
+    from singingbot.motor_layout import load_motor_layout
     from singingbot.sources.face_extractor import FaceExtractor
 
     fer = FerEmotion()
-    poses = {"rest": load_robot_config().rest, "smile": _pose(mouthSmileLeft=1.0, mouthSmileRight=1.0)}
+    poses = {"rest": load_motor_layout().rest, "smile": _pose(mouthSmileLeft=1.0, mouthSmileRight=1.0)}
     frames = {}
     with _sim_class()(size=256) as sim:
         for name, cmd in poses.items():
@@ -84,12 +84,12 @@ def test_fer_backend_happy_on_smile_pose_and_not_on_rest():
 def test_envelope_sync_separates_driven_shifted_and_rest(tmp_path):
     from singingbot.mapping import retarget
     from singingbot.metrics import evaluate
-    from singingbot.robot import load_robot_config
+    from singingbot.motor_layout import load_motor_layout
     from singingbot.sources import drive_audio
 
     track = drive_audio(SONG, quiet=True)
     driven = _render(retarget(track), tmp_path / "driven.mp4")
-    rest = _render(MotorTrack(np.tile(load_robot_config().rest, (track.n_frames, 1)), track.fps), tmp_path / "rest.mp4")
+    rest = _render(MotorTrack(np.tile(load_motor_layout().rest, (track.n_frames, 1)), track.fps), tmp_path / "rest.mp4")
     x = load_audio(SONG, 16000)
     shifted = tmp_path / "shifted.wav"
     write_wav(shifted, np.concatenate([np.zeros(8000, np.float32), x])[: len(x)], 16000)  # audio 0.5 s late

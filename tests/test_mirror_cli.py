@@ -9,13 +9,13 @@ import soundfile as sf
 
 from singingbot.cli import main
 from singingbot.io.video import Mp4Writer, iter_frames, video_info
-from singingbot.robot import MOTOR_INDEX, load_robot_config
+from singingbot.motor_layout import default_layout, load_motor_layout
 from singingbot.sources import extract_video
 from singingbot.tracks import MotorTrack
 
 pytestmark = pytest.mark.slow
 FPS = 30.0
-REST = load_robot_config().rest
+REST = load_motor_layout().rest
 
 PROBE = '''
 import numpy as np
@@ -43,7 +43,7 @@ def jaw_video(tmp_path_factory):
     n = int(4 * FPS)
     t = np.arange(n) / FPS
     values = np.tile(REST, (n, 1))
-    jaw = MOTOR_INDEX["jaw_open"]
+    jaw = default_layout().motor_index["jaw_open"]
     values[:, jaw] = REST[jaw] + 0.7 * (0.5 - 0.5 * np.cos(2 * np.pi * 0.8 * t)) * (
         0.6 + 0.4 * np.sin(2 * np.pi * 0.3 * t)
     )
@@ -188,7 +188,7 @@ def test_lost_face_eases_the_commands_to_rest(probe, jaw_video, tmp_path, capsys
     rc = main(["mirror", "--stream", str(clip), "--robot", "mirror_probe:Probe", "--lockstep", "-q"])
     assert rc == 0, capsys.readouterr().err
     sent = np.array(probe.SENT)
-    jaw = MOTOR_INDEX["jaw_open"]
+    jaw = default_layout().motor_index["jaw_open"]
     held = sent[60:66, jaw]  # within HOLD_S of the loss the (smoothed) last pose holds
     np.testing.assert_allclose(held, held[-1], atol=0.02)
     assert abs(held[-1] - REST[jaw]) > 0.02  # and it was not the rest pose

@@ -14,8 +14,8 @@ import mujoco
 import numpy as np
 import pytest
 
+from singingbot.motor_layout import load_motor_layout
 from singingbot.paths import models_dir
-from singingbot.robot import load_robot_config
 from singingbot.sim.model.servos import SERVOS, default_class
 
 MODEL_DIRS = sorted(p.parent for p in models_dir().glob("*/scene.xml"))
@@ -74,7 +74,7 @@ def test_home_keyframe_is_the_rest_pose(model_dir):
     m = mujoco.MjModel.from_xml_path(str(model_dir / "scene.xml"))
     key = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, "home")
     assert key >= 0
-    robot = load_robot_config()
+    robot = load_motor_layout()
     rest = np.array([np.deg2rad(mo.to_degrees(mo.rest)) for mo in robot.motors])
     ids = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, mo.name) for mo in robot.motors]
     np.testing.assert_allclose(m.key_ctrl[key][ids], rest, atol=1e-6)

@@ -14,13 +14,13 @@ from signal_support import default_sigint
 
 from singingbot.cli import main
 from singingbot.io.audio import write_wav
+from singingbot.motor_layout import default_layout
 from singingbot.paths import project_root
-from singingbot.robot import DEFAULT_LAYOUT, MOTOR_INDEX
 from singingbot.tracks import MotorTrack, read_motor_csv, write_motor_csv
 
 FPS = 30.0
-REST = DEFAULT_LAYOUT.rest
-STEP = DEFAULT_LAYOUT.max_slew_per_s / FPS
+REST = default_layout().rest
+STEP = default_layout().max_slew_per_s / FPS
 
 
 def _song(path: Path, seconds: float, sr: int = 16000) -> Path:
@@ -65,12 +65,12 @@ def test_dry_run_prints_ramp_song_and_return_to_rest(tmp_path, capsys):
 def test_a_step_over_the_slew_limit_is_limited_and_counted(tmp_path, capsys):
     song = _song(tmp_path / "song.wav", 1.0)
     values = np.tile(REST, (30, 1))
-    values[10:, MOTOR_INDEX["jaw_open"]] = 1.0  # one jump of 1.0; the jaw may move 4/30 per frame
+    values[10:, default_layout().motor_index["jaw_open"]] = 1.0  # one jump of 1.0; the jaw may move 4/30 per frame
     write_motor_csv(MotorTrack(values, FPS), tmp_path / "step.csv")
     assert main(["perform", str(song), "--motors", str(tmp_path / "step.csv"), "--dry-run", "--audio-out", "none"]) == 0
     out, err = capsys.readouterr()
-    jaw = _dry_rows(out)[:, MOTOR_INDEX["jaw_open"]]
-    assert np.all(np.abs(np.diff(jaw)) <= STEP[MOTOR_INDEX["jaw_open"]] + 1e-4)
+    jaw = _dry_rows(out)[:, default_layout().motor_index["jaw_open"]]
+    assert np.all(np.abs(np.diff(jaw)) <= STEP[default_layout().motor_index["jaw_open"]] + 1e-4)
     if _stat(err, "late;") == 0:
         # 1 / (4/30) = 7.5: seven frames are limited, the eighth reaches 1.0
         assert _stat(err, "frames slew-limited") == 7, err
@@ -151,12 +151,12 @@ def test_sim_interrupted_in_process_ramps_the_head_to_rest(tmp_path):
     import threading
 
     from singingbot.perform.run import perform
-    from singingbot.robots import RobotOptions, make_robot
+    from singingbot.robots import SimHeadConfig, make_robot
 
     song = _song(tmp_path / "song.wav", 6.0)
     values = _smooth_motors(tmp_path / "m.csv", 6.0)
     achieved = tmp_path / "achieved.csv"
-    robot = make_robot("sim", RobotOptions(fps=30.0, realtime=True, achieved_out=achieved))
+    robot = make_robot("sim", SimHeadConfig(fps=30.0, realtime=True, achieved_out=achieved))
     timer = threading.Timer(1.5, signal.raise_signal, (signal.SIGINT,))
     with pytest.raises(KeyboardInterrupt):
         perform(song, MotorTrack(values, 30.0), robot, audio_out="none", on_start=timer.start)
@@ -200,12 +200,12 @@ def test_sim_performance_records_what_the_audience_saw(tmp_path):
     pytest.importorskip("mujoco")
     from singingbot.io.video import video_info
     from singingbot.perform import perform
-    from singingbot.robots import RobotOptions, make_robot
+    from singingbot.robots import SimHeadConfig, make_robot
 
     song = _song(tmp_path / "song.wav", 2.0)
     track = _smooth_motors(tmp_path / "m.csv", 2.0)
     rec, ach = tmp_path / "live.mp4", tmp_path / "achieved.csv"
-    options = RobotOptions(size=128, record=rec, record_audio=song, achieved_out=ach)
+    options = SimHeadConfig(size=128, record=rec, record_audio=song, achieved_out=ach)
     robot = make_robot("sim", options)
     result = perform(song, MotorTrack(track, FPS), robot, audio_out="none")
     assert result.schedule.sent + result.schedule.dropped == 60
@@ -221,7 +221,7 @@ def test_sim_performance_records_what_the_audience_saw(tmp_path):
         np.any(np.all(np.abs(track - row) < 1e-9, axis=1)) or np.allclose(row, track[0]) for row in song_rows[2:40]
     )
     # and the simulated jaw follows the commands it ran with (servo lag: compare one frame later)
-    jaw = MOTOR_INDEX["jaw_open"]
+    jaw = default_layout().motor_index["jaw_open"]
     assert np.corrcoef(robot.achieved[6:, jaw], robot.commands[5:-1, jaw])[0, 1] > 0.9
     assert np.abs(robot.achieved[-1] - REST).max() < 0.05  # back at rest at the end
 

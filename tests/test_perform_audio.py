@@ -18,8 +18,8 @@ import numpy as np
 import pytest
 
 from singingbot.io.audio import write_wav
+from singingbot.motor_layout import default_layout
 from singingbot.paths import project_root
-from singingbot.robot import DEFAULT_LAYOUT
 from singingbot.tracks import MotorTrack, write_motor_csv
 
 pytestmark = pytest.mark.skipif(
@@ -111,7 +111,7 @@ def test_clock_advances_with_the_samples_the_sink_consumes(null_sink):
 def test_perform_plays_through_the_sink(null_sink, tmp_path):
     sr = 22050
     write_wav(tmp_path / "song.wav", 0.2 * np.sin(2 * np.pi * 330 * np.arange(sr) / sr), sr)
-    write_motor_csv(MotorTrack(np.tile(DEFAULT_LAYOUT.rest, (30, 1)), 30.0), tmp_path / "m.csv")
+    write_motor_csv(MotorTrack(np.tile(default_layout().rest, (30, 1)), 30.0), tmp_path / "m.csv")
     env = dict(null_sink, PYTHONPATH=str(project_root()))
     cmd = [
         sys.executable,

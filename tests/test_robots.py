@@ -10,9 +10,9 @@ import yaml
 
 from singingbot.errors import ConfigError, RobotError
 from singingbot.mapping.slew import limit_slew, limit_step, safe_commands
+from singingbot.motor_layout import default_layout, load_motor_layout
 from singingbot.paths import configs_dir
-from singingbot.robot import DEFAULT_LAYOUT, MOTOR_INDEX, MOTOR_NAMES, N_MOTORS, NECK_MOTORS, load_robot_config
-from singingbot.robots import Robot, RobotOptions, SafeRobot, make_robot
+from singingbot.robots import MaestroConfig, Robot, SafeRobot, SimHeadConfig, make_robot
 from singingbot.robots.plugin import PluginRobot
 
 FPS = 30.0
@@ -58,35 +58,39 @@ def _variant(tmp_path: Path, edit) -> Path:
 # ---------------------------------------------------------------------------------------------- layout as data
 def test_module_names_are_derived_from_the_default_yaml():
     doc = yaml.safe_load((configs_dir() / "hobbs.yaml").read_text())
-    assert MOTOR_NAMES == tuple(m["name"] for m in doc["motors"]) == DEFAULT_LAYOUT.motor_names
-    assert N_MOTORS == 32 and MOTOR_INDEX["jaw_open"] == 26
-    assert NECK_MOTORS == tuple(m["name"] for m in doc["motors"] if m["group"] == "neck")
+    assert default_layout().motor_names == tuple(m["name"] for m in doc["motors"]) == default_layout().motor_names
+    assert default_layout().n_motors == 32 and default_layout().motor_index["jaw_open"] == 26
+    assert default_layout().neck_motors == tuple(m["name"] for m in doc["motors"] if m["group"] == "neck")
 
 
 def test_servo_class_and_latency_group_come_from_the_yaml(tmp_path):
-    robot = load_robot_config()
+    robot = load_motor_layout()
     assert robot.motor("mouth_stretch_l").servo_class == "lips" and robot.motor("jaw_open").servo_class == "jaw"
     assert robot.motor("upper_lid_l").latency_group == "lids" and robot.motor("nose_sneer").latency_group == "lips"
     # moving a motor to another latency group in the YAML moves its lag: no name rule decides it
-    path = _variant(tmp_path, lambda d: d["motors"][MOTOR_INDEX["nose_sneer"]].update(latency_group="jaw"))
-    moved = load_robot_config(path)
-    assert moved.motor_latency_s[MOTOR_INDEX["nose_sneer"]] == pytest.approx(robot.latency_s["jaw"])
-    assert robot.motor_latency_s[MOTOR_INDEX["nose_sneer"]] == pytest.approx(robot.latency_s["lips"])
+    path = _variant(
+        tmp_path, lambda d: d["motors"][default_layout().motor_index["nose_sneer"]].update(latency_group="jaw")
+    )
+    moved = load_motor_layout(path)
+    assert moved.motor_latency_s[default_layout().motor_index["nose_sneer"]] == pytest.approx(robot.latency_s["jaw"])
+    assert robot.motor_latency_s[default_layout().motor_index["nose_sneer"]] == pytest.approx(robot.latency_s["lips"])
 
 
 def test_servo_class_changes_the_generated_model(tmp_path):
     from singingbot.sim.model.servos import SERVOS, servo_class
 
-    robot = load_robot_config()
+    robot = load_motor_layout()
     assert servo_class(robot.motor("brow_down_l")) == SERVOS["face"]
-    path = _variant(tmp_path, lambda d: d["motors"][MOTOR_INDEX["brow_down_l"]].update(servo_class="neck"))
-    assert servo_class(load_robot_config(path).motor("brow_down_l")) == SERVOS["neck"]
+    path = _variant(
+        tmp_path, lambda d: d["motors"][default_layout().motor_index["brow_down_l"]].update(servo_class="neck")
+    )
+    assert servo_class(load_motor_layout(path).motor("brow_down_l")) == SERVOS["neck"]
 
 
 def test_bad_servo_class_is_named(tmp_path):
     path = _variant(tmp_path, lambda d: d["motors"][0].update(servo_class="huge"))
     with pytest.raises(ConfigError) as err:
-        load_robot_config(path)
+        load_motor_layout(path)
     assert str(err.value) == (
         f"{path}: key 'motors.brow_inner_up_l.servo_class': expected one of face, lips, jaw, neck, got 'huge'"
     )
@@ -96,7 +100,7 @@ def test_another_layout_loads_as_data(tmp_path):
     def three_motors(d):
         d["motors"] = d["motors"][26:29]
 
-    layout = load_robot_config(_variant(tmp_path, three_motors), expect=())
+    layout = load_motor_layout(_variant(tmp_path, three_motors), expect=())
     assert layout.motor_names == ("jaw_open", "jaw_lateral", "jaw_forward") and layout.n_motors == 3
     assert layout.rest.tolist() == [0.0, 0.5, 0.0]
     assert layout.neck_motors == ()
@@ -107,7 +111,7 @@ def test_one_rest_pose():
     from singingbot.mapping.config import load_mapping_config
 
     assert not (configs_dir() / "poses" / "rest.yaml").exists()
-    assert np.array_equal(load_mapping_config().rest, DEFAULT_LAYOUT.rest)
+    assert np.array_equal(load_mapping_config().rest, default_layout().rest)
 
 
 def test_one_list_of_expression_style_names():
@@ -120,17 +124,19 @@ def test_one_list_of_expression_style_names():
 
 # ---------------------------------------------------------------------------------------------- one clip + slew
 def test_safe_commands_clips_then_limits_and_limit_step_is_its_one_frame_form():
-    step = DEFAULT_LAYOUT.max_slew_per_s / FPS
-    values = np.tile(DEFAULT_LAYOUT.rest, (6, 1))
+    step = default_layout().max_slew_per_s / FPS
+    values = np.tile(default_layout().rest, (6, 1))
     values[:, 0] = [1.5, 1.5, 1.5, 1.5, -0.2, -0.2]  # brow_inner_up_l: 9 units/s -> 0.3 per frame
-    out = safe_commands(values, FPS, DEFAULT_LAYOUT.max_slew_per_s, DEFAULT_LAYOUT.rest)
+    out = safe_commands(values, FPS, default_layout().max_slew_per_s, default_layout().rest)
     assert out[:, 0] == pytest.approx([0.3, 0.6, 0.9, 1.0, 0.7, 0.4])
-    prev, rows = DEFAULT_LAYOUT.rest, []
+    prev, rows = default_layout().rest, []
     for row in values:
         prev = limit_step(prev, row, step)
         rows.append(prev)
     assert np.allclose(rows, out)
-    assert np.allclose(out, limit_slew(np.clip(values, 0, 1), FPS, DEFAULT_LAYOUT.max_slew_per_s, DEFAULT_LAYOUT.rest))
+    assert np.allclose(
+        out, limit_slew(np.clip(values, 0, 1), FPS, default_layout().max_slew_per_s, default_layout().rest)
+    )
 
 
 # ---------------------------------------------------------------------------------------------- factory, plug-ins
@@ -142,14 +148,14 @@ def test_unknown_robot_is_one_line():
 
 def test_factory_makes_the_builtin_backends():
     from singingbot.robots.maestro import MaestroRobot
-    from singingbot.robots.sim import RealtimeSim
+    from singingbot.robots.sim_head import RealtimeSim
     from singingbot.sim.hobbs import SimHobbs
 
     assert isinstance(make_robot("sim"), RealtimeSim)
-    stepped = make_robot("sim", RobotOptions(realtime=False, size=64, fps=25.0))
+    stepped = make_robot("sim", SimHeadConfig(realtime=False, size=64, fps=25.0))
     assert isinstance(stepped, SimHobbs) and stepped.size == 64 and stepped.fps == 25.0
-    assert isinstance(make_robot("maestro", RobotOptions(port="/dev/null")), MaestroRobot)
-    assert list(make_robot("sim").action_features) == list(MOTOR_NAMES)
+    assert isinstance(make_robot("maestro", MaestroConfig(port="/dev/null")), MaestroRobot)
+    assert list(make_robot("sim").action_features) == list(default_layout().motor_names)
 
 
 PLUGIN = '''
@@ -211,9 +217,11 @@ def test_plugin_with_vector_actions(plugin_module):
 
 def test_plugin_with_lerobot_style_dict_actions(plugin_module):
     """32 '.pos' features no motor is named after: taken in order, in LeRobot's default unit [-100, 100]."""
-    options = RobotOptions(port="X")
-    robot = make_robot(f"{plugin_module}:LeRobotLike", options)
-    assert robot.inner.config is options  # no config_class: constructed with our options
+    from singingbot.robots.plugin import PluginConfig
+
+    config = PluginConfig(port="X")
+    robot = make_robot(f"{plugin_module}:LeRobotLike", config)
+    assert robot.inner.config is config  # no config_class: constructed with our config
     cmd = np.linspace(0, 1, 32)
     sent = robot.send_action(cmd)
     assert robot.inner.sent[0] == pytest.approx({f"m{i}.pos": 200 * cmd[i] - 100 for i in range(32)}, abs=1e-12)
@@ -245,33 +253,35 @@ def test_wire_clips_and_limits_and_counts():
     robot = RecordingRobot()
     safe = SafeRobot(robot, fps=FPS, watchdog_s=None)
     safe.connect()
-    rest = DEFAULT_LAYOUT.rest
+    rest = default_layout().rest
     jump = rest.copy()
-    jump[MOTOR_INDEX["jaw_open"]] = 1.0  # 400 deg/s over 90 deg x 0.9 = 4 units/s -> 0.1333 per frame
+    jump[default_layout().motor_index["jaw_open"]] = 1.0  # 400 deg/s over 90 deg x 0.9 = 4 units/s -> 0.1333 per frame
     sent = safe.send_action(jump)
-    assert sent[MOTOR_INDEX["jaw_open"]] == pytest.approx(4.0 / FPS)
+    assert sent[default_layout().motor_index["jaw_open"]] == pytest.approx(4.0 / FPS)
     wild = rest.copy()
-    wild[MOTOR_INDEX["eye_yaw"]] = 1.7
+    wild[default_layout().motor_index["eye_yaw"]] = 1.7
     sent = safe.send_action(wild)
-    assert sent[MOTOR_INDEX["eye_yaw"]] == pytest.approx(0.5 + 9.0 / FPS)  # clipped to 1, then slew-limited
+    assert sent[default_layout().motor_index["eye_yaw"]] == pytest.approx(
+        0.5 + 9.0 / FPS
+    )  # clipped to 1, then slew-limited
     assert safe.counts.slew_limited == 2 and safe.counts.range_clipped == 1
     assert all(np.all((c >= 0) & (c <= 1)) for _, c in robot.sent)
 
 
 def test_ramp_in_from_the_reported_pose_and_out_to_rest_within_the_slew_limit():
-    start = DEFAULT_LAYOUT.rest.copy()
-    start[MOTOR_INDEX["neck_yaw"]] = 0.9  # 240 / 120 x 0.9 = 1.8 units/s -> 0.06 per frame
+    start = default_layout().rest.copy()
+    start[default_layout().motor_index["neck_yaw"]] = 0.9  # 240 / 120 x 0.9 = 1.8 units/s -> 0.06 per frame
     robot = RecordingRobot(pose=start)
     safe = SafeRobot(robot, fps=FPS, watchdog_s=None)
     assert np.array_equal(safe.connect(), start)
-    first = DEFAULT_LAYOUT.rest.copy()
-    first[MOTOR_INDEX["jaw_open"]] = 0.5
+    first = default_layout().rest.copy()
+    first[default_layout().motor_index["jaw_open"]] = 0.5
     n = safe.ramp_to(first, sleep=lambda s: None)
     assert n == 7  # neck 0.4 / 0.06 -> 7 frames (jaw 0.5 / 0.133 -> 4)
     safe.close()
     cmds = np.array([start] + [c for _, c in robot.sent])
-    assert np.all(np.abs(np.diff(cmds, axis=0)) <= DEFAULT_LAYOUT.max_slew_per_s / FPS + 1e-12)
-    assert np.array_equal(cmds[7], first) and np.array_equal(cmds[-1], DEFAULT_LAYOUT.rest)
+    assert np.all(np.abs(np.diff(cmds, axis=0)) <= default_layout().max_slew_per_s / FPS + 1e-12)
+    assert np.array_equal(cmds[7], first) and np.array_equal(cmds[-1], default_layout().rest)
     assert not robot.connected and safe.counts.slew_limited == 0
 
 
@@ -280,42 +290,42 @@ def test_dry_run_prints_and_never_touches_the_backend():
     out = io.StringIO()
     safe = SafeRobot(robot, fps=FPS, watchdog_s=None, dry_run=True, out=out)
     safe.connect()
-    cmd = DEFAULT_LAYOUT.rest.copy()
+    cmd = default_layout().rest.copy()
     cmd[0] = 0.25
     safe.send_action(cmd)
     safe.close(hold_s=0.1)  # one ramp frame to rest, then rest held 3 frames
     lines = out.getvalue().splitlines()
     assert len(lines) == 5 and not robot.sent and not robot.connected
     assert [float(v) for v in lines[0].split()[1:]] == pytest.approx(cmd, abs=5e-5)
-    assert [float(v) for v in lines[1].split()[1:]] == pytest.approx(DEFAULT_LAYOUT.rest, abs=5e-5)
+    assert [float(v) for v in lines[1].split()[1:]] == pytest.approx(default_layout().rest, abs=5e-5)
 
 
 def test_watchdog_returns_a_stalled_head_to_rest():
     robot = RecordingRobot()
     safe = SafeRobot(robot, fps=FPS)  # watchdog 0.25 s
     safe.connect()
-    pose = DEFAULT_LAYOUT.rest.copy()
-    pose[MOTOR_INDEX["jaw_open"]] = 0.2
-    pose[MOTOR_INDEX["mouth_corner_pull_l"]] = 0.3
+    pose = default_layout().rest.copy()
+    pose[default_layout().motor_index["jaw_open"]] = 0.2
+    pose[default_layout().motor_index["mouth_corner_pull_l"]] = 0.3
     for _ in range(10):  # the sender reaches the pose, then stalls
         safe.send_action(pose)
         time.sleep(1 / FPS)
     last_sender = robot.sent[-1][0]
     n_sender = len(robot.sent)
     deadline = time.monotonic() + 3.0
-    while time.monotonic() < deadline and not np.array_equal(robot.sent[-1][1], DEFAULT_LAYOUT.rest):
+    while time.monotonic() < deadline and not np.array_equal(robot.sent[-1][1], default_layout().rest):
         time.sleep(0.01)
     watchdog = robot.sent[n_sender:]
     assert watchdog, "the watchdog sent nothing"
     first_after = watchdog[0][0] - last_sender
     assert 0.25 <= first_after <= 0.3
-    assert np.array_equal(watchdog[-1][1], DEFAULT_LAYOUT.rest)
+    assert np.array_equal(watchdog[-1][1], default_layout().rest)
     cmds = np.array([pose] + [c for _, c in watchdog])
-    assert np.all(np.abs(np.diff(cmds, axis=0)) <= DEFAULT_LAYOUT.max_slew_per_s / FPS + 1e-12)
+    assert np.all(np.abs(np.diff(cmds, axis=0)) <= default_layout().max_slew_per_s / FPS + 1e-12)
     # jaw 0.2 at 0.1333 per frame -> 2 commands to rest; the watchdog trips once
     assert len(watchdog) == 2 and safe.counts.watchdog_trips == 1
     # once the sender is back, the watchdog is quiet again
-    safe.send_action(DEFAULT_LAYOUT.rest)
+    safe.send_action(default_layout().rest)
     n = len(robot.sent)
     time.sleep(0.1)
     assert len(robot.sent) == n
@@ -325,8 +335,8 @@ def test_watchdog_returns_a_stalled_head_to_rest():
 def test_watchdog_waits_for_the_first_command_then_guards():
     """A head found away from rest holds that pose through start-up work (no trip), and is guarded once
     commands have begun: the first stall after them trips the watchdog."""
-    found = DEFAULT_LAYOUT.rest.copy()
-    found[MOTOR_INDEX["jaw_open"]] = 0.2
+    found = default_layout().rest.copy()
+    found[default_layout().motor_index["jaw_open"]] = 0.2
     robot = RecordingRobot(pose=found)
     safe = SafeRobot(robot, fps=FPS)
     assert np.array_equal(safe.connect(), found)
@@ -334,9 +344,9 @@ def test_watchdog_waits_for_the_first_command_then_guards():
     assert robot.sent == [] and safe.counts.watchdog_trips == 0
     safe.send_action(found)
     deadline = time.monotonic() + 3.0
-    while time.monotonic() < deadline and not np.array_equal(robot.sent[-1][1], DEFAULT_LAYOUT.rest):
+    while time.monotonic() < deadline and not np.array_equal(robot.sent[-1][1], default_layout().rest):
         time.sleep(0.01)
-    assert safe.counts.watchdog_trips == 1 and np.array_equal(robot.sent[-1][1], DEFAULT_LAYOUT.rest)
+    assert safe.counts.watchdog_trips == 1 and np.array_equal(robot.sent[-1][1], default_layout().rest)
     assert 0.25 <= robot.sent[1][0] - robot.sent[0][0] <= 0.3
     safe.close(ramp=False)
 
@@ -345,7 +355,7 @@ def test_watchdog_is_quiet_while_commands_flow():
     robot = RecordingRobot()
     safe = SafeRobot(robot, fps=FPS)
     safe.connect()
-    pose = DEFAULT_LAYOUT.rest.copy()
+    pose = default_layout().rest.copy()
     pose[0] = 0.3
     for _ in range(20):
         safe.send_action(pose)

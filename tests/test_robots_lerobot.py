@@ -13,14 +13,14 @@ import pytest
 from singingbot.cli import main
 from singingbot.errors import ConfigError, RobotError
 from singingbot.io.audio import write_wav
+from singingbot.motor_layout import default_layout
 from singingbot.paths import configs_dir
-from singingbot.robot import DEFAULT_LAYOUT, MOTOR_INDEX
-from singingbot.robots import RobotOptions, SafeRobot, make_robot
+from singingbot.robots import RobotConfig, SafeRobot, make_robot
 from singingbot.robots.units import NormMode, from_robot, to_robot
 from singingbot.tracks import MotorTrack, write_motor_csv
 
 FPS = 30.0
-JAW, CORNER, NECK = (DEFAULT_LAYOUT.motor(n) for n in ("jaw_open", "mouth_corner_pull_l", "neck_yaw"))
+JAW, CORNER, NECK = (default_layout().motor(n) for n in ("jaw_open", "mouth_corner_pull_l", "neck_yaw"))
 
 STANDIN = '''
 from dataclasses import dataclass, field
@@ -131,10 +131,10 @@ def test_units_are_lerobots_and_invert_exactly():
 
 
 def test_built_from_its_config_class_with_the_fields_of_the_robot_config(standin, tmp_path):
-    robot = make_robot(standin, RobotOptions(robot_config=robot_yaml(tmp_path)))
+    robot = make_robot(standin, RobotConfig(layout_file=robot_yaml(tmp_path)))
     config = robot.inner.config
     assert (config.id, config.port, config.calibration_dir) == ("head1", "/dev/ttyFAKE", tmp_path / "calib")
-    links = {k.feature: (DEFAULT_LAYOUT.motor_names[k.index], k.mode, k.how) for k in robot.feature_map.links}
+    links = {k.feature: (default_layout().motor_names[k.index], k.mode, k.how) for k in robot.feature_map.links}
     assert links == {
         "jaw.pos": ("jaw_open", NormMode.RANGE_M100_100, "table"),  # the bus says range_m100_100
         "mouth_corner_pull_l.pos": ("mouth_corner_pull_l", NormMode.RANGE_0_100, "table"),  # the table's unit
@@ -144,10 +144,16 @@ def test_built_from_its_config_class_with_the_fields_of_the_robot_config(standin
 
 
 def test_commands_go_out_in_its_units_and_come_back_in_ours(standin, tmp_path):
-    robot = make_robot(standin, RobotOptions(robot_config=robot_yaml(tmp_path)))
+    robot = make_robot(standin, RobotConfig(layout_file=robot_yaml(tmp_path)))
     robot.connect()
-    cmd = DEFAULT_LAYOUT.rest.copy()
-    cmd[[MOTOR_INDEX["jaw_open"], MOTOR_INDEX["mouth_corner_pull_l"], MOTOR_INDEX["neck_yaw"]]] = (0.25, 0.5, 0.75)
+    cmd = default_layout().rest.copy()
+    cmd[
+        [
+            default_layout().motor_index["jaw_open"],
+            default_layout().motor_index["mouth_corner_pull_l"],
+            default_layout().motor_index["neck_yaw"],
+        ]
+    ] = (0.25, 0.5, 0.75)
     sent = robot.send_action(cmd)
     assert robot.inner.log[-1] == pytest.approx(
         {"jaw.pos": -50.0, "mouth_corner_pull_l.pos": 50.0, "head_pan.pos": 30.0}
@@ -159,19 +165,21 @@ def test_commands_go_out_in_its_units_and_come_back_in_ours(standin, tmp_path):
 
 
 def test_values_sent_are_clipped_and_slew_limited_before_conversion(standin, tmp_path):
-    robot = make_robot(standin, RobotOptions(robot_config=robot_yaml(tmp_path)))
+    robot = make_robot(standin, RobotConfig(layout_file=robot_yaml(tmp_path)))
     safe = SafeRobot(robot, fps=FPS, watchdog_s=None)
     safe.connect()
     robot.inner.log.clear()
-    wild = DEFAULT_LAYOUT.rest.copy()
-    wild[MOTOR_INDEX["jaw_open"]] = 1.7  # outside [0, 1]
-    wild[MOTOR_INDEX["neck_yaw"]] = -3.0
+    wild = default_layout().rest.copy()
+    wild[default_layout().motor_index["jaw_open"]] = 1.7  # outside [0, 1]
+    wild[default_layout().motor_index["neck_yaw"]] = -3.0
     for _ in range(20):
         safe.send_action(wild)
     jaw = np.array([a["jaw.pos"] for a in robot.inner.log])
     pan = np.array([a["head_pan.pos"] for a in robot.inner.log])
-    jaw_step = DEFAULT_LAYOUT.max_slew_per_s[MOTOR_INDEX["jaw_open"]] / FPS  # 4/30 normalized per frame
-    pan_step = DEFAULT_LAYOUT.max_slew_per_s[MOTOR_INDEX["neck_yaw"]] / FPS
+    jaw_step = (
+        default_layout().max_slew_per_s[default_layout().motor_index["jaw_open"]] / FPS
+    )  # 4/30 normalized per frame
+    pan_step = default_layout().max_slew_per_s[default_layout().motor_index["neck_yaw"]] / FPS
     assert jaw[0] == pytest.approx(200 * jaw_step - 100)
     assert jaw.max() == pytest.approx(100.0) and jaw.min() >= -100.0  # reaches 1, never beyond
     assert np.abs(np.diff(jaw)).max() <= 200 * jaw_step + 1e-9
@@ -183,16 +191,16 @@ def test_names_match_without_a_table_and_a_feature_left_over_is_an_error(standin
     """``mouth_corner_pull_l.pos`` is named after our motor; the order fallback needs as many motors as features
     left (tests/test_robots.py has one: 32 features, 32 motors), so two features and 31 motors are an error."""
     section = "lerobot:\n  features: {jaw_open: jaw.pos, neck_yaw: head_pan.pos}\n"
-    robot = make_robot(standin, RobotOptions(robot_config=robot_yaml(tmp_path, section)))
+    robot = make_robot(standin, RobotConfig(layout_file=robot_yaml(tmp_path, section)))
     link = robot.feature_map.links[1]
-    assert (link.feature, DEFAULT_LAYOUT.motor_names[link.index], link.how) == (
+    assert (link.feature, default_layout().motor_names[link.index], link.how) == (
         "mouth_corner_pull_l.pos",
         "mouth_corner_pull_l",
         "name",
     )
     assert link.mode is NormMode.RANGE_M100_100  # the default unit of .pos (the bus does not list it)
     with pytest.raises(RobotError) as err:
-        make_robot(standin, RobotOptions(robot_config=robot_yaml(tmp_path, "")))
+        make_robot(standin, RobotConfig(layout_file=robot_yaml(tmp_path, "")))
     assert str(err.value) == (
         f"--robot {standin}: action features jaw.pos, head_pan.pos have no motor (31 of our motors are left); "
         f"map them under 'lerobot.features' (motor: feature) in {tmp_path / 'head.yaml'}"
@@ -217,7 +225,7 @@ def test_names_match_without_a_table_and_a_feature_left_over_is_an_error(standin
 def test_bad_tables_are_one_line_errors_naming_the_file(standin, tmp_path, section, error, message):
     path = robot_yaml(tmp_path, section)
     with pytest.raises(error) as err:
-        make_robot(standin, RobotOptions(robot_config=path))
+        make_robot(standin, RobotConfig(layout_file=path))
     assert message in str(err.value) and "\n" not in str(err.value)
     assert str(path) in str(err.value)
 
@@ -225,8 +233,8 @@ def test_bad_tables_are_one_line_errors_naming_the_file(standin, tmp_path, secti
 def test_perform_drives_it_from_the_command_line(standin, tmp_path, capsys):
     sr, n = 16000, int(FPS)
     write_wav(tmp_path / "song.wav", 0.1 * np.sin(2 * np.pi * 220 * np.arange(sr) / sr), sr)
-    values = np.repeat(DEFAULT_LAYOUT.rest[None], n, axis=0)
-    values[:, MOTOR_INDEX["jaw_open"]] = np.linspace(0, 1, n)
+    values = np.repeat(default_layout().rest[None], n, axis=0)
+    values[:, default_layout().motor_index["jaw_open"]] = np.linspace(0, 1, n)
     write_motor_csv(MotorTrack(values, FPS), tmp_path / "m.csv")
     argv = ["perform", str(tmp_path / "song.wav"), "--motors", str(tmp_path / "m.csv"), "--robot", standin,
             "--robot-config", str(robot_yaml(tmp_path)), "--audio-out", "none", "--quiet"]  # fmt: skip
@@ -323,7 +331,7 @@ def test_a_subclass_of_lerobots_robot_abc(tmp_path, monkeypatch):
         "lerobot:\n  config: {id: h1, port: /dev/ttyFAKE, calibration_dir: calib}\n"
         "  features: {jaw_open: jaw.pos, mouth_corner_pull_l: mouth.pos, neck_yaw: head_pan.pos}\n",
     )
-    robot = make_robot("real_heads:FakeHead", RobotOptions(robot_config=path))
+    robot = make_robot("real_heads:FakeHead", RobotConfig(layout_file=path))
     import lerobot.robots
 
     assert isinstance(robot.inner, lerobot.robots.Robot)
@@ -334,8 +342,14 @@ def test_a_subclass_of_lerobots_robot_abc(tmp_path, monkeypatch):
     )
     safe = SafeRobot(robot, fps=FPS, watchdog_s=None)
     safe.connect()
-    target = DEFAULT_LAYOUT.rest.copy()
-    target[[MOTOR_INDEX["jaw_open"], MOTOR_INDEX["mouth_corner_pull_l"], MOTOR_INDEX["neck_yaw"]]] = (0.1, 0.02, 0.55)
+    target = default_layout().rest.copy()
+    target[
+        [
+            default_layout().motor_index["jaw_open"],
+            default_layout().motor_index["mouth_corner_pull_l"],
+            default_layout().motor_index["neck_yaw"],
+        ]
+    ] = (0.1, 0.02, 0.55)
     safe.send_action(target)
     # units from the bus's MotorNormMode: RANGE_M100_100, RANGE_0_100, DEGREES
     assert robot.inner.sent[-1] == pytest.approx({"jaw.pos": -80.0, "mouth.pos": 2.0, "head_pan.pos": 6.0})

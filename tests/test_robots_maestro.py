@@ -15,9 +15,9 @@ import yaml
 
 from singingbot.cli import main
 from singingbot.errors import RobotError
+from singingbot.motor_layout import default_layout
 from singingbot.paths import configs_dir
-from singingbot.robot import DEFAULT_LAYOUT, MOTOR_NAMES
-from singingbot.robots import RobotOptions, SafeRobot, make_robot
+from singingbot.robots import MaestroConfig, SafeRobot, make_robot
 from singingbot.tracks import MotorTrack, read_motor_csv, write_motor_csv
 
 pytest.importorskip("serial")
@@ -124,7 +124,7 @@ class MaestroPty:
 def _table(tmp_path: Path) -> Path:
     """A robot config naming a channel table with reversed motors, odd ranges and a Micro Maestro (no 0x1F)."""
     channels = {}
-    for i, name in enumerate(MOTOR_NAMES):
+    for i, name in enumerate(default_layout().motor_names):
         if i < 24:
             dev, ch = 12, i
         elif i < 29:
@@ -156,7 +156,7 @@ def _table(tmp_path: Path) -> Path:
 def expected_targets(command: np.ndarray, table: dict) -> dict[tuple[int, int], int]:
     """Command -> {(device, channel): quarter-us}, straight from the YAML (independent of the backend)."""
     out = {}
-    for name, c in zip(MOTOR_NAMES, command, strict=True):
+    for name, c in zip(default_layout().motor_names, command, strict=True):
         e = table[name]
         v = 1 - c if e["reversed"] else c
         out[e["device"], e["channel"]] = int(round(4 * (e["min_us"] + v * (e["max_us"] - e["min_us"]))))
@@ -176,17 +176,17 @@ def rig(tmp_path):
 def _track(n: int = 12) -> np.ndarray:
     t = np.arange(n)[:, None] / 30.0
     phase = np.arange(32)[None, :] / 5.0
-    return np.clip(DEFAULT_LAYOUT.rest + 0.03 * np.sin(2 * np.pi * 2 * t + phase) + 0.03, 0.0, 1.0)
+    return np.clip(default_layout().rest + 0.03 * np.sin(2 * np.pi * 2 * t + phase) + 0.03, 0.0, 1.0)
 
 
 def test_every_byte_decodes_and_targets_follow_the_channel_table(rig):
     pty, config, table = rig
-    robot = make_robot("maestro", RobotOptions(port=pty.path, robot_config=config))
+    robot = make_robot("maestro", MaestroConfig(port=pty.path, layout_file=config))
     robot.connect()
     assert robot.errors == {12: 0, 13: 0x0010, 14: 0}
     # Get Position: the fake starts every channel at 6000 quarter-us = 1500 us
     start = robot.get_observation()["motor_positions"]
-    for name, value in zip(MOTOR_NAMES, start, strict=True):
+    for name, value in zip(default_layout().motor_names, start, strict=True):
         e = table[name]
         c = (1500 - e["min_us"]) / (e["max_us"] - e["min_us"])
         assert value == pytest.approx(1 - c if e["reversed"] else c)
@@ -224,7 +224,7 @@ def test_perform_streams_the_track_through_the_safety_layer(rig, tmp_path, capsy
     dropped = int(err.split("dropped ")[1].split()[0])
     hits = [w for w in wanted if w in frames]
     assert len(hits) == len(track) - dropped  # every sent song frame arrived exactly as mapped
-    assert frames[-1] == expected_targets(DEFAULT_LAYOUT.rest, table)  # ramped back to rest
+    assert frames[-1] == expected_targets(default_layout().rest, table)  # ramped back to rest
 
 
 def test_unopenable_port_is_one_line(tmp_path, capsys):
@@ -241,7 +241,7 @@ def test_unopenable_port_is_one_line(tmp_path, capsys):
 
 
 def test_unopenable_port_message(tmp_path):
-    robot = make_robot("maestro", RobotOptions(port=str(tmp_path / "ttyNONE")))
+    robot = make_robot("maestro", MaestroConfig(port=str(tmp_path / "ttyNONE")))
     with pytest.raises(RobotError, match=rf"^{tmp_path / 'ttyNONE'}: cannot open serial port \("):
         robot.connect()
 
@@ -249,7 +249,7 @@ def test_unopenable_port_message(tmp_path):
 def test_silent_device_is_one_line(tmp_path):
     pty = MaestroPty({12: 24, 13: 12}, answer=False)
     try:
-        robot = make_robot("maestro", RobotOptions(port=pty.path, timeout_s=0.2))
+        robot = make_robot("maestro", MaestroConfig(port=pty.path, timeout_s=0.2))
         with pytest.raises(RobotError) as err:
             robot.connect()
         assert str(err.value) == (
@@ -262,12 +262,12 @@ def test_silent_device_is_one_line(tmp_path):
 
 def test_lost_device_mid_song_is_a_robot_error(tmp_path):
     pty = MaestroPty({12: 24, 13: 12})
-    robot = make_robot("maestro", RobotOptions(port=pty.path))
+    robot = make_robot("maestro", MaestroConfig(port=pty.path))
     safe = SafeRobot(robot, fps=30.0, watchdog_s=None)
     safe.connect()
-    safe.send_action(DEFAULT_LAYOUT.rest)
+    safe.send_action(default_layout().rest)
     pty.close()  # unplugged
     with pytest.raises(RobotError, match=rf"^{pty.path}: serial device lost \("):
         for _ in range(50):
-            safe.send_action(DEFAULT_LAYOUT.rest)
+            safe.send_action(default_layout().rest)
     safe.close(ramp=False)

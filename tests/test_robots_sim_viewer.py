@@ -46,8 +46,8 @@ def display():
 VIEWER = """
 import sys, time, subprocess
 import numpy as np
-from singingbot.robots import RobotOptions, make_robot
-robot = make_robot("sim", RobotOptions(viewer=True))
+from singingbot.robots import SimHeadConfig, make_robot
+robot = make_robot("sim", SimHeadConfig(viewer=True))
 robot.connect()
 smile = robot.layout.rest.copy()
 smile[robot.layout.motor_index["jaw_open"]] = 0.8

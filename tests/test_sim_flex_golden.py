@@ -16,8 +16,8 @@ import pytest
 
 mujoco = pytest.importorskip("mujoco")
 
+from singingbot.motor_layout import default_layout  # noqa: E402
 from singingbot.paths import project_root  # noqa: E402
-from singingbot.robot import MOTOR_INDEX  # noqa: E402
 from singingbot.sim.hobbs import SimHobbs  # noqa: E402
 
 GOLDEN = project_root() / "tests" / "golden" / "sim" / "flex_vertices.npz"
@@ -74,7 +74,7 @@ def test_tolerance_catches_a_one_frame_change(golden):
     """The jaw commanded 0.02 off for one frame (the servo's slew limit absorbs most of it) still moves the skin
     25 um at the next checkpoint, 25x the tolerance."""
     commands = golden["commands"][:EVERY].copy()
-    jaw, k = MOTOR_INDEX["jaw_open"], EVERY - 5
+    jaw, k = default_layout().motor_index["jaw_open"], EVERY - 5
     commands[k, jaw] += 0.02 if commands[k, jaw] < 0.5 else -0.02
     xpos, _ = flex_trajectory(commands)
     assert np.abs(xpos[0] - golden["flexvert_xpos"][0]).max() > 10 * TOL_M

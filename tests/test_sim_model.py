@@ -6,8 +6,8 @@ import pytest
 mujoco = pytest.importorskip("mujoco")
 
 from singingbot.errors import InvalidTrackError, MissingResourceError  # noqa: E402
+from singingbot.motor_layout import default_layout, load_motor_layout  # noqa: E402
 from singingbot.paths import models_dir  # noqa: E402
-from singingbot.robot import MOTOR_INDEX, MOTOR_NAMES, NECK_MOTORS, load_robot_config  # noqa: E402
 from singingbot.sim import canonical_mesh  # noqa: E402
 from singingbot.sim.hobbs import SimHobbs, load_model, substeps_for  # noqa: E402
 from singingbot.sim.model.build import ASSETS, build_parts, robot_statistic  # noqa: E402
@@ -68,21 +68,27 @@ def test_openings_cut_for_eyes_and_mouth(parts):
 
 def test_actuators_are_the_motor_names_with_config_ranges():
     m = load_model()
-    robot = load_robot_config()
-    assert tuple(mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, i) for i in range(m.nu)) == MOTOR_NAMES
+    robot = load_motor_layout()
+    assert (
+        tuple(mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, i) for i in range(m.nu))
+        == default_layout().motor_names
+    )
     for i, motor in enumerate(robot.motors):
         assert np.allclose(m.actuator_ctrlrange[i], np.deg2rad(motor.range_deg), atol=1e-6), motor.name
         assert m.actuator_forcerange[i, 1] > 0 and m.actuator_gainprm[i, 0] > 0
-    neck = [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, m.actuator_trnid[MOTOR_INDEX[n], 0]) for n in NECK_MOTORS]
-    assert neck == list(NECK_MOTORS)
+    neck = [
+        mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, m.actuator_trnid[default_layout().motor_index[n], 0])
+        for n in default_layout().neck_motors
+    ]
+    assert neck == list(default_layout().neck_motors)
     assert m.nflex == 1 and m.flex_dim[0] == 2 and m.flex_vertnum[0] == 468
 
 
 def test_every_face_motor_moves_skin_through_a_linkage():
     m = load_model()
     eq_horns = {mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, m.eq_obj2id[k]) for k in range(m.neq)}
-    for name in MOTOR_NAMES:
-        if name not in NECK_MOTORS:
+    for name in default_layout().motor_names:
+        if name not in default_layout().neck_motors:
             assert f"{name}_horn" in eq_horns, f"{name} drives no linkage"
 
 
@@ -128,18 +134,18 @@ def test_random_commands_with_noise_are_stable():
 
 
 def test_jaw_square_wave_8hz_is_stable():
-    robot = load_robot_config()
+    robot = load_motor_layout()
     fps = 120.0  # a true 8 Hz square wave needs frames shorter than its half period
     t = np.arange(int(2.0 * fps)) / fps
     cmds = np.repeat(robot.rest[None], len(t), axis=0)
-    cmds[:, MOTOR_INDEX["jaw_open"]] = np.where(np.sin(2 * np.pi * 8 * t) >= 0, 1.0, 0.0)
+    cmds[:, default_layout().motor_index["jaw_open"]] = np.where(np.sin(2 * np.pi * 8 * t) >= 0, 1.0, 0.0)
     with SimHobbs(render=False, fps=fps) as sim:
         energy, settled = _run(sim, cmds)
         assert sim.warnings() == {}
         pos = []
         for cmd in cmds[:60]:
             sim.send_action(cmd)
-            pos.append(sim.motor_positions()[MOTOR_INDEX["jaw_open"]])
+            pos.append(sim.motor_positions()[default_layout().motor_index["jaw_open"]])
     assert energy.max() < ENERGY_BOUND_J and settled < SETTLED_J
     # the jaw servo (400 deg/s over 90 deg, torque-limited) cannot follow 8 Hz fully, but it must swing
     # at 8 Hz: a visible amplitude and the spectral peak at the drive frequency
@@ -152,8 +158,8 @@ def test_jaw_square_wave_8hz_is_stable():
 
 
 def test_servo_reaches_a_held_command_and_respects_its_speed():
-    robot = load_robot_config()
-    j = MOTOR_INDEX["mouth_corner_pull_l"]
+    robot = load_motor_layout()
+    j = default_layout().motor_index["mouth_corner_pull_l"]
     with SimHobbs(render=False) as sim:
         cmd = robot.rest.copy()
         cmd[j] = 1.0
@@ -172,10 +178,10 @@ def test_send_action_rejects_bad_commands():
         with pytest.raises(InvalidTrackError, match=r"motor command: expected shape \(32,\), got \(31,\)"):
             sim.send_action(np.zeros(31))
         bad = sim.robot.rest.copy()
-        bad[MOTOR_INDEX["jaw_open"]] = 1.5
+        bad[default_layout().motor_index["jaw_open"]] = 1.5
         with pytest.raises(InvalidTrackError, match="motor command: jaw_open is outside \\[0, 1\\]"):
             sim.send_action(bad)
-        bad[MOTOR_INDEX["jaw_open"]] = np.nan
+        bad[default_layout().motor_index["jaw_open"]] = np.nan
         with pytest.raises(InvalidTrackError, match="motor command: contains NaN or infinite values"):
             sim.send_action(bad)
 
@@ -199,10 +205,10 @@ def test_missing_model_file_is_a_clear_error(tmp_path):
 )
 def test_bidirectional_motor_directions(motor, body, axis, component, sign):
     """Command 1 moves the named body's local axis (column of its rotation) the way hobbs.yaml says."""
-    robot = load_robot_config()
+    robot = load_motor_layout()
     with SimHobbs(render=False) as sim:
         cmd = robot.rest.copy()
-        cmd[MOTOR_INDEX[motor]] = 1.0
+        cmd[default_layout().motor_index[motor]] = 1.0
         sim.settle(cmd, 0.6)
         bid = mujoco.mj_name2id(sim.model, mujoco.mjtObj.mjOBJ_BODY, body)
         direction = sim.data.xmat[bid].reshape(3, 3)[:, axis]
@@ -226,7 +232,7 @@ def test_render_backend_error_lists_every_attempt(monkeypatch):
 
 def test_simulation_is_deterministic():
     rng = np.random.default_rng(3)
-    cmds = np.clip(load_robot_config().rest + rng.normal(0, 0.2, (20, 32)), 0, 1)
+    cmds = np.clip(load_motor_layout().rest + rng.normal(0, 0.2, (20, 32)), 0, 1)
     runs = []
     for _ in range(2):
         with SimHobbs(render=False, seed=5) as sim:

@@ -11,7 +11,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 
 from singingbot.io.audio import write_wav  # noqa: E402
 from singingbot.io.video import iter_frames, video_info  # noqa: E402
-from singingbot.robot import MOTOR_INDEX, load_robot_config  # noqa: E402
+from singingbot.motor_layout import default_layout, load_motor_layout  # noqa: E402
 from singingbot.sim.__main__ import main  # noqa: E402
 from singingbot.sim.tracking import best_lag, tracking_report  # noqa: E402
 from singingbot.tracks import BlendshapeTrack, MotorTrack, read_motor_csv, write_blendshape_csv, write_motor_csv  # noqa: E402
@@ -30,11 +30,11 @@ def song(tmp_path):
 
 
 def jaw_track(seconds: float = 1.5) -> MotorTrack:
-    rest = load_robot_config().rest
+    rest = load_motor_layout().rest
     n = int(seconds * FPS)
     values = np.repeat(rest[None], n, axis=0)
     t = np.arange(n) / FPS
-    values[:, MOTOR_INDEX["jaw_open"]] = 0.35 - 0.35 * np.cos(2 * np.pi * 1.5 * t)
+    values[:, default_layout().motor_index["jaw_open"]] = 0.35 - 0.35 * np.cos(2 * np.pi * 1.5 * t)
     return MotorTrack(values, FPS)
 
 
@@ -54,10 +54,16 @@ def test_play_motors_writes_video_audio_csvs_and_rrd(tmp_path, song, capsys):
     assert np.allclose(cmd.values, motors.values, atol=1e-6)
     ach = read_motor_csv(tmp_path / "ach.csv")
     assert ach.n_frames == motors.n_frames
-    j = MOTOR_INDEX["jaw_open"]
+    j = default_layout().motor_index["jaw_open"]
     # the jaw follows the 1.5 Hz command closely and a few frames late
     assert np.corrcoef(ach.values[5:, j], motors.values[5:, j])[0, 1] > 0.95
-    assert np.abs(ach.values[:, MOTOR_INDEX["brow_down_l"]] - motors.values[:, MOTOR_INDEX["brow_down_l"]]).max() < 0.02
+    assert (
+        np.abs(
+            ach.values[:, default_layout().motor_index["brow_down_l"]]
+            - motors.values[:, default_layout().motor_index["brow_down_l"]]
+        ).max()
+        < 0.02
+    )
     err = capsys.readouterr().err
     assert re.search(r"played 45 frames \(1\.50 s at 30 fps, 96 px\)", err)
     assert "sim-to-command: mean RMS error" in err and "jaw_open" in err
@@ -88,7 +94,10 @@ def test_play_track_goes_through_the_mapping(tmp_path, song):
     assert main(argv) == 0
     cmd = read_motor_csv(tmp_path / "cmd.csv")
     assert cmd.n_frames == 45  # the 1 s track, then easing to rest to the end of the 1.5 s song
-    assert cmd.values[n - 1, MOTOR_INDEX["jaw_open"]] > cmd.values[0, MOTOR_INDEX["jaw_open"]] + 0.2
+    assert (
+        cmd.values[n - 1, default_layout().motor_index["jaw_open"]]
+        > cmd.values[0, default_layout().motor_index["jaw_open"]] + 0.2
+    )
 
 
 def test_missing_song_is_one_line_and_exit_2(tmp_path, capsys):
@@ -189,8 +198,8 @@ def test_play_video_source_closes_the_loop(tmp_path, song):
     argv = ["play", str(song), "--video", str(first), "-o", str(tmp_path / "second.mp4"), "--size", "64",
             "--motors-out", str(tmp_path / "cmd2.csv"), "--quiet"]  # fmt: skip
     assert main(argv) == 0
-    cmd2 = read_motor_csv(tmp_path / "cmd2.csv").values[:, MOTOR_INDEX["jaw_open"]]
-    j = motors.values[: len(cmd2), MOTOR_INDEX["jaw_open"]]
+    cmd2 = read_motor_csv(tmp_path / "cmd2.csv").values[:, default_layout().motor_index["jaw_open"]]
+    j = motors.values[: len(cmd2), default_layout().motor_index["jaw_open"]]
     assert np.corrcoef(cmd2, j)[0, 1] > 0.6
 
 
@@ -204,7 +213,7 @@ def test_song_only_uses_the_audio_driver(tmp_path):
     argv = ["play", str(tmp_path / "s.wav"), "-o", str(tmp_path / "r.mp4"), "--size", "64",
             "--motors-out", str(tmp_path / "m.csv"), "--quiet"]  # fmt: skip
     assert main(argv) == 0
-    jaw = read_motor_csv(tmp_path / "m.csv").values[:, MOTOR_INDEX["jaw_open"]]
+    jaw = read_motor_csv(tmp_path / "m.csv").values[:, default_layout().motor_index["jaw_open"]]
     assert len(jaw) == 60 and jaw.max() - jaw.min() > 0.1
     assert video_info(tmp_path / "r.mp4").has_audio
 

@@ -5,13 +5,13 @@ import pytest
 
 pytest.importorskip("mujoco")
 
-from singingbot.robot import load_robot_config  # noqa: E402
+from singingbot.motor_layout import load_motor_layout  # noqa: E402
 from singingbot.sim.hobbs import SimHobbs  # noqa: E402
 
 
 def _commands(seed: int, n: int) -> np.ndarray:
     rng = np.random.default_rng(seed)
-    return np.clip(load_robot_config().rest + rng.normal(0, 0.25, (n, 32)), 0, 1)
+    return np.clip(load_motor_layout().rest + rng.normal(0, 0.25, (n, 32)), 0, 1)
 
 
 def test_reset_is_bit_identical_to_reconnecting():
@@ -37,7 +37,7 @@ def test_reset_needs_a_connected_sim():
 
 
 def test_settle_until_still_stops_when_the_face_is_still():
-    robot = load_robot_config()
+    robot = load_motor_layout()
     cmd = robot.rest.copy()
     cmd[robot.motor_index["jaw_open"]] = 0.9
     with SimHobbs(render=False) as sim:
@@ -53,7 +53,7 @@ def test_settle_until_still_stops_when_the_face_is_still():
 
 
 def test_settle_until_still_respects_its_bounds():
-    robot = load_robot_config()
+    robot = load_motor_layout()
     cmd = robot.rest.copy()
     cmd[robot.motor_index["jaw_open"]] = 1.0
     with SimHobbs(render=False) as sim:

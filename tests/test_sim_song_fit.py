@@ -5,7 +5,7 @@ import os
 import numpy as np
 import pytest
 
-from singingbot.robot import MOTOR_INDEX, load_robot_config
+from singingbot.motor_layout import default_layout, load_motor_layout
 from singingbot.sim.song_fit import EASE_SECONDS, fit_to_song
 from singingbot.tracks import MotorTrack
 
@@ -13,15 +13,17 @@ FPS = 30.0
 
 
 def open_jaw(seconds: float) -> MotorTrack:
-    robot = load_robot_config()
+    robot = load_motor_layout()
     values = np.repeat(robot.rest[None], int(round(seconds * FPS)), axis=0)
-    values[:, MOTOR_INDEX["jaw_open"]] = np.linspace(robot.rest[MOTOR_INDEX["jaw_open"]], 0.8, len(values))
-    values[:, MOTOR_INDEX["neck_yaw"]] = 0.05  # far from rest: the ease is slew-limited
+    values[:, default_layout().motor_index["jaw_open"]] = np.linspace(
+        robot.rest[default_layout().motor_index["jaw_open"]], 0.8, len(values)
+    )
+    values[:, default_layout().motor_index["neck_yaw"]] = 0.05  # far from rest: the ease is slew-limited
     return MotorTrack(values, FPS)
 
 
 def test_short_track_eases_to_rest_and_holds_it_to_the_song_end():
-    robot = load_robot_config()
+    robot = load_motor_layout()
     motors = open_jaw(3.0)
     fitted, note = fit_to_song(motors, 9.15)
     assert note == (
@@ -35,7 +37,9 @@ def test_short_track_eases_to_rest_and_holds_it_to_the_song_end():
     assert fitted.values.min() >= 0 and fitted.values.max() <= 1
     ease = int(EASE_SECONDS * FPS)
     jaw = fitted.motor("jaw_open")
-    assert jaw[90 + ease - 1] == pytest.approx(robot.rest[MOTOR_INDEX["jaw_open"]], abs=1e-9)  # jaw: within 0.5 s
+    assert jaw[90 + ease - 1] == pytest.approx(
+        robot.rest[default_layout().motor_index["jaw_open"]], abs=1e-9
+    )  # jaw: within 0.5 s
     np.testing.assert_allclose(fitted.values[-30:], np.repeat(robot.rest[None], 30, axis=0), atol=1e-9)
     assert np.all(np.diff(jaw[89:]) <= 1e-12)  # a monotone move down to rest, no overshoot
 

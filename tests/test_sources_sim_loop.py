@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from singingbot.io.video import Mp4Writer
-from singingbot.robot import MOTOR_INDEX, load_robot_config
+from singingbot.motor_layout import default_layout, load_motor_layout
 from singingbot.sources import extract_video
 
 FPS = 30.0
@@ -26,8 +26,8 @@ def test_extractor_recovers_simulated_jaw_cycle(tmp_path):
         SimHobbs = getattr(pytest.importorskip("singingbot.sim.hobbs"), "SimHobbs", None)
     if SimHobbs is None:
         pytest.skip("singingbot.sim.SimHobbs does not exist")
-    rest = load_robot_config().rest.copy()
-    jaw = MOTOR_INDEX["jaw_open"]
+    rest = load_motor_layout().rest.copy()
+    jaw = default_layout().motor_index["jaw_open"]
     n = int(SECONDS * FPS)
     commanded = 0.45 - 0.45 * np.cos(2 * np.pi * np.arange(n) / (PERIOD_S * FPS))  # 0 .. 0.9
     sim = SimHobbs(size=256, fps=FPS, seed=0)

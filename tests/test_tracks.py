@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from singingbot.errors import InvalidTrackError, TrackFormatError
-from singingbot.robot import MOTOR_NAMES
+from singingbot.motor_layout import default_layout
 from singingbot.tracks import (
     BlendshapeTrack,
     MotorTrack,
@@ -44,7 +44,7 @@ def test_motor_csv_round_trip_at_25_fps(tmp_path):
     back = read_motor_csv(tmp_path / "m.csv")
     assert back.fps == 25.0
     np.testing.assert_allclose(back.values, values, atol=1e-6)
-    assert (tmp_path / "m.csv").read_text().splitlines()[0] == "time," + ",".join(MOTOR_NAMES)
+    assert (tmp_path / "m.csv").read_text().splitlines()[0] == "time," + ",".join(default_layout().motor_names)
 
 
 def test_validation_messages():

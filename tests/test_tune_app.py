@@ -15,13 +15,13 @@ from singingbot.calibration.perception import Reading  # noqa: E402
 from singingbot.mapping.bs2action import BS2Action  # noqa: E402
 from singingbot.mapping.config import load_mapping_config  # noqa: E402
 from singingbot.mapping.writer import write_mapping_config  # noqa: E402
-from singingbot.robot import MOTOR_INDEX  # noqa: E402
+from singingbot.motor_layout import default_layout  # noqa: E402
 from singingbot.tracks.blendshape_track import BlendshapeTrack  # noqa: E402
 from singingbot.tune.app import FaceWorker, create_app  # noqa: E402
 from singingbot.tune.session import TuneSession  # noqa: E402
 from singingbot.vocabulary import ARKIT_INDEX, ARKIT_NAMES  # noqa: E402
 
-JAW, LID = MOTOR_INDEX["jaw_open"], MOTOR_INDEX["upper_lid_l"]
+JAW, LID = default_layout().motor_index["jaw_open"], default_layout().motor_index["upper_lid_l"]
 
 
 def fake_weights(command: np.ndarray) -> np.ndarray:

@@ -25,7 +25,7 @@ from study_support import child_env, free_port  # noqa: E402
 
 from singingbot.mapping.config import load_mapping_config  # noqa: E402
 from singingbot.mapping.writer import write_mapping_config  # noqa: E402
-from singingbot.robot import MOTOR_INDEX, load_robot_config  # noqa: E402
+from singingbot.motor_layout import default_layout, load_motor_layout  # noqa: E402
 from singingbot.tracks import read_motor_csv  # noqa: E402
 
 
@@ -134,7 +134,7 @@ def test_slide_read_back_edit_save_then_map_with_it(tmp_path, mapping, browser):
 
     saved = load_mapping_config(mapping)
     jaw = next(f for f in saved.functions if f.name == "jawOpen")
-    j = MOTOR_INDEX["jaw_open"]
+    j = default_layout().motor_index["jaw_open"]
     assert saved.rest[j] + jaw.function.deltas[2, j] == pytest.approx(0.5)
     track = tmp_path / "track.csv"
     _hold_track(track)
@@ -166,13 +166,13 @@ def test_maestro_mirror_follows_every_change_through_the_safety_layer(tmp_path):
     pty = MaestroPty({12: 24, 13: 12, 14: 6}, wired=wired)
     config = load_mapping_config()
     mapping = tmp_path / "mine.yaml"
-    write_mapping_config(replace(config, robot=load_robot_config(robot)), mapping, "mirror")
+    write_mapping_config(replace(config, robot=load_motor_layout(robot)), mapping, "mirror")
     try:
         proc, url = start_tune(tmp_path, "--config", str(mapping), "--robot", "maestro", "--serial", pty.path)
         try:
             state = httpx.post(url + "/api/drive", json={"values": {"jawOpen": 1.0}}, timeout=120).json()
             target = np.array([state["command"][m] for m in state["motors"]])
-            j = MOTOR_INDEX["jaw_open"]
+            j = default_layout().motor_index["jaw_open"]
             assert target[j] > config.rest[j] + 0.5
             # The head ramps there within the slew limit (never one jump) and then holds it.
             deadline = time.monotonic() + 20

@@ -20,7 +20,7 @@ from singingbot.errors import ConfigError, MissingResourceError
 from singingbot.io.npz_files import not_npz_reason
 from singingbot.io.outputs import atomic_output
 from singingbot.mapping.slew import safe_commands
-from singingbot.robot import DEFAULT_LAYOUT, N_MOTORS
+from singingbot.motor_layout import default_layout
 from singingbot.smoothing import smooth_track
 from singingbot.tracks import BlendshapeTrack, MotorTrack
 
@@ -78,12 +78,12 @@ class Baseline(ABC):
         src = smooth_track(track, sigmas) if smooth else track
         feats = features_of(src.weights, src.head_pose, self.include_head_pose)
         raw = np.asarray(self.predict_values(feats, src.fps), dtype=np.float64)
-        if raw.shape != (src.n_frames, N_MOTORS):
+        if raw.shape != (src.n_frames, default_layout().n_motors):
             raise ConfigError(
-                f"{self.kind}: the model predicts motor arrays of shape {raw.shape[1:]}, expected ({N_MOTORS},) "
+                f"{self.kind}: the model predicts motor arrays of shape {raw.shape[1:]}, expected ({default_layout().n_motors},) "
                 "(a model file for another robot?)"
             )
-        values = safe_commands(raw, src.fps, DEFAULT_LAYOUT.max_slew_per_s, DEFAULT_LAYOUT.rest)
+        values = safe_commands(raw, src.fps, default_layout().max_slew_per_s, default_layout().rest)
         return MotorTrack(values, src.fps, {"baseline": self.kind, "smooth": smooth, "fps": src.fps})
 
     __call__ = map

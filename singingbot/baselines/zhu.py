@@ -12,7 +12,7 @@ import numpy as np
 from singingbot.baselines.base import Baseline
 from singingbot.baselines.mlp import MLP, train_mlp
 from singingbot.dataset.pairs import PairedData
-from singingbot.robot import MOTOR_NAMES
+from singingbot.motor_layout import default_layout
 
 
 class DirectRegression(Baseline):
@@ -69,7 +69,9 @@ class DirectRegression(Baseline):
             "train_rmse": float(np.sqrt(np.mean(err_tr**2))),
             "val_rmse": float(np.sqrt(np.mean(err_val**2))) if n_val else None,
             "val_mae": float(np.mean(np.abs(err_val))) if n_val else None,
-            "val_rmse_per_motor": {name: float(v) for name, v in zip(MOTOR_NAMES, per_motor, strict=True)},
+            "val_rmse_per_motor": {
+                name: float(v) for name, v in zip(default_layout().motor_names, per_motor, strict=True)
+            },
             "architecture": f"{x.shape[1]}-" + "-".join(f"{h}tanh" for h in self.hidden) + f"-{y.shape[1]}linear",
         }
         return self.report

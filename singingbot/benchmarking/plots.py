@@ -5,7 +5,7 @@ from pathlib import Path
 
 from singingbot.errors import ConfigError
 from singingbot.io.outputs import atomic_output
-from singingbot.robot import MOTOR_INDEX
+from singingbot.motor_layout import default_layout
 from singingbot.tracks import MotorTrack
 
 TRACE_MOTORS: tuple[str, ...] = (
@@ -27,11 +27,13 @@ def plot_motor_traces(
     Raises
     ------
     ConfigError
-        A motor name is not one of ``singingbot.robot.MOTOR_NAMES``, or ``tracks`` is empty.
+        A motor name is not one of ``singingbot.motor_layout.MOTOR_NAMES``, or ``tracks`` is empty.
     """
-    unknown = [m for m in motors if m not in MOTOR_INDEX]
+    unknown = [m for m in motors if m not in default_layout().motor_index]
     if unknown:
-        raise ConfigError(f"motor trace plot: unknown motor(s) {', '.join(unknown)}; expected names from MOTOR_NAMES")
+        raise ConfigError(
+            f"motor trace plot: unknown motor(s) {', '.join(unknown)}; expected names from default_layout().motor_names"
+        )
     if not tracks:
         raise ConfigError("motor trace plot: no motor tracks given")
     import matplotlib
@@ -43,7 +45,7 @@ def plot_motor_traces(
     fig, axes = plt.subplots(len(motors), 1, figsize=(7.5, 1.35 * len(motors) + 0.6), dpi=110, sharex=True)
     axes = [axes] if len(motors) == 1 else list(axes)
     for ax, motor in zip(axes, motors, strict=True):
-        col = MOTOR_INDEX[motor]
+        col = default_layout().motor_index[motor]
         for name, track in tracks.items():
             ax.plot(track.times, track.values[:, col], lw=1.1, label=name)
         ax.set_ylim(-0.03, 1.03)

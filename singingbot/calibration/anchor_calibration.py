@@ -15,8 +15,8 @@ from singingbot.errors import ConfigError, NoFaceError
 from singingbot.io.outputs import atomic_output, write_text
 from singingbot.mapping.config import MappingConfig, MappingFunction
 from singingbot.mapping.piecewise import PiecewiseLinear
+from singingbot.motor_layout import default_layout
 from singingbot.progress import progress
-from singingbot.robot import MOTOR_NAMES
 from singingbot.vocabulary import ARKIT_NAMES
 
 STATE_FILE = "calibration_state.json"
@@ -54,7 +54,7 @@ def _nan_to_none(x: float) -> float | None:
 
 
 def _pose_dict(command: np.ndarray, motors: np.ndarray) -> dict[str, float]:
-    return {MOTOR_NAMES[m]: round(float(command[m]), 4) for m in motors}
+    return {default_layout().motor_names[m]: round(float(command[m]), 4) for m in motors}
 
 
 def _save_image(path: Path, image: np.ndarray) -> None:
@@ -211,7 +211,7 @@ def apply_results(config: MappingConfig, targets: list[AnchorTarget], results: l
         if r is None:
             continue
         for m, owners in zip(t.motors, t.owners, strict=True):
-            offset = r.pose_after[MOTOR_NAMES[m]] - config.rest[m]
+            offset = r.pose_after[default_layout().motor_names[m]] - config.rest[m]
             for name in owners:
                 deltas[name][t.anchor, m] = offset / len(owners)
     functions = tuple(

@@ -44,7 +44,7 @@ def run_calibrate(args: argparse.Namespace) -> int:
     from singingbot.calibration.perception import SimPerception
     from singingbot.mapping.config import load_mapping_config
     from singingbot.mapping.writer import write_mapping_config
-    from singingbot.robots import RobotOptions, make_robot
+    from singingbot.robots import SimHeadConfig, make_robot
     from singingbot.sources.face_extractor import FaceExtractor
 
     work = args.work_dir or args.output.with_suffix(".d")
@@ -56,7 +56,7 @@ def run_calibrate(args: argparse.Namespace) -> int:
     config = load_mapping_config(args.config)
     check_output(args.output, inputs={"--config": config.path, "robot config (named by --config)": config.robot.path})
     only = [s.strip() for s in args.only.split(",")] if args.only else None
-    sim = make_robot("sim", RobotOptions(size=args.size, realtime=False))
+    sim = make_robot("sim", SimHeadConfig(size=args.size, realtime=False))
     sim.connect()
     try:
         with FaceExtractor() as extractor:
@@ -87,15 +87,15 @@ def run_latency(args: argparse.Namespace) -> int:
     from singingbot.calibration.latency import PROBES, step_response, write_latency
     from singingbot.calibration.perception import ExtractorClock
     from singingbot.mapping.config import load_mapping_config
-    from singingbot.robot import load_robot_config
-    from singingbot.robots import RobotOptions, make_robot
+    from singingbot.motor_layout import load_motor_layout
+    from singingbot.robots import SimHeadConfig, make_robot
     from singingbot.sources.face_extractor import FaceExtractor
 
     if args.write is not None:
         check_output(args.write, option="--write")
-        load_robot_config(args.write)  # the file the lags go into must be a robot config: say so before the work
+        load_motor_layout(args.write)  # the file the lags go into must be a robot config: say so before the work
     config = load_mapping_config(args.config)
-    sim = make_robot("sim", RobotOptions(size=args.size, fps=args.fps, realtime=False))
+    sim = make_robot("sim", SimHeadConfig(size=args.size, fps=args.fps, realtime=False))
     sim.connect()
     lags = {}
     try:

@@ -7,7 +7,7 @@ import numpy as np
 
 from singingbot.calibration.perception import Perception, Reading
 from singingbot.calibration.targets import KEY_CHANNELS, AnchorTarget
-from singingbot.robot import MOTOR_NAMES
+from singingbot.motor_layout import default_layout
 from singingbot.vocabulary import ARKIT_INDEX
 
 NO_FACE_COST = 10.0
@@ -63,7 +63,7 @@ def mirrored_groups(target: AnchorTarget) -> list[np.ndarray]:
 
     A one-sided function (``mouthSmileLeft`` calibrated alone) moves each motor on its own.
     """
-    names = [MOTOR_NAMES[m] for m in target.motors]
+    names = [default_layout().motor_names[m] for m in target.motors]
     tie = is_symmetric(target)
     groups: dict[str, list[int]] = {}
     for i, name in enumerate(names):

@@ -15,7 +15,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from singingbot.dataset.pairs import N_BLENDSHAPES, PairedData
-from singingbot.robot import N_MOTORS
+from singingbot.motor_layout import default_layout
 
 FRAME_GAP_MS = 1000
 
@@ -33,7 +33,7 @@ class ExtractorLike(Protocol):
 def chunk_commands(seed: int, chunk_index: int, n: int) -> np.ndarray:
     """The ``n`` commands (n, 32) of chunk ``chunk_index``: uniform in [0, 1], deterministic."""
     rng = np.random.default_rng(np.random.SeedSequence([int(seed), int(chunk_index)]))
-    return rng.uniform(0.0, 1.0, size=(n, N_MOTORS))
+    return rng.uniform(0.0, 1.0, size=(n, default_layout().n_motors))
 
 
 def collect_chunk(
@@ -55,7 +55,7 @@ def collect_chunk(
     head = np.zeros((n, 3))
     detected = np.zeros(n, bool)
     conf = np.zeros(n)
-    achieved = np.zeros((n, N_MOTORS))
+    achieved = np.zeros((n, default_layout().n_motors))
     held = np.zeros(n)
     t0 = time.perf_counter()
     for i, cmd in enumerate(commands):

@@ -14,10 +14,12 @@ import time
 import numpy as np
 
 from singingbot.dataset.pairs import N_BLENDSHAPES
-from singingbot.robot import MOTOR_INDEX, N_MOTORS, NECK_MOTORS
+from singingbot.motor_layout import default_layout
 
-MIX = np.random.default_rng(12345).uniform(0.0, 2.0 / N_MOTORS * 1.5, size=(N_MOTORS, N_BLENDSHAPES))
-_NECK = [MOTOR_INDEX[m] for m in NECK_MOTORS][:3]
+MIX = np.random.default_rng(12345).uniform(
+    0.0, 2.0 / default_layout().n_motors * 1.5, size=(default_layout().n_motors, N_BLENDSHAPES)
+)
+_NECK = [default_layout().motor_index[m] for m in default_layout().neck_motors][:3]
 
 
 class _Face:
@@ -27,7 +29,7 @@ class _Face:
 
 class FakeSim:
     def __init__(self, fail_after: int | None = None, delay_s: float = 0.0):
-        self.cmd = np.zeros(N_MOTORS)
+        self.cmd = np.zeros(default_layout().n_motors)
         self.samples = 0
         self.fail_after = fail_after
         self.delay_s = delay_s
@@ -79,7 +81,7 @@ class FakeRig:
         self.resets = 0
 
     def reset(self) -> None:
-        self.sim.cmd = np.zeros(N_MOTORS)
+        self.sim.cmd = np.zeros(default_layout().n_motors)
         self.resets += 1
 
     def close(self) -> None:

@@ -2,7 +2,7 @@
 
 File layout (``np.savez``, no pickled objects):
 
-- ``motors`` (N, 32) float64 in [0, 1]: commands held until the sim settled, MOTOR_NAMES order.
+- ``motors`` (N, 32) float64 in [0, 1]: commands held until the sim settled, default_layout().motor_names order.
 - ``weights`` (N, 52) float64 in [0, 1]: ARKit blendshapes read from the rendered face (0 where none found).
 - ``head_pose`` (N, 3) float64, radians: pitch, yaw, roll read from the render (0 where none found).
 - ``detected`` (N,) bool: whether the extractor found a face.
@@ -21,7 +21,7 @@ import numpy as np
 from singingbot.errors import TrackFormatError
 from singingbot.io.npz_files import not_npz_reason
 from singingbot.io.outputs import atomic_output
-from singingbot.robot import N_MOTORS
+from singingbot.motor_layout import default_layout
 from singingbot.vocabulary import ARKIT_NAMES
 
 N_BLENDSHAPES = len(ARKIT_NAMES)
@@ -42,14 +42,14 @@ class PairedData:
     achieved: np.ndarray | None = None
 
     def __post_init__(self) -> None:
-        self.motors = np.asarray(self.motors, dtype=np.float64).reshape(-1, N_MOTORS)
+        self.motors = np.asarray(self.motors, dtype=np.float64).reshape(-1, default_layout().n_motors)
         n = len(self.motors)
         self.weights = np.asarray(self.weights, dtype=np.float64).reshape(n, N_BLENDSHAPES)
         self.head_pose = np.asarray(self.head_pose, dtype=np.float64).reshape(n, 3)
         self.detected = np.asarray(self.detected, dtype=bool).reshape(n)
         self.confidence = np.asarray(self.confidence, dtype=np.float64).reshape(n)
         if self.achieved is not None:
-            self.achieved = np.asarray(self.achieved, dtype=np.float64).reshape(n, N_MOTORS)
+            self.achieved = np.asarray(self.achieved, dtype=np.float64).reshape(n, default_layout().n_motors)
 
     def __len__(self) -> int:
         return len(self.motors)
@@ -81,7 +81,7 @@ class PairedData:
     def concatenate(cls, parts: list["PairedData"], seed: int = 0, meta: dict | None = None) -> "PairedData":
         if not parts:
             return cls(
-                np.zeros((0, N_MOTORS)),
+                np.zeros((0, default_layout().n_motors)),
                 np.zeros((0, N_BLENDSHAPES)),
                 np.zeros((0, 3)),
                 np.zeros(0, bool),
@@ -153,7 +153,7 @@ def load_pairs(path: str | Path) -> PairedData:
         raise TrackFormatError(f"{path}: not a readable npz pairs file ({exc})") from None
     n = len(arrays["motors"])
     shapes = {
-        "motors": (n, N_MOTORS),
+        "motors": (n, default_layout().n_motors),
         "weights": (n, N_BLENDSHAPES),
         "head_pose": (n, 3),
         "detected": (n,),
@@ -162,8 +162,10 @@ def load_pairs(path: str | Path) -> PairedData:
     for k, shape in shapes.items():
         if arrays[k].shape != shape:
             raise TrackFormatError(f"{path}: array '{k}' has shape {arrays[k].shape}, expected {shape}")
-    if achieved is not None and achieved.shape != (n, N_MOTORS):
-        raise TrackFormatError(f"{path}: array 'achieved' has shape {achieved.shape}, expected {(n, N_MOTORS)}")
+    if achieved is not None and achieved.shape != (n, default_layout().n_motors):
+        raise TrackFormatError(
+            f"{path}: array 'achieved' has shape {achieved.shape}, expected {(n, default_layout().n_motors)}"
+        )
     for k in ("motors", "weights", "head_pose", "confidence"):
         bad = ~np.isfinite(np.asarray(arrays[k], dtype=np.float64))
         if bad.any():

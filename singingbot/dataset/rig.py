@@ -50,12 +50,12 @@ class SimRig:
     """
 
     def __init__(self, size: int = 256, fps: float = 30.0, seed: int = 0, reading: str = "image"):
-        from singingbot.robots import RobotOptions, make_robot
+        from singingbot.robots import SimHeadConfig, make_robot
         from singingbot.sources.face_extractor import FaceExtractor, FaceExtractorOptions
 
         if reading not in ("image", "reopen"):
             raise ValueError(f"reading {reading!r}: expected 'image' or 'reopen'")
-        self.sim: Any = make_robot("sim", RobotOptions(size=size, fps=fps, seed=seed, realtime=False))
+        self.sim: Any = make_robot("sim", SimHeadConfig(size=size, fps=fps, seed=seed, realtime=False))
         self.sim.connect()
         with silence_native_stderr():
             if reading == "image":

@@ -8,7 +8,7 @@ import numpy as np
 from singingbot.mapping.config import MappingConfig, load_mapping_config
 from singingbot.mapping.latency import compensate_latency as shift_for_latency
 from singingbot.mapping.slew import safe_commands
-from singingbot.robot import MOTOR_INDEX, N_MOTORS
+from singingbot.motor_layout import MotorLayout
 from singingbot.smoothing import smooth_track
 from singingbot.tracks.blendshape_track import BlendshapeTrack
 from singingbot.tracks.motor_track import MotorTrack
@@ -46,9 +46,11 @@ class BS2Action:
         ]
         self._seg_start = np.array(seg_start)
         self._seg_len = np.array(seg_len)
-        self._slopes = np.vstack([np.zeros((0, N_MOTORS))] + slopes)
+        layout = config.robot
+        self._slopes = np.vstack([np.zeros((0, layout.n_motors))] + slopes)
         self._neck = [
-            (MOTOR_INDEX[n.motor], HEAD_POSE_NAMES.index(n.source), n.gain_per_rad, n.limits) for n in config.neck
+            (layout.motor_index[n.motor], HEAD_POSE_NAMES.index(n.source), n.gain_per_rad, n.limits)
+            for n in config.neck
         ]
 
     def intensities(self, track: BlendshapeTrack) -> np.ndarray:
@@ -57,7 +59,7 @@ class BS2Action:
         return np.column_stack(columns) if columns else np.zeros((track.n_frames, 0))
 
     def unlimited(self, track: BlendshapeTrack) -> np.ndarray:
-        """Eq. 4 plus the neck map and the [0, 1] clip, before slew limiting; shape (T, 32)."""
+        """Eq. 4 plus the neck map and the [0, 1] clip, before slew limiting; shape (T, n_motors)."""
         fill = track.weights[:, self._seg_col]
         for segments, cols in self._seg_pairs:
             fill[:, segments] = track.weights[:, cols].mean(axis=1, keepdims=True)
@@ -74,12 +76,16 @@ class BS2Action:
         robot = self.config.robot
         values = safe_commands(self.unlimited(track), track.fps, robot.max_slew_per_s, self.config.rest)
         meta = {"mapping": str(self.config.path), "fps": track.fps}
-        return MotorTrack(values, track.fps, meta)
+        return MotorTrack(values, track.fps, meta, layout=robot)
 
 
-def load_mapping(path: str | Path | None = None) -> BS2Action:
-    """Load a mapping config (default ``singingbot/data/configs/bs2action.yaml``) as a ready mapper."""
-    return BS2Action(load_mapping_config(path))
+def load_mapping(path: str | Path | None = None, *, layout: MotorLayout | None = None) -> BS2Action:
+    """Load a mapping config (default ``singingbot/data/configs/bs2action.yaml``) as a ready mapper.
+
+    ``layout``: the head it maps onto (default: the one the config's ``robot`` key names; see
+    :func:`~singingbot.mapping.config.load_mapping_config`).
+    """
+    return BS2Action(load_mapping_config(path, layout=layout))
 
 
 def retarget(

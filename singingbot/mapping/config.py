@@ -33,8 +33,8 @@ import numpy as np
 
 from singingbot.errors import ConfigError
 from singingbot.mapping.piecewise import PiecewiseLinear
+from singingbot.motor_layout import MotorLayout, load_motor_layout
 from singingbot.paths import configs_dir
-from singingbot.robot import MOTOR_INDEX, MOTOR_NAMES, NECK_MOTORS, RobotConfig, load_robot_config
 from singingbot.vocabulary import ARKIT_INDEX, ARKIT_NAMES, HEAD_POSE_NAMES
 from singingbot.yaml_io import load_yaml, require_mapping, require_number
 
@@ -66,7 +66,7 @@ class NeckLink:
 class MappingConfig:
     """A validated BS2Action config."""
 
-    robot: RobotConfig
+    robot: MotorLayout
     rest: np.ndarray
     functions: tuple[MappingFunction, ...]
     excluded: dict[str, str]
@@ -80,7 +80,7 @@ def did_you_mean(name: str, choices: tuple[str, ...] | list[str]) -> str:
     return f" (did you mean '{close[0]}'?)" if close else ""
 
 
-def _read_pose(value: Any, base: Path, units: str, robot: RobotConfig, path: Path, key: str) -> dict[str, float]:
+def _read_pose(value: Any, base: Path, units: str, robot: MotorLayout, path: Path, key: str) -> dict[str, float]:
     """A pose (file name or inline mapping) -> {motor: normalized command}."""
     where = path
     if isinstance(value, str):
@@ -98,8 +98,10 @@ def _read_pose(value: Any, base: Path, units: str, robot: RobotConfig, path: Pat
     value = require_mapping(value, where, key)
     pose = {}
     for motor, raw in value.items():
-        if motor not in MOTOR_INDEX:
-            raise ConfigError(f"{where}: key '{key}.{motor}': unknown motor{did_you_mean(str(motor), MOTOR_NAMES)}")
+        if motor not in robot.motor_index:
+            raise ConfigError(
+                f"{where}: key '{key}.{motor}': unknown motor{did_you_mean(str(motor), robot.motor_names)}"
+            )
         number = require_number(raw, where, f"{key}.{motor}")
         spec = robot.motor(motor)
         if units == "degrees":
@@ -116,7 +118,7 @@ def _read_pose(value: Any, base: Path, units: str, robot: RobotConfig, path: Pat
 
 
 def _read_anchors(
-    raw: Any, base: Path, units: str, robot: RobotConfig, rest: np.ndarray, path: Path, key: str
+    raw: Any, base: Path, units: str, robot: MotorLayout, rest: np.ndarray, path: Path, key: str
 ) -> PiecewiseLinear:
     if not isinstance(raw, list) or not raw:
         raise ConfigError(f"{path}: key '{key}': expected a non-empty list of {{intensity, pose}} anchors")
@@ -135,9 +137,10 @@ def _read_anchors(
                 f"{path}: key '{akey}.intensity': anchor intensities must increase, got {beta} after {intensities[-1]}"
             )
         pose = _read_pose(anchor["pose"], base, units, robot, path, f"{akey}.pose")
-        delta = np.zeros(len(MOTOR_NAMES))
+        delta = np.zeros(robot.n_motors)
+        index = robot.motor_index
         for motor, cmd in pose.items():
-            delta[MOTOR_INDEX[motor]] = cmd - rest[MOTOR_INDEX[motor]]
+            delta[index[motor]] = cmd - rest[index[motor]]
         intensities.append(beta)
         deltas.append(delta)
     return PiecewiseLinear(np.array(intensities), np.array(deltas))
@@ -154,8 +157,10 @@ def mapping_path(path: str | Path | None = None) -> Path:
     return Path(path) if path is not None else configs_dir() / DEFAULT_MAPPING
 
 
-def load_mapping_config(path: str | Path | None = None) -> MappingConfig:
+def load_mapping_config(path: str | Path | None = None, *, layout: MotorLayout | None = None) -> MappingConfig:
     """Read and validate a mapping config (default ``singingbot/data/configs/bs2action.yaml``).
+
+    ``layout``: the head it maps onto (default: the robot YAML its ``robot`` key names, else the default head's).
 
     Raises
     ------
@@ -172,14 +177,14 @@ def load_mapping_config(path: str | Path | None = None) -> MappingConfig:
         raise ConfigError(
             f"{path}: key {str(sorted(unknown)[0])!r}: unknown key; expected some of {', '.join(sorted(_TOP_KEYS))}"
         )
-    robot = load_robot_config(base / doc["robot"] if "robot" in doc else None)
+    robot = layout or load_motor_layout(base / doc["robot"] if "robot" in doc else None)
     units = doc.get("units", "normalized")
     if units not in UNITS:
         raise ConfigError(f"{path}: key 'units': expected one of {UNITS}, got {units!r}")
     rest = robot.rest.copy()
     if "rest" in doc:
         for motor, cmd in _read_pose(doc["rest"], base, units, robot, path, "rest").items():
-            rest[MOTOR_INDEX[motor]] = cmd
+            rest[robot.motor_index[motor]] = cmd
 
     seen: dict[str, str] = {}
 
@@ -217,8 +222,8 @@ def load_mapping_config(path: str | Path | None = None) -> MappingConfig:
     neck = []
     for motor, entry in require_mapping(doc.get("neck", {}) or {}, path, "neck").items():
         key = f"neck.{motor}"
-        if motor not in NECK_MOTORS:
-            raise ConfigError(f"{path}: key '{key}': expected a neck motor ({', '.join(NECK_MOTORS)})")
+        if motor not in robot.neck_motors:
+            raise ConfigError(f"{path}: key '{key}': expected a neck motor ({', '.join(robot.neck_motors)})")
         entry = require_mapping(entry, path, key)
         source = entry.get("source")
         if source not in HEAD_POSE_NAMES:

@@ -3,7 +3,7 @@
 import numpy as np
 
 from singingbot.mapping.slew import safe_commands
-from singingbot.robot import RobotConfig
+from singingbot.motor_layout import MotorLayout
 from singingbot.tracks.motor_track import MotorTrack
 
 
@@ -29,7 +29,7 @@ def shift_earlier(values: np.ndarray, fps: float, lag_s: np.ndarray) -> np.ndarr
     return out
 
 
-def compensate_latency(motors: MotorTrack, robot: RobotConfig, rest: np.ndarray | None = None) -> MotorTrack:
+def compensate_latency(motors: MotorTrack, robot: MotorLayout, rest: np.ndarray | None = None) -> MotorTrack:
     """Shift commands earlier by the robot's measured per-group latency (``latency_s`` in its config).
 
     The shifted track is rate-limited again from ``rest`` (default: the robot's rest pose), since
@@ -42,4 +42,4 @@ def compensate_latency(motors: MotorTrack, robot: RobotConfig, rest: np.ndarray 
     shifted = shift_earlier(motors.values, motors.fps, lags)
     values = safe_commands(shifted, motors.fps, robot.max_slew_per_s, start)
     meta = dict(motors.metadata, latency_compensated_s={g: v for g, v in robot.latency_s.items()})
-    return MotorTrack(values, motors.fps, meta)
+    return MotorTrack(values, motors.fps, meta, layout=motors.layout)

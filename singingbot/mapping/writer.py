@@ -8,13 +8,12 @@ import yaml
 
 from singingbot.io.outputs import write_text
 from singingbot.mapping.config import MappingConfig
-from singingbot.robot import MOTOR_NAMES
 
 _DECIMALS = 4
 
 
-def _pose(values: np.ndarray, motors: np.ndarray) -> dict[str, float]:
-    return {MOTOR_NAMES[m]: round(float(values[m]), _DECIMALS) for m in motors}
+def _pose(values: np.ndarray, motors: np.ndarray, names: tuple[str, ...]) -> dict[str, float]:
+    return {names[m]: round(float(values[m]), _DECIMALS) for m in motors}
 
 
 def config_to_dict(config: MappingConfig, out_dir: Path, description: str) -> dict:
@@ -23,12 +22,13 @@ def config_to_dict(config: MappingConfig, out_dir: Path, description: str) -> di
     doc["robot"] = os.path.relpath(config.robot.path.resolve(), out_dir.resolve())
     doc["units"] = "normalized"
     differs = np.flatnonzero(np.abs(config.rest - config.robot.rest) > 1e-9)
-    doc["rest"] = _pose(config.rest, differs)
+    names = config.robot.motor_names
+    doc["rest"] = _pose(config.rest, differs, names)
     single, merged = {}, {}
     for f in config.functions:
         moved = np.flatnonzero(np.any(np.abs(f.function.deltas) > 1e-9, axis=0))
         anchors = [
-            {"intensity": round(float(b), _DECIMALS), "pose": _pose(np.clip(config.rest + d, 0, 1), moved)}
+            {"intensity": round(float(b), _DECIMALS), "pose": _pose(np.clip(config.rest + d, 0, 1), moved, names)}
             for b, d in zip(f.function.intensities, f.function.deltas, strict=True)
         ]
         if len(f.inputs) == 1:

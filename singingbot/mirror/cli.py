@@ -12,13 +12,13 @@ import numpy as np
 from singingbot.cli_types import add_robot_arguments, render_size
 from singingbot.errors import ConfigError
 from singingbot.robots.base import Robot
-from singingbot.robots.sim import missed_frames_note
+from singingbot.robots.sim_head import missed_frames_note
 
 MIRROR_PRIORITY = 5
 """SCHED_FIFO priority of ``--realtime-priority``: below perform's sender (10), which only wakes to send."""
 MIRROR_PHYSICS_NICE = 0
 """Nice value of the ``--robot sim`` physics process in a mirror run: level with the pipeline, not ahead of it
-(see :class:`~singingbot.robots.options.RobotOptions`); the sim stands in for the head's own controller."""
+(see :class:`~singingbot.robots.config_sim_head.SimHeadConfig`); the sim stands in for the head's own controller."""
 
 
 def _camera(text: str) -> int | str:
@@ -96,10 +96,16 @@ def _device(text: str | None) -> int | str | None:
 
 
 def _robot(args: argparse.Namespace, fps: float, audio: Path | None) -> Robot:
-    from singingbot.robots import RobotOptions, make_robot
+    from singingbot.robots import make_config, make_robot
 
-    options = RobotOptions(
-        robot_config=args.robot_config,
+    if args.robot != "sim" and (args.record is not None or args.viewer):
+        option = "--record" if args.record is not None else "--viewer"
+        raise ConfigError(f"{option}: needs --robot sim (only the simulated head renders)")
+    if args.viewer and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        raise ConfigError("--viewer: needs a display (DISPLAY/WAYLAND_DISPLAY unset); run under Xvfb or drop it")
+    config = make_config(
+        args.robot,
+        layout_file=args.robot_config,
         fps=fps,
         port=args.port,
         baud=args.baud,
@@ -111,18 +117,13 @@ def _robot(args: argparse.Namespace, fps: float, audio: Path | None) -> Robot:
         record_audio=audio,
         physics_nice=MIRROR_PHYSICS_NICE,
     )
-    if args.robot != "sim" and (args.record is not None or args.viewer):
-        option = "--record" if args.record is not None else "--viewer"
-        raise ConfigError(f"{option}: needs --robot sim (only the simulated head renders)")
-    if args.viewer and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
-        raise ConfigError("--viewer: needs a display (DISPLAY/WAYLAND_DISPLAY unset); run under Xvfb or drop it")
     if args.robot == "sim" and args.lockstep:
         if args.viewer:
             raise ConfigError("--viewer: not with --lockstep (the lockstep head is not in real time)")
         from singingbot.mirror.recording_sim import RecordingSim
 
-        return RecordingSim(options)
-    return make_robot(args.robot, options)
+        return RecordingSim(config)
+    return make_robot(args.robot, config)
 
 
 def run(args: argparse.Namespace) -> int:

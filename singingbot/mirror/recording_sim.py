@@ -14,19 +14,21 @@ from typing import Any
 import numpy as np
 
 from singingbot.robots.base import Robot
-from singingbot.robots.options import RobotOptions
+from singingbot.robots.config_sim_head import SimHeadConfig
 
 
 class RecordingSim(Robot):
-    """A stepped SimHobbs that renders and encodes a frame after each command (``options.record``, optional)."""
+    """A stepped SimHobbs that renders and encodes a frame after each command (``config.record``, optional)."""
 
     name = "sim"
+    config_class = SimHeadConfig
+    config: SimHeadConfig
 
-    def __init__(self, options: RobotOptions):
-        super().__init__(options)
+    def __init__(self, config: SimHeadConfig):
+        super().__init__(config)
         from singingbot.sim.hobbs import SimHobbs
 
-        self.sim = SimHobbs.from_options(options, render=options.record is not None)
+        self.sim = SimHobbs.from_config(config, render=config.record is not None)
         self._writer: Any = None
 
     @property
@@ -35,12 +37,12 @@ class RecordingSim(Robot):
 
     def connect(self) -> None:
         self.sim.connect()
-        record = self.options.record
+        record = self.config.record
         if record is not None:
             from singingbot.io.video import Mp4Writer
 
-            size = self.options.size
-            self._writer = Mp4Writer(record, self.options.fps, size, size, audio=self.options.record_audio)
+            size = self.config.size
+            self._writer = Mp4Writer(record, self.config.fps, size, size, audio=self.config.record_audio)
 
     def send_action(self, command: np.ndarray) -> np.ndarray:
         sent = self.sim.send_action(command)

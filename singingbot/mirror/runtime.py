@@ -189,8 +189,7 @@ def run_mirror(
                 reader = LiveFaceReader(extractor, name=source.name)
                 reader.warm_up(source.preview())
                 clock.start()
-                if callable(getattr(robot, "on_song_start", None)):
-                    robot.on_song_start()
+                robot.on_song_start()
                 source.start(clock.position_s)
                 prev_t: float | None = None
                 while True:

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from singingbot.mirror.runtime import FrameLog
-from singingbot.robot import MOTOR_NAMES
+from singingbot.motor_layout import default_layout
 from singingbot.viz.rerun_log import APP_ID
 from singingbot.viz.rerun_sdk import RrdFile, rr
 from singingbot.vocabulary import ARKIT_NAMES, HEAD_POSE_NAMES
@@ -54,7 +54,7 @@ class MirrorTrace:
             self._columns(f"blendshapes/{name}", t, frames, weights[:, j])
         for j, name in enumerate(HEAD_POSE_NAMES):
             self._columns(f"head_pose/{name}", t, frames, pose[:, j])
-        for j, name in enumerate(MOTOR_NAMES):
+        for j, name in enumerate(default_layout().motor_names):
             self._columns(f"motors/command/{name}", t, frames, cmd[:, j])
 
     def close(self, *, keep: bool = True) -> None:

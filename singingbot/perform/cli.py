@@ -6,7 +6,7 @@ from pathlib import Path
 
 from singingbot.cli_types import add_face_source_arguments, add_robot_arguments, frame_rate, render_size
 from singingbot.errors import ConfigError
-from singingbot.robots.sim import missed_frames_note
+from singingbot.robots.sim_head import missed_frames_note
 
 
 def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
@@ -60,7 +60,7 @@ def run(args: argparse.Namespace) -> int:
     from singingbot.io.audio import audio_info
     from singingbot.io.outputs import check_outputs
     from singingbot.perform.run import perform
-    from singingbot.robots import RobotOptions, make_robot
+    from singingbot.robots import make_config, make_robot
     from singingbot.sim.cli import source_tracks
     from singingbot.sim.song_fit import fit_to_song
 
@@ -72,8 +72,9 @@ def run(args: argparse.Namespace) -> int:
         inputs={"SONG": args.song, "--motors": args.motors, "--track": args.track, "--video": args.video},
     )
     song_seconds = audio_info(args.song).duration  # a missing or broken song fails before the driver runs
-    options = RobotOptions(
-        robot_config=args.robot_config,
+    config = make_config(
+        args.robot,
+        layout_file=args.robot_config,
         fps=args.fps,
         port=args.port,
         baud=args.baud,
@@ -85,7 +86,7 @@ def run(args: argparse.Namespace) -> int:
         record_audio=args.song,
         achieved_out=args.achieved_out,
     )
-    robot = make_robot(args.robot, options)
+    robot = make_robot(args.robot, config)
     motors, _ = source_tracks(args)
     if abs(motors.fps - args.fps) > 1e-9:
         motors = motors.resampled(args.fps)

@@ -89,7 +89,7 @@ def perform(
         try:
             safe.connect()
             ramp_in = safe.ramp_to(motors.values[0])
-            hooks = [h for h in (getattr(robot, "on_song_start", None), on_start) if h is not None]
+            hooks = [h for h in (robot.on_song_start, on_start) if h is not None]
             stats = run_schedule(motors.values, motors.fps, clock, safe, on_start=lambda: [h() for h in hooks])
         except BaseException:
             robot.keep_outputs = False  # a failed or interrupted performance writes no recording / achieved CSV

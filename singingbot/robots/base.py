@@ -4,6 +4,10 @@ A robot takes one motor command per frame: a float vector in the layout's column
 (:attr:`Robot.action_features`), each value a normalized servo position in [0, 1].
 ``send_action`` returns what actually went out. Backends do not need to clip or rate-limit: the
 safety layer (:class:`singingbot.robots.safety.SafeRobot`) does it in one place for all of them.
+
+Besides LeRobot's four methods, the runtimes (``perform``, ``mirror``) use three hooks with defaults here, so a
+backend overrides only what it needs: :meth:`Robot.on_song_start`, :attr:`Robot.keep_outputs` and
+:attr:`Robot.late_frames`.
 """
 
 from abc import ABC, abstractmethod
@@ -11,8 +15,8 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from singingbot.robot import RobotConfig, load_robot_config
-from singingbot.robots.options import RobotOptions
+from singingbot.motor_layout import MotorLayout, load_motor_layout
+from singingbot.robots.config import RobotConfig
 
 
 class Robot(ABC):
@@ -20,26 +24,37 @@ class Robot(ABC):
 
     Parameters
     ----------
-    options : RobotOptions
-        Backend settings (robot YAML, frame rate, port, ...); default :class:`RobotOptions()`.
+    config : RobotConfig
+        Backend settings (an instance of the class's :attr:`config_class`; default ``config_class()``).
+    layout : MotorLayout, optional
+        The motor layout; default: read from ``config.layout_file`` (the default head's YAML when None).
 
     Attributes
     ----------
     name : str
         Backend name as given to ``--robot`` (class attribute).
-    options : RobotOptions
-    layout : RobotConfig
-        The motor layout from the robot YAML (names, order, rest pose, slew limits, latency).
+    config_class : type
+        The :class:`RobotConfig` subclass this backend takes (class attribute).
+    config : RobotConfig
+    layout : MotorLayout
+        The motor layout (names, order, rest pose, slew limits, latency).
+    keep_outputs : bool
+        True until the runtime clears it before :meth:`disconnect` because the run failed or was interrupted:
+        files the backend writes at disconnect (a sim's ``record`` and ``achieved_out``) are then discarded,
+        leaving older ones as they were. Backends that write nothing ignore it.
+    late_frames : int
+        Frame slots the backend could not keep up with (a real-time sim that fell behind); 0 for backends
+        that cannot fall behind. Read after :meth:`disconnect`.
     """
 
     name: ClassVar[str] = ""
+    config_class: ClassVar[type[RobotConfig]] = RobotConfig
+    late_frames: int = 0
 
-    def __init__(self, options: RobotOptions | None = None):
-        self.options = options or RobotOptions()
-        self.layout: RobotConfig = load_robot_config(self.options.robot_config)
+    def __init__(self, config: RobotConfig | None = None, *, layout: MotorLayout | None = None):
+        self.config = config if config is not None else self.config_class()
+        self.layout: MotorLayout = layout if layout is not None else load_motor_layout(self.config.layout_file)
         self.keep_outputs = True
-        """Set False before :meth:`disconnect` when the run failed or was interrupted: files the backend writes
-        at disconnect (a sim's ``record`` and ``achieved_out``) are then discarded, leaving older ones as they were."""
 
     @property
     def action_features(self) -> dict[str, type]:
@@ -71,6 +86,13 @@ class Robot(ABC):
     @abstractmethod
     def disconnect(self) -> None:
         """Release the device. Safe to call twice."""
+
+    def on_song_start(self) -> None:
+        """Called by the runtime at the moment the song starts (after the ramp-in). Default: nothing.
+
+        A real-time sim starts its recording and ``achieved_out`` here.
+        """
+        return None
 
     def __enter__(self) -> "Robot":
         self.connect()

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from singingbot.errors import ConfigError
-from singingbot.robot import RobotConfig
+from singingbot.motor_layout import MotorLayout
 from singingbot.yaml_io import load_yaml, require_mapping, require_number
 
 PULSE_RANGE_US = (64.0, 4000.0)
@@ -64,7 +64,7 @@ class ChannelTable:
         return [ch.target_qus(float(c)) for ch, c in zip(self.channels, command, strict=True)]
 
 
-def load_channel_table(path: str | Path, layout: RobotConfig) -> ChannelTable:
+def load_channel_table(path: str | Path, layout: MotorLayout) -> ChannelTable:
     """Read and validate a channel table for ``layout``.
 
     Raises

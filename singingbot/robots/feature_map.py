@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from singingbot.errors import ConfigError, RobotError
-from singingbot.robot import RobotConfig
+from singingbot.motor_layout import MotorLayout
 from singingbot.robots.units import NormMode, from_robot, is_finite_number, to_robot
 
 SECTION_KEYS = ("config", "norm_mode", "features")
@@ -39,14 +39,14 @@ class FeatureLink:
     how: str
 
 
-def _mode(value: object, layout: RobotConfig, key: str) -> NormMode:
+def _mode(value: object, layout: MotorLayout, key: str) -> NormMode:
     try:
         return NormMode.parse(value)
     except ValueError as exc:
         raise ConfigError(f"{layout.path}: key '{key}': {exc}") from None
 
 
-def read_section(layout: RobotConfig) -> tuple[dict[str, Any], NormMode, dict[str, tuple[str, NormMode | None]]]:
+def read_section(layout: MotorLayout) -> tuple[dict[str, Any], NormMode, dict[str, tuple[str, NormMode | None]]]:
     """The ``lerobot:`` section as (config fields, ``.pos`` unit, ``{motor: (feature, unit or None)}``).
 
     Raises
@@ -126,7 +126,7 @@ class FeatureMap:
 
     def __init__(
         self,
-        layout: RobotConfig,
+        layout: MotorLayout,
         features: list[str],
         *,
         spec: str,

@@ -16,7 +16,7 @@ from singingbot.errors import RobotError
 from singingbot.robots import pololu
 from singingbot.robots.base import Robot
 from singingbot.robots.channel_table import ChannelTable, load_channel_table
-from singingbot.robots.options import RobotOptions
+from singingbot.robots.config_maestro import MaestroConfig
 
 
 def frame_bytes(table: ChannelTable, command: np.ndarray) -> bytes:
@@ -48,12 +48,14 @@ class MaestroRobot(Robot):
     """
 
     name = "maestro"
+    config_class = MaestroConfig
+    config: MaestroConfig
 
-    def __init__(self, options: RobotOptions | None = None):
-        super().__init__(options)
+    def __init__(self, config: MaestroConfig | None = None):
+        super().__init__(config)
         if self.layout.maestro is None:
             raise RobotError(f"{self.layout.path}: key 'maestro': missing; name the Maestro channel table there")
-        if not self.options.port:
+        if not self.config.port:
             raise RobotError("--robot maestro: needs --port (the Maestro's command port, e.g. /dev/ttyACM0)")
         self.table = load_channel_table(self.layout.maestro, self.layout)
         self.port: Any = None
@@ -65,15 +67,15 @@ class MaestroRobot(Robot):
 
     def connect(self) -> None:
         """Open the port and check that every device answers Get Errors."""
-        name = self.options.port
+        name = self.config.port
         import serial
 
         try:
             self.port = serial.Serial(
                 name,
-                baudrate=self.options.baud or self.table.baud,
-                timeout=self.options.timeout_s,
-                write_timeout=self.options.timeout_s,
+                baudrate=self.config.baud or self.table.baud,
+                timeout=self.config.timeout_s,
+                write_timeout=self.config.timeout_s,
             )
         except (serial.SerialException, OSError, ValueError) as exc:
             raise RobotError(f"{name}: cannot open serial port ({_reason(exc)})") from None
@@ -92,7 +94,7 @@ class MaestroRobot(Robot):
         reply = self._read(2)
         if len(reply) != 2:
             raise RobotError(
-                f"{self.options.port}: Maestro {what}: no reply within {self.options.timeout_s:g} s "
+                f"{self.config.port}: Maestro {what}: no reply within {self.config.timeout_s:g} s "
                 "(check the device number, and that the Maestro's serial mode is USB Dual Port or USB Chained)"
             )
         return reply
@@ -103,7 +105,7 @@ class MaestroRobot(Robot):
         try:
             self.port.write(data)
         except (serial.SerialException, OSError) as exc:
-            raise RobotError(f"{self.options.port}: serial device lost ({_reason(exc)})") from None
+            raise RobotError(f"{self.config.port}: serial device lost ({_reason(exc)})") from None
 
     def _read(self, n: int) -> bytes:
         import serial
@@ -111,7 +113,7 @@ class MaestroRobot(Robot):
         try:
             return bytes(self.port.read(n))
         except (serial.SerialException, OSError) as exc:
-            raise RobotError(f"{self.options.port}: serial device lost ({_reason(exc)})") from None
+            raise RobotError(f"{self.config.port}: serial device lost ({_reason(exc)})") from None
 
     def send_action(self, command: np.ndarray) -> np.ndarray:
         """Write one frame; returns the command the quarter-microsecond targets stand for."""
@@ -131,7 +133,7 @@ class MaestroRobot(Robot):
         reply = self._read(2 * len(self.table.channels))
         if len(reply) != 2 * len(self.table.channels):
             raise RobotError(
-                f"{self.options.port}: Maestro Get Position: {len(reply)} of {2 * len(self.table.channels)} reply bytes"
+                f"{self.config.port}: Maestro Get Position: {len(reply)} of {2 * len(self.table.channels)} reply bytes"
             )
         positions = [
             ch.command_of(pololu.reply_value(reply[2 * i : 2 * i + 2])) for i, ch in enumerate(self.table.channels)

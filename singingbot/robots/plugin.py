@@ -4,7 +4,7 @@ Construction, as LeRobot robots are made:
 
 - a class with a ``config_class`` (a LeRobot ``Robot`` subclass) is built as ``CLASS(config_class(**fields))``,
   the fields coming from the robot config's ``lerobot.config`` (``--robot-config FILE.yaml``);
-- otherwise ``CLASS(options)`` if it takes one argument (a :class:`RobotOptions`), else ``CLASS()``.
+- otherwise ``CLASS(config)`` if it takes one argument (a :class:`PluginConfig`), else ``CLASS()``.
 
 It needs ``connect``, ``send_action``, ``get_observation`` and ``disconnect``. If its ``action_features`` is a
 mapping (a LeRobot robot's ``{"jaw.pos": float, ...}``), our motors are mapped onto those features by
@@ -20,6 +20,7 @@ import inspect
 import sys
 import typing
 from collections.abc import Mapping
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -27,8 +28,24 @@ import numpy as np
 
 from singingbot.errors import RobotError
 from singingbot.robots.base import REQUIRED_METHODS, Robot
+from singingbot.robots.config import RobotConfig
 from singingbot.robots.feature_map import FeatureMap, read_section, robot_norm_modes
-from singingbot.robots.options import RobotOptions
+
+
+@dataclass(kw_only=True)
+class PluginConfig(RobotConfig):
+    """What a ``--robot MODULE:CLASS`` class written for SingingBot is given (plus ``layout_file`` and ``fps``).
+
+    Attributes
+    ----------
+    port : serial device or address of the head (``--port``), if it has one
+    baud : serial baud rate (``--baud``)
+    timeout_s : read/write timeout in seconds
+    """
+
+    port: str | None = None
+    baud: int | None = None
+    timeout_s: float = 0.5
 
 
 def load_class(spec: str) -> type:
@@ -93,9 +110,12 @@ class PluginRobot(Robot):
     """
 
     name = "plugin"
+    config_class = PluginConfig
 
-    def __init__(self, spec: str, options: RobotOptions | None = None):
-        super().__init__(options)
+    def __init__(self, spec: str, config: RobotConfig | None = None):
+        if config is not None and not isinstance(config, PluginConfig):
+            config = PluginConfig.from_fields(**config.as_fields())
+        super().__init__(config)
         cls = load_class(spec)
         self.spec = spec
         self.inner: Any = self._construct(cls)
@@ -129,10 +149,10 @@ class PluginRobot(Robot):
             )
         else:
             try:
-                takes_options = len(inspect.signature(cls).parameters) >= 1
+                takes_config = len(inspect.signature(cls).parameters) >= 1
             except (TypeError, ValueError):
-                takes_options = False
-            args = (self.options,) if takes_options else ()
+                takes_config = False
+            args = (self.config,) if takes_config else ()
         try:
             return cls(*args)
         except Exception as exc:

@@ -21,30 +21,31 @@ class _Abandoned(Exception):
 
 
 def run_physics(
-    conn: Any, options: Any, command: Any, achieved: Any, stop: Any, t0: Any, song_start: Any, *, keep: Any = None
+    conn: Any, config: Any, command: Any, achieved: Any, stop: Any, t0: Any, song_start: Any, *, keep: Any = None
 ) -> None:
     """Child-process entry: load, settle, step one frame per 1/fps of wall-clock time until ``stop``.
 
     ``keep`` (a shared flag, None: always) says whether the outputs are still wanted; cleared, nothing is written.
     """
-    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent decides when to stop (ramps to rest first)
+    # the parent decides when to stop (ramps to rest first); it started us with both ignored already (see
+    # singingbot.robots.sim_head.start_ignoring_stop_signals), this keeps it so whoever starts us
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_IGN)
-    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT, signal.SIGTERM})  # blocked by the parent at start
 
     def wanted() -> bool:
         return keep is None or bool(keep.value)
 
-    try:  # RobotOptions.physics_nice (-10 is ~9x the CPU share of a nice-0 process); ignored where not permitted
-        os.setpriority(os.PRIO_PROCESS, 0, int(options.physics_nice))
+    try:  # SimHeadConfig.physics_nice (-10 is ~9x the CPU share of a nice-0 process); ignored where not permitted
+        os.setpriority(os.PRIO_PROCESS, 0, int(config.physics_nice))
     except (OSError, AttributeError):
         pass
     try:
         from singingbot.sim.hobbs import SimHobbs
 
-        sim = SimHobbs(options.size, options.fps, options.seed, render=False, robot_config=options.robot_config)
+        sim = SimHobbs.from_config(config, render=False)
         sim.connect()
         viewer, viewer_threads = None, set()
-        if options.viewer:
+        if config.viewer:
             viewer, viewer_threads = _open_viewer(sim)
     except Exception as exc:  # reported by the parent as one line
         conn.send(("error", f"{type(exc).__name__}: {exc}"))
@@ -54,7 +55,7 @@ def run_physics(
     ach_view = np.frombuffer(achieved, dtype=np.float64, count=n)
     ach_view[:] = sim.motor_positions()
     conn.send(("ready",))
-    period = 1.0 / options.fps
+    period = 1.0 / config.fps
     parent = os.getppid()
     qpos_log, achieved_log, command_log = [], [], []
     late = 0
@@ -97,15 +98,14 @@ def run_physics(
             "late_frames": late,
             "song_start_frame": first,
         }
-        if options.achieved_out is not None and wanted():
+        if config.achieved_out is not None and wanted():
             from singingbot.tracks import MotorTrack, write_motor_csv
 
-            write_motor_csv(
-                MotorTrack(result["achieved"], options.fps, {"source": "sim achieved"}), options.achieved_out
-            )
-        if options.record is not None and wanted():
+            achieved_track = MotorTrack(result["achieved"], config.fps, {"source": "sim achieved"}, layout=sim.layout)
+            write_motor_csv(achieved_track, config.achieved_out)
+        if config.record is not None and wanted():
             try:
-                result["recorded"] = render_states(sim, qpos_log[first:], options, wanted=wanted)
+                result["recorded"] = render_states(sim, qpos_log[first:], config, wanted=wanted)
             except _Abandoned:
                 result["recorded"] = 0
         sim.disconnect()
@@ -132,8 +132,8 @@ def _open_viewer(sim: Any) -> tuple[Any, set]:
     return viewer, threads
 
 
-def render_states(sim: Any, qpos_log: list, options: Any, *, wanted: Any = None) -> int:
-    """Render logged states to ``options.record`` (H.264, ``size`` px, ``fps``) with ``record_audio``.
+def render_states(sim: Any, qpos_log: list, config: Any, *, wanted: Any = None) -> int:
+    """Render logged states to ``config.record`` (H.264, ``size`` px, ``fps``) with ``record_audio``.
 
     From ``qpos`` only: the skin's vertex bodies are part of ``qpos``, so ``mj_forward`` restores the face.
     Returns the number of frames written. ``wanted()`` returning False stops it (no file left; raises _Abandoned).
@@ -145,9 +145,9 @@ def render_states(sim: Any, qpos_log: list, options: Any, *, wanted: Any = None)
 
     model = sim.model
     data = mujoco.MjData(model)
-    renderer = OffscreenRenderer(model, options.size)
+    renderer = OffscreenRenderer(model, config.size)
     try:
-        with Mp4Writer(options.record, options.fps, options.size, options.size, audio=options.record_audio) as writer:
+        with Mp4Writer(config.record, config.fps, config.size, config.size, audio=config.record_audio) as writer:
             for qpos in qpos_log:
                 if wanted is not None and not wanted():
                     raise _Abandoned()

@@ -18,7 +18,7 @@ from enum import StrEnum
 
 import numpy as np
 
-from singingbot.robot import Motor
+from singingbot.motor_layout import Motor
 
 
 class NormMode(StrEnum):

@@ -12,10 +12,10 @@ import mujoco
 import numpy as np
 
 from singingbot.errors import InvalidTrackError, MissingResourceError
+from singingbot.motor_layout import MotorLayout
 from singingbot.paths import models_dir
-from singingbot.robot import MOTOR_NAMES, N_MOTORS, RobotConfig
 from singingbot.robots.base import Robot
-from singingbot.robots.options import RobotOptions
+from singingbot.robots.config_sim_head import SimHeadConfig
 
 MODEL_FILE = "hobbs/scene.xml"
 """The default model, relative to :func:`singingbot.paths.models_dir`: the scene (camera, lights) around ``hobbs/hobbs.xml``."""
@@ -46,7 +46,7 @@ def load_model(path: str | Path | None = None) -> mujoco.MjModel:
 
 class SimHobbs(Robot):
     """Simulated Hobbs head, stepped: each :meth:`send_action` advances one frame of physics (the ``sim``
-    backend with ``RobotOptions(realtime=False)``; ``singingbot.robots.sim.RealtimeSim`` runs it in real time).
+    backend with ``SimHeadConfig(realtime=False)``; ``singingbot.robots.sim_head.RealtimeSim`` runs it in real time).
 
     Parameters
     ----------
@@ -58,41 +58,54 @@ class SimHobbs(Robot):
         Seed of the (optional) servo read-out noise; the physics itself is deterministic.
     render : bool
         Create an off-screen renderer (False: physics only, ``image`` is absent from observations).
-    model_path, robot_config : optional overrides of ``singingbot/data/models/hobbs/scene.xml`` and ``singingbot/data/configs/hobbs.yaml``.
+    model_path, layout_file : optional overrides of ``singingbot/data/models/hobbs/scene.xml`` and
+        ``singingbot/data/configs/hobbs.yaml``.
+    layout : MotorLayout, optional
+        The motor layout itself (wins over ``layout_file``); the model must have an actuator per motor.
     sensor_noise : float
         Standard deviation (normalized units) of noise added to ``motor_positions``; 0 by default.
     """
 
     name = "sim"
+    config_class = SimHeadConfig
 
     @classmethod
-    def from_options(cls, options: RobotOptions, *, render: bool = True) -> "SimHobbs":
-        """A stepped sim from backend options (``size``, ``fps``, ``seed``, ``robot_config``)."""
-        return cls(options.size, options.fps, options.seed, render=render, robot_config=options.robot_config)
+    def from_config(cls, config: SimHeadConfig, *, render: bool = True) -> "SimHobbs":
+        """A stepped sim from the backend config (``size``, ``fps``, ``seed``, ``layout_file``)."""
+        return cls(size=config.size, fps=config.fps, seed=config.seed, render=render, layout_file=config.layout_file)
 
     def __init__(
         self,
+        *,
         size: int = 256,
         fps: float = 30.0,
         seed: int = 0,
         render: bool = True,
         model_path: str | Path | None = None,
-        robot_config: str | Path | None = None,
+        layout_file: str | Path | None = None,
+        layout: MotorLayout | None = None,
         sensor_noise: float = 0.0,
     ):
         if size <= 0 or size % 2:
             raise ValueError(f"size must be a positive even number of pixels, got {size}")
         if not fps > 0:
             raise ValueError(f"fps must be positive, got {fps}")
-        super().__init__(RobotOptions(robot_config=robot_config, fps=fps, size=size, seed=seed, realtime=False))
+        config = SimHeadConfig(
+            layout_file=Path(layout_file) if layout_file is not None else None,
+            fps=fps,
+            size=size,
+            seed=seed,
+            realtime=False,
+        )
+        super().__init__(config, layout=layout)
         self.size, self.fps, self.seed, self.sensor_noise = int(size), float(fps), int(seed), float(sensor_noise)
         self._want_render = render
-        self._model_path, self._robot_path = model_path, robot_config
+        self._model_path = model_path
         self.substeps, self.timestep = substeps_for(self.fps)
         self.model: mujoco.MjModel | None = None
         self.data: mujoco.MjData | None = None
         self.renderer = None
-        self.robot: RobotConfig | None = None
+        self.robot: MotorLayout | None = None
         self.frame = 0
 
     # ------------------------------------------------------------------ lifecycle
@@ -107,9 +120,10 @@ class SimHobbs(Robot):
         self.model.opt.timestep = self.timestep
         self.data = mujoco.MjData(self.model)
         m = self.model
-        ids = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in MOTOR_NAMES]
-        if min(ids) < 0 or m.nu != N_MOTORS:
-            missing = [n for n, i in zip(MOTOR_NAMES, ids, strict=True) if i < 0]
+        names = self.layout.motor_names
+        ids = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in names]
+        if min(ids) < 0 or m.nu != len(names):
+            missing = [n for n, i in zip(names, ids, strict=True) if i < 0]
             raise MissingResourceError(f"model lacks actuators {', '.join(missing) or '(count differs)'}")
         self._act = np.array(ids)
         self._qadr = np.array([m.jnt_qposadr[m.actuator_trnid[i, 0]] for i in ids])
@@ -174,17 +188,18 @@ class SimHobbs(Robot):
         if not self.is_connected:
             raise RuntimeError("SimHobbs is not connected; call connect() first")
         cmd = np.asarray(cmd, dtype=float)
-        if cmd.shape != (N_MOTORS,):
-            raise InvalidTrackError(f"motor command: expected shape ({N_MOTORS},), got {cmd.shape}")
+        n_motors = self.layout.n_motors
+        if cmd.shape != (n_motors,):
+            raise InvalidTrackError(f"motor command: expected shape ({n_motors},), got {cmd.shape}")
         if not np.isfinite(cmd).all():
             raise InvalidTrackError("motor command: contains NaN or infinite values")
         if cmd.min() < -1e-9 or cmd.max() > 1 + 1e-9:
-            bad = MOTOR_NAMES[int(np.argmax(np.abs(cmd - 0.5)))]
+            bad = self.layout.motor_names[int(np.argmax(np.abs(cmd - 0.5)))]
             raise InvalidTrackError(f"motor command: {bad} is outside [0, 1]")
         return np.clip(cmd, 0.0, 1.0)
 
     def send_action(self, cmd: np.ndarray) -> np.ndarray:
-        """Command all 32 servos (normalized, MOTOR_NAMES order) and advance one frame of physics.
+        """Command every servo (normalized, the layout's column order) and advance one frame of physics.
 
         Returns the command actually sent (clipped to [0, 1]).
         """
@@ -240,7 +255,7 @@ class SimHobbs(Robot):
 
     # ------------------------------------------------------------------ read-out
     def motor_positions(self) -> np.ndarray:
-        """Achieved servo horn positions, normalized to each servo's range, shape (32,), clipped to [0, 1]."""
+        """Achieved servo horn positions, normalized to each servo's range, shape (n_motors,), clipped to [0, 1]."""
         q = self.data.qpos[self._qadr]
         pos = (q - self._lo) / (self._hi - self._lo)
         if self.sensor_noise > 0:
@@ -254,7 +269,7 @@ class SimHobbs(Robot):
         return self.renderer.render(self.data)
 
     def get_observation(self) -> dict[str, np.ndarray]:
-        """``{"motor_positions": (32,) achieved, normalized, "image": (size, size, 3) uint8}``."""
+        """``{"motor_positions": (n_motors,) achieved, normalized, "image": (size, size, 3) uint8}``."""
         obs = {"motor_positions": self.motor_positions()}
         if self.renderer is not None:
             obs["image"] = self.render()
@@ -269,7 +284,7 @@ class SimHobbs(Robot):
         return out
 
     def torque_saturated(self) -> np.ndarray:
-        """(32,) bool: servos whose output torque is at (>= 98% of) their limit right now."""
+        """(n_motors,) bool: servos whose output torque is at (>= 98% of) their limit right now."""
         m, d = self.model, self.data
         limit = np.abs(m.actuator_forcerange[self._act, 1])
         return np.abs(d.actuator_force[self._act]) >= 0.98 * limit

@@ -13,7 +13,7 @@ import numpy as np
 from singingbot.io.audio import audio_info
 from singingbot.io.video import Mp4Writer
 from singingbot.progress import progress
-from singingbot.robots import RobotOptions, make_robot
+from singingbot.robots import SimHeadConfig, make_robot
 from singingbot.sim.hobbs import SimHobbs
 from singingbot.sim.song_fit import fit_to_song
 from singingbot.sim.tracking import TrackingReport, tracking_report
@@ -86,7 +86,7 @@ def play(
     settle_seconds : the head moves to the first command for this long before recording starts
     companion : an :class:`~singingbot.avatar3d.side_by_side.AvatarCompanion`: its avatar frame goes left of
         the robot's (the video is 2 x ``size`` wide) and its busy time is ``seconds["avatar"]``
-    robot : the stepped sim to drive, not yet connected (default: ``make_robot("sim", RobotOptions(size=size,
+    robot : the stepped sim to drive, not yet connected (default: ``make_robot("sim", SimHeadConfig(size=size,
         fps=fps, seed=seed, realtime=False))``); it must render (``play`` writes what it sees)
     """
     song_seconds = audio_info(song).duration  # also fails early on a missing or broken song
@@ -144,7 +144,7 @@ def _play(
     timing = {"physics": 0.0, "render": 0.0, "encode": 0.0, "log": 0.0}
     t_start = time.perf_counter()
     if robot is None:
-        robot = make_robot("sim", RobotOptions(size=size, fps=fps, seed=seed, realtime=False))
+        robot = make_robot("sim", SimHeadConfig(size=size, fps=fps, seed=seed, realtime=False))
     with robot as sim, ThreadPoolExecutor(max_workers=2) as pool:
         sim.settle(motors.values[0], settle_seconds)
         width = 2 * size if companion is not None else size

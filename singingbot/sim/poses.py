@@ -5,7 +5,7 @@ Each pose is the rest command with a few motors changed (normalized values in [0
 
 import numpy as np
 
-from singingbot.robot import MOTOR_INDEX, RobotConfig, load_robot_config
+from singingbot.motor_layout import MotorLayout, default_layout
 
 POSES: dict[str, dict[str, float]] = {
     "rest": {},
@@ -20,11 +20,12 @@ POSES: dict[str, dict[str, float]] = {
 """Pose name -> {motor: command}; unspecified motors stay at rest."""
 
 
-def pose_command(name: str, robot: RobotConfig | None = None) -> np.ndarray:
-    """The (32,) command of a named pose."""
+def pose_command(name: str, robot: MotorLayout | None = None) -> np.ndarray:
+    """The (n_motors,) command of a named pose on ``robot`` (default: the default head's layout)."""
     if name not in POSES:
         raise KeyError(f"unknown pose {name!r}; expected one of {', '.join(POSES)}")
-    cmd = (robot or load_robot_config()).rest.copy()
+    robot = robot or default_layout()
+    cmd = robot.rest.copy()
     for motor, value in POSES[name].items():
-        cmd[MOTOR_INDEX[motor]] = value
+        cmd[robot.motor_index[motor]] = value
     return cmd

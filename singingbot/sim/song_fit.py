@@ -8,14 +8,14 @@ A longer track is kept whole (the video ends in silence). Either way one line sa
 import numpy as np
 
 from singingbot.mapping.slew import safe_commands
-from singingbot.robot import RobotConfig, load_robot_config
+from singingbot.motor_layout import MotorLayout
 from singingbot.tracks import MotorTrack
 
 EASE_SECONDS = 0.5
 
 
 def fit_to_song(
-    motors: MotorTrack, song_seconds: float, *, robot: RobotConfig | None = None
+    motors: MotorTrack, song_seconds: float, *, robot: MotorLayout | None = None
 ) -> tuple[MotorTrack, str | None]:
     """The track to play with a song of ``song_seconds`` seconds, and the line that says what changed.
 
@@ -25,8 +25,8 @@ def fit_to_song(
         Commands in [0, 1] at ``motors.fps``.
     song_seconds : float
         Length of the song's audio in seconds.
-    robot : RobotConfig, optional
-        Rest pose and slew limits (default ``singingbot/data/configs/hobbs.yaml``).
+    robot : MotorLayout, optional
+        Rest pose and slew limits (default: the track's layout).
 
     Returns
     -------
@@ -37,7 +37,7 @@ def fit_to_song(
     fps = motors.fps
     n, n_song = motors.n_frames, int(round(song_seconds * fps))
     if n_song - n > 1:
-        robot = robot or load_robot_config()
+        robot = robot or motors.layout
         tail = _ease_to_rest(motors.values[-1], robot, n_song - n, fps)
         meta = dict(motors.metadata, extended_to_song_frames=n_song - n)
         note = (
@@ -45,7 +45,7 @@ def fit_to_song(
             f"the video goes on {(n_song - n) / fps:.2f} s more, the head easing to rest in {EASE_SECONDS:g} s and "
             "holding it"
         )
-        return MotorTrack(np.concatenate([motors.values, tail]), fps, meta), note
+        return MotorTrack(np.concatenate([motors.values, tail]), fps, meta, layout=motors.layout), note
     if n - n_song > 1:
         return motors, (
             f"play: the motor track ({n / fps:.2f} s) is longer than the song ({song_seconds:.2f} s); "
@@ -54,7 +54,7 @@ def fit_to_song(
     return motors, None
 
 
-def _ease_to_rest(last: np.ndarray, robot: RobotConfig, n_frames: int, fps: float) -> np.ndarray:
+def _ease_to_rest(last: np.ndarray, robot: MotorLayout, n_frames: int, fps: float) -> np.ndarray:
     """(n_frames, M) commands from ``last`` to rest: half-cosine over EASE_SECONDS, then rest, slew-limited."""
     ease = max(1, int(round(EASE_SECONDS * fps)))
     k = np.arange(1, n_frames + 1)

@@ -4,14 +4,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from singingbot.robot import MOTOR_NAMES
+from singingbot.motor_layout import default_layout
 
 MAX_LAG_FRAMES = 15
 
 
 @dataclass(frozen=True)
 class TrackingReport:
-    """Per-motor tracking statistics, arrays of shape (32,) in MOTOR_NAMES order.
+    """Per-motor tracking statistics, arrays of shape (n_motors,) in the layout's column order.
 
     Attributes
     ----------
@@ -24,14 +24,17 @@ class TrackingReport:
     rms_error: np.ndarray
     saturation: np.ndarray
     lag_frames: np.ndarray
+    motor_names: tuple[str, ...] = ()
+    """The motors, in column order (empty: the default head's)."""
 
     def format(self, top: int = 8) -> str:
         """A short human-readable summary: overall figures and the worst-tracking motors."""
+        names = self.motor_names or default_layout().motor_names
         moving = self.lag_frames >= 0
         lags = self.lag_frames[moving]
         lines = [
             f"sim-to-command: mean RMS error {self.rms_error.mean():.4f}, max {self.rms_error.max():.4f} "
-            f"({MOTOR_NAMES[int(np.argmax(self.rms_error))]}); torque saturation {100 * self.saturation.mean():.1f}% "
+            f"({names[int(np.argmax(self.rms_error))]}); torque saturation {100 * self.saturation.mean():.1f}% "
             f"of motor-frames; median lag {np.median(lags) if len(lags) else float('nan'):.0f} frames "
             f"over {int(moving.sum())} moving motors"
         ]
@@ -39,7 +42,7 @@ class TrackingReport:
         lines.append("  motor                    rms     sat%  lag")
         for i in order:
             lag = f"{self.lag_frames[i]:d}" if self.lag_frames[i] >= 0 else "-"
-            lines.append(f"  {MOTOR_NAMES[i]:<22} {self.rms_error[i]:.4f} {100 * self.saturation[i]:6.1f}  {lag:>3}")
+            lines.append(f"  {names[i]:<22} {self.rms_error[i]:.4f} {100 * self.saturation[i]:6.1f}  {lag:>3}")
         return "\n".join(lines)
 
 
@@ -61,10 +64,15 @@ def best_lag(command: np.ndarray, achieved: np.ndarray, max_lag: int = MAX_LAG_F
     return int(np.argmax(scores))
 
 
-def tracking_report(command: np.ndarray, achieved: np.ndarray, saturated: np.ndarray) -> TrackingReport:
-    """Build the report from (T, 32) command, (T, 32) achieved positions and (T, 32) bool torque saturation."""
+def tracking_report(
+    command: np.ndarray, achieved: np.ndarray, saturated: np.ndarray, *, motor_names: tuple[str, ...] = ()
+) -> TrackingReport:
+    """Build the report from (T, M) command, (T, M) achieved positions and (T, M) bool torque saturation.
+
+    ``motor_names``: the M motors in column order (default: the default head's).
+    """
     command, achieved = np.asarray(command, float), np.asarray(achieved, float)
     rms = np.sqrt(((achieved - command) ** 2).mean(axis=0))
     sat = np.asarray(saturated, bool).mean(axis=0)
     lags = np.array([best_lag(command[:, j], achieved[:, j]) for j in range(command.shape[1])])
-    return TrackingReport(rms, sat, lags)
+    return TrackingReport(rms, sat, lags, tuple(motor_names))

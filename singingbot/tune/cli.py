@@ -138,10 +138,10 @@ def _open_session(args: argparse.Namespace, config: "MappingConfig", output: Pat
     mirror = None
     try:
         if args.robot == "maestro":
-            from singingbot.robots import RobotOptions, make_robot
+            from singingbot.robots import MaestroConfig, make_robot
             from singingbot.tune.mirror import RobotMirror
 
-            robot = make_robot("maestro", RobotOptions(port=args.serial, robot_config=config.robot.path))
+            robot = make_robot("maestro", MaestroConfig(port=args.serial, layout_file=config.robot.path))
             mirror = RobotMirror(robot).open()
         return TuneSession(config, face, output=output, mirror=mirror, budget=args.budget), mirror
     except BaseException:

@@ -34,10 +34,10 @@ class SimFace:
 
     def open(self) -> "SimFace":
         """Load the model, create the renderer and open the extractor (MediaPipe's graphs take a few seconds)."""
-        from singingbot.robots import RobotOptions, make_robot
+        from singingbot.robots import SimHeadConfig, make_robot
         from singingbot.sources.face_extractor import FaceExtractor
 
-        self.sim = make_robot("sim", RobotOptions(size=self.size, realtime=False, robot_config=self.robot_config))
+        self.sim = make_robot("sim", SimHeadConfig(size=self.size, realtime=False, layout_file=self.robot_config))
         self.sim.connect()
         try:
             self.extractor = FaceExtractor().open()

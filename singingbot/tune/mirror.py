@@ -19,7 +19,7 @@ class RobotMirror:
     Parameters
     ----------
     robot : Robot
-        The backend (not yet connected), e.g. ``make_robot("maestro", RobotOptions(port=...))``.
+        The backend (not yet connected), e.g. ``make_robot("maestro", MaestroConfig(port=...))``.
     fps : float
         Command rate.
     """

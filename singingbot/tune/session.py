@@ -21,7 +21,7 @@ from singingbot.mapping.bs2action import BS2Action
 from singingbot.mapping.config import MappingConfig, MappingFunction, did_you_mean, load_mapping_config
 from singingbot.mapping.piecewise import PiecewiseLinear
 from singingbot.mapping.writer import mapping_config_text
-from singingbot.robot import MOTOR_INDEX, MOTOR_NAMES
+from singingbot.motor_layout import default_layout
 from singingbot.tracks.blendshape_track import BlendshapeTrack
 from singingbot.vocabulary import ARKIT_INDEX, ARKIT_NAMES
 
@@ -174,9 +174,11 @@ class TuneSession:
             raise TuneInputError("expected 'value' (with 'motor') or 'intensity'")
         taus, deltas = f.function.intensities.copy(), f.function.deltas.copy()
         if value is not None:
-            if motor not in MOTOR_INDEX:
-                raise TuneInputError(f"motor: unknown motor {motor!r}{did_you_mean(str(motor), MOTOR_NAMES)}")
-            m = MOTOR_INDEX[motor]
+            if motor not in default_layout().motor_index:
+                raise TuneInputError(
+                    f"motor: unknown motor {motor!r}{did_you_mean(str(motor), default_layout().motor_names)}"
+                )
+            m = default_layout().motor_index[motor]
             self.added_motors.setdefault(f.name, set()).add(motor)
             deltas[anchor, m] = _number(value, f"{f.name}[{anchor}].{motor}") - self.config.rest[m]
         if intensity is not None:
@@ -291,18 +293,20 @@ class TuneSession:
         functions = []
         for f in self.config.functions:
             moved = np.flatnonzero(np.any(np.abs(f.function.deltas) > 1e-9, axis=0))
-            added = [MOTOR_INDEX[n] for n in self.added_motors.get(f.name, ())]
+            added = [default_layout().motor_index[n] for n in self.added_motors.get(f.name, ())]
             moved = np.array(sorted(set(moved.tolist()) | set(added)), dtype=int)
             functions.append(
                 {
                     "name": f.name,
                     "inputs": list(f.inputs),
-                    "motors": [MOTOR_NAMES[m] for m in moved],
+                    "motors": [default_layout().motor_names[m] for m in moved],
                     "anchors": [
                         {
                             "intensity": round(float(b), 4),
                             "pose": {
-                                MOTOR_NAMES[m]: round(float(np.clip(self.config.rest[m] + d[m], 0, 1)), 4)
+                                default_layout().motor_names[m]: round(
+                                    float(np.clip(self.config.rest[m] + d[m], 0, 1)), 4
+                                )
                                 for m in moved
                             },
                         }
@@ -313,9 +317,11 @@ class TuneSession:
         return {
             "channels": channels,
             "functions": functions,
-            "motors": list(MOTOR_NAMES),
-            "rest": {n: round(float(v), 4) for n, v in zip(MOTOR_NAMES, self.config.rest, strict=True)},
-            "command": {n: round(float(v), 4) for n, v in zip(MOTOR_NAMES, self.command, strict=True)},
+            "motors": list(default_layout().motor_names),
+            "rest": {
+                n: round(float(v), 4) for n, v in zip(default_layout().motor_names, self.config.rest, strict=True)
+            },
+            "command": {n: round(float(v), 4) for n, v in zip(default_layout().motor_names, self.command, strict=True)},
             "face_found": weights is not None,
             "image": png_data_url(self.image),
             "can_undo": bool(self.history),

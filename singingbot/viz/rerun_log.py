@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from singingbot.io.audio import load_audio
-from singingbot.robot import MOTOR_NAMES
+from singingbot.motor_layout import default_layout
 from singingbot.tracks import BlendshapeTrack, MotorTrack
 from singingbot.viz.rerun_sdk import RrdFile, rr
 from singingbot.vocabulary import ARKIT_NAMES, HEAD_POSE_NAMES
@@ -69,7 +69,7 @@ class RerunRecorder:
 
     def log_motors(self, kind: str, track: MotorTrack) -> None:
         """All 32 traces of ``track`` under ``motors/<kind>/``."""
-        for j, name in enumerate(MOTOR_NAMES):
+        for j, name in enumerate(default_layout().motor_names):
             self._columns(f"motors/{kind}/{name}", track.times, track.values[:, j])
 
     def log_blendshapes(self, track: BlendshapeTrack) -> None:

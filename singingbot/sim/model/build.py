@@ -4,7 +4,7 @@ import os
 from dataclasses import replace
 from pathlib import Path
 
-from singingbot.robot import RobotConfig, load_robot_config
+from singingbot.motor_layout import MotorLayout, load_motor_layout
 from singingbot.sim.canonical_mesh import CanonicalMesh, load_canonical_mesh
 from singingbot.sim.face_regions import build_layout, close_lips
 from singingbot.sim.model.linkages import effector_chains
@@ -17,10 +17,10 @@ ASSETS = "assets"
 
 
 def build_parts(
-    robot: RobotConfig | None = None, mesh: CanonicalMesh | None = None, linkages: str | Path | None = None
+    robot: MotorLayout | None = None, mesh: CanonicalMesh | None = None, linkages: str | Path | None = None
 ) -> ModelParts:
     """Mesh (lips closed to the rest shape), skin ownership, robot config and linkage chains."""
-    robot = robot or load_robot_config()
+    robot = robot or load_motor_layout()
     mesh = mesh or load_canonical_mesh()
     mesh = replace(mesh, vertices=close_lips(mesh.vertices))
     layout = build_layout(mesh)
@@ -43,7 +43,7 @@ def _write_text(path: Path, text: str) -> None:
 
 def write_model(model_dir: Path, robot_config: Path | None = None) -> Path:
     """Write ``hobbs.xml``, ``scene.xml`` and ``assets/hobbs_skin.png`` into ``model_dir``; return scene.xml."""
-    parts = build_parts(load_robot_config(robot_config))
+    parts = build_parts(load_motor_layout(robot_config))
     model_dir.mkdir(parents=True, exist_ok=True)
     write_skin_texture(parts.mesh.uv, model_dir / ASSETS / TEXTURE_NAME)
     _write_text(model_dir / MODEL_XML, build_mjcf(parts))

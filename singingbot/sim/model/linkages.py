@@ -12,8 +12,8 @@ from typing import Any
 import numpy as np
 
 from singingbot.errors import ConfigError
+from singingbot.motor_layout import MotorLayout
 from singingbot.paths import models_dir
-from singingbot.robot import RobotConfig
 from singingbot.sim.face_regions import EYE_LOWER, EYE_UPPER, FaceLayout
 from singingbot.yaml_io import load_yaml
 
@@ -109,7 +109,7 @@ def load_linkage_table(path: str | Path | None = None) -> list[dict[str, Any]]:
 
 
 def effector_chains(
-    layout: FaceLayout, vertices: np.ndarray, robot: RobotConfig, table: str | Path | None = None
+    layout: FaceLayout, vertices: np.ndarray, robot: MotorLayout, table: str | Path | None = None
 ) -> list[Chain]:
     """The linkages of the table ``table`` (default ``singingbot/data/models/hobbs/linkages.yaml``) as chains, in table order.
 

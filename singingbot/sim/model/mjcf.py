@@ -5,7 +5,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from singingbot.robot import MOTOR_NAMES, NECK_MOTORS, RobotConfig
+from singingbot.motor_layout import MotorLayout
 from singingbot.sim.canonical_mesh import CanonicalMesh
 from singingbot.sim.face_regions import EYE_UPPER, FACE_OVAL, FaceLayout
 from singingbot.sim.model.linkages import Chain, _deg
@@ -45,7 +45,7 @@ class ModelParts:
 
     mesh: CanonicalMesh
     layout: FaceLayout
-    robot: RobotConfig
+    robot: MotorLayout
     chains: list[Chain]
 
 
@@ -64,7 +64,7 @@ def _horn_name(motor: str) -> str:
 
 
 def _chain_body_xml(
-    chain: Chain, robot: RobotConfig, geoms: list[str], indent: str, pos: np.ndarray
+    chain: Chain, robot: MotorLayout, geoms: list[str], indent: str, pos: np.ndarray
 ) -> tuple[str, list[str]]:
     """Nested bodies of one chain (``pos`` relative to the parent body); returns (xml, equality lines)."""
     lines, eq = [], []
@@ -161,8 +161,8 @@ def build_mjcf(parts: ModelParts) -> str:
     for c in chains:
         for st in c.stages:
             first_pos.setdefault(st.motor, world_pos(c.name))
-    for name in MOTOR_NAMES:
-        if name in NECK_MOTORS:
+    for name in robot.motor_names:
+        if name in robot.neck_motors:
             continue
         m = robot.motor(name)
         lo, hi = np.deg2rad(m.range_deg)
@@ -206,15 +206,15 @@ def build_mjcf(parts: ModelParts) -> str:
             local.append(v[i] - world_pos(o))
     uv = mesh.uv  # MuJoCo's texture v runs down the PNG rows, as the canonical UVs do
     actuators, home = [], []
-    for name in MOTOR_NAMES:
+    for name in robot.motor_names:
         m = robot.motor(name)
         lo, hi = np.deg2rad(m.range_deg)
-        joint = name if name in NECK_MOTORS else _horn_name(name)
+        joint = name if name in robot.neck_motors else _horn_name(name)
         actuators.append(
             f'    <position name="{name}" joint="{joint}" class="{default_class(servo_class_name(m))}" ctrlrange="{lo:.6f} {hi:.6f}"/>'
         )
         home.append(f"{lo + m.rest * (hi - lo):.6f}")
-    neck = {n: robot.motor(n) for n in NECK_MOTORS}
+    neck = {n: robot.motor(n) for n in robot.neck_motors}
 
     def neck_joint(name: str, axis: str) -> str:
         lo, hi = np.deg2rad(neck[name].range_deg)

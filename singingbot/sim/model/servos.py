@@ -2,7 +2,7 @@
 
 from dataclasses import dataclass
 
-from singingbot.robot import Motor
+from singingbot.motor_layout import Motor
 
 GEAR_DAMPING = 0.02
 """N m s/rad of viscous friction in each servo gearbox (the servo's own damping is the actuator's kv)."""

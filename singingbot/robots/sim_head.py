@@ -1,4 +1,4 @@
-"""``--robot sim``: the MuJoCo head, stepped in real time in its own thread (for ``perform``).
+"""``--robot sim``: the simulated head; in real time its physics runs in a child process (``perform``, ``mirror``).
 
 :meth:`RealtimeSim.send_action` only stores the command in shared memory (microseconds), so the sender is
 never held up by physics. A physics *process* (:mod:`singingbot.robots.sim_physics`; a process, not a
@@ -10,11 +10,16 @@ path, so a starved machine still sends on time) and muxes the song; ``--achieved
 achieved positions. Both are written by the child to temporary names the parent made
 (:class:`~singingbot.io.outputs.AtomicFile`) and renamed by the parent only when the run completed
 (``keep_outputs`` still set and no Ctrl-C/SIGTERM held meanwhile); otherwise they are discarded and the child
-stops rendering at once, so an older file of the same name stays byte-identical. With ``RobotOptions(realtime=False)`` the factory returns the stepped
+stops rendering at once, so an older file of the same name stays byte-identical.
+The child ignores Ctrl-C and SIGTERM from its first instruction (they reach the whole process group): the
+parent decides when to stop, ramps the head to rest and hands the stop on.
+With ``SimHeadConfig(realtime=False)`` :func:`make_sim_head` returns the stepped
 :class:`~singingbot.sim.hobbs.SimHobbs` instead (``play``, ``calibrate``, ``latency``, ``dataset``).
 """
 
 import dataclasses
+import signal
+import threading
 import time
 from typing import Any
 
@@ -23,17 +28,42 @@ import numpy as np
 from singingbot.errors import RobotError
 from singingbot.io.outputs import AtomicFile
 from singingbot.robots.base import Robot
-from singingbot.robots.options import RobotOptions
-from singingbot.signals import interrupt_pending, signals_blocked
+from singingbot.robots.config import RobotConfig
+from singingbot.robots.config_sim_head import SimHeadConfig
+from singingbot.signals import interrupt_pending, signal_handlers, signals_blocked
+
+_STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
 
-def make_sim(options: RobotOptions) -> Robot:
-    """The ``sim`` backend: :class:`RealtimeSim` if ``options.realtime`` else a stepped ``SimHobbs``."""
-    if options.realtime:
-        return RealtimeSim(options)
+def make_sim_head(config: RobotConfig) -> Robot:
+    """The ``sim`` backend: :class:`RealtimeSim` if ``config.realtime`` else a stepped ``SimHobbs``."""
+    if not isinstance(config, SimHeadConfig):
+        config = SimHeadConfig.from_fields(**config.as_fields())
+    if config.realtime:
+        return RealtimeSim(config)
     from singingbot.sim.hobbs import SimHobbs
 
-    return SimHobbs.from_options(options)
+    return SimHobbs.from_config(config)
+
+
+def start_ignoring_stop_signals(process: Any) -> None:
+    """Start ``process`` (a spawned ``multiprocessing.Process``) with Ctrl-C and SIGTERM ignored from its start.
+
+    An ignored disposition survives ``exec`` (a blocked mask does not reach a spawned child: it is cleared before
+    the child runs Python), so the child cannot be killed or print a traceback while it imports and unpickles.
+    Meanwhile this process holds the signals (:func:`~singingbot.signals.signals_blocked`) and acts on them when
+    the start is over: Linux queues a blocked signal even while its action is "ignore", and one already pending
+    (which setting "ignore" would discard) is raised again.
+    """
+    with signals_blocked():
+        if threading.current_thread() is not threading.main_thread():
+            process.start()
+            return
+        pending = signal.sigpending() & set(_STOP_SIGNALS)
+        with signal_handlers(dict.fromkeys(_STOP_SIGNALS, signal.SIG_IGN)):
+            process.start()
+        for signum in sorted(pending):
+            signal.raise_signal(signum)  # still blocked: pending again, held when the block ends
 
 
 class RealtimeSim(Robot):
@@ -50,8 +80,11 @@ class RealtimeSim(Robot):
     name = "sim"
     START_TIMEOUT_S = 300.0
 
-    def __init__(self, options: RobotOptions | None = None):
-        super().__init__(options)
+    config_class = SimHeadConfig
+    config: SimHeadConfig
+
+    def __init__(self, config: SimHeadConfig | None = None):
+        super().__init__(config)
         import multiprocessing as mp
 
         self._mp = mp.get_context("spawn")
@@ -78,20 +111,17 @@ class RealtimeSim(Robot):
     def connect(self) -> None:
         """Start the physics process (loads and settles the model at rest, opens the viewer if asked)."""
         np.frombuffer(self._command, dtype=np.float64)[:] = self.layout.rest
-        child_options = self._stage_outputs()
+        child_config = self._stage_outputs()
         self._keep.value = 1
         parent, child = self._mp.Pipe()
         self._process = self._mp.Process(
             target=_physics_entry,
-            args=(child, child_options, self._command, self._achieved_now, self._stop, self._t0, self._song_start),
+            args=(child, child_config, self._command, self._achieved_now, self._stop, self._t0, self._song_start),
             kwargs={"keep": self._keep},
             name="singingbot-sim-physics",
             daemon=True,
         )
-        # the child starts with Ctrl-C and SIGTERM blocked (inherited), so a signal while it imports cannot kill it
-        # mid-way; here the signal is held and acted on right after the start
-        with signals_blocked():
-            self._process.start()
+        start_ignoring_stop_signals(self._process)
         self._conn = parent
         message = self._receive(self.START_TIMEOUT_S, "starting")
         if message[0] != "ready":
@@ -100,17 +130,17 @@ class RealtimeSim(Robot):
             self._discard_outputs()
             raise RobotError(f"--robot sim: the physics process failed: {message[1].splitlines()[0]}")
 
-    def _stage_outputs(self) -> RobotOptions:
-        """Temporary files for ``record`` / ``achieved_out``; the options the child writes them with."""
+    def _stage_outputs(self) -> SimHeadConfig:
+        """Temporary files for ``record`` / ``achieved_out``; the config the child writes them with."""
         self._discard_outputs()
         changes = {}
         for field in ("record", "achieved_out"):
-            path = getattr(self.options, field)
+            path = getattr(self.config, field)
             if path is not None:
                 staged = AtomicFile(path)
                 self._outputs.append(staged)
                 changes[field] = staged.tmp
-        return dataclasses.replace(self.options, **changes)
+        return dataclasses.replace(self.config, **changes)
 
     def _discard_outputs(self) -> None:
         for staged in self._outputs:
@@ -158,7 +188,7 @@ class RealtimeSim(Robot):
         self._stop.set()
         message: tuple = ("error", "it did not answer")
         try:
-            message = self._receive(self.START_TIMEOUT_S + 10 * self.options.fps, "finishing")
+            message = self._receive(self.START_TIMEOUT_S + 10 * self.config.fps, "finishing")
             if message[0] == "ready":  # stopped while it was still starting: it stops right after
                 message = self._receive(self.START_TIMEOUT_S, "finishing")
             if message[0] == "done":
@@ -181,7 +211,7 @@ class RealtimeSim(Robot):
 
 def missed_frames_note(robot: Robot, prog: str) -> str | None:
     """The line a live command prints when the real-time sim fell behind (None when it did not, or not a sim)."""
-    missed = getattr(robot, "late_frames", 0)
+    missed = robot.late_frames
     if not missed:
         return None
     return (
@@ -190,7 +220,7 @@ def missed_frames_note(robot: Robot, prog: str) -> str | None:
     )
 
 
-def _physics_entry(*args: Any, keep: Any = None) -> None:
+def _physics_entry(*args: Any, keep: Any = None) -> None:  # imported by the child only when it runs
     from singingbot.robots.sim_physics import run_physics
 
     run_physics(*args, keep=keep)

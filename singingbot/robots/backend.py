@@ -1,0 +1,25 @@
+"""``RobotBackend``: what a robot plug-in file provides (its ``PLUGIN``): its config class and its maker."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from singingbot.robots.base import Robot
+    from singingbot.robots.config import RobotConfig
+
+
+@dataclass(frozen=True)
+class RobotBackend:
+    """One ``--robot`` backend.
+
+    Attributes
+    ----------
+    config_class : the :class:`~singingbot.robots.config.RobotConfig` subclass holding its settings
+    make : ``make(config) -> Robot``, the robot (not yet connected)
+    """
+
+    config_class: type[RobotConfig]
+    make: Callable[[RobotConfig], Robot]
