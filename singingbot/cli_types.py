@@ -95,7 +95,9 @@ def add_face_source_arguments(parser: argparse.ArgumentParser, *, motors_help: s
 
 def add_robot_arguments(parser: argparse.ArgumentParser) -> None:
     """Which head a live command drives and how to reach it (``perform``, ``mirror``)."""
-    parser.add_argument("--robot", default="sim", help="sim, maestro or MODULE:CLASS (default sim)")
+    from singingbot.robots.factory import robot_help
+
+    parser.add_argument("--robot", default="sim", help=f"{robot_help()} (default sim)")
     parser.add_argument("--robot-config", type=Path, default=None, help="robot YAML (default: the bundled hobbs.yaml)")
     parser.add_argument("--port", default=None, help="serial port of --robot maestro (e.g. /dev/ttyACM0)")
     parser.add_argument("--baud", type=int, default=None, help="serial baud rate (default: the channel table's)")

@@ -56,11 +56,13 @@ def _variant(tmp_path: Path, edit) -> Path:
 
 
 # ---------------------------------------------------------------------------------------------- layout as data
-def test_module_names_are_derived_from_the_default_yaml():
+def test_default_layout_is_the_default_yaml_read_once():
     doc = yaml.safe_load((configs_dir() / "hobbs.yaml").read_text())
-    assert default_layout().motor_names == tuple(m["name"] for m in doc["motors"]) == default_layout().motor_names
-    assert default_layout().n_motors == 32 and default_layout().motor_index["jaw_open"] == 26
-    assert default_layout().neck_motors == tuple(m["name"] for m in doc["motors"] if m["group"] == "neck")
+    layout = default_layout()
+    assert layout.motor_names == tuple(m["name"] for m in doc["motors"])
+    assert layout.n_motors == 32 and layout.motor_index["jaw_open"] == 26
+    assert layout.neck_motors == tuple(m["name"] for m in doc["motors"] if m["group"] == "neck")
+    assert default_layout() is layout  # cached: one read per process
 
 
 def test_servo_class_and_latency_group_come_from_the_yaml(tmp_path):

@@ -15,24 +15,33 @@
   ``units.py`` (LeRobot's ``RANGE_M100_100`` / ``RANGE_0_100`` / ``DEGREES``).
 """
 
-from singingbot.robots.base import Robot
-from singingbot.robots.config import RobotConfig
-from singingbot.robots.config_maestro import MaestroConfig
-from singingbot.robots.config_sim_head import SimHeadConfig
-from singingbot.robots.factory import ROBOTS, make_config, make_robot, robot_choices, robot_help
-from singingbot.robots.safety import WATCHDOG_S, SafeRobot, SafetyCounts
+import importlib
+from typing import Any
 
-__all__ = [
-    "ROBOTS",
-    "WATCHDOG_S",
-    "MaestroConfig",
-    "Robot",
-    "RobotConfig",
-    "SafeRobot",
-    "SafetyCounts",
-    "SimHeadConfig",
-    "make_config",
-    "make_robot",
-    "robot_choices",
-    "robot_help",
-]
+_EXPORTS = {
+    "Robot": "singingbot.robots.base",
+    "RobotConfig": "singingbot.robots.config",
+    "MaestroConfig": "singingbot.robots.config_maestro",
+    "SimHeadConfig": "singingbot.robots.config_sim_head",
+    "ROBOTS": "singingbot.robots.factory",
+    "make_config": "singingbot.robots.factory",
+    "make_robot": "singingbot.robots.factory",
+    "robot_choices": "singingbot.robots.factory",
+    "robot_help": "singingbot.robots.factory",
+    "WATCHDOG_S": "singingbot.robots.safety",
+    "SafeRobot": "singingbot.robots.safety",
+    "SafetyCounts": "singingbot.robots.safety",
+}
+"""Public name -> module; imported on first use, so ``--robot``'s help does not load the safety layer's SciPy."""
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _EXPORTS:
+        raise AttributeError(f"module 'singingbot.robots' has no attribute {name!r}")
+    return getattr(importlib.import_module(_EXPORTS[name]), name)
+
+
+def __dir__() -> list[str]:
+    return [*globals(), *_EXPORTS]

@@ -6,18 +6,22 @@ another package, providing a :class:`~singingbot.robots.backend.RobotBackend`. A
 ``MODULE:CLASS`` is a class with the robot interface (:mod:`singingbot.robots.plugin`).
 """
 
-from typing import Any
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
 
 from singingbot.errors import RobotError
 from singingbot.registry import Registry
 from singingbot.robots.backend import RobotBackend
-from singingbot.robots.base import Robot
 from singingbot.robots.config import RobotConfig
+
+if TYPE_CHECKING:
+    from singingbot.robots.base import Robot
 
 ROBOTS: Registry[RobotBackend] = Registry("robot", "singingbot.robots.backends", order=("sim", "maestro"))
 """The ``--robot`` backends."""
 
-MODULE_CLASS_HELP = "MODULE:CLASS: any importable class with connect, send_action, get_observation and disconnect"
+MODULE_CLASS_HELP = "or MODULE:CLASS, a class with connect, send_action, get_observation, disconnect"
 
 
 def robot_choices() -> tuple[str, ...]:

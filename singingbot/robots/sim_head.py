@@ -11,15 +11,14 @@ achieved positions. Both are written by the child to temporary names the parent 
 (:class:`~singingbot.io.outputs.AtomicFile`) and renamed by the parent only when the run completed
 (``keep_outputs`` still set and no Ctrl-C/SIGTERM held meanwhile); otherwise they are discarded and the child
 stops rendering at once, so an older file of the same name stays byte-identical.
-The child ignores Ctrl-C and SIGTERM from its first instruction (they reach the whole process group): the
-parent decides when to stop, ramps the head to rest and hands the stop on.
+The child starts with Ctrl-C and SIGTERM blocked and then ignores them (they reach the whole process group):
+the parent decides when to stop, ramps the head to rest and hands the stop on; a signal during the child's
+start stops the child there (it has written nothing yet) and then the parent.
 With ``SimHeadConfig(realtime=False)`` :func:`make_sim_head` returns the stepped
 :class:`~singingbot.sim.hobbs.SimHobbs` instead (``play``, ``calibrate``, ``latency``, ``dataset``).
 """
 
 import dataclasses
-import signal
-import threading
 import time
 from typing import Any
 
@@ -30,9 +29,7 @@ from singingbot.io.outputs import AtomicFile
 from singingbot.robots.base import Robot
 from singingbot.robots.config import RobotConfig
 from singingbot.robots.config_sim_head import SimHeadConfig
-from singingbot.signals import interrupt_pending, signal_handlers, signals_blocked
-
-_STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+from singingbot.signals import interrupt_pending, signals_blocked
 
 
 def make_sim_head(config: RobotConfig) -> Robot:
@@ -46,24 +43,20 @@ def make_sim_head(config: RobotConfig) -> Robot:
     return SimHobbs.from_config(config)
 
 
-def start_ignoring_stop_signals(process: Any) -> None:
-    """Start ``process`` (a spawned ``multiprocessing.Process``) with Ctrl-C and SIGTERM ignored from its start.
+def start_holding_stop_signals(process: Any) -> None:
+    """Start ``process`` (a spawned ``multiprocessing.Process``) with Ctrl-C and SIGTERM blocked in it.
 
-    An ignored disposition survives ``exec`` (a blocked mask does not reach a spawned child: it is cleared before
-    the child runs Python), so the child cannot be killed or print a traceback while it imports and unpickles.
-    Meanwhile this process holds the signals (:func:`~singingbot.signals.signals_blocked`) and acts on them when
-    the start is over: Linux queues a blocked signal even while its action is "ignore", and one already pending
-    (which setting "ignore" would discard) is raised again.
+    The child inherits the blocked mask across fork and exec, so a signal sent to the process group while it
+    imports and unpickles stays pending there until :func:`~singingbot.robots.sim_physics.run_physics` ignores
+    it. Here the signal is held (:func:`~singingbot.signals.signals_blocked`) and raised when the start is over.
+    The resource tracker is started first: launching it unblocks both signals in the caller, which inside the
+    block would leave the child unprotected.
     """
+    from multiprocessing import resource_tracker
+
+    resource_tracker.ensure_running()
     with signals_blocked():
-        if threading.current_thread() is not threading.main_thread():
-            process.start()
-            return
-        pending = signal.sigpending() & set(_STOP_SIGNALS)
-        with signal_handlers(dict.fromkeys(_STOP_SIGNALS, signal.SIG_IGN)):
-            process.start()
-        for signum in sorted(pending):
-            signal.raise_signal(signum)  # still blocked: pending again, held when the block ends
+        process.start()
 
 
 class RealtimeSim(Robot):
@@ -121,14 +114,28 @@ class RealtimeSim(Robot):
             name="singingbot-sim-physics",
             daemon=True,
         )
-        start_ignoring_stop_signals(self._process)
         self._conn = parent
+        try:
+            start_holding_stop_signals(self._process)
+        except BaseException:  # a Ctrl-C or SIGTERM held during the start: the child is only starting
+            self._abandon_child()
+            raise
         message = self._receive(self.START_TIMEOUT_S, "starting")
         if message[0] != "ready":
             self._process.join(timeout=5)
             self._process = None
             self._discard_outputs()
             raise RobotError(f"--robot sim: the physics process failed: {message[1].splitlines()[0]}")
+
+    def _abandon_child(self) -> None:
+        """Stop a child that has not reported yet: it has written nothing, so it is killed, not waited for."""
+        self._keep.value = 0
+        self._stop.set()
+        self._process.kill()
+        self._process.join(timeout=30)
+        self._process = None
+        self._conn.close()
+        self._discard_outputs()
 
     def _stage_outputs(self) -> SimHeadConfig:
         """Temporary files for ``record`` / ``achieved_out``; the config the child writes them with."""

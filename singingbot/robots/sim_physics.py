@@ -11,6 +11,7 @@ import os
 import signal
 import time
 import traceback
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -20,6 +21,26 @@ class _Abandoned(Exception):
     """The parent cleared ``keep`` while the recording was rendered: the run failed or was interrupted."""
 
 
+@dataclass
+class _Log:
+    """What the stepping loop logged, one entry per wall-clock frame slot."""
+
+    qpos: list = field(default_factory=list)
+    achieved: list = field(default_factory=list)
+    commands: list = field(default_factory=list)
+    late: int = 0
+    start: float = 0.0
+
+
+def _send(conn: Any, message: tuple) -> bool:
+    """Send ``message`` to the parent; False when the parent is gone (then there is nobody to tell)."""
+    try:
+        conn.send(message)
+    except (BrokenPipeError, ConnectionResetError, EOFError):
+        return False
+    return True
+
+
 def run_physics(
     conn: Any, config: Any, command: Any, achieved: Any, stop: Any, t0: Any, song_start: Any, *, keep: Any = None
 ) -> None:
@@ -27,10 +48,9 @@ def run_physics(
 
     ``keep`` (a shared flag, None: always) says whether the outputs are still wanted; cleared, nothing is written.
     """
-    # the parent decides when to stop (ramps to rest first); it started us with both ignored already (see
-    # singingbot.robots.sim_head.start_ignoring_stop_signals), this keeps it so whoever starts us
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent decides when to stop (ramps to rest first)
     signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT, signal.SIGTERM})  # blocked by the parent at start
 
     def wanted() -> bool:
         return keep is None or bool(keep.value)
@@ -48,70 +68,89 @@ def run_physics(
         if config.viewer:
             viewer, viewer_threads = _open_viewer(sim)
     except Exception as exc:  # reported by the parent as one line
-        conn.send(("error", f"{type(exc).__name__}: {exc}"))
+        _send(conn, ("error", f"{type(exc).__name__}: {exc}"))
         return
     n = sim.layout.n_motors
     cmd_view = np.frombuffer(command, dtype=np.float64, count=n)
     ach_view = np.frombuffer(achieved, dtype=np.float64, count=n)
     ach_view[:] = sim.motor_positions()
-    conn.send(("ready",))
-    period = 1.0 / config.fps
-    parent = os.getppid()
-    qpos_log, achieved_log, command_log = [], [], []
-    late = 0
+    if not _send(conn, ("ready",)):
+        return
     try:
-        start = time.monotonic()
-        t0.value = start
-        filled = 0
-        while not stop.is_set():
-            if os.getppid() != parent:  # the parent was killed: nobody will ever stop us
-                return
-            delay = start + filled * period - time.monotonic()
-            if delay > 0 and stop.wait(delay):
-                break
-            cmd = cmd_view.copy()
-            if viewer is not None:
-                with viewer.lock():
-                    sim.send_action(cmd)
-            else:
-                sim.send_action(cmd)
-            slots = max(filled + 1, int((time.monotonic() - start) / period) + 1)
-            qpos, pos = sim.data.qpos.copy(), sim.motor_positions()
-            ach_view[:] = pos
-            for _ in range(slots - filled):  # missed slots repeat the state: the log stays on the wall clock
-                qpos_log.append(qpos)
-                achieved_log.append(pos)
-                command_log.append(cmd)
-            late += slots - filled - 1
-            filled = slots
-            if viewer is not None and viewer.is_running():
-                viewer.sync()
+        log = _step_until_stopped(sim, viewer, cmd_view, ach_view, stop, t0, period=1.0 / config.fps)
+        if log is None:
+            return
         if viewer is not None:
             viewer.close()
             for thread in viewer_threads:  # its last frame must be done before GLFW terminates at exit
                 thread.join(timeout=5.0)
-        first = min(len(qpos_log), int((song_start.value - start) / period)) if song_start.value > 0 else 0
-        first = max(0, first)
-        result = {
-            "achieved": np.array(achieved_log[first:]).reshape(-1, n),
-            "commands": np.array(command_log[first:]).reshape(-1, n),
-            "late_frames": late,
-            "song_start_frame": first,
-        }
-        if config.achieved_out is not None and wanted():
-            from singingbot.tracks import MotorTrack, write_motor_csv
-
-            achieved_track = MotorTrack(result["achieved"], config.fps, {"source": "sim achieved"}, layout=sim.layout)
-            write_motor_csv(achieved_track, config.achieved_out)
-        if config.record is not None and wanted():
-            try:
-                result["recorded"] = render_states(sim, qpos_log[first:], config, wanted=wanted)
-            except _Abandoned:
-                result["recorded"] = 0
+        result = _write_outputs(sim, log, config, song_start.value, wanted)
         sim.disconnect()
-        conn.send(("done", result))
+        _send(conn, ("done", result))
     except Exception as exc:
-        conn.send(("error", f"{type(exc).__name__}: {exc}\n{traceback.format_exc(limit=3)}"))
+        _send(conn, ("error", f"{type(exc).__name__}: {exc}\n{traceback.format_exc(limit=3)}"))
+
+
+def _step_until_stopped(
+    sim: Any, viewer: Any, cmd_view: np.ndarray, ach_view: np.ndarray, stop: Any, t0: Any, *, period: float
+) -> _Log | None:
+    """Step one frame per ``period`` s of wall-clock time with the latest command until ``stop``.
+
+    Returns the log, or None when the parent died (nobody will ever stop us).
+    """
+    parent = os.getppid()
+    log = _Log(start=time.monotonic())
+    t0.value = log.start
+    filled = 0
+    while not stop.is_set():
+        if os.getppid() != parent:
+            return None
+        delay = log.start + filled * period - time.monotonic()
+        if delay > 0 and stop.wait(delay):
+            break
+        cmd = cmd_view.copy()
+        if viewer is not None:
+            with viewer.lock():
+                sim.send_action(cmd)
+        else:
+            sim.send_action(cmd)
+        slots = max(filled + 1, int((time.monotonic() - log.start) / period) + 1)
+        qpos, pos = sim.data.qpos.copy(), sim.motor_positions()
+        ach_view[:] = pos
+        for _ in range(slots - filled):  # missed slots repeat the state: the log stays on the wall clock
+            log.qpos.append(qpos)
+            log.achieved.append(pos)
+            log.commands.append(cmd)
+        log.late += slots - filled - 1
+        filled = slots
+        if viewer is not None and viewer.is_running():
+            viewer.sync()
+    return log
+
+
+def _write_outputs(sim: Any, log: _Log, config: Any, song_start: float, wanted: Any) -> dict[str, Any]:
+    """The log from the song's start (``song_start``, monotonic s; 0: from the first frame), and the outputs."""
+    n = sim.layout.n_motors
+    period = 1.0 / config.fps
+    first = min(len(log.qpos), int((song_start - log.start) / period)) if song_start > 0 else 0
+    first = max(0, first)
+    result = {
+        "achieved": np.array(log.achieved[first:]).reshape(-1, n),
+        "commands": np.array(log.commands[first:]).reshape(-1, n),
+        "late_frames": log.late,
+        "song_start_frame": first,
+    }
+    if config.achieved_out is not None and wanted():
+        from singingbot.tracks import MotorTrack, write_motor_csv
+
+        achieved_track = MotorTrack(result["achieved"], config.fps, {"source": "sim achieved"}, layout=sim.layout)
+        write_motor_csv(achieved_track, config.achieved_out)
+    if config.record is not None and wanted():
+        try:
+            result["recorded"] = render_states(sim, log.qpos[first:], config, wanted=wanted)
+        except _Abandoned:
+            result["recorded"] = 0
+    return result
 
 
 def _open_viewer(sim: Any) -> tuple[Any, set]:

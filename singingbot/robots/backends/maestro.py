@@ -1,4 +1,4 @@
-"""Pololu Maestro USB servo controllers (needs --port)"""
+"""Pololu Maestro servo controllers (needs --port)"""
 
 from singingbot.robots.backend import RobotBackend
 from singingbot.robots.config_maestro import MaestroConfig

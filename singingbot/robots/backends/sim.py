@@ -1,4 +1,8 @@
-"""the MuJoCo head (real time in a child process for perform/mirror; stepped per frame for play)"""
+"""the simulated MuJoCo head
+
+In real time (``perform``, ``mirror``) its physics runs in a child process; stepped one frame per command in the
+caller's process with ``SimHeadConfig(realtime=False)`` (``play``, ``calibrate``, ``latency``, ``dataset``).
+"""
 
 from singingbot.robots.backend import RobotBackend
 from singingbot.robots.config_sim_head import SimHeadConfig
