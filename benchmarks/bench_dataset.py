@@ -39,7 +39,7 @@ def main() -> int:
     with SimHobbs(size=args.size) as sim:
         for i, cmd in enumerate(commands):
             t0 = time.perf_counter()
-            sim.settle(cmd, args.settle)
+            sim.settle(cmd, seconds=args.settle)
             t1 = time.perf_counter()
             rgb = sim.render()
             t2 = time.perf_counter()

@@ -56,7 +56,7 @@ def main() -> int:
             faces = {}
             for s, name in zip(args.fixed, methods, strict=False):
                 load(start)
-                sim.settle(cmd, s)
+                sim.settle(cmd, seconds=s)
                 held[name].append(s)
                 faces[name] = d.flexvert_xpos.copy()
             for t, name in zip(args.tols, methods[len(args.fixed) :], strict=True):
@@ -64,7 +64,7 @@ def main() -> int:
                 held[name].append(sim.settle_until_still(cmd, vertex_speed=t / 1000, horn_speed=t / 100))
                 faces[name] = d.flexvert_xpos.copy()
             load(start)
-            sim.settle(cmd, REFERENCE_S)
+            sim.settle(cmd, seconds=REFERENCE_S)
             ref = d.flexvert_xpos.copy()
             for name, face in faces.items():
                 err[name].append(1000 * float(np.max(np.linalg.norm(face - ref, axis=1))))

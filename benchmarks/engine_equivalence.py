@@ -54,10 +54,10 @@ def pose_frames(size: int = 256) -> dict[str, list]:
 
     frames = {}
     with SimHobbs(size=size, fps=30.0) as sim:
-        rest = pose_command("rest", sim.robot)
+        rest = pose_command("rest", robot=sim.robot)
         for name in POSES:
-            sim.settle(rest, 0.5)
-            sim.settle(pose_command(name, sim.robot), 0.8)
+            sim.settle(rest, seconds=0.5)
+            sim.settle(pose_command(name, robot=sim.robot), seconds=0.8)
             frames[name] = sim.render().tolist()
     return frames
 

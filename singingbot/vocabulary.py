@@ -53,7 +53,7 @@ BLENDSHAPE_GROUPS: dict[str, tuple[str, ...]] = {
 """Channel groups that share a smoothing width (see :mod:`singingbot.smoothing`)."""
 
 
-def reorder(values: np.ndarray, names: Sequence[str], fill: float = 0.0) -> np.ndarray:
+def reorder(values: np.ndarray, names: Sequence[str], *, fill: float = 0.0) -> np.ndarray:
     """Reorder blendshape columns given under ``names`` into ARKit order, by name.
 
     Parameters

@@ -70,7 +70,7 @@ def test_fer_backend_happy_on_smile_pose_and_not_on_rest():
     frames = {}
     with _sim_class()(size=256) as sim:
         for name, cmd in poses.items():
-            sim.settle(cmd, 1.0)
+            sim.settle(cmd, seconds=1.0)
             img = sim.get_observation()["image"]
             with FaceExtractor() as fx:
                 obs = fx.detect(img, 0)

@@ -111,7 +111,7 @@ def _run(sim, commands, hold_seconds=1.0):
         sim.send_action(cmd)
         assert np.isfinite(sim.data.qpos).all() and np.isfinite(sim.data.qvel).all()
         energy.append(_kinetic_energy(sim.model, sim.data))
-    sim.settle(commands[-1], hold_seconds)
+    sim.settle(commands[-1], seconds=hold_seconds)
     return np.array(energy), _kinetic_energy(sim.model, sim.data)
 
 
@@ -165,7 +165,7 @@ def test_servo_reaches_a_held_command_and_respects_its_speed():
         cmd[j] = 1.0
         sim.send_action(cmd)
         first = sim.motor_positions()[j]
-        sim.settle(cmd, 0.5)
+        sim.settle(cmd, seconds=0.5)
         final = sim.motor_positions()[j]
     m = robot.motor("mouth_corner_pull_l")
     max_first = m.max_speed_deg_s / m.span_deg / 30.0  # normalized travel in one frame at rated speed
@@ -209,7 +209,7 @@ def test_bidirectional_motor_directions(motor, body, axis, component, sign):
     with SimHobbs(render=False) as sim:
         cmd = robot.rest.copy()
         cmd[default_layout().motor_index[motor]] = 1.0
-        sim.settle(cmd, 0.6)
+        sim.settle(cmd, seconds=0.6)
         bid = mujoco.mj_name2id(sim.model, mujoco.mjtObj.mjOBJ_BODY, body)
         direction = sim.data.xmat[bid].reshape(3, 3)[:, axis]
     assert sign * direction[component] > 0.2

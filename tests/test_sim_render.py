@@ -29,10 +29,10 @@ TILE, TILE_TOL = 8, 10.0  # worst 8x8-tile mean absolute difference, grey levels
 def render_poses(size: int) -> dict[str, np.ndarray]:
     frames = {}
     with SimHobbs(size=size, fps=30.0) as sim:
-        rest = pose_command("rest", sim.robot)
+        rest = pose_command("rest", robot=sim.robot)
         for name in POSES:
-            sim.settle(rest, 0.5)
-            sim.settle(pose_command(name, sim.robot), 0.8)
+            sim.settle(rest, seconds=0.5)
+            sim.settle(pose_command(name, robot=sim.robot), seconds=0.8)
             frames[name] = sim.render()
             assert sim.warnings() == {}
     return frames

@@ -105,5 +105,5 @@ def retarget(
     mapper = config if isinstance(config, BS2Action) else load_mapping(config)
     motors = mapper.map(smooth_track(track, sigmas) if smooth else track)
     if compensate_latency:
-        motors = shift_for_latency(motors, mapper.config.robot, mapper.config.rest)
+        motors = shift_for_latency(motors, mapper.config.robot, rest=mapper.config.rest)
     return motors

@@ -186,6 +186,15 @@ def load_mapping_config(path: str | Path | None = None, *, layout: MotorLayout |
         for motor, cmd in _read_pose(doc["rest"], base, units, robot, path, "rest").items():
             rest[robot.motor_index[motor]] = cmd
 
+    functions, excluded = _read_functions(doc, base, units, robot, rest, path)
+    neck = _read_neck(doc, robot, path)
+    return MappingConfig(robot, rest, functions, excluded, neck, path)
+
+
+def _read_functions(
+    doc: dict, base: Path, units: str, robot: MotorLayout, rest: np.ndarray, path: Path
+) -> tuple[tuple[MappingFunction, ...], dict[str, str]]:
+    """The ``blendshapes``, ``merged`` and ``excluded`` sections: every ARKit name covered exactly once."""
     seen: dict[str, str] = {}
 
     def claim(name: str, key: str) -> None:
@@ -219,6 +228,11 @@ def load_mapping_config(path: str | Path | None = None, *, layout: MotorLayout |
         raise ConfigError(
             f"{path}: blendshape(s) {', '.join(missing)} not covered; map them under 'blendshapes'/'merged' or list them under 'excluded'"
         )
+    return tuple(functions), excluded
+
+
+def _read_neck(doc: dict, robot: MotorLayout, path: Path) -> tuple[NeckLink, ...]:
+    """The ``neck`` section: head angle -> neck motor links."""
     neck = []
     for motor, entry in require_mapping(doc.get("neck", {}) or {}, path, "neck").items():
         key = f"neck.{motor}"
@@ -239,4 +253,4 @@ def load_mapping_config(path: str | Path | None = None, *, layout: MotorLayout |
             raise ConfigError(f"{path}: key '{key}.limits': expected 0 <= low < high <= 1, got [{lo}, {hi}]")
         gain = scale * np.degrees(1.0) / robot.motor(motor).span_deg
         neck.append(NeckLink(motor, source, float(gain), (lo, hi)))
-    return MappingConfig(robot, rest, tuple(functions), excluded, tuple(neck), path)
+    return tuple(neck)

@@ -29,7 +29,7 @@ def shift_earlier(values: np.ndarray, fps: float, lag_s: np.ndarray) -> np.ndarr
     return out
 
 
-def compensate_latency(motors: MotorTrack, robot: MotorLayout, rest: np.ndarray | None = None) -> MotorTrack:
+def compensate_latency(motors: MotorTrack, robot: MotorLayout, *, rest: np.ndarray | None = None) -> MotorTrack:
     """Shift commands earlier by the robot's measured per-group latency (``latency_s`` in its config).
 
     The shifted track is rate-limited again from ``rest`` (default: the robot's rest pose), since

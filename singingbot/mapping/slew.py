@@ -16,6 +16,7 @@ def limit_slew(
     fps: float,
     max_slew_per_s: np.ndarray,
     start: np.ndarray,
+    *,
     max_rounds: int = MAX_PARALLEL_ROUNDS,
 ) -> np.ndarray:
     """Limit every motor's change per frame to ``max_slew_per_s / fps``.

@@ -26,7 +26,7 @@ STILL_HORN_SPEED = 0.005
 """rad/s: likewise for the fastest servo horn."""
 
 
-def substeps_for(fps: float, base_dt: float = BASE_TIMESTEP) -> tuple[int, float]:
+def substeps_for(fps: float, *, base_dt: float = BASE_TIMESTEP) -> tuple[int, float]:
     """Physics substeps per frame and the timestep (s) that divides one frame exactly, never above ``base_dt``."""
     n = max(1, int(np.ceil((1.0 / fps) / base_dt - 1e-9)))
     return n, 1.0 / (fps * n)
@@ -213,7 +213,7 @@ class SimHobbs(Robot):
         self.frame += 1
         return cmd
 
-    def settle(self, cmd: np.ndarray, seconds: float = 0.5) -> None:
+    def settle(self, cmd: np.ndarray, *, seconds: float = 0.5) -> None:
         """Hold ``cmd`` for ``seconds`` of physics (the servos reach it at their rated speed)."""
         cmd = self._check(cmd)
         for _ in range(max(1, int(round(seconds * self.fps)))):

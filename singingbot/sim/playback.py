@@ -146,7 +146,7 @@ def _play(
     if robot is None:
         robot = make_robot("sim", SimHeadConfig(size=size, fps=fps, seed=seed, realtime=False))
     with robot as sim, ThreadPoolExecutor(max_workers=2) as pool:
-        sim.settle(motors.values[0], settle_seconds)
+        sim.settle(motors.values[0], seconds=settle_seconds)
         width = 2 * size if companion is not None else size
         with Mp4Writer(out_mp4, fps, width, size, audio=song) as writer:
             # Three-stage pipeline: while the GL thread rasterises frame i, a worker steps the physics of

@@ -20,7 +20,7 @@ POSES: dict[str, dict[str, float]] = {
 """Pose name -> {motor: command}; unspecified motors stay at rest."""
 
 
-def pose_command(name: str, robot: MotorLayout | None = None) -> np.ndarray:
+def pose_command(name: str, *, robot: MotorLayout | None = None) -> np.ndarray:
     """The (n_motors,) command of a named pose on ``robot`` (default: the default head's layout)."""
     if name not in POSES:
         raise KeyError(f"unknown pose {name!r}; expected one of {', '.join(POSES)}")

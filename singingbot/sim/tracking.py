@@ -46,7 +46,7 @@ class TrackingReport:
         return "\n".join(lines)
 
 
-def best_lag(command: np.ndarray, achieved: np.ndarray, max_lag: int = MAX_LAG_FRAMES) -> int:
+def best_lag(command: np.ndarray, achieved: np.ndarray, *, max_lag: int = MAX_LAG_FRAMES) -> int:
     """Frames by which ``achieved`` trails ``command`` (argmax of their normalized cross-correlation).
 
     Returns -1 if the command is (numerically) constant.
