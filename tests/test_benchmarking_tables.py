@@ -77,7 +77,9 @@ def test_motor_trace_plot(tmp_path):
     values[:, 26] = t  # jaw_open ramps
     out = plot_motor_traces({"A": MotorTrack(values, 30.0), "B": MotorTrack(values * 0.5, 30.0)}, tmp_path / "m.png")
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    with pytest.raises(ConfigError, match=r"unknown motor\(s\) jaw; expected names from MOTOR_NAMES"):
+    with pytest.raises(
+        ConfigError, match=r"unknown motor\(s\) jaw; expected motor names of singingbot/data/configs/hobbs.yaml"
+    ):
         plot_motor_traces({"A": MotorTrack(values, 30.0)}, tmp_path / "n.png", motors=("jaw",))
     with pytest.raises(ConfigError, match="no motor tracks given"):
         plot_motor_traces({}, tmp_path / "n.png")

@@ -27,12 +27,12 @@ def plot_motor_traces(
     Raises
     ------
     ConfigError
-        A motor name is not one of ``singingbot.motor_layout.MOTOR_NAMES``, or ``tracks`` is empty.
+        A motor name is not one of ``default_layout().motor_names``, or ``tracks`` is empty.
     """
     unknown = [m for m in motors if m not in default_layout().motor_index]
     if unknown:
         raise ConfigError(
-            f"motor trace plot: unknown motor(s) {', '.join(unknown)}; expected names from default_layout().motor_names"
+            f"motor trace plot: unknown motor(s) {', '.join(unknown)}; expected motor names of singingbot/data/configs/hobbs.yaml"
         )
     if not tracks:
         raise ConfigError("motor trace plot: no motor tracks given")

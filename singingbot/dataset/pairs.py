@@ -2,7 +2,7 @@
 
 File layout (``np.savez``, no pickled objects):
 
-- ``motors`` (N, 32) float64 in [0, 1]: commands held until the sim settled, default_layout().motor_names order.
+- ``motors`` (N, 32) float64 in [0, 1]: commands held until the sim settled, in the layout's column order.
 - ``weights`` (N, 52) float64 in [0, 1]: ARKit blendshapes read from the rendered face (0 where none found).
 - ``head_pose`` (N, 3) float64, radians: pitch, yaw, roll read from the render (0 where none found).
 - ``detected`` (N,) bool: whether the extractor found a face.

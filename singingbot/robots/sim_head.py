@@ -131,8 +131,9 @@ class RealtimeSim(Robot):
         """Stop a child that has not reported yet: it has written nothing, so it is killed, not waited for."""
         self._keep.value = 0
         self._stop.set()
-        self._process.kill()
-        self._process.join(timeout=30)
+        if self._process.pid is not None:  # started (the start itself may be what failed)
+            self._process.kill()
+            self._process.join(timeout=30)
         self._process = None
         self._conn.close()
         self._discard_outputs()
@@ -227,7 +228,7 @@ def missed_frames_note(robot: Robot, prog: str) -> str | None:
     )
 
 
-def _physics_entry(*args: Any, keep: Any = None) -> None:  # imported by the child only when it runs
+def _physics_entry(*args: Any, keep: Any = None) -> None:  # sim_physics is imported in the child only
     from singingbot.robots.sim_physics import run_physics
 
     run_physics(*args, keep=keep)
