@@ -187,8 +187,8 @@ def _play(
             t_close = time.perf_counter()
         timing["physics"], timing["encode"] = busy["physics"], busy["encode"]
         timing["encode"] += time.perf_counter() - t_close  # flushing the encoder and muxing the audio
-    achieved_track = MotorTrack(achieved, fps, {"source": "SimHobbs achieved positions"})
-    report = tracking_report(motors.values, achieved, saturated)
+    achieved_track = MotorTrack(achieved, fps, {"source": "SimHobbs achieved positions"}, layout=motors.layout)
+    report = tracking_report(motors.values, achieved, saturated, motor_names=motors.layout.motor_names)
     if recorder is not None:
         t0 = time.perf_counter()
         recorder.log_motors("command", motors)

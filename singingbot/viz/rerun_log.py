@@ -16,7 +16,6 @@ from pathlib import Path
 import numpy as np
 
 from singingbot.io.audio import load_audio
-from singingbot.motor_layout import default_layout
 from singingbot.tracks import BlendshapeTrack, MotorTrack
 from singingbot.viz.rerun_sdk import RrdFile, rr
 from singingbot.vocabulary import ARKIT_NAMES, HEAD_POSE_NAMES
@@ -68,8 +67,8 @@ class RerunRecorder:
         self.rec.send_columns(entity, indexes=idx, columns=rr.Scalars.columns(scalars=values))
 
     def log_motors(self, kind: str, track: MotorTrack) -> None:
-        """All 32 traces of ``track`` under ``motors/<kind>/``."""
-        for j, name in enumerate(default_layout().motor_names):
+        """Every motor's trace of ``track`` (Hobbs: 32) under ``motors/<kind>/``, named by the track's layout."""
+        for j, name in enumerate(track.layout.motor_names):
             self._columns(f"motors/{kind}/{name}", track.times, track.values[:, j])
 
     def log_blendshapes(self, track: BlendshapeTrack) -> None:
