@@ -54,11 +54,11 @@ def calibrated_holds(*, size: int = 256, settle: float = 0.4) -> dict[str, dict[
     from singingbot.calibration.targets import anchor_targets
     from singingbot.mapping.config import load_mapping_config
     from singingbot.paths import configs_dir
-    from singingbot.robots import RobotOptions, make_robot
+    from singingbot.robots import make_robot
     from singingbot.sources.face_extractor import FaceExtractor
 
     config = load_mapping_config(configs_dir() / "bs2action_calibrated.yaml")
-    sim = make_robot("sim", RobotOptions(size=size, realtime=False))
+    sim = make_robot("sim", size=size, realtime=False)
     sim.connect()
     out = {}
     try:

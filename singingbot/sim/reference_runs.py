@@ -46,9 +46,9 @@ def pose_frames(size: int, *, fps: float = 30.0) -> tuple[dict[str, np.ndarray],
 
     frames = {}
     with SimHobbs(size=size, fps=fps) as sim:
-        rest = pose_command("rest", sim.robot)
+        rest = pose_command("rest", robot=sim.robot)
         for name in POSES:
-            sim.settle(rest, REST_S)
-            sim.settle(pose_command(name, sim.robot), HOLD_S)
+            sim.settle(rest, seconds=REST_S)
+            sim.settle(pose_command(name, robot=sim.robot), seconds=HOLD_S)
             frames[name] = sim.render()
         return frames, sim.warnings()

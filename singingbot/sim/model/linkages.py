@@ -12,9 +12,9 @@ from typing import Any
 import numpy as np
 
 from singingbot.errors import ConfigError
+from singingbot.motor_layout import MotorLayout
 from singingbot.paths import models_dir
 from singingbot.sim.face_regions import EYE_LOWER, EYE_UPPER, FaceLayout
-from singingbot.sim.model.motor_layout import MotorLayout
 from singingbot.yaml_io import load_yaml
 
 CM = 0.01

@@ -5,10 +5,10 @@ from pathlib import Path
 
 import numpy as np
 
+from singingbot.motor_layout import MotorLayout, load_motor_layout
 from singingbot.sim.canonical_mesh import CanonicalMesh, load_canonical_mesh
 from singingbot.sim.face_regions import FaceLayout, build_layout, close_lips
 from singingbot.sim.model.linkages import Chain, effector_chains
-from singingbot.sim.model.motor_layout import MotorLayout, load_layout
 
 
 @dataclass
@@ -40,7 +40,7 @@ def build_parts(
 ) -> ModelParts:
     """The parts for ``motors`` (default: the default robot YAML's layout, read now), ``mesh`` (default: MediaPipe's
     canonical mesh) and the linkage table ``linkages`` (default: the model folder's ``linkages.yaml``)."""
-    motors = motors if motors is not None else load_layout()
+    motors = motors if motors is not None else load_motor_layout()
     mesh = mesh if mesh is not None else load_canonical_mesh()
     mesh = replace(mesh, vertices=close_lips(mesh.vertices))
     skin = build_layout(mesh)

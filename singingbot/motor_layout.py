@@ -1,13 +1,15 @@
-"""The robot's motor layout and per-motor limits, as data from the robot YAML (``singingbot/data/configs/hobbs.yaml``).
+"""A head's motor layout and per-motor limits, as data from its robot YAML (``singingbot/data/configs/hobbs.yaml``).
 
-:class:`RobotConfig` (alias :data:`RobotLayout`) holds the motors in column order with their servo
-class and latency group; :data:`MOTOR_NAMES`, :data:`MOTOR_INDEX`, :data:`N_MOTORS` and
-:data:`NECK_MOTORS` are derived from the default YAML at import (no motor names are written in code).
+:class:`MotorLayout` holds the motors in column order with their servo class and latency group. It is passed
+to what needs it (tracks, mappings, robots, the sim); :func:`default_layout` reads the default YAML once, when
+first called, for callers that are given none. No motor names are written in code, and no module keeps a
+layout in a global, so several heads can be loaded in one process.
 A motor command is a normalized servo position in [0, 1]; ``range_deg`` maps it to the servo horn
 angle. The slew limit (normalized units per second) is derived from the servo speed and range.
 """
 
 from dataclasses import dataclass, field
+from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -17,7 +19,8 @@ from singingbot.errors import ConfigError
 from singingbot.paths import configs_dir
 from singingbot.yaml_io import load_yaml, require_mapping, require_number
 
-DEFAULT_ROBOT_CONFIG = "hobbs.yaml"
+DEFAULT_LAYOUT_FILE = "hobbs.yaml"
+"""The default robot YAML, in :func:`singingbot.paths.configs_dir`."""
 GROUPS: tuple[str, ...] = ("face", "neck")
 SIDES: tuple[str, ...] = ("left", "right", "center")
 SERVO_CLASSES: tuple[str, ...] = ("face", "lips", "jaw", "neck")
@@ -53,8 +56,8 @@ class Motor:
 
 
 @dataclass(frozen=True)
-class RobotConfig:
-    """The robot's motor layout as data: motors in column order, slew safety factor, measured latencies.
+class MotorLayout:
+    """A head's motor layout as data: motors in column order, slew safety factor, measured latencies.
 
     Everything that depends on which motors a head has (names, order, count, servo class, latency
     group, neck or face) is read from here, i.e. from the robot YAML, never from name patterns.
@@ -94,30 +97,34 @@ class RobotConfig:
         return tuple(m.name for m in self.motors if m.group == "neck")
 
     @property
+    def face_motors(self) -> tuple[str, ...]:
+        """Names of the motors not in group ``neck``, in column order."""
+        return tuple(m.name for m in self.motors if m.group != "neck")
+
+    @property
     def motor_latency_s(self) -> np.ndarray:
         """Per-motor lag in seconds, shape (n_motors,), from each motor's ``latency_group``."""
         return np.array([self.latency_s.get(m.latency_group, 0.0) for m in self.motors])
 
     @property
     def rest(self) -> np.ndarray:
-        """Rest commands, shape (32,), in [0, 1]."""
+        """Rest commands, shape (n_motors,), in [0, 1]."""
         return np.array([m.rest for m in self.motors])
 
     @property
     def max_slew_per_s(self) -> np.ndarray:
-        """Largest allowed command change per second for each motor, shape (32,), normalized units."""
+        """Largest allowed command change per second for each motor, shape (n_motors,), normalized units."""
         return np.array([self.slew_safety * m.max_speed_deg_s / m.span_deg for m in self.motors])
 
     def motor(self, name: str) -> Motor:
         return self.motors[self.motor_index[name]]
 
 
-def load_robot_config(path: str | Path | None = None, *, expect: tuple[str, ...] | None = None) -> RobotConfig:
-    """Read and validate a robot config (default ``singingbot/data/configs/hobbs.yaml``).
+def load_motor_layout(path: str | Path | None = None, *, expect: tuple[str, ...] | None = None) -> MotorLayout:
+    """Read and validate a robot YAML's motor layout (default ``singingbot/data/configs/hobbs.yaml``).
 
-    ``expect``: the motor names the caller needs, in order (default: the default config's, i.e.
-    :data:`MOTOR_NAMES`, because tracks, mappings and the MuJoCo model are made for that layout);
-    ``()`` accepts any layout of uniquely named motors.
+    ``expect``: the motor names the caller needs, in order (default: the default layout's, because the
+    shipped mappings and the MuJoCo model are made for it); ``()`` accepts any layout of uniquely named motors.
 
     Raises
     ------
@@ -125,14 +132,28 @@ def load_robot_config(path: str | Path | None = None, *, expect: tuple[str, ...]
         On malformed YAML, missing/unknown/misordered motors or bad values; the message names the
         file and the key.
     """
-    path = Path(path) if path is not None else configs_dir() / DEFAULT_ROBOT_CONFIG
+    path = Path(path) if path is not None else configs_dir() / DEFAULT_LAYOUT_FILE
     doc = require_mapping(load_yaml(path), path, "<top level>")
     safety = require_number(doc.get("slew_safety", 1.0), path, "slew_safety")
     if not 0 < safety <= 1:
         raise ConfigError(f"{path}: key 'slew_safety': expected a number in (0, 1], got {safety}")
     entries = doc.get("motors")
     if expect is None:
-        expect = DEFAULT_LAYOUT.motor_names
+        expect = default_layout().motor_names
+    _check_motor_names(path, entries, expect)
+    motors = tuple(_read_motor(path, entry) for entry in entries)
+    latency = _read_latency(path, doc.get("latency_s", {}) or {})
+    maestro = doc.get("maestro")
+    if maestro is not None and not isinstance(maestro, str):
+        raise ConfigError(f"{path}: key 'maestro': expected the file name of a channel table, got {maestro!r}")
+    maestro_path = (path.resolve().parent / maestro) if maestro else None
+    lerobot = dict(require_mapping(doc.get("lerobot") or {}, path, "lerobot"))
+    name = str(doc.get("name", path.stem))
+    return MotorLayout(name, motors, safety, path, latency, maestro_path, lerobot)
+
+
+def _check_motor_names(path: Path, entries: Any, expect: tuple[str, ...]) -> None:
+    """The ``motors`` list names unique motors, those of ``expect`` in its order when ``expect`` is not empty."""
     if not isinstance(entries, list) or not entries:
         count = f"{len(expect)} " if expect else ""
         raise ConfigError(f"{path}: key 'motors': expected a list of {count}motors")
@@ -148,38 +169,43 @@ def load_robot_config(path: str | Path | None = None, *, expect: tuple[str, ...]
         raise ConfigError(f"{path}: key 'motors': expected the {len(expect)} Hobbs motors in column order ({detail})")
     if len(set(names)) != len(names):
         raise ConfigError(f"{path}: key 'motors': duplicate motor names")
-    motors = []
-    for entry in entries:
-        key = f"motors.{entry['name']}"
-        group, side = entry.get("group"), entry.get("side")
-        if group not in GROUPS:
-            raise ConfigError(f"{path}: key '{key}.group': expected one of {GROUPS}, got {group!r}")
-        if side not in SIDES:
-            raise ConfigError(f"{path}: key '{key}.side': expected one of {SIDES}, got {side!r}")
-        servo = entry.get("servo_class")
-        if servo not in SERVO_CLASSES:
-            raise ConfigError(
-                f"{path}: key '{key}.servo_class': expected one of {', '.join(SERVO_CLASSES)}, got {servo!r}"
-            )
-        lag_group = entry.get("latency_group")
-        if lag_group not in LATENCY_GROUPS:
-            raise ConfigError(
-                f"{path}: key '{key}.latency_group': expected one of {', '.join(LATENCY_GROUPS)}, got {lag_group!r}"
-            )
-        rest = require_number(entry.get("rest"), path, f"{key}.rest")
-        if not 0 <= rest <= 1:
-            raise ConfigError(f"{path}: key '{key}.rest': expected a value in [0, 1], got {rest}")
-        rng = entry.get("range_deg")
-        if not (isinstance(rng, list) and len(rng) == 2):
-            raise ConfigError(f"{path}: key '{key}.range_deg': expected [min, max] in degrees, got {rng!r}")
-        lo, hi = (require_number(v, path, f"{key}.range_deg") for v in rng)
-        if hi <= lo:
-            raise ConfigError(f"{path}: key '{key}.range_deg': expected min < max, got [{lo}, {hi}]")
-        speed = require_number(entry.get("max_speed_deg_s"), path, f"{key}.max_speed_deg_s")
-        if speed <= 0:
-            raise ConfigError(f"{path}: key '{key}.max_speed_deg_s': expected a positive number, got {speed}")
-        motors.append(Motor(entry["name"], group, side, rest, (lo, hi), speed, servo, lag_group))
-    latency = require_mapping(doc.get("latency_s", {}) or {}, path, "latency_s")
+
+
+def _read_choice(path: Path, entry: dict, key: str, field_name: str, choices: tuple[str, ...]) -> str:
+    value = entry.get(field_name)
+    if value not in choices:
+        raise ConfigError(f"{path}: key '{key}.{field_name}': expected one of {', '.join(choices)}, got {value!r}")
+    return value
+
+
+def _read_motor(path: Path, entry: dict) -> Motor:
+    """One ``motors`` entry -> :class:`Motor` (values checked)."""
+    key = f"motors.{entry['name']}"
+    group, side = entry.get("group"), entry.get("side")
+    if group not in GROUPS:
+        raise ConfigError(f"{path}: key '{key}.group': expected one of {GROUPS}, got {group!r}")
+    if side not in SIDES:
+        raise ConfigError(f"{path}: key '{key}.side': expected one of {SIDES}, got {side!r}")
+    servo = _read_choice(path, entry, key, "servo_class", SERVO_CLASSES)
+    lag_group = _read_choice(path, entry, key, "latency_group", LATENCY_GROUPS)
+    rest = require_number(entry.get("rest"), path, f"{key}.rest")
+    if not 0 <= rest <= 1:
+        raise ConfigError(f"{path}: key '{key}.rest': expected a value in [0, 1], got {rest}")
+    rng = entry.get("range_deg")
+    if not (isinstance(rng, list) and len(rng) == 2):
+        raise ConfigError(f"{path}: key '{key}.range_deg': expected [min, max] in degrees, got {rng!r}")
+    lo, hi = (require_number(v, path, f"{key}.range_deg") for v in rng)
+    if hi <= lo:
+        raise ConfigError(f"{path}: key '{key}.range_deg': expected min < max, got [{lo}, {hi}]")
+    speed = require_number(entry.get("max_speed_deg_s"), path, f"{key}.max_speed_deg_s")
+    if speed <= 0:
+        raise ConfigError(f"{path}: key '{key}.max_speed_deg_s': expected a positive number, got {speed}")
+    return Motor(entry["name"], group, side, rest, (lo, hi), speed, servo, lag_group)
+
+
+def _read_latency(path: Path, raw: Any) -> dict[str, float]:
+    """The ``latency_s`` section: latency group -> seconds in [0, 1]."""
+    latency = require_mapping(raw, path, "latency_s")
     for group, lag in latency.items():
         if group not in LATENCY_GROUPS:
             raise ConfigError(
@@ -189,22 +215,13 @@ def load_robot_config(path: str | Path | None = None, *, expect: tuple[str, ...]
         if not 0 <= lag <= 1:
             raise ConfigError(f"{path}: key 'latency_s.{group}': expected seconds in [0, 1], got {lag}")
         latency[group] = lag
-    maestro = doc.get("maestro")
-    if maestro is not None and not isinstance(maestro, str):
-        raise ConfigError(f"{path}: key 'maestro': expected the file name of a channel table, got {maestro!r}")
-    maestro_path = (path.resolve().parent / maestro) if maestro else None
-    lerobot = dict(require_mapping(doc.get("lerobot") or {}, path, "lerobot"))
-    name = str(doc.get("name", path.stem))
-    return RobotConfig(name, tuple(motors), safety, path, latency, maestro_path, lerobot)
+    return latency
 
 
-RobotLayout = RobotConfig
-"""Alias: the robot config *is* the motor layout (names, order, count, servo class, latency group)."""
+@lru_cache(maxsize=1)
+def default_layout() -> MotorLayout:
+    """The default head's layout (``singingbot/data/configs/hobbs.yaml``), read on first call and kept.
 
-DEFAULT_LAYOUT: RobotConfig = load_robot_config(expect=())
-"""``singingbot/data/configs/hobbs.yaml``, read once at import; the module-level names below are derived from it."""
-MOTOR_NAMES: tuple[str, ...] = DEFAULT_LAYOUT.motor_names
-"""The motors (Hobbs: 29 face + 3 neck) in motor-CSV column order, from ``singingbot/data/configs/hobbs.yaml``."""
-MOTOR_INDEX: dict[str, int] = DEFAULT_LAYOUT.motor_index
-N_MOTORS: int = DEFAULT_LAYOUT.n_motors
-NECK_MOTORS: tuple[str, ...] = DEFAULT_LAYOUT.neck_motors
+    Callers that are given no layout use this one; it is never read at import.
+    """
+    return load_motor_layout(expect=())
