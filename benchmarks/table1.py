@@ -71,6 +71,7 @@ from singingbot.benchmarking.paper import PAPER_AUDIO_DRIVEN, PAPER_TABLE3  # no
 from singingbot.benchmarking.selection import spread_indices  # noqa: E402
 from singingbot.benchmarking.tables import fmt_mean_std, markdown_grid, short_reason  # noqa: E402
 from singingbot.errors import ConfigError, SingingBotError  # noqa: E402
+from singingbot.metrics.emotion_recognition.registry import DEFAULT_BACKEND, backend_names  # noqa: E402
 from singingbot.paths import configs_dir, models_dir, project_root  # noqa: E402
 from singingbot.progress import progress  # noqa: E402
 from singingbot.tracks import BlendshapeTrack, MotorTrack  # noqa: E402
@@ -124,7 +125,8 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument(
         "--emotion-backend",
         default=None,
-        help="EDR's emotion backend: facs (default), fer, hsemotion (singingbot.metrics.emotion_recognition.registry)",
+        help=f"EDR's emotion backend: {', '.join(backend_names())} (default {DEFAULT_BACKEND}; "
+        "singingbot.metrics.emotion_recognition.registry)",
     )
     p.add_argument(
         "--face-model", type=Path, default=None, help="ICT face model for the 'w/o Diffusion Prior' row (npz or folder)"
@@ -554,7 +556,7 @@ def rescore_emotion(args: argparse.Namespace, path: Path, parts: dict, wav: Path
 
 def emotion_backend_key(args: argparse.Namespace) -> str:
     """The EDR backend (and the facs backend's version) for the run cache: another backend or version rescores."""
-    from singingbot.metrics.emotion_recognition.facs import BACKEND_VERSION
+    from singingbot.metrics.emotion_recognition.backends.facs import BACKEND_VERSION
     from singingbot.metrics.emotion_recognition.registry import backend_name
 
     name = backend_name(args.emotion_backend, args.emotion_model)
@@ -574,9 +576,15 @@ def style_rows(methods: dict[str, Method], styles: tuple[str, ...]) -> list[dict
         m = methods["ours" if style == "neutral" else f"style_{style}"]
         results = list(m.results.values())
         edr = stat([extract(r)["edr"] for r in results])
-        sync = stat([extract(r)["sync_r0"] for r in results])
+        sync = stat([extract(r)["envelope_sync_r0"] for r in results])
         rows.append(
-            {"style": style, "edr": edr, "sync_r0": sync, "va_centroid": va_centroid(results), "n_clips": len(results)}
+            {
+                "style": style,
+                "edr": edr,
+                "envelope_sync_r0": sync,
+                "va_centroid": va_centroid(results),
+                "n_clips": len(results),
+            }
         )
     return rows
 
@@ -591,7 +599,7 @@ def style_markdown(rows: list[dict]) -> str:
                 fmt_mean_std(r["edr"]["mean"], r["edr"]["std"], 4),
                 fmt_mean_std(c["valence"], c["valence_std"], 3),
                 fmt_mean_std(c["arousal"], c["arousal_std"], 3),
-                fmt_mean_std(r["sync_r0"]["mean"], r["sync_r0"]["std"], 3),
+                fmt_mean_std(r["envelope_sync_r0"]["mean"], r["envelope_sync_r0"]["std"], 3),
                 str(r["n_clips"]),
             ]
         )

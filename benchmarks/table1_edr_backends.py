@@ -1,7 +1,7 @@
 """EDR of cached ``table1.py`` runs under another emotion backend, beside the backend they were scored with.
 
 Reads ``OUT/runs/<method>/<clip>.{json,mp4}`` (what ``benchmarks/table1.py --out OUT`` left), scores each
-video's EDR again with ``--backend`` (default ``fer``: the default before 21 Dec 2026) and prints, per method, the
+video's EDR again with ``--backend`` (default ``fer``, the offline CNN beside the ``facs`` default) and prints, per method, the
 mean +- std over clips of both. The runs' own numbers are not changed; ``--json`` writes the per-clip values.
 
     MUJOCO_GL=egl python benchmarks/table1_edr_backends.py out/table1_quick --backend fer
@@ -16,11 +16,17 @@ from pathlib import Path
 
 import numpy as np
 
+from singingbot.metrics.emotion_recognition.registry import backend_names
+
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("out", type=Path, help="the --out folder of a table1.py run")
-    p.add_argument("--backend", default="fer", help="emotion backend to rescore with (default fer; 'none': do not)")
+    p.add_argument(
+        "--backend",
+        default="fer",
+        help=f"emotion backend to rescore with: {', '.join(backend_names())} (default fer; 'none': do not)",
+    )
     p.add_argument(
         "--complete-clips",
         action="store_true",
@@ -57,17 +63,17 @@ def main(argv: list[str] | None = None) -> int:
             res = evaluate(video, data["audio"], metrics=("edr",), emotion_backend=args.backend).to_dict()
         else:
             res = {"edr": None, "edr_backend": "none"}
-        row = table.setdefault(run.parent.name, {"clip": [], "own": [], "other": [], "sync_r0": []})
+        row = table.setdefault(run.parent.name, {"clip": [], "own": [], "other": [], "envelope_sync_r0": []})
         row["clip"].append(run.stem)
         row["own"].append(float(data["edr"]))
         row["other"].append(res["edr"])
-        row["sync_r0"].append((data.get("envelope_sync") or {}).get("correlation_at_zero"))
+        row["envelope_sync_r0"].append((data.get("envelope_sync") or {}).get("correlation_at_zero"))
         backends["own"], backends["other"] = data.get("edr_backend"), res["edr_backend"]
     print(f"| method | EDR [{backends.get('own')}] | EDR [{backends.get('other')}] | env-sync r@0 | clips |")
     print("|---|---|---|---|---|")
     for method, row in table.items():
         own, other = np.array(row["own"]), np.array([np.nan if v is None else v for v in row["other"]], float)
-        sync = np.array([np.nan if v is None else v for v in row["sync_r0"]], float)
+        sync = np.array([np.nan if v is None else v for v in row["envelope_sync_r0"]], float)
         spread = own.std(ddof=1) if len(own) > 1 else 0.0
         alt = "-" if np.isnan(other).all() else f"{np.nanmean(other):.4f} ± {np.nanstd(other, ddof=1):.4f}"
         print(f"| {method} | {own.mean():.4f} ± {spread:.4f} | {alt} | {np.nanmean(sync):.3f} | {len(own)} |")

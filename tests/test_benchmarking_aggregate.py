@@ -33,16 +33,16 @@ def test_extract_reads_every_metric():
     assert extract(d) == {
         "lse_d": 11.0,
         "lse_c": None,
-        "sync_r0": 0.5,
-        "sync_best": 0.7,
-        "sync_offset": -2.0,
+        "envelope_sync_r0": 0.5,
+        "envelope_sync_best": 0.7,
+        "envelope_sync_offset": -2.0,
         "edr": 0.04,
         "fidelity": 0.8,
     }
 
 
 def test_extract_maps_nan_to_none():
-    assert extract(result(r0=float("nan"), best=0.1))["sync_r0"] is None
+    assert extract(result(r0=float("nan"), best=0.1))["envelope_sync_r0"] is None
 
 
 def test_stat_sample_std():
@@ -59,9 +59,9 @@ def test_summarize_row_values_and_reasons():
     s = summarize_row("RT", rows, paper={"edr": 0.0044})
     assert s["label"] == "RT" and s["n_clips"] == 2 and s["status"] == "" and s["paper"] == {"edr": 0.0044}
     m = s["metrics"]
-    assert m["sync_r0"]["mean"] == pytest.approx(0.4)
-    assert m["sync_r0"]["std"] == pytest.approx(math.sqrt(0.08))
-    assert m["sync_offset"]["mean"] == pytest.approx(1.0)
+    assert m["envelope_sync_r0"]["mean"] == pytest.approx(0.4)
+    assert m["envelope_sync_r0"]["std"] == pytest.approx(math.sqrt(0.08))
+    assert m["envelope_sync_offset"]["mean"] == pytest.approx(1.0)
     assert m["edr"] == {"mean": 0.01, "std": None, "n": 1, "reason": "no face found in the video"}
     assert m["lse_d"]["n"] == 0
     assert m["lse_d"]["reason"].startswith("no SyncNet weights given")

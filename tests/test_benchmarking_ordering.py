@@ -23,20 +23,20 @@ def by(checks, metric, claim):
 
 def test_ordering_holds():
     checks = check_ordering(rows(0.6, 0.1), "ours", ["rt", "nnr", "zhu"], "rt")
-    assert by(checks, "sync_r0", "best")["holds"] is True
-    assert by(checks, "sync_r0", "best")["detail"] == "0.600 vs best baseline NNR 0.300"
-    assert by(checks, "sync_r0", "worst")["holds"] is True
-    assert by(checks, "sync_r0", "worst")["detail"] == "0.100 vs next-worst Zhu et al. 0.250"
+    assert by(checks, "envelope_sync_r0", "best")["holds"] is True
+    assert by(checks, "envelope_sync_r0", "best")["detail"] == "0.600 vs best baseline NNR 0.300"
+    assert by(checks, "envelope_sync_r0", "worst")["holds"] is True
+    assert by(checks, "envelope_sync_r0", "worst")["detail"] == "0.100 vs next-worst Zhu et al. 0.250"
     assert by(checks, "edr", "best")["holds"] is True
     # no claim about EDR "worst", fidelity, or the unranked offset
-    assert not [c for c in checks if c["metric"] in ("fidelity", "sync_offset")]
+    assert not [c for c in checks if c["metric"] in ("fidelity", "envelope_sync_offset")]
     assert not [c for c in checks if c["metric"] == "edr" and c["claim"] == "worst"]
 
 
 def test_ordering_fails_and_ties_fail():
     checks = check_ordering(rows(0.3, 0.4, nnr_r0=0.3, ours_edr=0.02), "ours", ["rt", "nnr", "zhu"], "rt")
-    assert by(checks, "sync_r0", "best")["holds"] is False  # RT 0.4 beats Ours 0.3
-    assert by(checks, "sync_r0", "worst")["holds"] is False
+    assert by(checks, "envelope_sync_r0", "best")["holds"] is False  # RT 0.4 beats Ours 0.3
+    assert by(checks, "envelope_sync_r0", "worst")["holds"] is False
     assert by(checks, "edr", "best")["holds"] is False  # tie with NNR 0.02 is not "best"
 
 

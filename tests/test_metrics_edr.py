@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from singingbot.metrics.edr import emotion_dynamic_range, hull_area, split_outliers
+from singingbot.metrics.edr_math import emotion_dynamic_range, hull_area, split_outliers
 from singingbot.metrics.va_table import FER_CLASSES, VA_COORDINATES, probabilities_to_va
 
 

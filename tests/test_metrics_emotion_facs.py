@@ -9,12 +9,12 @@ import pytest
 
 from singingbot.errors import ConfigError
 from singingbot.metrics.action_units import AU_NUMBERS, arkit_to_aus, au_column, aus_to_arkit
-from singingbot.metrics.edr import emotion_dynamic_range
+from singingbot.metrics.edr_math import emotion_dynamic_range
 from singingbot.metrics.emfacs import EMOTIONS, PROTOTYPES
 from singingbot.metrics.emotion_benchmark import FaceReading, held_segments, quadrant, score_face
 from singingbot.metrics.emotion_ladder import RUNGS, LadderTiming, build_ladder
-from singingbot.metrics.emotion_recognition import facs
-from singingbot.metrics.emotion_recognition.facs import FacsEmotion, _steadiness
+from singingbot.metrics.emotion_recognition.backends import facs
+from singingbot.metrics.emotion_recognition.backends.facs import FacsEmotion, _steadiness
 from singingbot.metrics.emotion_recognition.registry import backend_name, open_backend
 from singingbot.vocabulary import ARKIT_INDEX
 

@@ -134,7 +134,7 @@ def test_video_without_a_face_reports_reasons_not_numbers(clip, tmp_path):
             w.write(np.full((64, 64, 3), 90, np.uint8))
     res = evaluate(blank, clip / "song.wav", track=clip / "drive.csv", metrics=("sync", "edr", "fidelity"))
     assert res.n_frames == 12 and res.n_frames_with_face == 0
-    assert res.results["sync"] == Unavailable("a face was found in only 0 frames")
+    assert res.results["envelope_sync"] == Unavailable("a face was found in only 0 frames")
     assert res.results["edr"] == Unavailable("no face found in the video (12 frames)")
     assert res.value("fidelity").mean_r is None
     assert res.value("fidelity").channels["jawOpen"].reason == "fewer than 3 frames with a face"
@@ -160,7 +160,7 @@ def test_eval_of_a_one_frame_video_reports_edr_unavailable(clip, tmp_path, capsy
 
 def test_default_emotion_backend_is_the_offline_facs_one(clip, monkeypatch):
     from singingbot.metrics import evaluate
-    from singingbot.metrics.emotion_recognition.facs import BACKEND_NAME
+    from singingbot.metrics.emotion_recognition.backends.facs import BACKEND_NAME
 
     monkeypatch.delenv("SINGINGBOT_HSEMOTION_MODEL", raising=False)
     monkeypatch.delenv("SINGINGBOT_EMOTION_BACKEND", raising=False)

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from singingbot.metrics.fidelity import FIDELITY_CHANNELS, channel_fidelity, retargeting_fidelity
+from singingbot.metrics.fidelity_math import FIDELITY_CHANNELS, channel_fidelity, retargeting_fidelity
 from singingbot.tracks import BlendshapeTrack
 from singingbot.vocabulary import ARKIT_INDEX
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from singingbot.metrics.lse import lse_from_distances, lse_scores, offset_distances
+from singingbot.metrics.lse_math import lse_from_distances, lse_scores, offset_distances
 
 
 def test_scores_from_a_constructed_distance_table():
@@ -94,12 +94,12 @@ def _clip(levels, delay_frames, rng):
 
 @pytest.mark.parametrize("delay", [0, 4])
 def test_scorer_recovers_a_known_audio_delay(delay):
-    from singingbot.metrics.lse_scorer import LseScorer
+    from singingbot.metrics.syncnet_scorer import SyncNetScorer
 
     rng = np.random.default_rng(2)
     n = 90
     levels = np.exp(rng.uniform(-3, 0, size=n))
-    scorer = LseScorer(EnergyModel())
+    scorer = SyncNetScorer(EnergyModel())
     for k in range(n):
         scorer.add_crop(np.full((224, 224, 3), 40 + 200 * levels[k] / levels.max(), dtype=np.uint8))
     s0 = scorer.finish(_clip(levels, delay, np.random.default_rng(5)))
@@ -109,9 +109,9 @@ def test_scorer_recovers_a_known_audio_delay(delay):
 
 
 def test_scorer_needs_six_frames():
-    from singingbot.metrics.lse_scorer import LseScorer
+    from singingbot.metrics.syncnet_scorer import SyncNetScorer
 
-    scorer = LseScorer(EnergyModel())
+    scorer = SyncNetScorer(EnergyModel())
     for _ in range(5):
         scorer.add_crop(np.zeros((224, 224, 3), np.uint8))
     with pytest.raises(ValueError, match="at least 6 frames"):

@@ -20,10 +20,10 @@ from pathlib import Path
 
 import numpy as np
 
+from singingbot.metrics.envelope_sync_math import FPS, audio_envelope
 from singingbot.metrics.metric import EvalInputs
 from singingbot.metrics.plugins.edr import Edr
 from singingbot.metrics.plugins.envelope_sync import AUDIO_RATE, EnvelopeSyncScore
-from singingbot.metrics.sync_envelope import FPS, audio_envelope
 from singingbot.sources.face_extractor import FaceObservation
 
 RETAINED_BOUND_BYTES = 1500

@@ -1,6 +1,8 @@
-"""Metrics as plug-ins: a metric defined here (one new class, nothing else edited) reaches ``evaluate``,
-``singingbot eval``'s JSON and report, the table aggregation and ``benchmarks/table1.py``'s tables."""
+"""Metrics as plug-ins: a metric in one new file (in the plug-in folder, or a package's entry point), nothing else
+edited, reaches ``evaluate``, ``singingbot eval``'s flags, JSON and report, the table aggregation and
+``benchmarks/table1.py``'s tables."""
 
+import argparse
 import importlib.util
 import json
 import sys
@@ -8,46 +10,103 @@ import sys
 import numpy as np
 import pytest
 
+import singingbot.metrics.plugins as metric_plugins
 from singingbot.benchmarking import summarize_row
 from singingbot.benchmarking.tables import markdown_table
+from singingbot.cli import OneLineParser, common_options
+from singingbot.errors import ConfigError
 from singingbot.io.video import Mp4Writer
-from singingbot.metrics import Metric, Unavailable, evaluate
-from singingbot.metrics.edr import emotion_dynamic_range
+from singingbot.metrics import Unavailable, evaluate
+from singingbot.metrics.edr_math import emotion_dynamic_range
 from singingbot.metrics.emotion_recognition.recognizer import EmotionFrame
 from singingbot.metrics.eval_report import format_report
-from singingbot.metrics.metric import EvalInputs, forget_metric
+from singingbot.metrics.metric import EvalInputs
 from singingbot.metrics.plugins.edr import Edr, EdrScore
-from singingbot.metrics.registry import metric_names, table_columns
+from singingbot.metrics.registry import (
+    METRICS,
+    column_key,
+    metric_class,
+    metric_name,
+    metric_names,
+    metric_options,
+    table_columns,
+)
 from singingbot.paths import project_root
+from singingbot.registry import UnknownPluginError
+
+TOY_METRIC = '''"""Mean grey level of the frames, 0..255, times --brightness-gain (a toy: needs no face)"""
+
+import numpy as np
+
+from singingbot.metrics.metric import Metric, MetricOption, Unavailable
 
 
-def define_toy_metric() -> type[Metric]:
-    class MeanBrightness(Metric):
-        """Mean grey level of the frames, 0..255 (a toy: needs no face)."""
+class MeanBrightness(Metric):
+    name = "brightness"
+    label = "mean brightness"
+    higher_is_better = True
+    decimals = 1
+    options = (MetricOption("brightness_gain", "multiply the grey level by this (default 1)", type=float),)
 
-        name = "brightness"
-        label = "mean brightness"
-        higher_is_better = True
-        decimals = 1
+    def __init__(self, inputs):
+        super().__init__(inputs)
+        self.levels = []
 
-        def __init__(self, inputs):
-            super().__init__(inputs)
-            self.levels = []
+    def on_frame(self, t, rgb, observation):
+        self.levels.append(float(rgb.mean()))
 
-        def on_frame(self, t, rgb, observation):
-            self.levels.append(float(rgb.mean()))
+    def finish(self, audio):
+        gain = self.inputs.options.get("brightness_gain") or 1.0
+        return gain * float(np.mean(self.levels)) if self.levels else Unavailable("no frames")
 
-        def finish(self, audio):
-            return float(np.mean(self.levels)) if self.levels else Unavailable("no frames")
 
-    return MeanBrightness
+PLUGIN = MeanBrightness
+'''
+
+
+def _forget(prefix: str) -> None:
+    for name in [m for m in sys.modules if m == prefix or m.startswith(prefix + ".")]:
+        del sys.modules[name]
 
 
 @pytest.fixture
-def toy():
-    cls = define_toy_metric()
-    yield cls
-    forget_metric(cls.name)
+def toy(tmp_path):
+    """The toy metric as one new file in the plug-in folder (the folder is extended with a temporary one)."""
+    folder = tmp_path / "more_metric_plugins"
+    folder.mkdir()
+    (folder / "brightness.py").write_text(TOY_METRIC)
+    metric_plugins.__path__.append(str(folder))
+    METRICS.refresh()
+    yield "brightness"
+    metric_plugins.__path__.remove(str(folder))
+    _forget("singingbot.metrics.plugins.brightness")
+    METRICS.refresh()
+
+
+@pytest.fixture
+def outside_toy(tmp_path, monkeypatch):
+    """The toy metric from a package outside the repository: an entry point in group ``singingbot.metrics``."""
+    (tmp_path / "toy_metrics_pkg").mkdir()
+    (tmp_path / "toy_metrics_pkg" / "__init__.py").write_text("")
+    (tmp_path / "toy_metrics_pkg" / "brightness.py").write_text(TOY_METRIC)
+    dist = tmp_path / "toy_metrics-1.0.dist-info"
+    dist.mkdir()
+    (dist / "METADATA").write_text("Metadata-Version: 2.1\nName: toy-metrics\nVersion: 1.0\n")
+    (dist / "entry_points.txt").write_text("[singingbot.metrics]\nbrightness = toy_metrics_pkg.brightness:PLUGIN\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    METRICS.refresh()
+    yield "brightness"
+    _forget("toy_metrics_pkg")
+    monkeypatch.undo()
+    METRICS.refresh()
+
+
+def eval_parser() -> argparse.ArgumentParser:
+    from singingbot.metrics.cli import register
+
+    parser = OneLineParser(prog="singingbot")
+    register(parser.add_subparsers(dest="command", required=True), common_options())
+    return parser
 
 
 @pytest.fixture(scope="module")
@@ -63,17 +122,58 @@ def grey_clip(tmp_path_factory):
 
 
 def test_builtin_metrics_in_order():
-    assert metric_names()[:4] == ("lse", "sync", "edr", "fidelity")
+    assert metric_names() == ("lse", "envelope_sync", "edr", "fidelity")
     keys = [c.key for c in table_columns()]
-    assert keys[:7] == ["lse_d", "lse_c", "sync_r0", "sync_best", "sync_offset", "edr", "fidelity"]
+    assert keys == [
+        "lse_d", "lse_c", "envelope_sync_r0", "envelope_sync_best", "envelope_sync_offset", "edr", "fidelity"
+    ]  # fmt: skip
     assert [c.key for c in table_columns() if c.in_paper] == ["lse_d", "lse_c", "edr"]
+    assert [o.name for o in metric_options()] == ["syncnet_weights", "plot", "emotion_model", "emotion_backend"]
+
+
+def test_a_metric_file_in_the_plugin_folder_is_found_with_its_option(toy):
+    assert metric_names() == ("lse", "envelope_sync", "edr", "fidelity", "brightness")
+    assert METRICS.entry("brightness").summary.startswith("Mean grey level of the frames")
+    assert metric_class("brightness").__module__ == "singingbot.metrics.plugins.brightness"
+    assert table_columns()[-1].key == "brightness"
+    parser = eval_parser()
+    args = parser.parse_args(
+        ["eval", "v.mp4", "--audio", "a.wav", "--brightness-gain", "2.5", "--metrics", "brightness"]
+    )
+    assert args.brightness_gain == 2.5 and args.metrics == ("brightness",)
+    text = parser._subparsers._group_actions[0].choices["eval"].format_help()
+    assert "--brightness-gain BRIGHTNESS_GAIN" in text and "multiply the grey level by this" in text
+    assert "brightness: Mean grey level of the frames" in " ".join(text.split())
+
+
+def test_a_metric_of_an_outside_package_is_found_by_its_entry_point(outside_toy):
+    assert metric_names()[-1] == "brightness"
+    assert METRICS.entry("brightness").origin == "toy-metrics"
+    assert metric_class("brightness").__module__ == "toy_metrics_pkg.brightness"
+    assert [o.name for o in metric_options()][-1] == "brightness_gain"
+    args = eval_parser().parse_args(["eval", "v.mp4", "--audio", "a.wav", "--brightness-gain", "3"])
+    assert args.brightness_gain == 3.0
+
+
+def test_old_sync_names_map_to_envelope_sync():
+    assert metric_name("sync") == metric_name("envelope_sync") == "envelope_sync"
+    assert metric_class("sync").name == "envelope_sync"
+    assert eval_parser().parse_args(["eval", "v.mp4", "--audio", "a.wav", "--metrics", "sync,edr,sync"]).metrics == (
+        "envelope_sync",
+        "edr",
+    )
+    assert [column_key(k) for k in ("sync_r0", "sync_best", "sync_offset", "edr")] == [
+        "envelope_sync_r0", "envelope_sync_best", "envelope_sync_offset", "edr"
+    ]  # fmt: skip
 
 
 @pytest.mark.slow
 def test_a_new_metric_reaches_eval_report_and_tables(toy, grey_clip, tmp_path, capsys):
     assert metric_names()[-1] == "brightness"
+    doubled = evaluate(grey_clip / "grey.mp4", grey_clip / "song.wav", metrics=("brightness",), brightness_gain=2.0)
     res = evaluate(grey_clip / "grey.mp4", grey_clip / "song.wav", metrics=("brightness", "edr"))
     assert res.value("brightness") == pytest.approx(100.0, abs=1.5)  # H.264 keeps a flat grey within a level or so
+    assert doubled.value("brightness") == pytest.approx(2 * res.value("brightness"))
     assert res.results["lse"] == Unavailable("not requested")
     assert "brightness" in res.timings_s
     d = res.to_dict()
@@ -91,6 +191,8 @@ def test_a_new_metric_reaches_eval_report_and_tables(toy, grey_clip, tmp_path, c
     assert main(argv) == 0
     assert "mean brightness" in capsys.readouterr().out
     assert json.loads(out.read_text())["brightness"] == pytest.approx(d["brightness"])
+    assert main([*argv[:-3], "--json", str(tmp_path / "g.json"), "--brightness-gain", "2", "-q"]) == 0
+    assert json.loads((tmp_path / "g.json").read_text())["brightness"] == pytest.approx(2 * d["brightness"])
 
     # the table aggregation and table1.py's Markdown (no column list anywhere names the metric)
     dark = {**d, "brightness": 20.0}
@@ -164,9 +266,26 @@ def test_eval_plot_prints_the_edr_eval_printed(tmp_path):
 
 
 def test_an_unknown_metric_name_is_a_config_error(tmp_path):
-    from singingbot.errors import ConfigError
-
-    with pytest.raises(
-        ConfigError, match=r"^unknown metrics \['lse-d'\]; expected a subset of \['lse', 'sync', 'edr', 'fidelity'"
-    ):
+    with pytest.raises(UnknownPluginError) as info:
         evaluate(tmp_path / "none.mp4", tmp_path / "none.wav", metrics=("lse-d",))
+    assert isinstance(info.value, ConfigError)
+    assert str(info.value) == "unknown metric 'lse-d'; expected one of lse, envelope_sync, edr, fidelity"
+
+
+def test_an_unknown_metric_on_the_command_line_is_one_line_exit_2(capsys):
+    with pytest.raises(SystemExit) as info:
+        eval_parser().parse_args(["eval", "v.mp4", "--audio", "a.wav", "--metrics", "lse,lse-d"])
+    assert info.value.code == 2
+    assert capsys.readouterr().err == (
+        "singingbot eval: error: argument --metrics: unknown metric 'lse-d'; "
+        "expected one of lse, envelope_sync, edr, fidelity (see --help)\n"
+    )
+
+
+def test_an_option_no_metric_declares_is_refused_before_any_work(tmp_path):
+    with pytest.raises(TypeError) as info:
+        evaluate(tmp_path / "none.mp4", tmp_path / "none.wav", syncnet_weight="x")
+    assert str(info.value) == (
+        "evaluate() got unexpected option(s) syncnet_weight; "
+        "metric options: syncnet_weights, plot, emotion_model, emotion_backend"
+    )

@@ -61,7 +61,7 @@ def _pose(**weights: float) -> np.ndarray:
 
 def test_fer_backend_happy_on_smile_pose_and_not_on_rest():
     pytest.importorskip("fer")
-    from singingbot.metrics.emotion_recognition.fer import FerEmotion
+    from singingbot.metrics.emotion_recognition.backends.fer import FerEmotion
     from singingbot.robot import load_robot_config
     from singingbot.sources.face_extractor import FaceExtractor
 

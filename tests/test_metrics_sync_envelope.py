@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from singingbot.metrics.sync_envelope import audio_envelope, envelope_sync, lagged_correlations, mouth_opening
+from singingbot.metrics.envelope_sync_math import audio_envelope, envelope_sync, lagged_correlations, mouth_opening
 
 SR = 16000
 

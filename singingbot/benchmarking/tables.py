@@ -7,7 +7,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from singingbot.metrics.registry import column_index
+from singingbot.metrics.registry import column_index, column_key
 
 
 def short_reason(reason: str) -> str:
@@ -52,7 +52,7 @@ def markdown_table(rows: Sequence[Mapping], columns: Sequence[str] | None = None
         Put a "(paper)" column after each metric the paper reports (``Column.in_paper``: LSE-D, LSE-C, EDR).
     """
     index = column_index()
-    columns = list(index) if columns is None else columns
+    columns = list(index) if columns is None else [column_key(k) for k in columns]
     header = ["Method"]
     for key in columns:
         m = index[key]

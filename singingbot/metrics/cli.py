@@ -1,4 +1,8 @@
-"""``singingbot eval ROBOT.mp4 --audio SONG.wav``: LSE-D/LSE-C, envelope sync, EDR and fidelity of a robot video."""
+"""``singingbot eval ROBOT.mp4 --audio SONG.wav``: every registered metric of a robot video, and ``eval-plot``.
+
+The metric flags (``--syncnet-weights``, ``--emotion-backend``, ``--plot``...) are the options the metric plug-ins
+declare (:class:`~singingbot.metrics.metric.MetricOption`); this file names none of them.
+"""
 
 import argparse
 import json
@@ -6,12 +10,34 @@ from pathlib import Path
 
 from singingbot.errors import ConfigError
 from singingbot.io.outputs import check_outputs, write_text
-from singingbot.metrics.emotion_recognition.registry import BACKEND_ENV, BACKENDS, DEFAULT_BACKEND
-from singingbot.metrics.resources import HSEMOTION_ENV, SYNCNET_ENV
+from singingbot.metrics.edr_plot import FIGURE_SUFFIXES
+from singingbot.metrics.metric import MetricOption
+from singingbot.metrics.registry import METRICS, metric_name, metric_options
+from singingbot.registry import UnknownPluginError
+
+
+def _metric_list(text: str) -> tuple[str, ...]:
+    """``--metrics lse,edr`` -> registered names (an earlier name such as ``sync`` maps to today's)."""
+    names = [t.strip() for t in text.split(",") if t.strip()]
+    if not names:
+        raise argparse.ArgumentTypeError("expected a comma list of metric names")
+    try:
+        return tuple(dict.fromkeys(metric_name(n) for n in names))
+    except UnknownPluginError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def add_metric_options(parser: argparse.ArgumentParser, options: tuple[MetricOption, ...]) -> None:
+    """Add each declared metric option as a flag (``--syncnet-weights``) whose value lands in ``args.<name>``."""
+    for option in options:
+        kwargs: dict = {"type": option.type, "dest": option.name, "help": option.help_text(), "default": None}
+        if option.choices is not None:
+            kwargs["choices"] = tuple(option.choices())
+        parser.add_argument(option.flag, **kwargs)
 
 
 def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
-    """Add the ``eval`` subcommand."""
+    """Add the ``eval`` and ``eval-plot`` subcommands."""
     p = subparsers.add_parser(
         "eval",
         parents=[common],
@@ -23,14 +49,14 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     p.add_argument("--audio", type=Path, required=True, help="the song (vocal) the video performs")
     p.add_argument("--track", type=Path, help="driving blendshape CSV (enables closed-loop fidelity)")
     p.add_argument("--json", type=Path, help="write the results as JSON here")
-    p.add_argument("--plot", type=Path, help="write the EDR valence-arousal plot (PNG) here")
-    p.add_argument("--syncnet-weights", type=Path, help=f"syncnet_v2.model (default ${SYNCNET_ENV})")
-    p.add_argument("--emotion-model", type=Path, help=f"HSEmotion *_va_mtl.onnx (default ${HSEMOTION_ENV})")
     p.add_argument(
-        "--emotion-backend",
-        choices=tuple(BACKENDS),
-        help=f"EDR's emotion recognition (default ${BACKEND_ENV}, else hsemotion with a model, else {DEFAULT_BACKEND})",
+        "--metrics",
+        type=_metric_list,
+        default=None,
+        metavar="NAME[,NAME...]",
+        help=f"metrics to compute (default: all): {METRICS.help_text()}",
     )
+    add_metric_options(p, metric_options())
     p.set_defaults(func=run, outputs_together=True)
 
     c = subparsers.add_parser(
@@ -44,27 +70,29 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     c.set_defaults(func=run_compare)
 
 
-PLOT_SUFFIXES = (".png", ".pdf", ".svg")
+def _check_suffix(path: Path | None, option: str, suffixes: tuple[str, ...]) -> None:
+    if path is not None and suffixes and path.suffix.lower() not in suffixes:
+        raise ConfigError(f"{path}: {option}: expected a {'/'.join(suffixes)} file name")
 
 
-def _check_plot_name(path: Path | None, option: str) -> None:
-    if path is not None and path.suffix.lower() not in PLOT_SUFFIXES:
-        raise ConfigError(f"{path}: {option}: expected a {'/'.join(PLOT_SUFFIXES)} file name")
+def _check_files(args: argparse.Namespace, options: tuple[MetricOption, ...]) -> None:
+    """Refuse a bad output name, or an output over an input, before any work."""
+    outputs = {"--json": args.json}
+    inputs = {"VIDEO": args.video, "--audio": args.audio, "--track": args.track}
+    for option in options:
+        value = getattr(args, option.name)
+        if option.file == "output":
+            _check_suffix(value, option.flag, option.suffixes)
+            outputs[option.flag] = value
+        elif option.file == "input":
+            inputs[option.flag] = value
+    check_outputs(outputs, inputs=inputs)
 
 
 def run(args: argparse.Namespace) -> int:
     """Evaluate, print the table, write JSON/PNG if asked."""
-    _check_plot_name(args.plot, "--plot")
-    check_outputs(
-        {"--json": args.json, "--plot": args.plot},
-        inputs={
-            "VIDEO": args.video,
-            "--audio": args.audio,
-            "--track": args.track,
-            "--syncnet-weights": args.syncnet_weights,
-            "--emotion-model": args.emotion_model,
-        },
-    )
+    options = metric_options()
+    _check_files(args, options)
     from singingbot.metrics.eval_report import format_report
     from singingbot.metrics.evaluator import evaluate
 
@@ -72,11 +100,9 @@ def run(args: argparse.Namespace) -> int:
         args.video,
         args.audio,
         track=args.track,
-        syncnet_weights=args.syncnet_weights,
-        emotion_model=args.emotion_model,
-        emotion_backend=args.emotion_backend,
-        plot=args.plot,
+        metrics=args.metrics,
         quiet=args.quiet,
+        **{option.name: getattr(args, option.name) for option in options},
     )
     if args.json is not None:
         write_text(args.json, json.dumps(res.to_dict(), indent=2) + "\n")
@@ -88,7 +114,7 @@ def run_compare(args: argparse.Namespace) -> int:
     """Write the comparison PNG and print each method's EDR."""
     from singingbot.metrics.compare_plot import compare_plot
 
-    _check_plot_name(args.output, "-o/--output")
+    _check_suffix(args.output, "-o/--output", FIGURE_SUFFIXES)
     check_outputs({"-o/--output": args.output}, inputs={f"JSON {p}": p for p in args.json_files})
     for label, edr in compare_plot(args.json_files, args.output, args.labels).items():
         print(f"{label}\tEDR {edr:.4f}")

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from singingbot.errors import ConfigError
-from singingbot.metrics.edr import EdrResult, emotion_dynamic_range
+from singingbot.metrics.edr_math import EdrResult, emotion_dynamic_range
 from singingbot.metrics.edr_plot import plot_edr
 
 

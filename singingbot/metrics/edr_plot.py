@@ -1,12 +1,20 @@
 """PNG of valence-arousal points and their EDR hull per method, in the style of the paper's Fig. 3."""
 
+from __future__ import annotations
+
 from collections.abc import Mapping
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from singingbot.io.outputs import atomic_output
-from singingbot.metrics.edr import EdrResult
+
+if TYPE_CHECKING:
+    from singingbot.metrics.edr_math import EdrResult
+
+FIGURE_SUFFIXES: tuple[str, ...] = (".png", ".pdf", ".svg")
+"""File names a figure can be written to (matplotlib picks the format from the suffix)."""
 
 COLORS = ("#d62728", "#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b")
 

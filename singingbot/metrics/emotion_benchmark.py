@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 from scipy.stats import spearmanr
 
-from singingbot.metrics.edr import emotion_dynamic_range
+from singingbot.metrics.edr_math import emotion_dynamic_range
 from singingbot.metrics.emfacs import EMOTIONS
 from singingbot.metrics.emotion_ladder import Rung
 from singingbot.metrics.emotion_recognition.recognizer import EmotionFrame
@@ -175,14 +175,14 @@ def robot_formability(robot: dict[str, FaceReading], ladder: dict[str, Rung], av
     """Which expressions the robot forms, and why not: the ARKit shapes the mapping drops, the AUs that do not show.
 
     An expression is *formed* when at least half of the AUs that count for it (prototype, EMFACS variants; see
-    :data:`~singingbot.metrics.emotion_recognition.facs.SUPPORT`) and show for it on the avatar (MediaPipe's reading
+    :data:`~singingbot.metrics.emotion_recognition.backends.facs.SUPPORT`) and show for it on the avatar (MediaPipe's reading
     rises by :data:`FORM_THRESHOLD` over the neutral frames) also show on the robot; when none shows on the
     avatar, the prototype's readable AUs are the reference.
     """
     from singingbot.mapping import load_mapping_config
     from singingbot.metrics.action_units import AU_ALIASES, AU_SHAPES
     from singingbot.metrics.emfacs import PROTOTYPES
-    from singingbot.metrics.emotion_recognition.facs import EVIDENCE_AUS, SUPPORT
+    from singingbot.metrics.emotion_recognition.backends.facs import EVIDENCE_AUS, SUPPORT
 
     config = load_mapping_config()
     dropped = set(config.excluded)

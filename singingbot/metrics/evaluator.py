@@ -13,21 +13,23 @@ from __future__ import annotations
 import sys
 import time
 from collections import defaultdict
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from singingbot.errors import ConfigError
 from singingbot.io.audio import load_audio
 from singingbot.io.frames import read_frames
 from singingbot.io.video import video_info
 from singingbot.metrics.fps_resample import FrameRateConverter
 from singingbot.metrics.metric import EvalInputs, Metric, Unavailable
-from singingbot.metrics.registry import metric_classes
+from singingbot.metrics.registry import OLD_METRIC_NAMES, metric_classes, metric_name, metric_options
 from singingbot.progress import progress
 from singingbot.tracks import BlendshapeTrack, read_blendshape_csv
+
+if TYPE_CHECKING:
+    from singingbot.io.video import VideoInfo
 
 AUDIO_RATE = 16000
 NOT_REQUESTED = Unavailable("not requested")
@@ -61,13 +63,13 @@ class EvalResult:
     timings_s: dict[str, float] = field(default_factory=dict)
 
     def value(self, name: str) -> Any:
-        """Metric ``name``'s result, or None when it is unavailable."""
-        outcome = self.results.get(name, NOT_REQUESTED)
+        """Metric ``name``'s result, or None when it is unavailable (an earlier name such as ``sync`` is accepted)."""
+        outcome = self.results.get(OLD_METRIC_NAMES.get(name, name), NOT_REQUESTED)
         return None if isinstance(outcome, Unavailable) else outcome
 
     def reason(self, name: str) -> str:
         """Why metric ``name`` is unavailable ("" when it has a value)."""
-        outcome = self.results.get(name, NOT_REQUESTED)
+        outcome = self.results.get(OLD_METRIC_NAMES.get(name, name), NOT_REQUESTED)
         return outcome.reason if isinstance(outcome, Unavailable) else ""
 
     def to_dict(self) -> dict[str, Any]:
@@ -131,12 +133,9 @@ def evaluate(
     audio: str | Path,
     *,
     track: str | Path | BlendshapeTrack | None = None,
-    syncnet_weights: str | Path | None = None,
-    emotion_model: str | Path | None = None,
-    emotion_backend: str | None = None,
-    plot: str | Path | None = None,
     metrics: Sequence[str] | None = None,
     quiet: bool = True,
+    **options: Any,
 ) -> EvalResult:
     """Compute every requested metric of a robot video in one pass.
 
@@ -148,20 +147,15 @@ def evaluate(
         The song (its vocal), aligned with the video's first frame.
     track : path or BlendshapeTrack, optional
         The blendshape track that drove the robot; needed for fidelity.
-    syncnet_weights : path, optional
-        ``syncnet_v2.model``; default ``$SINGINGBOT_SYNCNET_WEIGHTS``; absent -> LSE unavailable.
-    emotion_model : path, optional
-        HSEmotion VA ONNX model; default ``$SINGINGBOT_HSEMOTION_MODEL``.
-    emotion_backend : str, optional
-        ``facs`` (offline default), ``fer`` or ``hsemotion``
-        (:mod:`~singingbot.metrics.emotion_recognition.registry`); default ``$SINGINGBOT_EMOTION_BACKEND``, else
-        ``hsemotion`` when a model is named, else ``facs``.
-    plot : path, optional
-        Write the EDR figure (PNG) there.
     metrics : sequence of str, optional
-        Names of registered metrics to compute (default: all; benchmarks time them one by one).
+        Names of registered metrics to compute (default: all; benchmarks time them one by one). An earlier name
+        (``sync``) is accepted.
     quiet : bool
         No progress bar.
+    **options
+        The options the metrics declare (:attr:`Metric.options <singingbot.metrics.metric.Metric.options>`;
+        ``singingbot eval --help`` lists them): the built-ins read ``syncnet_weights`` (LSE), ``plot``,
+        ``emotion_model`` and ``emotion_backend`` (EDR).
 
     Returns
     -------
@@ -169,38 +163,61 @@ def evaluate(
 
     Raises
     ------
+    TypeError
+        An option no metric declares.
     VideoInputError, AudioInputError, TrackFormatError, InvalidTrackError
         Unreadable inputs.
     ConfigError
-        An unknown metric or emotion backend name.
+        An unknown metric name (``unknown metric 'x'; expected one of ...``) or a bad option value.
     MissingResourceError
         A model file that was named (option or environment) cannot be loaded.
     """
-    from singingbot.sources.face_extractor import FaceExtractor
-
     classes = metric_classes()
-    wanted = tuple(classes) if metrics is None else tuple(metrics)
-    unknown = sorted(set(wanted) - set(classes))
-    if unknown:
-        raise ConfigError(f"unknown metrics {unknown}; expected a subset of {list(classes)}")
-    from singingbot.metrics.emotion_recognition.registry import backend_name
-
-    backend_name(emotion_backend, emotion_model)  # an unknown name fails before any work
+    wanted = _requested(classes, metrics)
+    opts = _metric_options(classes, options)
     timer = _Timer()
     video, audio = Path(video), Path(audio)
     info = video_info(video)
     with timer("audio"):
         samples = load_audio(audio, AUDIO_RATE)
     driving, track_name = _driving_track(track, quiet=quiet)
-    options = {
-        "syncnet_weights": syncnet_weights,
-        "emotion_model": emotion_model,
-        "emotion_backend": emotion_backend,
-        "plot": plot,
-    }
-    inputs = EvalInputs(video, info.fps, driving, options)
+    inputs = EvalInputs(video, info.fps, driving, opts)
     result = EvalResult(str(video), str(audio), track_name, info.fps, 0, 0, 0.0)
+    running = _open_metrics(classes, wanted, inputs, result)
+    _stream(video, info, _FrameFeed(running.values(), timer), result, timer, quiet=quiet)
+    result.duration_s = result.n_frames / info.fps
+    _warn_long_inputs(result, audio, len(samples) / AUDIO_RATE, driving, track_name)
+    for name, m in running.items():
+        with timer(name):
+            result.results[name] = m.finish(samples)
+    result.results = {name: result.results[name] for name in classes}
+    result.timings_s = dict(timer.totals)
+    return result
 
+
+def _requested(classes: Mapping[str, type[Metric]], metrics: Sequence[str] | None) -> tuple[str, ...]:
+    """Registered names of the requested metrics (all when None); an unknown name raises UnknownPluginError."""
+    return tuple(classes) if metrics is None else tuple(metric_name(m) for m in metrics)
+
+
+def _metric_options(classes: Mapping[str, type[Metric]], given: Mapping[str, Any]) -> dict[str, Any]:
+    """Every declared option (None when not given), after each metric checked the values."""
+    declared = [o.name for o in metric_options(classes.values())]
+    unknown = sorted(set(given) - set(declared))
+    if unknown:
+        raise TypeError(
+            f"evaluate() got unexpected option(s) {', '.join(unknown)}; metric options: {', '.join(declared)}"
+        )
+    opts = {name: given.get(name) for name in declared}
+    for cls in classes.values():
+        cls.check_options(opts)
+    return opts
+
+
+def _open_metrics(
+    classes: Mapping[str, type[Metric]], wanted: Sequence[str], inputs: EvalInputs, result: EvalResult
+) -> dict[str, Metric]:
+    """Open each wanted metric; the others, and those that cannot run, go to ``result.results`` as Unavailable."""
     running: dict[str, Metric] = {}
     for name, cls in classes.items():
         opened = cls.open(inputs) if name in wanted else NOT_REQUESTED
@@ -208,16 +225,44 @@ def evaluate(
             result.results[name] = opened
         else:
             running[name] = opened
-    at_source_rate = [m for m in running.values() if m.frame_rate is None]
-    converted: dict[float, tuple[FrameRateConverter, list[Metric]]] = {}
-    for m in running.values():
-        if m.frame_rate is not None:
-            converted.setdefault(m.frame_rate, (FrameRateConverter(m.frame_rate), []))[1].append(m)
+    return running
 
-    def feed(targets: list[Metric], t: float, rgb: Any, obs: Any) -> None:
+
+class _FrameFeed:
+    """Hands each decoded frame to the metrics at the source rate and, converted, to those that ask for a rate."""
+
+    def __init__(self, metrics: Iterator[Metric] | Sequence[Metric], timer: _Timer) -> None:
+        self.timer = timer
+        self.at_source_rate: list[Metric] = []
+        self.converted: dict[float, tuple[FrameRateConverter, list[Metric]]] = {}
+        for m in metrics:
+            if m.frame_rate is None:
+                self.at_source_rate.append(m)
+            else:
+                self.converted.setdefault(m.frame_rate, (FrameRateConverter(m.frame_rate), []))[1].append(m)
+
+    def _feed(self, targets: list[Metric], t: float, rgb: Any, obs: Any) -> None:
         for m in targets:
-            with timer(m.name):
+            with self.timer(m.name):
                 m.on_frame(t, rgb, obs)
+
+    def push(self, t: float, rgb: Any, obs: Any) -> None:
+        """One decoded frame at ``t`` seconds, with its face observation or None."""
+        self._feed(self.at_source_rate, t, rgb, obs)
+        for converter, targets in self.converted.values():
+            for frame_rgb, o in converter.push(t, (rgb, obs)):
+                self._feed(targets, (converter.n_out - 1) / converter.fps, frame_rgb, o)
+
+    def flush(self) -> None:
+        """The frames the converters still hold at the end of the video."""
+        for converter, targets in self.converted.values():
+            for frame_rgb, o in converter.flush():
+                self._feed(targets, (converter.n_out - 1) / converter.fps, frame_rgb, o)
+
+
+def _stream(video: Path, info: VideoInfo, feed: _FrameFeed, result: EvalResult, timer: _Timer, *, quiet: bool) -> None:
+    """Decode the video once, find the face in each frame, feed the metrics; counts frames into ``result``."""
+    from singingbot.sources.face_extractor import FaceExtractor
 
     frames = progress(read_frames(video), total=info.n_frames or None, desc="eval", quiet=quiet)
     with FaceExtractor() as extractor:
@@ -226,22 +271,18 @@ def evaluate(
                 obs = extractor.detect(frame.rgb, frame.timestamp_ms)
             result.n_frames += 1
             result.n_frames_with_face += obs is not None
-            feed(at_source_rate, frame.t, frame.rgb, obs)
-            for converter, targets in converted.values():
-                for rgb, o in converter.push(frame.t, (frame.rgb, obs)):
-                    feed(targets, (converter.n_out - 1) / converter.fps, rgb, o)
-    for converter, targets in converted.values():
-        for rgb, o in converter.flush():
-            feed(targets, (converter.n_out - 1) / converter.fps, rgb, o)
-    result.duration_s = result.n_frames / info.fps
-    for what, seconds in (("audio", len(samples) / AUDIO_RATE), ("--track", driving.duration if driving else 0.0)):
-        note = length_mismatch_note(what, Path(audio if what == "audio" else str(track_name)), seconds, result)
+            feed.push(frame.t, frame.rgb, obs)
+    feed.flush()
+
+
+def _warn_long_inputs(
+    result: EvalResult, audio: Path, audio_s: float, driving: BlendshapeTrack | None, track_name: str | None
+) -> None:
+    """A warning on stderr for audio or a track much longer than the video (:func:`length_mismatch_note`)."""
+    for what, path, seconds in (
+        ("audio", audio, audio_s),
+        ("--track", Path(str(track_name)), driving.duration if driving else 0.0),
+    ):
+        note = length_mismatch_note(what, path, seconds, result)
         if note:
             print(note, file=sys.stderr)
-
-    for name, m in running.items():
-        with timer(name):
-            result.results[name] = m.finish(samples)
-    result.results = {name: result.results[name] for name in classes}
-    result.timings_s = dict(timer.totals)
-    return result

@@ -5,24 +5,24 @@ no weights, no driving track), sees every frame it asked for (:meth:`Metric.on_f
 extractor's :class:`~singingbot.sources.face_extractor.FaceObservation` or None when no face was found),
 and gives its result at the end (:meth:`Metric.finish`) -- a value, or :class:`Unavailable` with the reason.
 How the result goes into the JSON file, the terminal report and the benchmark tables is also the metric's
-(:meth:`Metric.to_json`, :meth:`Metric.report_rows`, :meth:`Metric.columns`), so a new metric is one new
-file. Defining a subclass with a ``name`` registers it (:mod:`singingbot.metrics.registry` lists them).
+(:meth:`Metric.to_json`, :meth:`Metric.report_rows`, :meth:`Metric.columns`), and so are the options it
+reads (:attr:`Metric.options`, :class:`MetricOption`: ``evaluate`` keywords and ``singingbot eval`` flags), so a
+new metric is one new file in :mod:`singingbot.metrics.plugins` providing ``PLUGIN = <its class>``
+(:mod:`singingbot.metrics.registry` finds it).
 """
 
 from __future__ import annotations
 
 import abc
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar, Literal
 
 import numpy as np
 
 if TYPE_CHECKING:
     from singingbot.tracks import BlendshapeTrack
-
-_CLASSES: dict[str, type[Metric]] = {}
 
 
 @dataclass(frozen=True)
@@ -44,13 +44,55 @@ class EvalInputs:
     track : BlendshapeTrack or None
         The track that drove the robot (``--track``).
     options : mapping
-        Named options of ``evaluate`` (``syncnet_weights``, ``emotion_model``, ``plot``); None when not given.
+        Every registered metric's :class:`MetricOption` by name (``evaluate`` keywords); None when not given.
     """
 
     video: Path
     fps: float
     track: BlendshapeTrack | None = None
     options: Mapping[str, Any] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class MetricOption:
+    """One option a metric reads: a keyword of ``evaluate`` and a flag of ``singingbot eval``.
+
+    Attributes
+    ----------
+    name : str
+        ``evaluate`` keyword and key of :attr:`EvalInputs.options` (``"syncnet_weights"``); the CLI flag is
+        ``--`` + the name with ``-`` for ``_`` (``--syncnet-weights``).
+    help : str or callable
+        The flag's help (a callable is called when the parser is built, e.g. to list a registry).
+    type : callable
+        Text -> value for the CLI (default :class:`~pathlib.Path`).
+    env : str or None
+        The environment variable the metric reads when the option is not given.
+    file : {"", "input", "output"}
+        The option names a file the run reads (``"input"``: never overwritten) or writes (``"output"``: checked
+        before any work, written atomically).
+    suffixes : tuple of str
+        Accepted suffixes of an output file (lower case, empty: any).
+    choices : callable or None
+        () -> the accepted values (read when the parser is built).
+    """
+
+    name: str
+    help: str | Callable[[], str]
+    type: Callable[[str], Any] = Path
+    env: str | None = None
+    file: Literal["", "input", "output"] = ""
+    suffixes: tuple[str, ...] = ()
+    choices: Callable[[], Sequence[str]] | None = None
+
+    @property
+    def flag(self) -> str:
+        """The CLI flag, ``--syncnet-weights`` for ``syncnet_weights``."""
+        return "--" + self.name.replace("_", "-")
+
+    def help_text(self) -> str:
+        """:attr:`help`, called if it is a callable."""
+        return self.help() if callable(self.help) else self.help
 
 
 @dataclass(frozen=True)
@@ -114,7 +156,7 @@ class Metric(abc.ABC):
     Class attributes
     ----------------
     name : str
-        Registry key and JSON key (``"edr"``).
+        Registry name (the plug-in file's name) and JSON key (``"edr"``).
     label : str
         Row name in the terminal report (default: ``name``).
     frame_rate : float or None
@@ -126,6 +168,8 @@ class Metric(abc.ABC):
         The value keys of :meth:`result_json` as written without a result (default ``{name: None}``).
     reason_key : str
         Key of the reason in eval's JSON (default ``<name>_reason``).
+    options : tuple of MetricOption
+        The options this metric reads from :attr:`EvalInputs.options`.
     """
 
     name: ClassVar[str]
@@ -135,15 +179,15 @@ class Metric(abc.ABC):
     decimals: ClassVar[int] = 3
     json_when_unavailable: ClassVar[dict[str, Any] | None] = None
     reason_key: ClassVar[str] = ""
-
-    def __init_subclass__(cls, **kwargs: Any) -> None:
-        super().__init_subclass__(**kwargs)
-        name = cls.__dict__.get("name")
-        if isinstance(name, str):
-            _CLASSES[name] = cls
+    options: ClassVar[tuple[MetricOption, ...]] = ()
 
     def __init__(self, inputs: EvalInputs) -> None:
         self.inputs = inputs
+
+    @classmethod
+    def check_options(cls, options: Mapping[str, Any]) -> None:
+        """Refuse bad option values before any work (raise :class:`~singingbot.errors.ConfigError`; default: none)."""
+        return None
 
     @classmethod
     def open(cls, inputs: EvalInputs) -> Metric | Unavailable:
@@ -198,13 +242,3 @@ class Metric(abc.ABC):
                 cls.decimals,
             ),
         )
-
-
-def defined_metrics() -> dict[str, type[Metric]]:
-    """Every Metric subclass defined so far with a ``name``, in definition order."""
-    return dict(_CLASSES)
-
-
-def forget_metric(name: str) -> None:
-    """Unregister a metric (tests that define their own)."""
-    _CLASSES.pop(name, None)

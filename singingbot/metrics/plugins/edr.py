@@ -1,18 +1,31 @@
-"""Emotion Dynamic Range as an eval metric: per-frame valence-arousal from an emotion-recognition backend."""
+"""Emotion Dynamic Range: hull area of per-frame valence-arousal from an emotion-recognition backend"""
 
 from __future__ import annotations
 
 from collections import Counter
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from singingbot.metrics.edr import EdrResult, emotion_dynamic_range
+from singingbot.metrics.edr_plot import FIGURE_SUFFIXES
 from singingbot.metrics.emotion_recognition.recognizer import EmotionFrame, EmotionRecognizer
-from singingbot.metrics.emotion_recognition.registry import open_backend
-from singingbot.metrics.metric import Column, EvalInputs, Metric, Unavailable, json_path, json_reason
+from singingbot.metrics.emotion_recognition.registry import (
+    BACKEND_ENV,
+    DEFAULT_BACKEND,
+    EMOTION_BACKENDS,
+    MODEL_BACKEND,
+    backend_name,
+    backend_names,
+    open_backend,
+)
+from singingbot.metrics.metric import Column, EvalInputs, Metric, MetricOption, Unavailable, json_path, json_reason
+from singingbot.metrics.resources import HSEMOTION_ENV
+
+if TYPE_CHECKING:
+    from singingbot.metrics.edr_math import EdrResult
 
 MIN_FACES = 3
 """Fewer valence-arousal points than this span no area: EDR is unavailable, not 0."""
@@ -50,15 +63,26 @@ class EdrScore:
         return self.hull.area
 
 
-def open_recognizer(option: str | Path | None, backend: str | None = None) -> EmotionRecognizer | Unavailable:
+def open_recognizer(model: str | Path | None, *, backend: str | None = None) -> EmotionRecognizer | Unavailable:
     """The recognizer of ``backend`` (:mod:`~singingbot.metrics.emotion_recognition.registry`; default: HSEmotion when
-    ``option`` / ``$SINGINGBOT_HSEMOTION_MODEL`` names a model, else the offline ``facs`` backend)."""
-    opened = open_backend(backend, model=option)
+    ``model`` / ``$SINGINGBOT_HSEMOTION_MODEL`` names a model, else the offline ``facs`` backend)."""
+    opened = open_backend(backend, model=model)
     return Unavailable(opened) if isinstance(opened, str) else opened
 
 
+def _backend_help() -> str:
+    return (
+        f"EDR's emotion recognition ({EMOTION_BACKENDS.help_text()}; default ${BACKEND_ENV}, "
+        f"else {MODEL_BACKEND} with a model, else {DEFAULT_BACKEND})"
+    )
+
+
 class Edr(Metric):
-    """Area of the convex hull of per-frame (valence, arousal), top 5 % outliers dropped (:mod:`~singingbot.metrics.edr`)."""
+    """Area of the convex hull of per-frame (valence, arousal), top 5 % outliers dropped (:mod:`~singingbot.metrics.edr_math`).
+
+    Options: ``plot`` (a figure of the points and hull), ``emotion_model`` (an HSEmotion ONNX file),
+    ``emotion_backend`` (a name of :mod:`~singingbot.metrics.emotion_recognition.registry`).
+    """
 
     name = "edr"
     label = "EDR"
@@ -75,6 +99,18 @@ class Edr(Metric):
         "edr_labels": {},
         "edr_frames": None,
     }
+    options = (
+        MetricOption(
+            "plot",
+            "write the EDR valence-arousal plot (PNG) here",
+            file="output",
+            suffixes=FIGURE_SUFFIXES,
+        ),
+        MetricOption(
+            "emotion_model", f"HSEmotion *_va_mtl.onnx (default ${HSEMOTION_ENV})", env=HSEMOTION_ENV, file="input"
+        ),
+        MetricOption("emotion_backend", _backend_help, type=str, env=BACKEND_ENV, choices=backend_names),
+    )
 
     def __init__(self, inputs: EvalInputs, recognizer: EmotionRecognizer) -> None:
         super().__init__(inputs)
@@ -86,8 +122,13 @@ class Edr(Metric):
         self._times: list[float] = []
 
     @classmethod
+    def check_options(cls, options: Mapping[str, Any]) -> None:
+        backend_name(options.get("emotion_backend"), options.get("emotion_model"))  # an unknown name fails first
+
+    @classmethod
     def open(cls, inputs: EvalInputs) -> Edr | Unavailable:
-        recognizer = open_recognizer(inputs.options.get("emotion_model"), inputs.options.get("emotion_backend"))
+        options = inputs.options
+        recognizer = open_recognizer(options.get("emotion_model"), backend=options.get("emotion_backend"))
         return recognizer if isinstance(recognizer, Unavailable) else cls(inputs, recognizer)
 
     def on_frame(self, t: float, rgb: np.ndarray, observation: Any) -> None:
@@ -118,6 +159,8 @@ class Edr(Metric):
             return Unavailable(
                 f"a face in only {n} frame{'' if n == 1 else 's'} of {self.n_frames}; EDR needs {MIN_FACES} to span an area"
             )
+        from singingbot.metrics.edr_math import emotion_dynamic_range
+
         va = np.array(self.va)
         hull = emotion_dynamic_range(va)
         b = self.recognizer
@@ -158,3 +201,6 @@ class Edr(Metric):
         return (
             Column("edr", "EDR", json_path("edr"), json_reason("edr_reason"), True, 4, claim_best=True, in_paper=True),
         )
+
+
+PLUGIN = Edr

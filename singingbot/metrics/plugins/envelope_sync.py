@@ -1,4 +1,4 @@
-"""The weight-free lip-sync score as an eval metric: mouth opening at 25 fps against the vocal's envelope."""
+"""Weight-free lip-sync score: mouth opening at 25 fps against the vocal's envelope (not LSE)"""
 
 from __future__ import annotations
 
@@ -6,11 +6,12 @@ from typing import Any
 
 import numpy as np
 
+from singingbot.metrics.envelope_sync_math import FPS, EnvelopeSync, audio_envelope, envelope_sync, mouth_opening
 from singingbot.metrics.metric import Column, EvalInputs, Metric, Unavailable, json_path
-from singingbot.metrics.sync_envelope import FPS, EnvelopeSync, audio_envelope, envelope_sync, mouth_opening
 
 AUDIO_RATE = 16000
-NAME = "weight-free mouth-opening vs vocal envelope correlation (not LSE)"
+DESCRIPTION = "weight-free mouth-opening vs vocal envelope correlation (not LSE)"
+"""The ``name`` written into eval's JSON, so a table says which score it shows."""
 
 
 def _reason(d: dict) -> str:
@@ -21,11 +22,9 @@ def _reason(d: dict) -> str:
 class EnvelopeSyncScore(Metric):
     """Correlation of mouth opening with loudness x voicing, best offset -15..+15 frames (never called LSE)."""
 
-    name = "sync"
+    name = "envelope_sync"
     label = "envelope sync r (not LSE)"
     frame_rate = FPS
-    json_when_unavailable = {"envelope_sync": None}
-    reason_key = "envelope_sync_reason"
 
     def __init__(self, inputs: EvalInputs) -> None:
         super().__init__(inputs)
@@ -44,7 +43,7 @@ class EnvelopeSyncScore(Metric):
     def result_json(cls, outcome: EnvelopeSync) -> dict[str, Any]:
         return {
             "envelope_sync": {
-                "name": NAME,
+                "name": DESCRIPTION,
                 "correlation": outcome.correlation,
                 "offset_frames": outcome.offset,
                 "confidence": outcome.confidence,
@@ -70,9 +69,17 @@ class EnvelopeSyncScore(Metric):
     def columns(cls) -> tuple[Column, ...]:
         r0, best = json_path("envelope_sync", "correlation_at_zero"), json_path("envelope_sync", "correlation")
         return (
-            Column("sync_r0", "env-sync r@0", r0, _reason, True, 3, sync=True, claim_best=True),
-            Column("sync_best", "env-sync best r", best, _reason, True, 3, sync=True, claim_best=True),
+            Column("envelope_sync_r0", "env-sync r@0", r0, _reason, True, 3, sync=True, claim_best=True),
+            Column("envelope_sync_best", "env-sync best r", best, _reason, True, 3, sync=True, claim_best=True),
             Column(
-                "sync_offset", "best offset (frames)", json_path("envelope_sync", "offset_frames"), _reason, None, 1
+                "envelope_sync_offset",
+                "best offset (frames)",
+                json_path("envelope_sync", "offset_frames"),
+                _reason,
+                None,
+                1,
             ),
         )
+
+
+PLUGIN = EnvelopeSyncScore

@@ -1,4 +1,4 @@
-"""Closed-loop retargeting fidelity as an eval metric: blendshapes re-read from the video vs the driving track."""
+"""Closed-loop retargeting fidelity: blendshapes re-read from the video vs the driving track (--track)"""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-from singingbot.metrics.fidelity import Fidelity, retargeting_fidelity
+from singingbot.metrics.fidelity_math import Fidelity, retargeting_fidelity
 from singingbot.metrics.metric import Column, EvalInputs, Metric, Unavailable, json_path, json_reason
 
 
@@ -60,3 +60,6 @@ class RetargetingFidelity(Metric):
                 "fidelity", "fidelity mean r", json_path("fidelity", "mean_r"), json_reason("fidelity_reason"), True, 3
             ),
         )
+
+
+PLUGIN = RetargetingFidelity

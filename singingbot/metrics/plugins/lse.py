@@ -1,4 +1,4 @@
-"""LSE-D / LSE-C (SyncNet) as an eval metric: 25 fps face crops scored against the song."""
+"""LSE-D / LSE-C: SyncNet lip-sync error of 25 fps face crops against the song (user-supplied weights)"""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from singingbot.errors import MissingResourceError
-from singingbot.metrics.metric import Column, EvalInputs, Metric, Unavailable, json_path, json_reason
+from singingbot.metrics.metric import Column, EvalInputs, Metric, MetricOption, Unavailable, json_path, json_reason
 from singingbot.metrics.resources import SYNCNET_ENV, SYNCNET_SOURCE, resolve
 
 
@@ -29,6 +29,9 @@ class Lse(Metric):
     label = "LSE-D / LSE-C"
     frame_rate = 25.0
     json_when_unavailable = {"lse_d": None, "lse_c": None, "av_offset": None, "lse_windows": 0}
+    options = (
+        MetricOption("syncnet_weights", f"syncnet_v2.model (default ${SYNCNET_ENV})", env=SYNCNET_ENV, file="input"),
+    )
 
     def __init__(self, inputs: EvalInputs, scorer: Any) -> None:
         from singingbot.metrics.face_crops import SyncNetCropper
@@ -44,14 +47,14 @@ class Lse(Metric):
         if path is None:
             return Unavailable(f"no SyncNet weights given: LSE-D/LSE-C need {SYNCNET_SOURCE}")
         try:
-            from singingbot.metrics.lse_scorer import LseScorer
             from singingbot.metrics.syncnet_model import load_syncnet
+            from singingbot.metrics.syncnet_scorer import SyncNetScorer
         except ImportError as exc:
             raise MissingResourceError(
                 f"LSE needs torch and python_speech_features ({exc.name} is missing): "
                 "pip install torch==2.13.0 python_speech_features==0.6"
             ) from None
-        return cls(inputs, LseScorer(load_syncnet(path)))
+        return cls(inputs, SyncNetScorer(load_syncnet(path)))
 
     def on_frame(self, t: float, rgb: np.ndarray, observation: Any) -> None:
         from singingbot.metrics.face_crops import landmark_box
@@ -97,3 +100,6 @@ class Lse(Metric):
             Column("lse_d", "LSE-D", json_path("lse_d"), reason, False, 3, sync=True, claim_best=True, in_paper=True),
             Column("lse_c", "LSE-C", json_path("lse_c"), reason, True, 3, sync=True, claim_best=True, in_paper=True),
         )
+
+
+PLUGIN = Lse

@@ -1,4 +1,4 @@
-"""Offline default emotion backend: MediaPipe's blendshapes -> FACS action units -> EMFACS prototypes -> VA.
+"""Offline default: MediaPipe's blendshapes -> FACS action units -> EMFACS prototypes -> VA; no model file
 
 No pixels and no learned weights: it reads the ARKit weights MediaPipe already produced for each frame
 (the pass every metric shares), so it costs microseconds per frame. It scores a whole clip at once
@@ -38,12 +38,13 @@ lists its limits.
 from __future__ import annotations
 
 from collections.abc import Iterator
+from pathlib import Path
 
 import numpy as np
 
 from singingbot.metrics.action_units import AU_NUMBERS, arkit_to_aus, au_column
 from singingbot.metrics.emfacs import EMOTIONS, PROTOTYPES, VARIANTS
-from singingbot.metrics.emotion_recognition.recognizer import EmotionFrame
+from singingbot.metrics.emotion_recognition.recognizer import EmotionBackend, EmotionFrame
 from singingbot.metrics.va_table import VA_COORDINATES as RM1977
 from singingbot.vocabulary import ARKIT_INDEX
 
@@ -249,3 +250,10 @@ class FacsEmotion:
     def predict(self, rgb: np.ndarray, landmarks: np.ndarray) -> EmotionFrame:
         """Not available: this backend reads a clip's blendshapes (:meth:`predict_clip`)."""
         raise TypeError(f"{self.name} reads MediaPipe's blendshapes of a whole clip: call predict_clip(weights, times)")
+
+
+def _open_facs(model: Path | None) -> FacsEmotion:
+    return FacsEmotion()
+
+
+PLUGIN = EmotionBackend(_open_facs)

@@ -1,4 +1,4 @@
-"""Streamed SyncNet scoring of a clip: 25 fps face crops in, :class:`~singingbot.metrics.lse.LseScores` out.
+"""Streamed SyncNet scoring of a clip: 25 fps face crops in, :class:`~singingbot.metrics.lse_math.LseScores` out.
 
 Follows syncnet_python's ``SyncNetInstance.evaluate``: with ``n`` video frames and audio of ``L`` samples at
 16 kHz, ``min_length = min(n, floor(L / 640))`` and windows ``i = 0 .. min_length - 6`` are scored (video
@@ -11,7 +11,7 @@ from collections import deque
 import numpy as np
 import torch
 
-from singingbot.metrics.lse import VSHIFT, LseScores, lse_scores
+from singingbot.metrics.lse_math import VSHIFT, LseScores, lse_scores
 from singingbot.metrics.mfcc import MFCC_PER_VIDEO_FRAME, SAMPLE_RATE, syncnet_mfcc
 from singingbot.metrics.syncnet_model import SyncNet
 
@@ -21,7 +21,7 @@ AUDIO_WINDOW = 20
 SAMPLES_PER_FRAME = SAMPLE_RATE // 25  # 640
 
 
-class LseScorer:
+class SyncNetScorer:
     """Accumulate SyncNet video embeddings for one clip and score it against its audio.
 
     Parameters

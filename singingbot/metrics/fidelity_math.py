@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from singingbot.metrics.sync_envelope import lagged_correlations
+from singingbot.metrics.envelope_sync_math import lagged_correlations
 from singingbot.tracks import BlendshapeTrack
 from singingbot.vocabulary import ARKIT_INDEX
 

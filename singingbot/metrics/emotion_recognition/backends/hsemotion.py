@@ -1,4 +1,4 @@
-"""Paper-comparable emotion backend: an HSEmotion valence-arousal ONNX model supplied by the user.
+"""Paper-comparable: a user-supplied HSEmotion valence-arousal ONNX model (--emotion-model)
 
 The paper's EDR uses HSEmotion (Savchenko 2022/2023). Its multi-task VA models (``enet_b0_8_va_mtl``,
 ``mbf_va_mtl``, ``mobilevit_va_mtl``) output 10 numbers per face: 8 emotion logits (Anger, Contempt,
@@ -17,9 +17,9 @@ import cv2
 import numpy as np
 
 from singingbot.errors import MissingResourceError
-from singingbot.metrics.emotion_recognition.recognizer import EmotionFrame
+from singingbot.metrics.emotion_recognition.recognizer import EmotionBackend, EmotionFrame
 from singingbot.metrics.face_crops import hsemotion_face_crop, landmark_box
-from singingbot.metrics.resources import HSEMOTION_SOURCE
+from singingbot.metrics.resources import HSEMOTION_ENV, HSEMOTION_SOURCE
 
 HSEMOTION_CLASSES: tuple[str, ...] = (
     "anger", "contempt", "disgust", "fear", "happiness", "neutral", "sadness", "surprise",
@@ -106,3 +106,6 @@ class HSEmotionVA:
         p = e / e.sum()
         label = HSEMOTION_CLASSES[int(np.argmax(p))]
         return EmotionFrame(float(s[-2]), float(s[-1]), label, dict(zip(HSEMOTION_CLASSES, p.tolist(), strict=True)))
+
+
+PLUGIN = EmotionBackend(HSEmotionVA, model_env=HSEMOTION_ENV, model_source=HSEMOTION_SOURCE)
