@@ -40,7 +40,7 @@ from singingbot.metrics.emotion_benchmark import (  # noqa: E402
     targets_report,
 )
 from singingbot.metrics.emotion_ladder import RUNGS, LadderTiming, Rung, build_ladder  # noqa: E402
-from singingbot.metrics.emotion_recognition.registry import BACKENDS, open_backend  # noqa: E402
+from singingbot.metrics.emotion_recognition.registry import backend_names, open_backend  # noqa: E402
 
 
 def _silence(path: Path, seconds: float) -> Path:
@@ -130,7 +130,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--seed", type=int, default=0, help="seed of the lips and twitch rungs")
     p.add_argument("--twitch-period", type=float, default=0.2, help="seconds between the twitches' new values")
     p.add_argument("--intensity", type=float, default=1.0, help="scale of the expressions' AU intensities")
-    p.add_argument("--backends", nargs="+", default=None, help=f"backends to score (default: all of {list(BACKENDS)})")
+    p.add_argument(
+        "--backends", nargs="+", default=None, help=f"backends to score (default: all of {list(backend_names())})"
+    )
     p.add_argument("--emotion-model", type=Path, help="HSEmotion ONNX file for the hsemotion backend")
     p.add_argument(
         "--work",
@@ -143,7 +145,7 @@ def main(argv: list[str] | None = None) -> int:
 
     from singingbot.avatar3d.face_model import load_face_model
 
-    names = args.backends or list(BACKENDS)
+    names = args.backends or list(backend_names())
     backends, unavailable = {}, {}
     for name in names:
         opened = open_backend(name, model=args.emotion_model)
