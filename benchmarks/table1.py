@@ -273,7 +273,7 @@ def ensure_baselines(args: argparse.Namespace, sim_hash: str) -> tuple[dict[str,
             ray_address=args.ray_address,
         )
     t_data = time.perf_counter() - t0
-    reports = train_baselines(data, model_dir, ("rt", "nnr"), args.seed)
+    reports = train_baselines(data, model_dir, methods=("rt", "nnr"), seed=args.seed)
     zhu = DirectRegression(epochs=args.zhu_epochs, seed=args.seed)
     reports["zhu"] = zhu.fit(data)
     reports["zhu"]["path"] = str(zhu.save(paths["zhu"]))
@@ -290,7 +290,7 @@ def ensure_baselines(args: argparse.Namespace, sim_hash: str) -> tuple[dict[str,
 
 # -- methods --------------------------------------------------------------------------------------------------------
 def build_methods(args: argparse.Namespace, baseline_paths: dict[str, Path]) -> dict[str, Method]:
-    from singingbot.baselines import LABELS, load_baseline
+    from singingbot.baselines import baseline_labels, load_baseline
     from singingbot.mapping import load_mapping, retarget
 
     default_map = configs_dir() / "bs2action.yaml"
@@ -300,10 +300,11 @@ def build_methods(args: argparse.Namespace, baseline_paths: dict[str, Path]) -> 
         "robot": file_sha256(configs_dir() / "hobbs.yaml"),
     }
     methods: dict[str, Method] = {}
+    labels = baseline_labels()
     for key in ("rt", "nnr", "zhu"):
         model = load_baseline(baseline_paths[key])
         spec = {"kind": key, "model": file_sha256(baseline_paths[key])}
-        methods[key] = Method(key, LABELS[key], model.map, spec)
+        methods[key] = Method(key, labels[key], model.map, spec)
     mapper = load_mapping(default_map)
     methods["ours"] = Method("ours", "Ours (audio-driven BS2Action)", lambda t: retarget(t, config=mapper), ours_spec)
     methods["ours_avatar"] = Method(

@@ -64,9 +64,9 @@ def kit(tmp_path_factory):
     save_pairs(nan_pairs, d / "nanpairs.npz")
     np.savez(d / "shapes.npz", motors=np.zeros((4, 5)), weights=np.zeros((4, 52)), head_pose=np.zeros((4, 3)),
              detected=np.ones(4, bool), confidence=np.ones(4))  # fmt: skip
-    from singingbot.baselines.registry import BASELINES
+    from singingbot.baselines.registry import baseline_class
 
-    model = BASELINES["rt"](seed=0)
+    model = baseline_class("rt")(seed=0)
     model.fit(pairs)
     model.save(d / "rt.npz")
     np.savez(d / "badkind.npz", meta=np.array(json.dumps({"kind": "svm", "format": 1})))

@@ -20,27 +20,36 @@ from singingbot.errors import ConfigError, MissingResourceError
 from singingbot.io.npz_files import not_npz_reason
 from singingbot.io.outputs import atomic_output
 from singingbot.mapping.slew import safe_commands
+from singingbot.registry import UnknownPluginError
 from singingbot.robot import DEFAULT_LAYOUT, N_MOTORS
 from singingbot.smoothing import smooth_track
 from singingbot.tracks import BlendshapeTrack, MotorTrack
 
 FORMAT_VERSION = 1
-BASELINES: dict[str, type["Baseline"]] = {}
-"""Kind -> class of every baseline, filled in by :mod:`singingbot.baselines.registry` (in the paper's row order)."""
 
 
 class Baseline(ABC):
     """A learned BlendshapeTrack -> MotorTrack map.
 
+    A baseline is one file of :mod:`singingbot.baselines.plugins` providing ``PLUGIN = <its class>``.
+
     Parameters
     ----------
     include_head_pose : bool
         Use head pose (radians) next to the 52 ARKit weights as features (55 dims); otherwise 52.
+
+    Class attributes
+    ----------------
+    kind : str
+        The plug-in's name, saved in model files (``"rt"``).
+    label : str
+        Its row in the paper's Table I (``"RT"``).
     """
 
     kind: ClassVar[str] = ""
+    label: ClassVar[str] = ""
 
-    def __init__(self, include_head_pose: bool = True):
+    def __init__(self, *, include_head_pose: bool = True):
         self.include_head_pose = include_head_pose
         self.report: dict = {}
 
@@ -73,7 +82,7 @@ class Baseline(ABC):
             raise ConfigError("paired data: no sample with a detected face; cannot train a baseline")
         return d.features(self.include_head_pose), d.motors
 
-    def map(self, track: BlendshapeTrack, smooth: bool = True, sigmas: dict | None = None) -> MotorTrack:
+    def map(self, track: BlendshapeTrack, *, smooth: bool = True, sigmas: dict | None = None) -> MotorTrack:
         """Predict a motor track: smoothing (as ours), prediction, clip to [0, 1], slew limit from rest."""
         src = smooth_track(track, sigmas) if smooth else track
         feats = features_of(src.weights, src.head_pose, self.include_head_pose)
@@ -120,13 +129,19 @@ def load_baseline(path: str | Path) -> Baseline:
         meta = None
     if not isinstance(meta, dict):
         raise ConfigError(f"{path}: key 'meta' is not a JSON object; expected a file written by Baseline.save")
+    from singingbot.baselines.registry import baseline_class, baseline_names
+
     kind = meta.get("kind")
-    if kind not in BASELINES:
-        raise ConfigError(f"{path}: key 'kind' is {kind!r}; expected one of {', '.join(BASELINES)}")
+    try:
+        cls = baseline_class(kind) if isinstance(kind, str) else None
+    except UnknownPluginError:
+        cls = None
+    if cls is None:
+        raise ConfigError(f"{path}: key 'kind' is {kind!r}; expected one of {', '.join(baseline_names())}")
     if meta.get("format") != FORMAT_VERSION:
         raise ConfigError(f"{path}: key 'format' is {meta.get('format')!r}; expected {FORMAT_VERSION}")
     try:
-        model = BASELINES[kind]._restore(meta.get("params", {}), arrays)
+        model = cls._restore(meta.get("params", {}), arrays)
     except (KeyError, TypeError, ValueError) as exc:
         raise ConfigError(f"{path}: not a usable {kind} model ({exc.__class__.__name__}: {exc})") from None
     model.report = meta.get("report", {})

@@ -15,16 +15,30 @@ def _csv(text: str) -> tuple[str, ...]:
 
 
 def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
-    p = subparsers.add_parser("baselines", parents=[common], help="train / run the RT, NNR and Zhu et al. baselines")
+    """Add ``baselines train`` and ``baselines map``."""
+    p = subparsers.add_parser(
+        "baselines", parents=[common], help="train / run the paper's baselines (RT, NNR, Zhu et al.)"
+    )
     sub = p.add_subparsers(dest="action", required=True, metavar="ACTION")
     t = sub.add_parser("train", parents=[common], help="fit baselines on a pairs.npz and save them")
     t.add_argument("--pairs", type=Path, required=True, help="paired data from `singingbot dataset`")
     t.add_argument("-o", "--out", type=Path, required=True, help="folder for <method>.npz models and report.json")
-    t.add_argument("--methods", type=_csv, default=tuple(BASELINES), help="comma list of rt,nnr,zhu")
+    t.add_argument(
+        "--methods",
+        type=_csv,
+        default=BASELINES.names(),
+        metavar="NAME[,NAME...]",
+        help=f"baselines to train (default: all): {BASELINES.help_text()}",
+    )
     t.add_argument("--seed", type=int, default=0)
     t.set_defaults(func=run_train)
     m = sub.add_parser("map", parents=[common], help="blendshape CSV -> motor CSV with a saved baseline")
-    m.add_argument("--model", type=Path, required=True)
+    m.add_argument(
+        "--model",
+        type=Path,
+        required=True,
+        help=f"a saved baseline (.npz of `baselines train`: {', '.join(BASELINES)})",
+    )
     m.add_argument("track", type=Path, help="blendshape CSV (ours or Live Link Face)")
     m.add_argument("-o", "--out", type=Path, required=True, help="motor CSV")
     m.add_argument("--no-smooth", action="store_true", help="skip the Gaussian smoothing (ablation)")
@@ -35,16 +49,18 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
 
 
 def run_train(args: argparse.Namespace) -> int:
-    from singingbot.baselines.train import train_baselines
+    """Fit the ``--methods`` on ``--pairs``; save ``<method>.npz`` and ``report.json`` in ``--out``."""
+    from singingbot.baselines.train import check_methods, train_baselines
     from singingbot.dataset.pairs import load_pairs
 
+    check_methods(args.methods)
     check_outputs({"-o/--out": args.out}, inputs={"--pairs": args.pairs}, folders=("-o/--out",))
     check_outputs(
         {f"-o/--out {name}.npz": args.out / f"{name}.npz" for name in args.methods},
         inputs={"--pairs": args.pairs},
     )
     data = load_pairs(args.pairs)
-    reports = train_baselines(data, args.out, args.methods, args.seed)
+    reports = train_baselines(data, args.out, methods=args.methods, seed=args.seed)
     write_text(args.out / "report.json", json.dumps(reports, indent=1) + "\n")
     if not args.quiet:
         for name, rep in reports.items():
@@ -54,6 +70,7 @@ def run_train(args: argparse.Namespace) -> int:
 
 
 def run_map(args: argparse.Namespace) -> int:
+    """Map a blendshape CSV to a motor CSV with a saved baseline model."""
     from singingbot.baselines.base import load_baseline
     from singingbot.tracks import read_blendshape_csv, write_motor_csv
 

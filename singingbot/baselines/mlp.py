@@ -58,6 +58,7 @@ def train_mlp(
     y_train: np.ndarray,
     x_val: np.ndarray,
     y_val: np.ndarray,
+    *,
     hidden: tuple[int, ...] = (128, 128),
     epochs: int = 300,
     batch_size: int = 128,

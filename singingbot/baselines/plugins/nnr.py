@@ -1,4 +1,4 @@
-"""NNR baseline: the motor vector of the training sample nearest in blendshape space (Euclidean, cKDTree)."""
+"""Nearest neighbour: the motor vector of the training sample nearest in blendshape space (k-d tree)"""
 
 import numpy as np
 from scipy.spatial import cKDTree
@@ -15,9 +15,10 @@ class NearestNeighbor(Baseline):
     """
 
     kind = "nnr"
+    label = "NNR"
 
-    def __init__(self, include_head_pose: bool = True):
-        super().__init__(include_head_pose)
+    def __init__(self, *, include_head_pose: bool = True):
+        super().__init__(include_head_pose=include_head_pose)
         self.features: np.ndarray | None = None
         self.motors: np.ndarray | None = None
         self._tree: cKDTree | None = None
@@ -50,3 +51,6 @@ class NearestNeighbor(Baseline):
         m.features, m.motors = arrays["features"], arrays["motors"]
         m._tree = cKDTree(m.features)
         return m
+
+
+PLUGIN = NearestNeighbor

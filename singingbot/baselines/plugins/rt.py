@@ -1,4 +1,4 @@
-"""RT baseline: control values sampled at random from the training set (input ignored)."""
+"""Random training samples: motor vectors drawn from the training pairs, held a syllable each (input ignored)"""
 
 import numpy as np
 
@@ -18,9 +18,10 @@ class RandomTrainingSamples(Baseline):
     """
 
     kind = "rt"
+    label = "RT"
 
-    def __init__(self, seed: int = 0, hold_s: float = 0.1, include_head_pose: bool = True):
-        super().__init__(include_head_pose)
+    def __init__(self, *, seed: int = 0, hold_s: float = 0.1, include_head_pose: bool = True):
+        super().__init__(include_head_pose=include_head_pose)
         self.seed = int(seed)
         self.hold_s = float(hold_s)
         self.motors: np.ndarray | None = None
@@ -50,3 +51,6 @@ class RandomTrainingSamples(Baseline):
         m = cls(**params)
         m.motors = arrays["motors"]
         return m
+
+
+PLUGIN = RandomTrainingSamples

@@ -1,4 +1,4 @@
-"""Zhu et al. baseline: direct regression from blendshapes (+ head pose) to motor values with an MLP.
+"""Direct regression (Zhu et al.): an MLP from blendshapes (+ head pose) to motor values
 
 Architecture: 55 inputs (52 ARKit weights + 3 head-pose radians; standardized with training statistics)
 -> 128 tanh -> 128 tanh -> 32 linear outputs (clipped to [0, 1] at use). Training: MSE, Adam (lr 1e-3,
@@ -19,9 +19,11 @@ class DirectRegression(Baseline):
     """MLP regressor blendshapes -> motors (see the module docstring for architecture and training)."""
 
     kind = "zhu"
+    label = "Zhu et al."
 
     def __init__(
         self,
+        *,
         hidden: tuple[int, ...] = (128, 128),
         epochs: int = 300,
         batch_size: int = 128,
@@ -32,7 +34,7 @@ class DirectRegression(Baseline):
         seed: int = 0,
         include_head_pose: bool = True,
     ):
-        super().__init__(include_head_pose)
+        super().__init__(include_head_pose=include_head_pose)
         self.hidden = tuple(int(h) for h in hidden)
         self.epochs, self.batch_size, self.lr = int(epochs), int(batch_size), float(lr)
         self.weight_decay, self.patience = float(weight_decay), int(patience)
@@ -50,13 +52,13 @@ class DirectRegression(Baseline):
             y[tr],
             x[val],
             y[val],
-            self.hidden,
-            self.epochs,
-            self.batch_size,
-            self.lr,
-            self.weight_decay,
-            self.patience,
-            self.seed,
+            hidden=self.hidden,
+            epochs=self.epochs,
+            batch_size=self.batch_size,
+            lr=self.lr,
+            weight_decay=self.weight_decay,
+            patience=self.patience,
+            seed=self.seed,
         )
         err_tr = np.clip(self.net.predict(x[tr]), 0, 1) - y[tr]
         err_val = np.clip(self.net.predict(x[val]), 0, 1) - y[val] if n_val else np.zeros((0, y.shape[1]))
@@ -109,3 +111,6 @@ class DirectRegression(Baseline):
             arrays["x_scale"],
         )
         return m
+
+
+PLUGIN = DirectRegression
