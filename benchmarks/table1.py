@@ -492,7 +492,7 @@ def run_one(args: argparse.Namespace, method: Method, wav: Path, track_csv: Path
 
     stem = wav.stem
     folder = args.out / "runs" / method.key
-    # the key "emotion" (the style's old name) is kept so runs cached before the rename stay valid
+    # the style is keyed "emotion" so that cached runs keep their keys
     parts = {"method": method.spec, "emotion": method.style, "track": file_sha256(track_csv), **common}
     sim_hash = file_sha256(SIM_MODEL)
     cached = load_cached(folder / f"{stem}.json", run_key({**parts, "sim_model": sim_hash}))
@@ -560,15 +560,15 @@ def emotion_backend_key(args: argparse.Namespace) -> str:
     from singingbot.metrics.emotion_recognition.backends.facs import BACKEND_VERSION
     from singingbot.metrics.emotion_recognition.registry import backend_name
 
-    name = backend_name(args.emotion_backend, args.emotion_model)
+    name = backend_name(args.emotion_backend, model=args.emotion_model)
     return f"facs:{BACKEND_VERSION}" if name == "facs" else name
 
 
 # -- tables ---------------------------------------------------------------------------------------------------------
-def summarize(methods: dict[str, Method], key: str, label: str | None = None, paper: dict | None = None) -> dict:
+def summarize(methods: dict[str, Method], key: str, *, label: str | None = None, paper: dict | None = None) -> dict:
     m = methods[key]
     status = "needs avatar videos" if m.avatar and not m.results else (m.status if not m.results else "")
-    return summarize_row(label or m.label, list(m.results.values()), status, paper)
+    return summarize_row(label or m.label, list(m.results.values()), status=status, paper=paper)
 
 
 def style_rows(methods: dict[str, Method], styles: tuple[str, ...]) -> list[dict]:
@@ -624,7 +624,7 @@ def make_plots(
             return
         jsons = [args.out / "runs" / k / f"{stem}.json" for k in have]
         try:
-            compare_plot(jsons, out, [(labels or {}).get(k, methods[k].label) for k in have])
+            compare_plot(jsons, out, labels=[(labels or {}).get(k, methods[k].label) for k in have])
             written.append(str(out))
         except SingingBotError as exc:
             notes.append(f"{out.name}: {exc}")
@@ -786,11 +786,16 @@ def main(argv: list[str] | None = None) -> int:
     paper = {**PAPER_TABLE1, "ours": PAPER_AUDIO_DRIVEN}
     table1 = {k: summarize(methods, k, paper=paper.get(k)) for k in table_keys}
     ablation = [
-        summarize(methods, "ours", "Ours audio-driven, with smoothing (paper: w/o Avatar-driven)", PAPER_AUDIO_DRIVEN),
-        summarize(methods, "ours_one_style", "Ours audio-driven, one style (no emotional arc)"),
-        summarize(methods, "ours_nosmooth", "Ours audio-driven, w/o smoothing"),
-        summarize(methods, "ours_avatar", "Ours avatar-driven (paper: Ours)", PAPER_TABLE3["Ours"]),
-        summarize(methods, "wo_diffusion", None, PAPER_TABLE3["w/o Diffusion Prior"]),
+        summarize(
+            methods,
+            "ours",
+            label="Ours audio-driven, with smoothing (paper: w/o Avatar-driven)",
+            paper=PAPER_AUDIO_DRIVEN,
+        ),
+        summarize(methods, "ours_one_style", label="Ours audio-driven, one style (no emotional arc)"),
+        summarize(methods, "ours_nosmooth", label="Ours audio-driven, w/o smoothing"),
+        summarize(methods, "ours_avatar", label="Ours avatar-driven (paper: Ours)", paper=PAPER_TABLE3["Ours"]),
+        summarize(methods, "wo_diffusion", paper=PAPER_TABLE3["w/o Diffusion Prior"]),
     ]
     styles = style_rows(methods, args.styles)
     checks = check_ordering(table1, "ours", ["rt", "nnr", "zhu"], "rt")

@@ -69,7 +69,7 @@ def test_summarize_row_values_and_reasons():
 
 
 def test_summarize_row_empty_with_status():
-    s = summarize_row("Ours (avatar-driven)", [], "needs avatar videos")
+    s = summarize_row("Ours (avatar-driven)", [], status="needs avatar videos")
     assert s["status"] == "needs avatar videos" and s["n_clips"] == 0
     assert all(c["n"] == 0 and c["mean"] is None for c in s["metrics"].values())
 

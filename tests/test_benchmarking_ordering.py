@@ -63,7 +63,7 @@ def test_lower_is_better_for_lse_d():
 
 def test_status_row_is_not_checked_and_format():
     r = rows(0.6, 0.1)
-    r["ours"] = summarize_row("Ours (avatar-driven)", [], "needs avatar videos")
+    r["ours"] = summarize_row("Ours (avatar-driven)", [], status="needs avatar videos")
     checks = check_ordering(r, "ours", ["rt", "nnr", "zhu"], "rt")
     assert all(c["holds"] is None for c in checks if c["claim"] == "best")
     line = format_ordering([by(checks, "edr", "best")])[0]

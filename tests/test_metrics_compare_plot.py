@@ -20,7 +20,7 @@ def test_two_methods_in_one_plot(tmp_path):
     tri = np.array([[0, 0], [0.2, 0], [0, 0.2], [0.05, 0.05]])
     a, b = _write(tmp_path / "ours.json", square), _write(tmp_path / "nnr.json", tri)
     out = tmp_path / "fig3.png"
-    edrs = compare_plot([a, b], out, ["Ours", "NNR"])
+    edrs = compare_plot([a, b], out, labels=["Ours", "NNR"])
     assert edrs == {"Ours": pytest.approx(1.0), "NNR": pytest.approx(0.02)}
     assert out.read_bytes()[:4] == b"\x89PNG" and out.stat().st_size > 10_000
     res, backend = load_edr_json(a)
@@ -41,7 +41,7 @@ def test_errors_name_the_file_and_the_problem(tmp_path):
     with pytest.raises(ConfigError, match="different emotion backends are not comparable"):
         compare_plot([a, b], tmp_path / "x.png")
     with pytest.raises(ConfigError, match="got 1 labels for 2 JSON files"):
-        compare_plot([a, a], tmp_path / "x.png", ["one"])
+        compare_plot([a, a], tmp_path / "x.png", labels=["one"])
 
 
 def test_eval_plot_command(tmp_path, capsys):

@@ -185,7 +185,7 @@ def test_backend_names_resolve_as_documented(monkeypatch, tmp_path):
     monkeypatch.delenv("SINGINGBOT_HSEMOTION_MODEL", raising=False)
     assert backend_name() == "facs"
     assert backend_name(model=tmp_path / "m.onnx") == "hsemotion"
-    assert backend_name("fer", tmp_path / "m.onnx") == "fer"
+    assert backend_name("fer", model=tmp_path / "m.onnx") == "fer"
     monkeypatch.setenv("SINGINGBOT_EMOTION_BACKEND", "fer")
     assert backend_name() == "fer"
     with pytest.raises(ConfigError) as exc:

@@ -9,8 +9,8 @@ Bounds, per frame:
   and their list slots: measured 0.31 kB -> bound 1.5 kB. Keeping one landmark array per frame would be 11.5 kB,
   a 96x96 BGR crop 27 kB.
 - peak while finishing (EDR scores the clip, envelope sync reads the song): the stacked float32 and float64
-  weights, the facs evidence and the valence-arousal points: measured 1.15 kB -> bound 2 kB. Before the fix the
-  envelope took a float64 copy of the whole 16 kHz song: 5.24 kB a 25 fps frame.
+  weights, the facs evidence and the valence-arousal points: measured 1.15 kB -> bound 2 kB. An envelope
+  that took a float64 copy of the whole 16 kHz song would hold 5.24 kB a 25 fps frame.
 """
 
 from __future__ import annotations

@@ -253,14 +253,14 @@ def test_eval_plot_prints_the_edr_eval_printed(tmp_path):
     from singingbot.metrics.compare_plot import compare_plot
 
     points = np.random.default_rng(2).uniform(-0.6, 0.6, (40, 2))
-    # the 4-decimal rounding eval's JSON used to store moves this set's EDR in the 4th decimal
+    # rounding the points to 4 decimals moves this set's EDR in the 4th decimal
     assert f"{emotion_dynamic_range(points.round(4)).area:.4f}" != f"{emotion_dynamic_range(points).area:.4f}"
     score = _edr_of([tuple(p) for p in points])
     path = tmp_path / "run.json"
     path.write_text(json.dumps(Edr.to_json(score)))
     printed = Edr.report_rows(score)[0][1].split()[0]
     assert f"{compare_plot([path], tmp_path / 'c.png')['run']:.4f}" == printed == f"{score.area:.4f}"
-    old = {**Edr.to_json(score), "edr_va_points": points.round(4).tolist()}  # a file written before the fix
+    old = {**Edr.to_json(score), "edr_va_points": points.round(4).tolist()}  # a file with rounded points
     path.write_text(json.dumps(old))
     assert f"{compare_plot([path], tmp_path / 'c.png')['run']:.4f}" == printed
 

@@ -3,12 +3,11 @@
 Every baseline predicts raw motor vectors from per-frame blendshape features; :meth:`Baseline.map` then applies
 exactly what BS2Action applies: the Gaussian smoothing of the input track (``singingbot.smoothing.smooth_track``),
 the [0, 1] clip and the per-motor slew limit (``singingbot.mapping.slew.safe_commands`` with the robot's
-``max_slew_per_s``, starting from rest). Models save to a single ``.npz`` (arrays + a JSON ``meta`` string, loaded
-with ``allow_pickle=False``).
+``max_slew_per_s``, starting from rest). Models save to a single ``.npz`` (arrays + a JSON ``meta`` string; read
+back by :func:`singingbot.baselines.saved_model.load_baseline`).
 """
 
 import json
-import zipfile
 from abc import ABC, abstractmethod
 from pathlib import Path
 from typing import ClassVar
@@ -16,11 +15,9 @@ from typing import ClassVar
 import numpy as np
 
 from singingbot.dataset.pairs import PairedData, features_of
-from singingbot.errors import ConfigError, MissingResourceError
-from singingbot.io.npz_files import not_npz_reason
+from singingbot.errors import ConfigError
 from singingbot.io.outputs import atomic_output
 from singingbot.mapping.slew import safe_commands
-from singingbot.registry import UnknownPluginError
 from singingbot.robot import DEFAULT_LAYOUT, N_MOTORS
 from singingbot.smoothing import smooth_track
 from singingbot.tracks import BlendshapeTrack, MotorTrack
@@ -106,43 +103,3 @@ class Baseline(ABC):
         with atomic_output(path) as tmp:
             np.savez(tmp, meta=np.array(json.dumps(meta)), **self._arrays())
         return path
-
-
-def load_baseline(path: str | Path) -> Baseline:
-    """Load any saved baseline (the class is chosen by the file's ``kind``); no retraining."""
-    path = Path(path)
-    if not path.is_file():
-        raise MissingResourceError(f"{path}: baseline model not found (train one with `singingbot baselines train`)")
-    reason = not_npz_reason(path)
-    if reason is not None:
-        raise ConfigError(f"{path}: not an .npz baseline model ({reason}); train one with `singingbot baselines train`")
-    try:
-        with np.load(path, allow_pickle=False) as z:
-            arrays = {k: z[k] for k in z.files}
-    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:
-        raise ConfigError(f"{path}: not a readable baseline npz ({exc})") from None
-    if "meta" not in arrays:
-        raise ConfigError(f"{path}: key 'meta' missing; expected a file written by Baseline.save")
-    try:
-        meta = json.loads(str(arrays.pop("meta")))
-    except ValueError:
-        meta = None
-    if not isinstance(meta, dict):
-        raise ConfigError(f"{path}: key 'meta' is not a JSON object; expected a file written by Baseline.save")
-    from singingbot.baselines.registry import baseline_class, baseline_names
-
-    kind = meta.get("kind")
-    try:
-        cls = baseline_class(kind) if isinstance(kind, str) else None
-    except UnknownPluginError:
-        cls = None
-    if cls is None:
-        raise ConfigError(f"{path}: key 'kind' is {kind!r}; expected one of {', '.join(baseline_names())}")
-    if meta.get("format") != FORMAT_VERSION:
-        raise ConfigError(f"{path}: key 'format' is {meta.get('format')!r}; expected {FORMAT_VERSION}")
-    try:
-        model = cls._restore(meta.get("params", {}), arrays)
-    except (KeyError, TypeError, ValueError) as exc:
-        raise ConfigError(f"{path}: not a usable {kind} model ({exc.__class__.__name__}: {exc})") from None
-    model.report = meta.get("report", {})
-    return model

@@ -71,7 +71,7 @@ def run_train(args: argparse.Namespace) -> int:
 
 def run_map(args: argparse.Namespace) -> int:
     """Map a blendshape CSV to a motor CSV with a saved baseline model."""
-    from singingbot.baselines.base import load_baseline
+    from singingbot.baselines.saved_model import load_baseline
     from singingbot.tracks import read_blendshape_csv, write_motor_csv
 
     check_outputs({"-o/--out": args.out}, inputs={"--model": args.model, "TRACK": args.track})

@@ -14,7 +14,7 @@ from singingbot.metrics.metric import Column
 from singingbot.metrics.registry import table_columns
 
 
-def extract(result: dict, metrics: Sequence[Column] | None = None) -> dict[str, float | None]:
+def extract(result: dict, *, metrics: Sequence[Column] | None = None) -> dict[str, float | None]:
     """``{column key: value}`` of one eval dict (default: every registered metric's columns); non-finite or
     missing values are None."""
     out: dict[str, float | None] = {}
@@ -38,6 +38,7 @@ def stat(values: Sequence[float | None]) -> dict[str, float | int | None]:
 def summarize_row(
     label: str,
     results: Sequence[dict],
+    *,
     status: str = "",
     paper: dict[str, float] | None = None,
     metrics: Sequence[Column] | None = None,
@@ -65,7 +66,7 @@ def summarize_row(
     """
     cells: dict[str, dict] = {}
     for m in table_columns() if metrics is None else metrics:
-        values = [extract(r, (m,))[m.key] for r in results]
+        values = [extract(r, metrics=(m,))[m.key] for r in results]
         cell = stat(values)
         reasons = [m.reason(r) for r, v in zip(results, values, strict=True) if v is None]
         cell["reason"] = next((r for r in reasons if r), "")

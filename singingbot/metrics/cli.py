@@ -116,7 +116,7 @@ def run_compare(args: argparse.Namespace) -> int:
 
     _check_suffix(args.output, "-o/--output", FIGURE_SUFFIXES)
     check_outputs({"-o/--output": args.output}, inputs={f"JSON {p}": p for p in args.json_files})
-    for label, edr in compare_plot(args.json_files, args.output, args.labels).items():
+    for label, edr in compare_plot(args.json_files, args.output, labels=args.labels).items():
         print(f"{label}\tEDR {edr:.4f}")
     print(f"wrote {args.output}")
     return 0

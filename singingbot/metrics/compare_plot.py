@@ -14,8 +14,8 @@ from singingbot.metrics.edr_plot import plot_edr
 def load_edr_json(path: str | Path) -> tuple[EdrResult, str]:
     """``(EdrResult, backend)`` recomputed from the ``edr_va_points`` of an eval JSON file.
 
-    The area is the file's own ``edr`` when it has one (what ``eval`` printed; files written before the
-    points were stored at full precision recompute a slightly different area from their rounded points).
+    The area is the file's own ``edr`` when it has one (what ``eval`` printed; a file with rounded points would
+    recompute a slightly different area from them).
 
     Raises
     ------
@@ -39,7 +39,7 @@ def load_edr_json(path: str | Path) -> tuple[EdrResult, str]:
     return res, str(data.get("edr_backend") or "unknown")
 
 
-def compare_plot(json_paths: list[Path], out: Path, labels: list[str] | None = None) -> dict[str, float]:
+def compare_plot(json_paths: list[Path], out: Path, *, labels: list[str] | None = None) -> dict[str, float]:
     """Plot every file's VA points and hull in one PNG; return ``{label: EDR}``.
 
     Raises
@@ -57,5 +57,5 @@ def compare_plot(json_paths: list[Path], out: Path, labels: list[str] | None = N
         backends.add(backend)
     if len(backends) > 1:
         raise ConfigError(f"EDR values from different emotion backends are not comparable: {sorted(backends)}")
-    plot_edr(results, out, backends.pop())
+    plot_edr(results, out, backend=backends.pop())
     return {k: v.area for k, v in results.items()}

@@ -36,7 +36,7 @@ class EdrResult:
     hull: np.ndarray
 
 
-def split_outliers(points: np.ndarray, fraction: float = OUTLIER_FRACTION) -> tuple[np.ndarray, np.ndarray]:
+def split_outliers(points: np.ndarray, *, fraction: float = OUTLIER_FRACTION) -> tuple[np.ndarray, np.ndarray]:
     """``(kept, outliers)``: the ``floor(fraction * n)`` points farthest from the median are outliers."""
     points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     points = points[np.isfinite(points).all(axis=1)]
@@ -62,8 +62,8 @@ def hull_area(points: np.ndarray) -> tuple[float, np.ndarray]:
     return float(hull.volume), points[hull.vertices]
 
 
-def emotion_dynamic_range(points: np.ndarray, fraction: float = OUTLIER_FRACTION) -> EdrResult:
+def emotion_dynamic_range(points: np.ndarray, *, fraction: float = OUTLIER_FRACTION) -> EdrResult:
     """EDR of per-frame (valence, arousal) points, shape (n, 2); non-finite rows are ignored."""
-    kept, outliers = split_outliers(points, fraction)
+    kept, outliers = split_outliers(points, fraction=fraction)
     area, hull = hull_area(kept)
     return EdrResult(area, kept, outliers, hull)

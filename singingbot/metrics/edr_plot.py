@@ -19,7 +19,7 @@ FIGURE_SUFFIXES: tuple[str, ...] = (".png", ".pdf", ".svg")
 COLORS = ("#d62728", "#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b")
 
 
-def plot_edr(results: Mapping[str, EdrResult], path: str | Path, backend: str, title: str = "") -> Path:
+def plot_edr(results: Mapping[str, EdrResult], path: str | Path, *, backend: str, title: str = "") -> Path:
     """Write one figure with every method's kept points, outliers and hull polygon.
 
     Parameters

@@ -49,7 +49,7 @@ class LseScores:
     n_windows: int
 
 
-def offset_distances(video_emb: np.ndarray, audio_emb: np.ndarray, vshift: int = VSHIFT) -> np.ndarray:
+def offset_distances(video_emb: np.ndarray, audio_emb: np.ndarray, *, vshift: int = VSHIFT) -> np.ndarray:
     """The distance table of syncnet_python's ``calc_pdist``.
 
     Parameters
@@ -77,7 +77,7 @@ def offset_distances(video_emb: np.ndarray, audio_emb: np.ndarray, vshift: int =
     return out
 
 
-def lse_from_distances(dists: np.ndarray, vshift: int = VSHIFT) -> LseScores:
+def lse_from_distances(dists: np.ndarray, *, vshift: int = VSHIFT) -> LseScores:
     """LSE-D, LSE-C and AV offset from a ``(N, 2 * vshift + 1)`` distance table (see module docstring)."""
     dists = np.asarray(dists, dtype=np.float64)
     if dists.ndim != 2 or dists.shape[1] != 2 * vshift + 1 or dists.shape[0] == 0:
@@ -89,6 +89,6 @@ def lse_from_distances(dists: np.ndarray, vshift: int = VSHIFT) -> LseScores:
     return LseScores(minval, median - minval, vshift - idx, mdist, dists.shape[0])
 
 
-def lse_scores(video_emb: np.ndarray, audio_emb: np.ndarray, vshift: int = VSHIFT) -> LseScores:
+def lse_scores(video_emb: np.ndarray, audio_emb: np.ndarray, *, vshift: int = VSHIFT) -> LseScores:
     """:func:`offset_distances` then :func:`lse_from_distances`."""
-    return lse_from_distances(offset_distances(video_emb, audio_emb, vshift), vshift)
+    return lse_from_distances(offset_distances(video_emb, audio_emb, vshift=vshift), vshift=vshift)

@@ -32,7 +32,7 @@ class SyncNetScorer:
         Largest offset searched, video frames.
     """
 
-    def __init__(self, model: SyncNet, vshift: int = VSHIFT):
+    def __init__(self, model: SyncNet, *, vshift: int = VSHIFT):
         self.model = model
         self.vshift = vshift
         self._recent: deque[np.ndarray] = deque(maxlen=WINDOW)
@@ -91,4 +91,4 @@ class SyncNetScorer:
                 f"and {len(samples) / SAMPLE_RATE:.2f} s of audio"
             )
         video = np.concatenate(self._feats, axis=0)[:n]
-        return lse_scores(video, self.audio_embeddings(samples, n), self.vshift)
+        return lse_scores(video, self.audio_embeddings(samples, n), vshift=self.vshift)

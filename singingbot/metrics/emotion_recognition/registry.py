@@ -44,7 +44,7 @@ def backend_names() -> tuple[str, ...]:
     return EMOTION_BACKENDS.names()
 
 
-def backend_name(name: str | None = None, model: str | Path | None = None) -> str:
+def backend_name(name: str | None = None, *, model: str | Path | None = None) -> str:
     """The backend a run uses: ``name``, else ``$SINGINGBOT_EMOTION_BACKEND``, else ``hsemotion`` when a model is
     named (option or ``$SINGINGBOT_HSEMOTION_MODEL``), else :data:`DEFAULT_BACKEND`.
 
@@ -86,7 +86,7 @@ def open_backend(name: str | None = None, *, model: str | Path | None = None) ->
     MissingResourceError
         A named model file that is absent or not loadable.
     """
-    chosen = backend_name(name, model)
+    chosen = backend_name(name, model=model)
     backend = load_backend(chosen)
     path = resolve(model, backend.model_env) if backend.model_env else None
     if backend.model_env and path is None:

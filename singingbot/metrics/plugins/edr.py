@@ -123,7 +123,7 @@ class Edr(Metric):
 
     @classmethod
     def check_options(cls, options: Mapping[str, Any]) -> None:
-        backend_name(options.get("emotion_backend"), options.get("emotion_model"))  # an unknown name fails first
+        backend_name(options.get("emotion_backend"), model=options.get("emotion_model"))  # an unknown name fails first
 
     @classmethod
     def open(cls, inputs: EvalInputs) -> Edr | Unavailable:
@@ -169,7 +169,7 @@ class Edr(Metric):
         if plot is not None:
             from singingbot.metrics.edr_plot import plot_edr
 
-            plot_edr({self.inputs.video.stem: hull}, plot, b.name)
+            plot_edr({self.inputs.video.stem: hull}, plot, backend=b.name)
         return score
 
     @classmethod

@@ -44,7 +44,7 @@ def _input_size(shape: list, default: int) -> int:
 
 
 def preprocess(
-    face_rgb: np.ndarray, size: int, mean: np.ndarray = IMAGENET_MEAN, std: np.ndarray = IMAGENET_STD
+    face_rgb: np.ndarray, size: int, *, mean: np.ndarray = IMAGENET_MEAN, std: np.ndarray = IMAGENET_STD
 ) -> np.ndarray:
     """(h, w, 3) uint8 RGB crop -> (1, 3, size, size) float32, ``(x / 255 - mean) / std`` per channel."""
     x = cv2.resize(face_rgb, (size, size)).astype(np.float32) / 255.0
@@ -91,7 +91,9 @@ class HSEmotionVA:
 
     def scores(self, face_rgb: np.ndarray) -> np.ndarray:
         """Raw model output (10,) for one RGB face crop."""
-        out = self._session.run(None, {self._input_name: preprocess(face_rgb, self.size, self.mean, self.std)})[0]
+        out = self._session.run(
+            None, {self._input_name: preprocess(face_rgb, self.size, mean=self.mean, std=self.std)}
+        )[0]
         return np.asarray(out, dtype=np.float64).reshape(-1)
 
     def predict(self, rgb: np.ndarray, landmarks: np.ndarray) -> EmotionFrame:
