@@ -645,7 +645,8 @@ def make_plots(
     return written + [f"(not drawn) {n}" for n in notes]
 
 
-def header_lines(args, corpus_dir, clips, reports, all_results, sim_hash, wall, counts) -> tuple[list[str], dict]:
+def header_info(args, corpus_dir, clips, reports, all_results, sim_hash, wall, counts) -> dict:
+    """What ran, on what, with which backends: the ``header`` of ``table1.json``."""
     lse_reasons = {r.get("lse_reason") for r in all_results if r.get("lse_d") is None and r.get("lse_reason")}
     edr_backends = sorted({r.get("edr_backend") for r in all_results if r.get("edr_backend")})
     comparable = sorted({bool(r.get("edr_paper_comparable")) for r in all_results if r.get("edr_backend")})
@@ -689,6 +690,13 @@ def header_lines(args, corpus_dir, clips, reports, all_results, sim_hash, wall, 
         "backend_fidelity": "closed loop: MediaPipe blendshapes re-read from the render vs the driving track, "
         "mean over channels of Pearson r at the best lag",
     }
+    return info
+
+
+def header_lines(args, corpus_dir, clips, reports, all_results, sim_hash, wall, counts) -> tuple[list[str], dict]:
+    """The header of ``table1.md`` (one line per fact) and :func:`header_info`."""
+    info = header_info(args, corpus_dir, clips, reports, all_results, sim_hash, wall, counts)
+    lse, sims = info["backend_lse"], info["sim_models_rendered"]
     zrmse = f"{info['zhu_val_rmse']:.3f}" if info["zhu_val_rmse"] is not None else "n/a"
     lines = [
         f"- run {info['date_utc']}, mode {info['mode']}, wall time {info['wall_seconds']:.1f} s measured for this "
@@ -717,39 +725,13 @@ def header_lines(args, corpus_dir, clips, reports, all_results, sim_hash, wall, 
     return lines, info
 
 
-def main(argv: list[str] | None = None) -> int:
-    t_start = time.perf_counter()
-    args = parse_args(argv)
-    load_face(args)
-    args.out.mkdir(parents=True, exist_ok=True)
-    sim_hash = file_sha256(SIM_MODEL) or "missing"
-    corpus_dir, clips = ensure_corpus(args)
-    log(args, f"corpus: {len(clips)} clips in {corpus_dir} ({time.perf_counter() - t_start:.1f} s)")
-    baseline_paths, reports = ensure_baselines(args, sim_hash)
-    log(args, f"baselines ready ({time.perf_counter() - t_start:.1f} s)")
-    methods = build_methods(args, baseline_paths)
-    common = {
-        "wav": None,
-        "robot": file_sha256(configs_dir() / "hobbs.yaml"),
-        "size": args.size,
-        "seed": args.seed,
-        "syncnet": file_sha256(args.syncnet_weights),
-        "emotion_model": file_sha256(args.emotion_model),
-        "emotion_backend": emotion_backend_key(args),
-    }
+def run_all(
+    args: argparse.Namespace, methods: dict[str, Method], tasks: list[RunTask], baseline_paths: dict, *, t_start: float
+) -> dict:
+    """Every (method, clip) run on the workers, results into ``methods``; returns the run counts and timings."""
     from singingbot.executor import run_tasks, summarize_workers
 
-    t_drivers = time.perf_counter()
-    n_drivers = prepare_drivers(args, corpus_dir, clips, methods)
-    log(
-        args,
-        f"driver tracks: {n_drivers} (clip, style) tracks computed once in {time.perf_counter() - t_drivers:.1f} s",
-    )
-    tasks = []
-    for clip in clips:  # clip-major: the workers start on different songs
-        wav = corpus_dir / clip["file"]
-        tasks += [RunTask(m.key, str(wav), {**common, "wav": file_sha256(wav)}) for m in methods.values()]
-    counts = {"computed": 0, "cached": 0}
+    counts: dict[str, Any] = {"computed": 0, "cached": 0}
     t_runs, busy, finished = time.perf_counter(), 0.0, []
     results = run_tasks(
         _run_task,
@@ -781,11 +763,12 @@ def main(argv: list[str] | None = None) -> int:
         f"peak memory per worker {', '.join(f'{mb:.0f}' for mb in peaks.values()) or '-'} MB; load average "
         f"{os.getloadavg()[0]:.1f} ({time.perf_counter() - t_start:.1f} s since start)",
     )
+    return counts
 
-    table_keys = ["rt", "nnr", "zhu", "ours", "ours_avatar", *[f"map_{n}" for n, _ in args.mappings]]
-    paper = {**PAPER_TABLE1, "ours": PAPER_AUDIO_DRIVEN}
-    table1 = {k: summarize(methods, k, paper=paper.get(k)) for k in table_keys}
-    ablation = [
+
+def ablation_rows(methods: dict[str, Method]) -> list[dict]:
+    """Table III analogue: Ours with and without each part."""
+    return [
         summarize(
             methods,
             "ours",
@@ -797,16 +780,12 @@ def main(argv: list[str] | None = None) -> int:
         summarize(methods, "ours_avatar", label="Ours avatar-driven (paper: Ours)", paper=PAPER_TABLE3["Ours"]),
         summarize(methods, "wo_diffusion", paper=PAPER_TABLE3["w/o Diffusion Prior"]),
     ]
-    styles = style_rows(methods, args.styles)
-    checks = check_ordering(table1, "ours", ["rt", "nnr", "zhu"], "rt")
-    if not table1["ours_avatar"]["status"]:
-        checks += [c for c in check_ordering(table1, "ours_avatar", ["rt", "nnr", "zhu"], "rt") if c["claim"] == "best"]
-    stems = [Path(c["file"]).stem for c in clips]
-    plots = make_plots(args, methods, [k for k in table_keys if methods[k].results], stems)
-    all_results = [r for m in methods.values() for r in m.results.values()]
-    wall = time.perf_counter() - t_start
-    lines, info = header_lines(args, corpus_dir, clips, reports, all_results, sim_hash, wall, counts)
 
+
+def report_markdown(
+    lines: list[str], table1: dict, checks: list, ablation: list[dict], styles: list[dict], plots: list
+) -> str:
+    """``table1.md``: the header lines, Table I, the ordering check, Table III, the style study, the plots."""
     md = ["# Table I analogue: the paper's methods in the MuJoCo sim", "", *lines, ""]
     md += [markdown_table(list(table1.values())), ""]
     md += ["Ordering check (means; the paper: Ours best on sync and EDR, RT worst on sync):", ""]
@@ -818,7 +797,55 @@ def main(argv: list[str] | None = None) -> int:
     notes = sorted({short_reason(r) for r in (c["metrics"]["lse_d"]["reason"] for c in table1.values()) if r})
     if notes:
         md += [f"LSE-D/LSE-C unavailable: {'; '.join(notes)}.", ""]
-    text = "\n".join(md)
+    return "\n".join(md)
+
+
+def main(argv: list[str] | None = None) -> int:
+    t_start = time.perf_counter()
+    args = parse_args(argv)
+    load_face(args)
+    args.out.mkdir(parents=True, exist_ok=True)
+    sim_hash = file_sha256(SIM_MODEL) or "missing"
+    corpus_dir, clips = ensure_corpus(args)
+    log(args, f"corpus: {len(clips)} clips in {corpus_dir} ({time.perf_counter() - t_start:.1f} s)")
+    baseline_paths, reports = ensure_baselines(args, sim_hash)
+    log(args, f"baselines ready ({time.perf_counter() - t_start:.1f} s)")
+    methods = build_methods(args, baseline_paths)
+    common = {
+        "wav": None,
+        "robot": file_sha256(configs_dir() / "hobbs.yaml"),
+        "size": args.size,
+        "seed": args.seed,
+        "syncnet": file_sha256(args.syncnet_weights),
+        "emotion_model": file_sha256(args.emotion_model),
+        "emotion_backend": emotion_backend_key(args),
+    }
+    t_drivers = time.perf_counter()
+    n_drivers = prepare_drivers(args, corpus_dir, clips, methods)
+    log(
+        args,
+        f"driver tracks: {n_drivers} (clip, style) tracks computed once in {time.perf_counter() - t_drivers:.1f} s",
+    )
+    tasks = []
+    for clip in clips:  # clip-major: the workers start on different songs
+        wav = corpus_dir / clip["file"]
+        tasks += [RunTask(m.key, str(wav), {**common, "wav": file_sha256(wav)}) for m in methods.values()]
+    counts = run_all(args, methods, tasks, baseline_paths, t_start=t_start)
+
+    table_keys = ["rt", "nnr", "zhu", "ours", "ours_avatar", *[f"map_{n}" for n, _ in args.mappings]]
+    paper = {**PAPER_TABLE1, "ours": PAPER_AUDIO_DRIVEN}
+    table1 = {k: summarize(methods, k, paper=paper.get(k)) for k in table_keys}
+    ablation = ablation_rows(methods)
+    styles = style_rows(methods, args.styles)
+    checks = check_ordering(table1, "ours", ["rt", "nnr", "zhu"], "rt")
+    if not table1["ours_avatar"]["status"]:
+        checks += [c for c in check_ordering(table1, "ours_avatar", ["rt", "nnr", "zhu"], "rt") if c["claim"] == "best"]
+    stems = [Path(c["file"]).stem for c in clips]
+    plots = make_plots(args, methods, [k for k in table_keys if methods[k].results], stems)
+    all_results = [r for m in methods.values() for r in m.results.values()]
+    wall = time.perf_counter() - t_start
+    lines, info = header_lines(args, corpus_dir, clips, reports, all_results, sim_hash, wall, counts)
+    text = report_markdown(lines, table1, checks, ablation, styles, plots)
     (args.out / "table1.md").write_text(text, encoding="utf-8")
     per_clip = {k: {s: extract(r) for s, r in m.results.items()} for k, m in methods.items()}
     write_json(

@@ -19,6 +19,23 @@ import numpy as np
 from singingbot.metrics.emotion_recognition.registry import backend_names
 
 
+def select_runs(out: Path, methods: list[str] | None, *, complete_clips: bool) -> list[Path]:
+    """The cached run JSONs under ``out/runs`` (of ``methods`` only; with ``complete_clips``, of the clips every
+    method finished)."""
+    runs = sorted((out / "runs").glob("*/*.json"))
+    if methods:
+        runs = [r for r in runs if r.parent.name in methods]
+    if complete_clips:
+        names = {r.parent.name for r in runs}
+        by_clip: dict[str, set] = {}
+        for r in runs:
+            by_clip.setdefault(r.stem, set()).add(r.parent.name)
+        complete = {c for c, m in by_clip.items() if m == names}
+        runs = [r for r in runs if r.stem in complete]
+        print(f"{len(complete)} clips finished by all of {len(names)} methods", file=sys.stderr)
+    return runs
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("out", type=Path, help="the --out folder of a table1.py run")
@@ -38,17 +55,7 @@ def main(argv: list[str] | None = None) -> int:
 
     from singingbot.metrics import evaluate
 
-    runs = sorted((args.out / "runs").glob("*/*.json"))
-    if args.methods:
-        runs = [r for r in runs if r.parent.name in args.methods]
-    if args.complete_clips:
-        methods = {r.parent.name for r in runs}
-        by_clip: dict[str, set] = {}
-        for r in runs:
-            by_clip.setdefault(r.stem, set()).add(r.parent.name)
-        complete = {c for c, m in by_clip.items() if m == methods}
-        runs = [r for r in runs if r.stem in complete]
-        print(f"{len(complete)} clips finished by all of {len(methods)} methods", file=sys.stderr)
+    runs = select_runs(args.out, args.methods, complete_clips=args.complete_clips)
     if not runs:
         print(f"{args.out}: no cached runs (runs/<method>/<clip>.json)", file=sys.stderr)
         return 2

@@ -273,6 +273,31 @@ TARGETS = {
 """The targets the default backend is held to (docs/metrics.md)."""
 
 
+def _face_checks(face: str, s: dict, formable: list[str] | None) -> list[tuple[str, str, bool]]:
+    """``(face, check, ok)`` of one backend's scores ``s`` on one face against :data:`TARGETS`."""
+    robot = face == "robot"
+    e = s["edr"]
+    ratio = (e["expressions"] or 0.0) / max(e["twitch"] or 0.0, 1e-6)
+    need = TARGETS["expr_over_twitch_robot" if robot else "expr_over_twitch_avatar"]
+    checks = [
+        (face, f"still EDR {e['still']:.4f} <= {TARGETS['still_edr_max']}", e["still"] <= TARGETS["still_edr_max"]),
+        (face, f"expressions/twitch {ratio:.1f} >= {need}", ratio >= need),
+    ]
+    if robot:
+        missed = [x for x in (formable or []) if s["held"][x]["label"] != x]
+        checks.append((face, f"formable {formable} recognised (missed {missed})", not missed))
+    else:
+        n, need_n = s["held_quadrant_correct"], TARGETS["held_quadrant_min_avatar"]
+        checks.append((face, f"held quadrant {n}/6 >= {need_n}", n >= need_n))
+    for k in ("rho_valence", "rho_arousal"):
+        v = s.get(k)
+        text = f"{k} {v if v is None else round(v, 3)} >= {TARGETS['rho_min']}"
+        checks.append((face, text, v is not None and v >= TARGETS["rho_min"]))
+    ms, most = s["ms_per_frame"], TARGETS["ms_per_frame_max"]
+    checks.append((face, f"{ms:.3f} ms/frame <= {most}", ms <= most))
+    return checks
+
+
 def targets_report(results: dict, backends: dict) -> dict:
     """Each backend against :data:`TARGETS` on every face; the robot is held to the expressions it can form."""
     formable = None
@@ -281,49 +306,7 @@ def targets_report(results: dict, backends: dict) -> dict:
     out: dict[str, Any] = {"backends": {}}
     lines = ["", "Targets:"]
     for name in backends:
-        checks = []
-        for face, per in results["faces"].items():
-            s = per[name]
-            robot = face == "robot"
-            e = s["edr"]
-            ratio = (e["expressions"] or 0.0) / max(e["twitch"] or 0.0, 1e-6)
-            need = TARGETS["expr_over_twitch_robot" if robot else "expr_over_twitch_avatar"]
-            checks.append(
-                (
-                    face,
-                    f"still EDR {e['still']:.4f} <= {TARGETS['still_edr_max']}",
-                    e["still"] <= TARGETS["still_edr_max"],
-                )
-            )
-            checks.append((face, f"expressions/twitch {ratio:.1f} >= {need}", ratio >= need))
-            if robot:
-                missed = [x for x in (formable or []) if s["held"][x]["label"] != x]
-                checks.append((face, f"formable {formable} recognised (missed {missed})", not missed))
-            else:
-                n = s["held_quadrant_correct"]
-                checks.append(
-                    (
-                        face,
-                        f"held quadrant {n}/6 >= {TARGETS['held_quadrant_min_avatar']}",
-                        n >= TARGETS["held_quadrant_min_avatar"],
-                    )
-                )
-            for k in ("rho_valence", "rho_arousal"):
-                v = s.get(k)
-                checks.append(
-                    (
-                        face,
-                        f"{k} {v if v is None else round(v, 3)} >= {TARGETS['rho_min']}",
-                        v is not None and v >= TARGETS["rho_min"],
-                    )
-                )
-            checks.append(
-                (
-                    face,
-                    f"{s['ms_per_frame']:.3f} ms/frame <= {TARGETS['ms_per_frame_max']}",
-                    s["ms_per_frame"] <= TARGETS["ms_per_frame_max"],
-                )
-            )
+        checks = [c for face, per in results["faces"].items() for c in _face_checks(face, per[name], formable)]
         passed = all(ok for *_, ok in checks)
         out["backends"][name] = {"passed": passed, "checks": [{"face": f, "check": c, "ok": ok} for f, c, ok in checks]}
         lines.append(f"  {name}: {'ALL MET' if passed else 'NOT ALL MET'}")

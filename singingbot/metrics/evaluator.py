@@ -153,9 +153,8 @@ def evaluate(
     quiet : bool
         No progress bar.
     **options
-        The options the metrics declare (:attr:`Metric.options <singingbot.metrics.metric.Metric.options>`;
-        ``singingbot eval --help`` lists them): the built-ins read ``syncnet_weights`` (LSE), ``plot``,
-        ``emotion_model`` and ``emotion_backend`` (EDR).
+        The options the metrics declare (:attr:`Metric.options <singingbot.metrics.metric.Metric.options>`,
+        :func:`~singingbot.metrics.registry.metric_options`; ``singingbot eval --help`` lists them).
 
     Returns
     -------
@@ -168,9 +167,8 @@ def evaluate(
     VideoInputError, AudioInputError, TrackFormatError, InvalidTrackError
         Unreadable inputs.
     ConfigError
-        An unknown metric name (``unknown metric 'x'; expected one of ...``) or a bad option value.
-    MissingResourceError
-        A model file that was named (option or environment) cannot be loaded.
+        An unknown metric name (``unknown metric 'x'; expected one of ...``) or a bad option value; a named model
+        file that cannot be loaded is a MissingResourceError.
     """
     classes = metric_classes()
     wanted = _requested(classes, metrics)
