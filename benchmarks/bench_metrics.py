@@ -61,7 +61,7 @@ def main() -> None:
             video, audio, track = args.video, args.audio, args.track
         duration = video_info(video).duration
         runs: list[tuple[str, dict]] = [
-            ("sync", {}),
+            ("envelope_sync", {}),
             ("edr", {"emotion_backend": "facs"}),
             ("edr", {"emotion_backend": "fer"}),
             ("fidelity", {"track": track}),
