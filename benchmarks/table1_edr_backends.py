@@ -1,8 +1,8 @@
 """EDR of cached ``table1.py`` runs under another emotion backend, beside the backend they were scored with.
 
 Reads ``OUT/runs/<method>/<clip>.{json,mp4}`` (what ``benchmarks/table1.py --out OUT`` left), scores each
-video's EDR again with ``--backend`` (default ``fer``, the offline CNN beside the ``facs`` default) and prints, per method, the
-mean +- std over clips of both. The runs' own numbers are not changed; ``--json`` writes the per-clip values.
+video's EDR again with ``--backend`` (default ``fer``, the offline CNN beside the ``facs`` default) and prints,
+per method, the mean +- std over clips of both. The runs' own numbers are not changed; ``--json`` writes the per-clip values.
 
     MUJOCO_GL=egl python benchmarks/table1_edr_backends.py out/table1_quick --backend fer
 """
