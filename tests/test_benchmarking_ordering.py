@@ -23,20 +23,20 @@ def by(checks, metric, claim):
 
 def test_ordering_holds():
     checks = check_ordering(rows(0.6, 0.1), "ours", ["rt", "nnr", "zhu"], "rt")
-    assert by(checks, "sync_r0", "best")["holds"] is True
-    assert by(checks, "sync_r0", "best")["detail"] == "0.600 vs best baseline NNR 0.300"
-    assert by(checks, "sync_r0", "worst")["holds"] is True
-    assert by(checks, "sync_r0", "worst")["detail"] == "0.100 vs next-worst Zhu et al. 0.250"
+    assert by(checks, "envelope_sync_r0", "best")["holds"] is True
+    assert by(checks, "envelope_sync_r0", "best")["detail"] == "0.600 vs best baseline NNR 0.300"
+    assert by(checks, "envelope_sync_r0", "worst")["holds"] is True
+    assert by(checks, "envelope_sync_r0", "worst")["detail"] == "0.100 vs next-worst Zhu et al. 0.250"
     assert by(checks, "edr", "best")["holds"] is True
     # no claim about EDR "worst", fidelity, or the unranked offset
-    assert not [c for c in checks if c["metric"] in ("fidelity", "sync_offset")]
+    assert not [c for c in checks if c["metric"] in ("fidelity", "envelope_sync_offset")]
     assert not [c for c in checks if c["metric"] == "edr" and c["claim"] == "worst"]
 
 
 def test_ordering_fails_and_ties_fail():
     checks = check_ordering(rows(0.3, 0.4, nnr_r0=0.3, ours_edr=0.02), "ours", ["rt", "nnr", "zhu"], "rt")
-    assert by(checks, "sync_r0", "best")["holds"] is False  # RT 0.4 beats Ours 0.3
-    assert by(checks, "sync_r0", "worst")["holds"] is False
+    assert by(checks, "envelope_sync_r0", "best")["holds"] is False  # RT 0.4 beats Ours 0.3
+    assert by(checks, "envelope_sync_r0", "worst")["holds"] is False
     assert by(checks, "edr", "best")["holds"] is False  # tie with NNR 0.02 is not "best"
 
 
@@ -63,7 +63,7 @@ def test_lower_is_better_for_lse_d():
 
 def test_status_row_is_not_checked_and_format():
     r = rows(0.6, 0.1)
-    r["ours"] = summarize_row("Ours (avatar-driven)", [], "needs avatar videos")
+    r["ours"] = summarize_row("Ours (avatar-driven)", [], status="needs avatar videos")
     checks = check_ordering(r, "ours", ["rt", "nnr", "zhu"], "rt")
     assert all(c["holds"] is None for c in checks if c["claim"] == "best")
     line = format_ordering([by(checks, "edr", "best")])[0]

@@ -61,7 +61,7 @@ def _pose(**weights: float) -> np.ndarray:
 
 def test_fer_backend_happy_on_smile_pose_and_not_on_rest():
     pytest.importorskip("fer")
-    from singingbot.metrics.emotion_recognition.fer import FerEmotion
+    from singingbot.metrics.emotion_recognition.backends.fer import FerEmotion
     from singingbot.motor_layout import load_motor_layout
     from singingbot.sources.face_extractor import FaceExtractor
 

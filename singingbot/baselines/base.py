@@ -3,12 +3,11 @@
 Every baseline predicts raw motor vectors from per-frame blendshape features; :meth:`Baseline.map` then applies
 exactly what BS2Action applies: the Gaussian smoothing of the input track (``singingbot.smoothing.smooth_track``),
 the [0, 1] clip and the per-motor slew limit (``singingbot.mapping.slew.safe_commands`` with the robot's
-``max_slew_per_s``, starting from rest). Models save to a single ``.npz`` (arrays + a JSON ``meta`` string, loaded
-with ``allow_pickle=False``).
+``max_slew_per_s``, starting from rest). Models save to a single ``.npz`` (arrays + a JSON ``meta`` string; read
+back by :func:`singingbot.baselines.saved_model.load_baseline`).
 """
 
 import json
-import zipfile
 from abc import ABC, abstractmethod
 from pathlib import Path
 from typing import ClassVar
@@ -16,8 +15,7 @@ from typing import ClassVar
 import numpy as np
 
 from singingbot.dataset.pairs import PairedData, features_of
-from singingbot.errors import ConfigError, MissingResourceError
-from singingbot.io.npz_files import not_npz_reason
+from singingbot.errors import ConfigError
 from singingbot.io.outputs import atomic_output
 from singingbot.mapping.slew import safe_commands
 from singingbot.motor_layout import default_layout
@@ -25,22 +23,30 @@ from singingbot.smoothing import smooth_track
 from singingbot.tracks import BlendshapeTrack, MotorTrack
 
 FORMAT_VERSION = 1
-BASELINES: dict[str, type["Baseline"]] = {}
-"""Kind -> class of every baseline, filled in by :mod:`singingbot.baselines.registry` (in the paper's row order)."""
 
 
 class Baseline(ABC):
     """A learned BlendshapeTrack -> MotorTrack map.
 
+    A baseline is one file of :mod:`singingbot.baselines.plugins` providing ``PLUGIN = <its class>``.
+
     Parameters
     ----------
     include_head_pose : bool
         Use head pose (radians) next to the 52 ARKit weights as features (55 dims); otherwise 52.
+
+    Class attributes
+    ----------------
+    kind : str
+        The plug-in's name, saved in model files (``"rt"``).
+    label : str
+        Its row in the paper's Table I (``"RT"``).
     """
 
     kind: ClassVar[str] = ""
+    label: ClassVar[str] = ""
 
-    def __init__(self, include_head_pose: bool = True):
+    def __init__(self, *, include_head_pose: bool = True):
         self.include_head_pose = include_head_pose
         self.report: dict = {}
 
@@ -73,7 +79,7 @@ class Baseline(ABC):
             raise ConfigError("paired data: no sample with a detected face; cannot train a baseline")
         return d.features(self.include_head_pose), d.motors
 
-    def map(self, track: BlendshapeTrack, smooth: bool = True, sigmas: dict | None = None) -> MotorTrack:
+    def map(self, track: BlendshapeTrack, *, smooth: bool = True, sigmas: dict | None = None) -> MotorTrack:
         """Predict a motor track: smoothing (as ours), prediction, clip to [0, 1], slew limit from rest."""
         src = smooth_track(track, sigmas) if smooth else track
         feats = features_of(src.weights, src.head_pose, self.include_head_pose)
@@ -97,37 +103,3 @@ class Baseline(ABC):
         with atomic_output(path) as tmp:
             np.savez(tmp, meta=np.array(json.dumps(meta)), **self._arrays())
         return path
-
-
-def load_baseline(path: str | Path) -> Baseline:
-    """Load any saved baseline (the class is chosen by the file's ``kind``); no retraining."""
-    path = Path(path)
-    if not path.is_file():
-        raise MissingResourceError(f"{path}: baseline model not found (train one with `singingbot baselines train`)")
-    reason = not_npz_reason(path)
-    if reason is not None:
-        raise ConfigError(f"{path}: not an .npz baseline model ({reason}); train one with `singingbot baselines train`")
-    try:
-        with np.load(path, allow_pickle=False) as z:
-            arrays = {k: z[k] for k in z.files}
-    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:
-        raise ConfigError(f"{path}: not a readable baseline npz ({exc})") from None
-    if "meta" not in arrays:
-        raise ConfigError(f"{path}: key 'meta' missing; expected a file written by Baseline.save")
-    try:
-        meta = json.loads(str(arrays.pop("meta")))
-    except ValueError:
-        meta = None
-    if not isinstance(meta, dict):
-        raise ConfigError(f"{path}: key 'meta' is not a JSON object; expected a file written by Baseline.save")
-    kind = meta.get("kind")
-    if kind not in BASELINES:
-        raise ConfigError(f"{path}: key 'kind' is {kind!r}; expected one of {', '.join(BASELINES)}")
-    if meta.get("format") != FORMAT_VERSION:
-        raise ConfigError(f"{path}: key 'format' is {meta.get('format')!r}; expected {FORMAT_VERSION}")
-    try:
-        model = BASELINES[kind]._restore(meta.get("params", {}), arrays)
-    except (KeyError, TypeError, ValueError) as exc:
-        raise ConfigError(f"{path}: not a usable {kind} model ({exc.__class__.__name__}: {exc})") from None
-    model.report = meta.get("report", {})
-    return model
