@@ -197,3 +197,37 @@ def test_the_sim_names_what_its_model_lacks_for_another_layout(mini):
 
     with pytest.raises(MissingResourceError, match="model lacks actuators mandible, grin, pan"):
         SimHobbs(render=False, layout=mini).connect()
+
+
+def test_two_simulated_heads_in_one_process(tmp_path):
+    """Hobbs and a variant whose jaw servo has half the horn range, built and stepped side by side."""
+    pytest.importorskip("mujoco")
+    from singingbot.paths import configs_dir
+    from singingbot.sim.hobbs import SimHobbs
+    from singingbot.sim.model.build import write_model
+
+    doc = yaml.safe_load((configs_dir() / "hobbs.yaml").read_text())
+    for motor in doc["motors"]:
+        if motor["name"] == "jaw_open":
+            motor["range_deg"] = [0, 45]
+    doc.pop("maestro", None)
+    variant_yaml = tmp_path / "hobbs_short_jaw.yaml"
+    variant_yaml.write_text(yaml.safe_dump(doc))
+    variant_scene = write_model(tmp_path / "short_jaw", layout_file=variant_yaml)
+
+    hobbs = SimHobbs(render=False)
+    short = SimHobbs(render=False, model_path=variant_scene, layout_file=variant_yaml)
+    with hobbs, short:
+        assert hobbs.layout.motor("jaw_open").range_deg == (0.0, 90.0)
+        assert short.layout.motor("jaw_open").range_deg == (0.0, 45.0)
+        lengths = []
+        for sim in (hobbs, short):
+            cmd = sim.layout.rest.copy()
+            cmd[sim.layout.motor_index["jaw_open"]] = 1.0
+            sim.settle(cmd, seconds=1.0)
+            act = sim.model.actuator("jaw_open").id
+            lengths.append(float(sim.data.actuator_length[act]))
+            assert sim.warnings() == {}
+    # the same full command turns the short-range horn half as far (radians at the servo)
+    assert lengths[1] == pytest.approx(lengths[0] / 2, rel=0.05)
+    assert lengths[0] == pytest.approx(np.radians(90), rel=0.05)
