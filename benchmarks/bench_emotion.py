@@ -116,10 +116,10 @@ def render_avatar(rung: Rung, identity: int, out: Path, face) -> Path:
 
 def play_robot(rung: Rung, out: Path, work: Path) -> Path:
     from singingbot.mapping import retarget
-    from singingbot.sim.playback import play
+    from singingbot.sim.song_video import play_song
 
     song = _silence(work / f"silence_{rung.name}.wav", rung.track.duration)
-    play(song, retarget(rung.track), out, quiet=True)
+    play_song(song, retarget(rung.track), out, quiet=True)
     return out
 
 

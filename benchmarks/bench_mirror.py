@@ -27,7 +27,7 @@ FPS = 30.0
 
 def render_input(folder: Path, seconds: float) -> Path:
     from singingbot.robot import MOTOR_INDEX, load_robot_config
-    from singingbot.sim.playback import play
+    from singingbot.sim.song_video import play_song
     from singingbot.tracks import MotorTrack
 
     video = folder / f"jaw_{seconds:g}s.mp4"
@@ -44,7 +44,7 @@ def render_input(folder: Path, seconds: float) -> Path:
     sr = 16000
     song = folder / "tone.wav"
     sf.write(song, (0.2 * np.sin(2 * np.pi * 220 * np.arange(int(seconds * sr)) / sr)).astype(np.float32), sr)
-    play(song, MotorTrack(values, FPS), video, quiet=True)
+    play_song(song, MotorTrack(values, FPS), video, quiet=True)
     return video
 
 

@@ -33,7 +33,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 from singingbot.io.audio import write_wav  # noqa: E402
 from singingbot.robot import load_robot_config  # noqa: E402
 from singingbot.sim.hobbs import substeps_for  # noqa: E402
-from singingbot.sim.playback import play  # noqa: E402
+from singingbot.sim.song_video import play_song  # noqa: E402
 from singingbot.tracks import MotorTrack  # noqa: E402
 
 
@@ -124,7 +124,7 @@ def main() -> int:
             f"{os.cpu_count()} CPUs, MUJOCO_GL={os.environ['MUJOCO_GL']}, MuJoCo {mujoco.__version__}"
         )
         for size in args.sizes:
-            result = play(song, track, Path(tmp) / f"robot_{size}.mp4", size=size, quiet=True)
+            result = play_song(song, track, Path(tmp) / f"robot_{size}.mp4", size=size, quiet=True)
             s = result.seconds
             per = {k: 1000 * s[k] / result.n_frames for k in ("physics", "render", "encode")}
             wall = 1000 * s["total"] / result.n_frames

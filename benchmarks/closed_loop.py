@@ -18,7 +18,7 @@ import numpy as np
 from singingbot.mapping import load_mapping, retarget
 from singingbot.metrics import evaluate
 from singingbot.paths import assets_dir
-from singingbot.sim import play
+from singingbot.sim import play_song
 from singingbot.sources import extract_video
 from singingbot.tracks import read_blendshape_csv
 
@@ -40,7 +40,7 @@ def fidelity(track, config, compensate: bool, song: Path, work: Path, name: str)
     """Pearson fidelity from ``singingbot eval`` plus the amplitude error of each channel."""
     motors = retarget(track, config=load_mapping(config), compensate_latency=compensate)
     video = work / f"{name}.mp4"
-    play(song, motors, video, size=256, quiet=True)
+    play_song(song, motors, video, size=256, quiet=True)
     result = evaluate(video, song, track=track, metrics=("fidelity",)).to_dict()["fidelity"]
     perceived = extract_video(video, fps=track.fps, quiet=True)
     result["amplitude_mae"] = {c: amplitude_error(track, perceived, c) for c in CHANNELS}

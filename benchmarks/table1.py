@@ -484,7 +484,7 @@ def _run_task(task: RunTask) -> tuple[str, str, dict | None, bool, float, str, s
 def run_one(args: argparse.Namespace, method: Method, wav: Path, track_csv: Path, common: dict) -> tuple[dict, bool]:
     """Map, play and score one clip; returns (result dict, computed?)."""
     from singingbot.metrics import evaluate
-    from singingbot.sim import play
+    from singingbot.sim import play_song
     from singingbot.tracks import read_blendshape_csv, write_motor_csv
 
     stem = wav.stem
@@ -503,7 +503,7 @@ def run_one(args: argparse.Namespace, method: Method, wav: Path, track_csv: Path
     motors = method.make(read_blendshape_csv(track_csv))
     write_motor_csv(motors, folder / f"{stem}.csv")
     for _ in range(3):  # the sim model may be rewritten while we render: render again on the new one
-        play(wav, motors, folder / f"{stem}.mp4", size=args.size, seed=args.seed, quiet=True)
+        play_song(wav, motors, folder / f"{stem}.mp4", size=args.size, seed=args.seed, quiet=True)
         after = file_sha256(SIM_MODEL)
         if after == sim_hash:
             break

@@ -41,7 +41,7 @@ def _render(motors: MotorTrack, path: Path) -> Path:
     import singingbot.sim as sim_pkg
 
     if hasattr(sim_pkg, "play"):
-        sim_pkg.play(SONG, motors, path, size=256, quiet=True)
+        sim_pkg.play_song(SONG, motors, path, size=256, quiet=True)
         return path
     with _sim_class()(size=256, fps=motors.fps) as sim, Mp4Writer(path, motors.fps, 256, 256) as writer:
         for cmd in motors.values:

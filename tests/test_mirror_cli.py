@@ -37,7 +37,7 @@ class Probe:
 @pytest.fixture(scope="module")
 def jaw_video(tmp_path_factory):
     """4 s of the sim head opening and closing its jaw (0.8 Hz, varying depth), with a tone as audio."""
-    from singingbot.sim.playback import play
+    from singingbot.sim.song_video import play_song
 
     folder = tmp_path_factory.mktemp("mirror")
     n = int(4 * FPS)
@@ -51,7 +51,7 @@ def jaw_video(tmp_path_factory):
     sr = 16000
     sf.write(song, (0.2 * np.sin(2 * np.pi * 220 * np.arange(4 * sr) / sr)).astype(np.float32), sr)
     video = folder / "jaw.mp4"
-    play(song, MotorTrack(values, FPS), video, quiet=True)
+    play_song(song, MotorTrack(values, FPS), video, quiet=True)
     return video
 
 

@@ -5,13 +5,19 @@ Also registered as ``singingbot play``. With only a song, the audio-only driver 
 
 import argparse
 import sys
+import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from singingbot.cli_types import add_face_source_arguments, frame_rate, render_size
 from singingbot.errors import ConfigError
 from singingbot.io.outputs import check_outputs
 from singingbot.mapping.config import mapping_path
-from singingbot.tracks import BlendshapeTrack, MotorTrack, read_blendshape_csv, read_motor_csv
+from singingbot.tracks import BlendshapeTrack, MotorTrack, read_blendshape_csv, read_motor_csv, write_motor_csv
+
+if TYPE_CHECKING:
+    from singingbot.avatar3d.side_by_side import AvatarCompanion
+    from singingbot.sim.playback import PlayResult
 
 
 def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
@@ -123,21 +129,29 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _play(args: argparse.Namespace, motors: MotorTrack, track: BlendshapeTrack | None, companion: object) -> object:
+def _play(
+    args: argparse.Namespace, motors: MotorTrack, track: BlendshapeTrack | None, companion: "AvatarCompanion | None"
+) -> "PlayResult":
+    """Build the sim, the writer and the recorder from ``args``, play, then write the CSVs."""
     from singingbot.sim.playback import play
+    from singingbot.sim.song_video import fitted_to_song, open_trace, open_video, sim_robot
 
-    return play(
-        args.song,
-        motors,
-        args.output,
-        size=args.size,
-        fps=args.fps,
-        motors_out=args.motors_out,
-        achieved_out=args.achieved_out,
-        rrd=args.rrd,
-        spawn=args.spawn,
-        blendshapes=track,
-        seed=args.seed,
-        quiet=args.quiet,
-        companion=companion,
-    )
+    t_start = time.perf_counter()
+    motors = fitted_to_song(args.song, motors, fps=args.fps, quiet=args.quiet)
+    with open_trace(args.rrd, spawn=args.spawn) as recorder:
+        with sim_robot(size=args.size, fps=motors.fps, seed=args.seed) as robot:
+            video = open_video(
+                args.output, song=args.song, fps=motors.fps, size=args.size, side_by_side=bool(companion)
+            )
+            with video as writer:
+                result = play(robot, motors, writer, recorder=recorder, companion=companion, quiet=args.quiet)
+        if recorder is not None:
+            if track is not None:
+                recorder.log_blendshapes(track)
+            recorder.log_audio(args.song, motors.fps)
+    if args.motors_out is not None:
+        write_motor_csv(motors, args.motors_out)
+    if args.achieved_out is not None:
+        write_motor_csv(result.achieved, args.achieved_out)
+    result.seconds["total"] = time.perf_counter() - t_start
+    return result

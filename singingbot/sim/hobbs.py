@@ -6,6 +6,7 @@ servo's rated speed (``max_speed_deg_s`` in ``singingbot/data/configs/hobbs.yaml
 (the MJCF position actuator) drives the horn towards the set-point.
 """
 
+from collections.abc import Callable
 from pathlib import Path
 
 import mujoco
@@ -252,6 +253,17 @@ class SimHobbs(Robot):
         if self.renderer is None:
             raise RuntimeError("SimHobbs was created with render=False")
         return self.renderer.render(self.data)
+
+    def begin_render(self) -> Callable[[], np.ndarray]:
+        """Copy the current scene for drawing; the returned function draws that copy, (size, size, 3) uint8.
+
+        The physics may step between the two calls, so a caller can overlap the next frame's physics with
+        this frame's rasterisation (``render()`` is both calls at once).
+        """
+        if self.renderer is None:
+            raise RuntimeError("SimHobbs was created with render=False")
+        self.renderer.update_scene(self.data)
+        return self.renderer.draw
 
     def get_observation(self) -> dict[str, np.ndarray]:
         """``{"motor_positions": (32,) achieved, normalized, "image": (size, size, 3) uint8}``."""
