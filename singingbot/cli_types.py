@@ -78,21 +78,6 @@ def bounded(kind: type, low: float, high: float, what: str) -> Callable[[str], f
     return parse
 
 
-def add_face_source_arguments(parser: argparse.ArgumentParser, *, motors_help: str) -> None:
-    """The face source of ``play`` and ``perform``: one of ``--video`` / ``--track`` / ``--motors`` (none: the
-    audio-only driver), and ``--timecode-fps`` for a Live Link Face ``--track``."""
-    src = parser.add_mutually_exclusive_group()
-    src.add_argument("--video", type=Path, help="a face video (avatar) to extract blendshapes from")
-    src.add_argument("--track", type=Path, help="a BlendshapeTrack CSV (ours or Live Link Face)")
-    src.add_argument("--motors", type=Path, help=motors_help)
-    parser.add_argument(
-        "--timecode-fps",
-        type=frame_rate,
-        default=None,
-        help="Live Link Face timecode rate of --track (default: inferred)",
-    )
-
-
 def add_robot_arguments(parser: argparse.ArgumentParser) -> None:
     """Which head a live command drives and how to reach it (``perform``, ``mirror``)."""
     parser.add_argument("--robot", default="sim", help="sim, maestro or MODULE:CLASS (default sim)")

@@ -66,7 +66,7 @@ def test_offset_survives_map(tmp_path, capsys):
 
 def test_offset_motor_track_reaches_play_at_its_song_time(tmp_path):
     """``play --motors`` with a motor CSV whose time starts at 1.0 s: frame 30 is its first row."""
-    from singingbot.sim.cli import source_tracks
+    from singingbot.sources.selection import source_tracks
 
     rest = load_robot_config().rest
     values = np.repeat(rest[None], 15, axis=0)

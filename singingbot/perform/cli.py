@@ -4,9 +4,10 @@ import argparse
 import sys
 from pathlib import Path
 
-from singingbot.cli_types import add_face_source_arguments, add_robot_arguments, frame_rate, render_size
+from singingbot.cli_types import add_robot_arguments, frame_rate, render_size
 from singingbot.errors import ConfigError
 from singingbot.robots.sim import missed_frames_note
+from singingbot.sources.selection import add_source_arguments, source_tracks
 
 
 def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
@@ -21,7 +22,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
         "no command goes out for 0.25 s.",
     )
     p.add_argument("song", type=Path, help="the song (wav, flac, mp3, ...)")
-    add_face_source_arguments(p, motors_help="a MotorTrack CSV to perform as is (slew-limited again at the wire)")
+    add_source_arguments(p, helps={"motors": "a MotorTrack CSV to perform as is (slew-limited again at the wire)"})
     add_robot_arguments(p)
     p.add_argument("--viewer", action="store_true", help="sim: open MuJoCo's viewer window (needs a display)")
     p.add_argument("--record", type=Path, default=None, help="sim: render what the audience saw to this .mp4")
@@ -61,7 +62,6 @@ def run(args: argparse.Namespace) -> int:
     from singingbot.io.outputs import check_outputs
     from singingbot.perform.run import perform
     from singingbot.robots import RobotOptions, make_robot
-    from singingbot.sim.cli import source_tracks
     from singingbot.sim.song_fit import fit_to_song
 
     if args.record is not None and args.record.suffix.lower() != ".mp4":

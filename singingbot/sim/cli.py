@@ -9,11 +9,12 @@ import time
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from singingbot.cli_types import add_face_source_arguments, frame_rate, render_size
+from singingbot.cli_types import frame_rate, render_size
 from singingbot.errors import ConfigError
 from singingbot.io.outputs import check_outputs
 from singingbot.mapping.config import mapping_path
-from singingbot.tracks import BlendshapeTrack, MotorTrack, read_blendshape_csv, read_motor_csv, write_motor_csv
+from singingbot.sources.selection import add_source_arguments, source_tracks
+from singingbot.tracks import BlendshapeTrack, MotorTrack, write_motor_csv
 
 if TYPE_CHECKING:
     from singingbot.avatar3d.side_by_side import AvatarCompanion
@@ -30,7 +31,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
         "--video (face video, extracted and retargeted) or, with none of them, the audio-only driver.",
     )
     p.add_argument("song", type=Path, help="the song (wav, flac, mp3, ...)")
-    add_face_source_arguments(p, motors_help="a MotorTrack CSV to play directly")
+    add_source_arguments(p, helps={"motors": "a MotorTrack CSV to play directly"})
     p.add_argument("-o", "--output", type=Path, required=True, help="robot video to write (.mp4)")
     p.add_argument("--motors-out", type=Path, help="write the commanded MotorTrack CSV here")
     p.add_argument("--achieved-out", type=Path, help="write the achieved MotorTrack CSV here and print a report")
@@ -53,26 +54,6 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
         help="do not send commands earlier by the robot's measured latency (--motors are always played as is)",
     )
     p.set_defaults(func=run, outputs_together=True)
-
-
-def source_tracks(args: argparse.Namespace) -> tuple[MotorTrack, BlendshapeTrack | None]:
-    """The command track (and the blendshape track behind it, if any) for the chosen source."""
-    if args.motors is not None:
-        return read_motor_csv(args.motors, quiet=args.quiet), None
-    from singingbot.mapping import retarget
-
-    if args.track is not None:
-        track = read_blendshape_csv(args.track, timecode_fps=args.timecode_fps, quiet=args.quiet)
-    elif args.video is not None:
-        from singingbot.sources import extract_video
-
-        track = extract_video(args.video, quiet=args.quiet)
-    else:
-        from singingbot.sources import drive_audio
-
-        track = drive_audio(args.song, fps=args.fps, seed=args.seed, quiet=args.quiet)
-    track = track.resampled(args.fps)
-    return retarget(track, config=args.mapping, compensate_latency=not args.no_latency_compensation), track
 
 
 def run(args: argparse.Namespace) -> int:

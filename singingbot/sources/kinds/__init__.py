@@ -1,0 +1,1 @@
+"""Source kinds, one file each (see :mod:`singingbot.sources.source_kind`)."""
