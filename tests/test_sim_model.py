@@ -210,8 +210,8 @@ def test_bidirectional_motor_directions(motor, body, axis, component, sign):
 
 
 def test_render_backend_error_lists_every_attempt(monkeypatch):
+    from singingbot import gl_context as render
     from singingbot.errors import RenderBackendError
-    from singingbot.sim import render
 
     monkeypatch.setattr(render, "_chosen", None)
     monkeypatch.delenv("MUJOCO_GL", raising=False)

@@ -10,10 +10,10 @@ from skimage import data, transform
 
 from singingbot.cli import main as cli_main
 from singingbot.errors import MissingResourceError, NoFaceError, VideoInputError
+from singingbot.head_pose import head_pose_from_matrix, relative_to_median, rotation_from_pose
 from singingbot.io.video import Mp4Writer
 from singingbot.sources.face_extractor import FACE_LANDMARKER_SHA256, FaceExtractor, FaceObservation, locate_model
 from singingbot.sources.gaps import fill_gaps, find_runs
-from singingbot.sources.head_pose import head_pose_from_matrix, relative_to_median, rotation_from_pose
 from singingbot.sources.video_source import extract_video
 from singingbot.tracks import read_blendshape_csv
 from singingbot.vocabulary import ARKIT_INDEX

@@ -5,7 +5,7 @@ drawn with one indexed call under fixed-function lighting set up as MuJoCo's cla
 (:mod:`singingbot.avatar3d.scene`: headlight + two spot lights, local viewer, specular 0.5, shininess 64,
 back faces culled, 4x multisampling resolved into a plain framebuffer before the read). Per frame only
 the positions and normals are copied into the buffer (``glBufferSubData``, ~0.7 MB); the head pose is a
-model-view transform. The GL context is the one :mod:`singingbot.sim.render` makes (EGL, else OSMesa)
+model-view transform. The GL context is the one :mod:`singingbot.gl_context` makes (EGL, else OSMesa)
 and belongs to the thread that created the renderer: use one renderer per thread.
 
 Why not MuJoCo's renderer, which the first version used: ``mjr_uploadMesh`` rebuilds an immediate-mode
@@ -35,8 +35,8 @@ from singingbot.avatar3d.scene import (
     Z_NEAR_M,
 )
 from singingbot.errors import InvalidTrackError, RenderBackendError
-from singingbot.sim.render import _gl_context
-from singingbot.sources.head_pose import rotation_from_pose
+from singingbot.gl_context import gl_context
+from singingbot.head_pose import rotation_from_pose
 from singingbot.vocabulary import ARKIT_NAMES
 
 
@@ -114,7 +114,7 @@ class AvatarRenderer:
         self._n_indices = self._draw_faces.size
         n = len(self._draw_index)
         self._pivot = NECK_PIVOT_M.astype(np.float32)
-        self._ctx = _gl_context(self.size, self.size)
+        self._ctx = gl_context(self.size, self.size)
         gl = self._gl = _gl()
         self.samples = min(int(samples), int(gl.glGetIntegerv(gl.GL_MAX_SAMPLES))) if samples > 0 else 0
         self._fbo, self._rbs = _framebuffer(gl, self.size, self.samples)

@@ -6,80 +6,11 @@ lights is the same picture as rendering it unrotated with camera, lights and wor
 R^T about p, which is what :meth:`OffscreenRenderer.render` does (no per-vertex work).
 """
 
-import os
-import subprocess
-import sys
-
 import mujoco
 import numpy as np
 
 from singingbot.errors import RenderBackendError
-
-BACKENDS = ("egl", "osmesa")
-_PROBE = (
-    "import os,sys; b=sys.argv[1]; os.environ['MUJOCO_GL']=b; os.environ['PYOPENGL_PLATFORM']=b\n"
-    "mod=__import__('mujoco.'+b, fromlist=['GLContext']); c=mod.GLContext(16,16); c.make_current(); c.free()"
-)
-_chosen: str | None = None
-
-
-def _probe(backend: str) -> str | None:
-    """Try a backend in a child process; return None if it works, else the last error line."""
-    proc = subprocess.run([sys.executable, "-c", _PROBE, backend], capture_output=True, text=True, timeout=120)
-    if proc.returncode == 0:
-        return None
-    lines = [ln for ln in proc.stderr.strip().splitlines() if ln.strip()]
-    return lines[-1] if lines else f"exit code {proc.returncode}"
-
-
-def select_backend() -> str:
-    """Choose the off-screen GL backend once per process and export it (``MUJOCO_GL``, ``PYOPENGL_PLATFORM``).
-
-    An explicit ``MUJOCO_GL=egl|osmesa`` is honoured; otherwise EGL is probed first, then OSMesa.
-
-    Raises
-    ------
-    RenderBackendError
-        If no backend can create a context; the message lists what each attempt said.
-    """
-    global _chosen
-    if _chosen is not None:
-        return _chosen
-    requested = os.environ.get("MUJOCO_GL", "").lower()
-    already = os.environ.get("PYOPENGL_PLATFORM", "").lower()
-    if already in BACKENDS and "OpenGL" in sys.modules:
-        candidates: tuple[str, ...] = (already,)  # PyOpenGL is bound to its platform for the process lifetime
-    elif requested in BACKENDS:
-        candidates = (requested,)
-    else:
-        candidates = BACKENDS
-    errors = []
-    for backend in candidates:
-        err = None if len(candidates) == 1 else _probe(backend)
-        if err is None:
-            os.environ["MUJOCO_GL"] = backend
-            os.environ["PYOPENGL_PLATFORM"] = backend
-            _chosen = backend
-            return backend
-        errors.append(f"{backend}: {err}")
-    raise RenderBackendError(
-        "no off-screen OpenGL backend works (" + "; ".join(errors) + "); install Mesa EGL (libegl1 libegl-mesa0 "
-        "libgl1-mesa-dri) or OSMesa (libosmesa6), or set MUJOCO_GL=egl|osmesa"
-    )
-
-
-def _gl_context(width: int, height: int) -> object:
-    backend = select_backend()
-    try:
-        if backend == "egl":
-            from mujoco.egl import GLContext
-        else:
-            from mujoco.osmesa import GLContext
-        ctx = GLContext(width, height)
-        ctx.make_current()
-    except Exception as exc:  # PyOpenGL/EGL raise many types
-        raise RenderBackendError(f"MUJOCO_GL={backend}: cannot create an off-screen context: {exc}") from None
-    return ctx
+from singingbot.gl_context import gl_context
 
 
 class OffscreenRenderer:
@@ -100,7 +31,7 @@ class OffscreenRenderer:
                 f"render size {size} exceeds the model's offscreen buffer ({model.vis.global_.offwidth} px)"
             )
         self.model, self.size = model, size
-        self._ctx = _gl_context(size, size)
+        self._ctx = gl_context(size, size)
         self._scene = mujoco.MjvScene(model, maxgeom=2000)
         self._con = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_100)
         mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN, self._con)

@@ -87,7 +87,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     h.add_argument("--portrait", type=Path, default=None, help="reference portrait image (required for hallo3)")
     h.add_argument("--prompt", default=None, help="text prompt describing the singer (required for hallo3)")
     h.add_argument("--hallo3-dir", type=Path, default=None, help="Hallo3 checkout (default: $SINGINGBOT_HALLO3_DIR)")
-    from singingbot.avatar3d.cli import add_ict_options
+    from singingbot.sources.avatar_ict import add_ict_options
 
     add_ict_options(a)
     a.set_defaults(func=_run_avatar)
@@ -143,7 +143,7 @@ def _run_avatar(args: argparse.Namespace) -> int:
         given = [_flag(d) for d in HALLO3_ONLY if getattr(args, d) is not None]
         if given:
             raise ConfigError(f"{', '.join(given)}: only used by --renderer hallo3")
-        from singingbot.avatar3d.cli import run_ict
+        from singingbot.sources.avatar_ict import run_ict
 
         check_outputs(
             {"-o/--output": args.output},

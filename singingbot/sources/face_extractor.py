@@ -40,8 +40,8 @@ from typing import Any
 import numpy as np
 
 from singingbot.errors import MissingResourceError
+from singingbot.head_pose import head_pose_from_matrix
 from singingbot.native_logs import silence_native_stderr
-from singingbot.sources.head_pose import head_pose_from_matrix
 from singingbot.vocabulary import reorder
 
 FACE_LANDMARKER_SHA256 = "64184e229b263107bc2b804c6625db1341ff2bb731874b0bcc2fe6544e0bc9ff"

@@ -8,7 +8,7 @@ Steps:
    kept, never the frames.
 2. Only source frames nearest to an output frame time go through the detector (a 60 fps video at
    30 fps output runs MediaPipe on every other frame); slower sources are linearly interpolated up.
-3. Head pose is made relative to the clip's median pose (see :mod:`singingbot.sources.head_pose`).
+3. Head pose is made relative to the clip's median pose (see :mod:`singingbot.head_pose`).
 4. Frames without a face are filled by the rule in :mod:`singingbot.sources.gaps`; long gaps are listed
    in ``track.metadata["long_gaps"]`` and on stderr. No face in any frame raises :class:`NoFaceError`.
 
@@ -24,11 +24,11 @@ from pathlib import Path
 import numpy as np
 
 from singingbot.errors import NoFaceError
+from singingbot.head_pose import relative_to_median
 from singingbot.io.frames import display_rotation, read_frames
 from singingbot.io.video import video_info
 from singingbot.progress import progress
 from singingbot.sources.gaps import MAX_INTERPOLATED_GAP_S, fill_gaps
-from singingbot.sources.head_pose import relative_to_median
 from singingbot.tracks import BlendshapeTrack
 from singingbot.vocabulary import ARKIT_NAMES
 

@@ -1,4 +1,4 @@
-"""``singingbot avatar SONG --renderer ict``: the song (audio-only driver) or a track -> the ICT avatar singing."""
+"""The ICT renderer of ``singingbot avatar SONG --renderer ict``: the song (audio-only driver) or a track -> the ICT avatar singing."""
 
 from __future__ import annotations
 
@@ -62,7 +62,7 @@ def run_ict(args: argparse.Namespace) -> int:
     track = read_blendshape_csv(args.track) if args.track is not None else None
     face = load_face_model(args.face_model)
     if track is None:
-        from singingbot.sources import drive_audio
+        from singingbot.sources.audio_driver import drive_audio
 
         track = drive_audio(args.song, fps=args.fps, seed=args.seed, quiet=args.quiet)
     result = render_avatar_video(
