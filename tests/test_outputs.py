@@ -109,3 +109,27 @@ def test_mp4_writer_interrupted_keeps_the_old_video(tmp_path):
         raise KeyboardInterrupt
     assert out.read_bytes() == old and _names(tmp_path) == ["v.mp4"]
     assert video_info(out).n_frames == 4
+
+
+def test_suffix_checks_come_first_with_one_message_per_kind(tmp_path):
+    src = tmp_path / "song.wav"
+    src.write_bytes(b"x")
+    with pytest.raises(OutputPathError) as exc:
+        check_output(tmp_path / "r.avi", option="-o/--output", suffix=".mp4")
+    assert str(exc.value) == f"{tmp_path / 'r.avi'}: -o/--output: expected a .mp4 file name"
+    with pytest.raises(OutputPathError) as exc:
+        check_output(tmp_path / "p.jpg", option="--plot", suffix=(".png", ".pdf", ".svg"))
+    assert str(exc.value) == f"{tmp_path / 'p.jpg'}: --plot: expected a .png/.pdf/.svg file name"
+    assert check_output(tmp_path / "R.MP4", suffix=".mp4") == tmp_path / "R.MP4"  # case-insensitive
+    # every suffix is checked before any other rule: the wrong --rrd name wins over -o being the input
+    with pytest.raises(OutputPathError) as exc:
+        check_outputs(
+            {"-o/--output": src, "--rrd": tmp_path / "t.txt"},
+            inputs={"SONG": src},
+            suffixes={"-o/--output": ".wav", "--rrd": ".rrd"},
+        )
+    assert str(exc.value) == f"{tmp_path / 't.txt'}: --rrd: expected a .rrd file name"
+    with pytest.raises(OutputPathError) as exc:
+        check_outputs({"-o/--output": src}, inputs={"SONG": src}, suffixes={"-o/--output": ".wav"})
+    assert str(exc.value) == f"{src}: -o/--output is also the input SONG; refusing to write over it"
+    check_outputs({"--rrd": None}, suffixes={"--rrd": ".rrd"})  # an option not given is skipped

@@ -7,7 +7,6 @@ under a temporary name in the output's folder and renamed when complete.
 
 from __future__ import annotations
 
-import os
 import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
@@ -21,6 +20,7 @@ from singingbot.avatar3d.renderer import AvatarRenderer, PosedFrame
 from singingbot.avatar3d.scene import MSAA_SAMPLES
 from singingbot.errors import ConfigError
 from singingbot.io.audio import audio_info
+from singingbot.io.outputs import check_output
 from singingbot.io.video import Mp4Writer
 from singingbot.progress import progress
 from singingbot.tracks import BlendshapeTrack
@@ -61,22 +61,6 @@ class AvatarResult:
         return self.duration / self.seconds["total"] if self.seconds.get("total") else float("nan")
 
 
-def check_output(output: Path, inputs: list[Path]) -> None:
-    """The output is an .mp4, is none of the inputs, and its folder exists or can be made (it is made)."""
-    if output.suffix.lower() != ".mp4":
-        raise ConfigError(f"{output}: -o/--output: expected a .mp4 file name")
-    folder = output.parent if str(output.parent) else Path(".")
-    if folder.exists() and not folder.is_dir():
-        raise ConfigError(f"{output}: {folder} is not a folder")
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise ConfigError(f"{output}: cannot create the output folder {folder} ({exc.strerror})") from None
-    for item in inputs:
-        if item.exists() and output.exists() and os.path.samefile(item, output):
-            raise ConfigError(f"{output}: -o/--output would overwrite the input {item}")
-
-
 def render_avatar_video(
     track: BlendshapeTrack,
     output: str | Path,
@@ -108,11 +92,12 @@ def render_avatar_video(
     ------
     MissingResourceError, FaceModelError : no usable face model
     IdentityError : identity out of range
-    ConfigError : bad output name or folder, odd size
+    OutputPathError : bad output name or folder
+    ConfigError : odd size
     AudioInputError : unreadable song
     """
     output = Path(output)
-    check_output(output, [Path(song)] if song is not None else [])
+    check_output(output, inputs={"song": song}, suffix=".mp4")
     if size % 2 or size < 16:
         raise ConfigError(f"--size: expected an even number of pixels >= 16, got {size}")
     if song is not None:

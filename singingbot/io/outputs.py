@@ -92,12 +92,23 @@ def check_folder(folder: PathLike, *, path: PathLike, option: str) -> None:
         raise OutputPathError(f"{path}: {option}: cannot write in {what} {base} ({why})") from None
 
 
+def check_suffix(path: PathLike, *, option: str, suffix: str | tuple[str, ...]) -> None:
+    """Raise OutputPathError unless ``path`` ends in ``suffix`` (one, or any of several; case-insensitive).
+
+    The message: ``"<path>: <option>: expected a .mp4 file name"`` (several: ``".png/.pdf/.svg"``).
+    """
+    allowed = (suffix,) if isinstance(suffix, str) else tuple(suffix)
+    if Path(path).suffix.lower() not in allowed:
+        raise OutputPathError(f"{path}: {option}: expected a {'/'.join(allowed)} file name")
+
+
 def check_output(
     path: PathLike,
     *,
     option: str = "-o/--output",
     inputs: Mapping[str, PathLike | None] | None = None,
     folder: bool = False,
+    suffix: str | tuple[str, ...] | None = None,
 ) -> Path:
     """Check one output before the work starts; returns it as a Path.
 
@@ -107,8 +118,11 @@ def check_output(
     option : the command-line option that named it, for the message
     inputs : the command's inputs, ``{what: path}`` (``None`` paths are skipped); the output may not be any of them
     folder : the output is a folder (may exist); otherwise it must not be an existing folder
+    suffix : the file name must end in it (or in one of them), checked first (:func:`check_suffix`)
     """
     path = Path(path)
+    if suffix is not None:
+        check_suffix(path, option=option, suffix=suffix)
     for what, source in (inputs or {}).items():
         if source is not None and _same_file(path, Path(source)):
             raise OutputPathError(f"{path}: {option} is also the input {what}; refusing to write over it")
@@ -130,15 +144,24 @@ def check_outputs(
     *,
     inputs: Mapping[str, PathLike | None] | None = None,
     folders: tuple[str, ...] = (),
+    suffixes: Mapping[str, str | tuple[str, ...]] | None = None,
 ) -> None:
-    """Check all outputs of a command before the work starts (see :func:`check_output`).
+    """Check all outputs of a command before the work starts: the one output check of every command.
 
     Parameters
     ----------
     outputs : ``{option: path}``; ``None`` paths (options not given) are skipped
     inputs : ``{what: path}`` of the command's inputs
     folders : the options in ``outputs`` that name folders rather than files
+    suffixes : ``{option: ".mp4"}`` (or a tuple of suffixes): the file name each of those options must end in
+
+    Every output's suffix is checked before anything else, so a wrong name is reported first. Then, per output:
+    not an input, not named twice, not an existing folder (a file output), its folder writable or creatable.
     """
+    suffixes = suffixes or {}
+    for option, path in outputs.items():
+        if path is not None and option in suffixes:
+            check_suffix(path, option=option, suffix=suffixes[option])
     seen: dict[str, Path] = {}
     for option, path in outputs.items():
         if path is None:

@@ -11,6 +11,7 @@ import numpy as np
 
 from singingbot.cli_types import add_robot_arguments, render_size
 from singingbot.errors import ConfigError
+from singingbot.io.outputs import check_outputs
 from singingbot.robots.base import Robot
 from singingbot.robots.sim import missed_frames_note
 
@@ -77,18 +78,6 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     p.set_defaults(func=run, outputs_together=True)
 
 
-def _check_output(path: Path | None, option: str, suffix: str, inputs: list[Path]) -> None:
-    if path is None:
-        return
-    if path.suffix.lower() != suffix:
-        raise ConfigError(f"{path}: {option}: expected a {suffix} file name")
-    if not path.parent.is_dir():
-        raise ConfigError(f"{path}: {option}: folder {path.parent} does not exist")
-    for src in inputs:
-        if src.exists() and path.resolve() == src.resolve():
-            raise ConfigError(f"{path}: {option}: would overwrite the input {src}")
-
-
 def _device(text: str | None) -> int | str | None:
     if text is None:
         return None
@@ -135,11 +124,12 @@ def run(args: argparse.Namespace) -> int:
     from singingbot.sources.live.camera import CameraSource
     from singingbot.sources.live.stream import StreamSource
 
-    inputs = [p for p in (args.stream, args.mapping, args.robot_config) if p is not None]
-    _check_output(args.record, "--record", ".mp4", inputs)
-    _check_output(args.rrd, "--rrd", ".rrd", inputs)
-    if args.audio_out not in ("device", "none"):
-        _check_output(Path(args.audio_out), "--audio-out", ".wav", inputs)
+    wav_out = Path(args.audio_out) if args.audio_out not in ("device", "none") else None
+    check_outputs(
+        {"--record": args.record, "--rrd": args.rrd, "--audio-out": wav_out},
+        inputs={"--stream": args.stream, "--mapping": args.mapping, "--robot-config": args.robot_config},
+        suffixes={"--record": ".mp4", "--rrd": ".rrd", "--audio-out": ".wav"},
+    )
     if args.lockstep and args.stream is None:
         raise ConfigError("--lockstep: only with --stream (a camera cannot wait)")
     if args.lockstep and args.audio_out not in ("device", "none"):

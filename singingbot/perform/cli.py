@@ -5,7 +5,6 @@ import sys
 from pathlib import Path
 
 from singingbot.cli_types import add_robot_arguments, frame_rate, render_size
-from singingbot.errors import ConfigError
 from singingbot.robots.sim import missed_frames_note
 from singingbot.sources.selection import add_source_arguments, source_tracks
 
@@ -64,12 +63,11 @@ def run(args: argparse.Namespace) -> int:
     from singingbot.robots import RobotOptions, make_robot
     from singingbot.sim.song_fit import fit_to_song
 
-    if args.record is not None and args.record.suffix.lower() != ".mp4":
-        raise ConfigError(f"{args.record}: --record: expected a .mp4 file name")
     wav_out = Path(args.audio_out) if args.audio_out not in ("device", "none") else None
     check_outputs(
         {"--record": args.record, "--achieved-out": args.achieved_out, "--audio-out": wav_out},
         inputs={"SONG": args.song, "--motors": args.motors, "--track": args.track, "--video": args.video},
+        suffixes={"--record": ".mp4"},
     )
     song_seconds = audio_info(args.song).duration  # a missing or broken song fails before the driver runs
     options = RobotOptions(

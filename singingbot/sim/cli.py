@@ -57,10 +57,6 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.output.suffix.lower() != ".mp4":
-        raise ConfigError(f"{args.output}: -o/--output: expected a .mp4 file name")
-    if args.rrd is not None and args.rrd.suffix.lower() != ".rrd":
-        raise ConfigError(f"{args.rrd}: --rrd: expected a .rrd file name")
     check_outputs(
         {
             "-o/--output": args.output,
@@ -76,6 +72,7 @@ def run(args: argparse.Namespace) -> int:
             "--mapping": mapping_path(args.mapping),
             "--face-model": args.face_model,
         },
+        suffixes={"-o/--output": ".mp4", "--rrd": ".rrd"},
     )
     face = None
     if args.side_by_side:

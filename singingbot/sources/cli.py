@@ -148,6 +148,7 @@ def _run_avatar(args: argparse.Namespace) -> int:
         check_outputs(
             {"-o/--output": args.output},
             inputs={"SONG": args.song, "--track": args.track, "--face-model": args.face_model},
+            suffixes={"-o/--output": ".mp4"},
         )
         return run_ict(args)
     given = [_flag(d) for d, default in ICT_ONLY.items() if getattr(args, d) != default]
