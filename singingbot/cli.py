@@ -12,6 +12,7 @@ try:  # a Ctrl-C while the command starts: the same one line as later, not a tra
     from collections.abc import Callable, Sequence
     from typing import NoReturn
 
+    from singingbot.cli_options import add_quiet_option
     from singingbot.errors import SingingBotError
     from singingbot.io.outputs import Terminated, outputs_together
     from singingbot.signals import sigterm_as_interrupt
@@ -45,7 +46,7 @@ class OneLineParser(argparse.ArgumentParser):
 def common_options() -> argparse.ArgumentParser:
     """Options every subcommand takes."""
     common = OneLineParser(add_help=False)
-    common.add_argument("--quiet", "-q", action="store_true", help="no progress bars or summaries")
+    add_quiet_option(common)
     return common
 
 

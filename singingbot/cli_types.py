@@ -6,7 +6,6 @@ argparse turns their ``ArgumentTypeError`` into one line on stderr and exit code
 import argparse
 import math
 from collections.abc import Callable
-from pathlib import Path
 
 MIN_FPS, MAX_FPS = 1.0, 240.0
 MIN_SIZE, MAX_SIZE = 16, 1024
@@ -76,11 +75,3 @@ def bounded(kind: type, low: float, high: float, what: str) -> Callable[[str], f
 
     parse.__name__ = what.replace(" ", "_")
     return parse
-
-
-def add_robot_arguments(parser: argparse.ArgumentParser) -> None:
-    """Which head a live command drives and how to reach it (``perform``, ``mirror``)."""
-    parser.add_argument("--robot", default="sim", help="sim, maestro or MODULE:CLASS (default sim)")
-    parser.add_argument("--robot-config", type=Path, default=None, help="robot YAML (default: the bundled hobbs.yaml)")
-    parser.add_argument("--port", default=None, help="serial port of --robot maestro (e.g. /dev/ttyACM0)")
-    parser.add_argument("--baud", type=int, default=None, help="serial baud rate (default: the channel table's)")

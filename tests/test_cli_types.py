@@ -4,7 +4,8 @@ import argparse
 
 import pytest
 
-from singingbot.cli_types import add_robot_arguments, bounded
+from singingbot.cli_options import add_robot_options
+from singingbot.cli_types import bounded
 from singingbot.sources.selection import add_source_arguments
 
 
@@ -26,7 +27,7 @@ def test_bounded_accepts_its_closed_range_and_names_it_when_not():
 def test_shared_groups_parse_as_each_command_had_them():
     p = argparse.ArgumentParser()
     add_source_arguments(p, helps={"motors": "motors"})
-    add_robot_arguments(p)
+    add_robot_options(p)
     args = p.parse_args(["--track", "t.csv", "--timecode-fps", "60", "--robot", "maestro", "--port", "/dev/x"])
     assert (str(args.track), args.video, args.motors, args.timecode_fps) == ("t.csv", None, None, 60.0)
     assert (args.robot, args.port, args.baud, args.robot_config) == ("maestro", "/dev/x", None, None)

@@ -4,7 +4,8 @@ import argparse
 import sys
 from pathlib import Path
 
-from singingbot.cli_types import frame_rate, positive_int, render_size, settle_seconds
+from singingbot.cli_options import add_fps_option, add_output_option, add_size_option
+from singingbot.cli_types import positive_int, settle_seconds
 from singingbot.io.outputs import check_output, check_outputs
 from singingbot.mapping.config import mapping_path
 
@@ -19,11 +20,11 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     p.add_argument(
         "--config", type=Path, default=None, help="mapping to start from (default: the bundled bs2action.yaml)"
     )
-    p.add_argument("-o", "--output", type=Path, required=True, help="calibrated mapping YAML to write")
+    add_output_option(p, help="calibrated mapping YAML to write")
     p.add_argument("--work-dir", type=Path, default=None, help="resumable state, images, report (default: OUTPUT.d/)")
     p.add_argument("--budget", type=positive_int, default=30, help="face readings per anchor (default 30)")
     p.add_argument("--only", default=None, help="comma-separated mapping functions to calibrate (default: all)")
-    p.add_argument("--size", type=render_size, default=256, help="render size in pixels (default 256)")
+    add_size_option(p)
     p.add_argument("--settle", type=settle_seconds, default=0.4, help="seconds of physics per pose (default 0.4)")
     p.set_defaults(func=run_calibrate)
 
@@ -34,8 +35,8 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     )
     q.add_argument("--config", type=Path, default=None, help="mapping whose anchors give the step poses")
     q.add_argument("--write", type=Path, default=None, help="store the lags as latency_s in this robot config")
-    q.add_argument("--size", type=render_size, default=256, help="render size in pixels (default 256)")
-    q.add_argument("--fps", type=frame_rate, default=30.0)
+    add_size_option(q)
+    add_fps_option(q, help=None)
     q.set_defaults(func=run_latency)
 
 

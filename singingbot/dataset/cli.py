@@ -3,9 +3,9 @@
 import argparse
 import functools
 import sys
-from pathlib import Path
 
-from singingbot.cli_types import positive_int, render_size, settle_hold
+from singingbot.cli_options import add_output_option, add_seed_option, add_size_option
+from singingbot.cli_types import positive_int, settle_hold
 from singingbot.io.outputs import check_outputs
 
 
@@ -14,11 +14,11 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
         "dataset", parents=[common], help="collect (motor, blendshape) pairs from the sim for the baselines"
     )
     p.add_argument("--n", type=positive_int, default=10000, help="number of pairs (default 10000)")
-    p.add_argument("-o", "--out", type=Path, required=True, help="output .npz (chunks go to <stem>.chunks/)")
+    add_output_option(p, help="output .npz (chunks go to <stem>.chunks/)", long="--out")
     p.add_argument(
         "--workers", type=positive_int, default=2, help="worker processes, one sim + extractor each (default 2)"
     )
-    p.add_argument("--seed", type=int, default=0)
+    add_seed_option(p)
     p.add_argument("--resume", action="store_true", help="keep finished chunks of an interrupted run")
     p.add_argument("--chunk-size", type=positive_int, default=100, help="pairs per chunk file (default 100)")
     p.add_argument(
@@ -28,7 +28,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
         help="how long each command is held: 'still' (until no skin vertex moves faster than 0.5 mm/s, at most 2 s; "
         "the default) or seconds",
     )
-    p.add_argument("--size", type=render_size, default=256, help="render size in pixels (default 256)")
+    add_size_option(p)
     p.add_argument("--executor", choices=("process", "ray"), default="process")
     p.add_argument(
         "--ray-address", default=None, help="with --executor ray: a running cluster (ray.init(address=...)), e.g. auto"

@@ -4,6 +4,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from singingbot.cli_options import add_fps_option, add_latency_option, add_output_option
 from singingbot.cli_types import frame_rate
 from singingbot.io.outputs import check_outputs
 from singingbot.mapping.bs2action import load_mapping, retarget
@@ -19,18 +20,14 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
         description="Smooth a BlendshapeTrack (ours or Live Link Face CSV) and map it to Hobbs motor commands.",
     )
     p.add_argument("track", type=Path, help="BlendshapeTrack CSV or Live Link Face CSV")
-    p.add_argument("-o", "--output", type=Path, required=True, help="MotorTrack CSV to write")
+    add_output_option(p, help="MotorTrack CSV to write")
     p.add_argument("--config", type=Path, default=None, help="mapping YAML (default: the bundled bs2action.yaml)")
     p.add_argument("--no-smooth", action="store_true", help="skip the Gaussian smoothing")
-    p.add_argument("--fps", type=frame_rate, default=None, help="resample the track to this frame rate first")
+    add_fps_option(p, help="resample the track to this frame rate first", default=None)
     p.add_argument(
         "--timecode-fps", type=frame_rate, default=None, help="Live Link Face timecode rate (default: inferred)"
     )
-    p.add_argument(
-        "--no-latency-compensation",
-        action="store_true",
-        help="do not send commands earlier by the robot config's measured latency_s",
-    )
+    add_latency_option(p, help="do not send commands earlier by the robot config's measured latency_s")
     p.set_defaults(func=run)
 
 

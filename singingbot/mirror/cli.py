@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from singingbot.cli_types import add_robot_arguments, render_size
+from singingbot.cli_options import add_mapping_option, add_robot_options, add_seed_option, add_size_option
 from singingbot.errors import ConfigError
 from singingbot.io.outputs import check_outputs
 from singingbot.robots.base import Robot
@@ -46,11 +46,11 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     src = p.add_mutually_exclusive_group(required=True)
     src.add_argument("--camera", type=_camera, metavar="N", help="camera index (or device path) for OpenCV")
     src.add_argument("--stream", type=Path, metavar="VIDEO", help="a video file fed at its own frame rate in real time")
-    add_robot_arguments(p)
+    add_robot_options(p)
     p.add_argument(
         "--record", type=Path, metavar="OUT.mp4", help="sim: render what the audience sees, with the stream's audio"
     )
-    p.add_argument("--mapping", type=Path, default=None, help="BS2Action YAML (default: the bundled bs2action.yaml)")
+    add_mapping_option(p)
     p.add_argument("--viewer", action="store_true", help="sim: open MuJoCo's viewer window (needs a display)")
     p.add_argument(
         "--rrd", type=Path, metavar="TRACE.rrd", help="rerun recording: frames, blendshapes, commands, latency"
@@ -73,8 +73,8 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
         help="run the pipeline (MediaPipe included) under SCHED_FIFO where permitted: fewer drops and lower "
         "latency on a loaded machine, at the expense of everything else on it",
     )
-    p.add_argument("--size", type=render_size, default=256, help="sim: --record frame size in pixels (default 256)")
-    p.add_argument("--seed", type=int, default=0, help="sim seed (default 0)")
+    add_size_option(p, help="sim: --record frame size in pixels (default 256)")
+    add_seed_option(p, help="sim seed (default 0)")
     p.set_defaults(func=run, outputs_together=True)
 
 

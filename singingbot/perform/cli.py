@@ -4,7 +4,14 @@ import argparse
 import sys
 from pathlib import Path
 
-from singingbot.cli_types import add_robot_arguments, frame_rate, render_size
+from singingbot.cli_options import (
+    add_fps_option,
+    add_latency_option,
+    add_mapping_option,
+    add_robot_options,
+    add_seed_option,
+    add_size_option,
+)
 from singingbot.robots.sim import missed_frames_note
 from singingbot.sources.selection import add_source_arguments, source_tracks
 
@@ -22,21 +29,19 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     )
     p.add_argument("song", type=Path, help="the song (wav, flac, mp3, ...)")
     add_source_arguments(p, helps={"motors": "a MotorTrack CSV to perform as is (slew-limited again at the wire)"})
-    add_robot_arguments(p)
+    add_robot_options(p)
     p.add_argument("--viewer", action="store_true", help="sim: open MuJoCo's viewer window (needs a display)")
     p.add_argument("--record", type=Path, default=None, help="sim: render what the audience saw to this .mp4")
     p.add_argument("--achieved-out", type=Path, default=None, help="sim: write the achieved MotorTrack CSV here")
-    p.add_argument("--size", type=render_size, default=256, help="sim: --record frame size in pixels (default 256)")
+    add_size_option(p, help="sim: --record frame size in pixels (default 256)")
     p.add_argument("--audio-out", default="device", help="device (PortAudio, default), none (no sound) or FILE.wav")
     p.add_argument("--audio-device", default=None, help="PortAudio output device index or name")
     p.add_argument("--dry-run", action="store_true", help="print the commands that would be sent; move nothing")
-    p.add_argument("--fps", type=frame_rate, default=30.0, help="command rate (default 30)")
-    p.add_argument("--mapping", type=Path, default=None, help="BS2Action YAML (default: the bundled bs2action.yaml)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the audio-only driver and the sim (default 0)")
-    p.add_argument(
-        "--no-latency-compensation",
-        action="store_true",
-        help="do not send commands earlier by the robot's measured latency (--motors are always sent as is)",
+    add_fps_option(p, help="command rate (default 30)")
+    add_mapping_option(p)
+    add_seed_option(p, help="seed of the audio-only driver and the sim (default 0)")
+    add_latency_option(
+        p, help="do not send commands earlier by the robot's measured latency (--motors are always sent as is)"
     )
     p.set_defaults(func=run, outputs_together=True)
 

@@ -9,7 +9,14 @@ import time
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from singingbot.cli_types import frame_rate, render_size
+from singingbot.cli_options import (
+    add_fps_option,
+    add_latency_option,
+    add_mapping_option,
+    add_output_option,
+    add_seed_option,
+    add_size_option,
+)
 from singingbot.errors import ConfigError
 from singingbot.io.outputs import check_outputs
 from singingbot.mapping.config import mapping_path
@@ -32,15 +39,15 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     )
     p.add_argument("song", type=Path, help="the song (wav, flac, mp3, ...)")
     add_source_arguments(p, helps={"motors": "a MotorTrack CSV to play directly"})
-    p.add_argument("-o", "--output", type=Path, required=True, help="robot video to write (.mp4)")
+    add_output_option(p, help="robot video to write (.mp4)")
     p.add_argument("--motors-out", type=Path, help="write the commanded MotorTrack CSV here")
     p.add_argument("--achieved-out", type=Path, help="write the achieved MotorTrack CSV here and print a report")
     p.add_argument("--rrd", type=Path, help="write a rerun recording here")
     p.add_argument("--spawn", action="store_true", help="also open the rerun viewer (needs a display)")
-    p.add_argument("--size", type=render_size, default=256, help="frame size in pixels (default 256)")
-    p.add_argument("--fps", type=frame_rate, default=30.0, help="output frame rate (default 30)")
-    p.add_argument("--mapping", type=Path, default=None, help="BS2Action YAML (default: the bundled bs2action.yaml)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the audio-only driver and the sim (default 0)")
+    add_size_option(p, help="frame size in pixels (default 256)")
+    add_fps_option(p)
+    add_mapping_option(p)
+    add_seed_option(p, help="seed of the audio-only driver and the sim (default 0)")
     p.add_argument(
         "--side-by-side",
         action="store_true",
@@ -48,10 +55,8 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     )
     p.add_argument("--face-model", type=Path, default=None, help="ICT face model for --side-by-side (npz or folder)")
     p.add_argument("--identity", type=int, default=0, help="ICT avatar identity for --side-by-side (default 0)")
-    p.add_argument(
-        "--no-latency-compensation",
-        action="store_true",
-        help="do not send commands earlier by the robot's measured latency (--motors are always played as is)",
+    add_latency_option(
+        p, help="do not send commands earlier by the robot's measured latency (--motors are always played as is)"
     )
     p.set_defaults(func=run, outputs_together=True)
 

@@ -2,8 +2,8 @@
 
 import argparse
 import sys
-from pathlib import Path
 
+from singingbot.cli_options import add_output_option, add_seed_option
 from singingbot.cli_types import positive_int
 from singingbot.io.outputs import check_outputs
 from singingbot.songs.lyrics import LYRICS
@@ -19,8 +19,8 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
         "songs", parents=[common], help="generate a sung clip corpus (Festival / espeak-ng + WORLD) with a manifest"
     )
     p.add_argument("--n", type=positive_int, default=40, help="number of clips (default 40)")
-    p.add_argument("-o", "--out", type=Path, required=True, help="output folder (WAVs + manifest.json/.csv)")
-    p.add_argument("--seed", type=int, default=0)
+    add_output_option(p, help="output folder (WAVs + manifest.json/.csv)", long="--out")
+    add_seed_option(p)
     p.add_argument("--languages", type=_csv, default=tuple(LYRICS), help=f"comma list (default {','.join(LYRICS)})")
     p.add_argument(
         "--styles", type=_csv, default=BENCHMARK_STYLES, help="comma list (default tender,joyful,sad,powerful)"

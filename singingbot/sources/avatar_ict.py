@@ -8,12 +8,12 @@ from pathlib import Path
 
 from singingbot.avatar3d.identity import MAX_IDENTITY
 from singingbot.avatar3d.scene import MSAA_SAMPLES
+from singingbot.cli_options import add_fps_option, add_seed_option
 
 
 def add_ict_options(parser: argparse.ArgumentParser) -> None:
     """The ICT renderer's options of ``singingbot avatar``."""
     from singingbot.avatar3d.face_model import ENV_VAR
-    from singingbot.cli_types import frame_rate
 
     g = parser.add_argument_group("--renderer ict (3D ICT-FaceKit avatar, CPU)")
     g.add_argument("--track", type=Path, default=None, help="BlendshapeTrack CSV to play (default: drive the song)")
@@ -26,7 +26,7 @@ def add_ict_options(parser: argparse.ArgumentParser) -> None:
     )
     g.add_argument("--identity", type=int, default=0, help=f"face identity 0..{MAX_IDENTITY} (0 = generic)")
     g.add_argument("--size", type=_size, default=256, help="frame size in pixels (even, default 256)")
-    g.add_argument("--fps", type=frame_rate, default=30.0, help="frame rate (default 30)")
+    add_fps_option(g, help="frame rate (default 30)")
     g.add_argument(
         "--msaa",
         type=int,
@@ -34,7 +34,7 @@ def add_ict_options(parser: argparse.ArgumentParser) -> None:
         default=MSAA_SAMPLES,
         help=f"anti-aliasing samples per pixel (default {MSAA_SAMPLES}; 4 = smoother edges, ~2x slower on a CPU)",
     )
-    g.add_argument("--seed", type=int, default=0, help="audio-only driver seed (default 0)")
+    add_seed_option(g, help="audio-only driver seed (default 0)")
 
 
 def _size(text: str) -> int:

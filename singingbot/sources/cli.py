@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 from singingbot.avatar3d.scene import MSAA_SAMPLES
-from singingbot.cli_types import frame_rate
+from singingbot.cli_options import add_fps_option, add_output_option, add_seed_option
 from singingbot.io.outputs import check_outputs
 from singingbot.tracks import write_blendshape_csv
 from singingbot.vocabulary import EXPRESSION_STYLES
@@ -39,8 +39,8 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
         "head pose relative to the clip's median pose and a per-frame confidence column.",
     )
     p.add_argument("video", type=Path, help="input video (mp4, mov, mkv, ...)")
-    p.add_argument("-o", "--output", type=Path, required=True, help="output track CSV")
-    p.add_argument("--fps", type=frame_rate, default=30.0, help="output frame rate (default 30)")
+    add_output_option(p, help="output track CSV")
+    add_fps_option(p)
     p.set_defaults(func=_run_extract)
 
     d = subparsers.add_parser(
@@ -52,9 +52,9 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
         "Silent audio gives a resting face.",
     )
     d.add_argument("song", type=Path, help="input audio (wav, flac, mp3, m4a, ...)")
-    d.add_argument("-o", "--output", type=Path, required=True, help="output track CSV")
-    d.add_argument("--fps", type=frame_rate, default=30.0, help="output frame rate (default 30)")
-    d.add_argument("--seed", type=int, default=0, help="seed for blinks and head motion (default 0)")
+    add_output_option(d, help="output track CSV")
+    add_fps_option(d)
+    add_seed_option(d, help="seed for blinks and head motion (default 0)")
     d.add_argument(
         "--style",
         default="neutral",
@@ -81,7 +81,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
         "audio-only driver track (or --track) and render it with the song. Prints the output video path.",
     )
     a.add_argument("song", type=Path, help="input audio (the vocal)")
-    a.add_argument("-o", "--output", type=Path, required=True, help="output mp4")
+    add_output_option(a, help="output mp4")
     a.add_argument("--renderer", choices=("hallo3", "ict"), default="hallo3", help="avatar generator (default hallo3)")
     h = a.add_argument_group("--renderer hallo3 (video diffusion, GPU)")
     h.add_argument("--portrait", type=Path, default=None, help="reference portrait image (required for hallo3)")

@@ -3,6 +3,7 @@
 import argparse
 from pathlib import Path
 
+from singingbot.cli_options import add_output_option, add_seed_option
 from singingbot.cli_types import bounded, positive_int
 
 CLIP_SECONDS = bounded(float, 0.5, 600, "seconds")
@@ -27,10 +28,10 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
 
     m = sub.add_parser("make", parents=[common], help="cut anonymous clips with audio and write the manifest")
     m.add_argument("runs", type=Path, metavar="RUNS_DIR", help="folder of <method>/<song>.mp4 (table1.py's runs/)")
-    m.add_argument("-o", "--output", type=Path, required=True, help="study folder to create")
+    add_output_option(m, help="study folder to create")
     m.add_argument("--questions", type=positive_int, default=16, help="questions (multiple of the methods; 16)")
     m.add_argument("--clip-s", type=CLIP_SECONDS, default=7.0, help="clip length in seconds (default 7)")
-    m.add_argument("--seed", type=int, default=0, help="seeds songs, excerpts and question order (default 0)")
+    add_seed_option(m, help="seeds songs, excerpts and question order (default 0)")
     m.add_argument("--methods", type=_methods, default=None, help="method folders (default rt,nnr,zhu,ours or all)")
     m.add_argument("--reference", type=Path, default=None, help="folder of <song>.mp4 shown left of each clip")
     m.set_defaults(func=run_make)

@@ -7,7 +7,8 @@ import webbrowser
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from singingbot.cli_types import bounded, positive_int, render_size, settle_seconds
+from singingbot.cli_options import add_output_option, add_size_option
+from singingbot.cli_types import bounded, positive_int, settle_seconds
 from singingbot.errors import SingingBotError
 from singingbot.io.outputs import Terminated
 
@@ -41,9 +42,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
         description=DESCRIPTION,
     )
     p.add_argument("--config", type=Path, default=None, help="mapping to tune (default: the bundled bs2action.yaml)")
-    p.add_argument(
-        "-o", "--output", type=Path, default=None, help=f"where Save writes (default: --config, or ./{DEFAULT_OUTPUT})"
-    )
+    add_output_option(p, help=f"where Save writes (default: --config, or ./{DEFAULT_OUTPUT})", required=False)
     p.add_argument("--host", default="127.0.0.1", help="address to listen on (default 127.0.0.1)")
     p.add_argument(
         "--port", type=TCP_PORT, default=DEFAULT_PORT, help=f"TCP port (default {DEFAULT_PORT}; 0: any free)"
@@ -51,7 +50,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     p.add_argument("--no-browser", action="store_true", help="do not open the page in a web browser")
     p.add_argument("--robot", choices=("sim", "maestro"), default="sim", help="sim only, or mirror to a Maestro head")
     p.add_argument("--serial", default=None, help="serial device of the Maestro head (with --robot maestro)")
-    p.add_argument("--size", type=render_size, default=256, help="render size in pixels (default 256)")
+    add_size_option(p)
     p.add_argument("--settle", type=settle_seconds, default=0.4, help="seconds of physics per change (default 0.4)")
     p.add_argument("--budget", type=positive_int, default=12, help="face readings per anchor when calibrating (12)")
     p.set_defaults(func=run)
