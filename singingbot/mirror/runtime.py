@@ -33,7 +33,7 @@ from singingbot.mapping.bs2action import BS2Action
 from singingbot.mirror.clock import VirtualClock
 from singingbot.mirror.latency import LatencySummary, summarize
 from singingbot.perform.clocks import Clock, SoftwareClock
-from singingbot.perform.run import GIL_SWITCH_S, _gil_switch_interval
+from singingbot.perform.run import GIL_SWITCH_S, gil_switch_interval
 from singingbot.perform.scheduler import sender_priority
 from singingbot.robots.base import Robot
 from singingbot.robots.safety import WATCHDOG_S, SafeRobot
@@ -58,6 +58,16 @@ class FrameLog:
     head_pose: list[np.ndarray] = field(default_factory=list)
     state: list[str] = field(default_factory=list)
     command: list[np.ndarray] = field(default_factory=list)
+
+    def add(self, frame: Any, reading: Any, latency_s: float, command: np.ndarray) -> None:
+        """Log one processed frame: its index and time, the face read from it, the latency and the command sent."""
+        self.index.append(frame.index)
+        self.t.append(frame.t)
+        self.latency_s.append(latency_s)
+        self.weights.append(reading.weights)
+        self.head_pose.append(reading.head_pose)
+        self.state.append(reading.state)
+        self.command.append(command)
 
 
 @dataclass
@@ -182,7 +192,7 @@ def run_mirror(
     loop_end = 0.0
     policy = "normal"
     failed = True
-    with sigterm_as_interrupt(), _gil_switch_interval(GIL_SWITCH_S):
+    with sigterm_as_interrupt(), gil_switch_interval(GIL_SWITCH_S):
         try:
             safe.connect()
             with _priority(realtime_priority) as policy, factory() as extractor:
@@ -192,49 +202,80 @@ def run_mirror(
                 if callable(getattr(robot, "on_song_start", None)):
                     robot.on_song_start()
                 source.start(clock.position_s)
-                prev_t: float | None = None
-                while True:
-                    frame = source.take(timeout=STALL_S)
-                    if frame is None:
-                        if source.slot.closed:
-                            break
-                        raise VideoInputError(f"{source.name}: no frame for {STALL_S:g} s (disconnected?)")
-                    if isinstance(clock, VirtualClock):
-                        clock.advance_to(frame.t)
-                    reading = reader.read(frame)
-                    dt = None if prev_t is None else max(frame.t - prev_t, 1e-3)
-                    prev_t = frame.t
-                    weights, pose = smoother.step(reading.weights, reading.head_pose, dt_s=dt)
-                    sent = safe.send_action(map_frame(mapper, weights, pose, fps))
-                    latency = time.perf_counter() - frame.arrival
-                    loop_end = clock.position_s()
-                    log.index.append(frame.index)
-                    log.t.append(frame.t)
-                    log.latency_s.append(latency)
-                    log.weights.append(reading.weights)
-                    log.head_pose.append(reading.head_pose)
-                    log.state.append(reading.state)
-                    log.command.append(sent)
-                    if on_frame is not None:
-                        on_frame(frame.index, frame.t, frame.rgb)
+                loop_end = _mirror_frames(source, reader, smoother, mapper, safe, clock, log, on_frame)
                 reader.finish()
             failed = False
         finally:
-            with interrupts_ignored():
-                source.stop()
-                clock.stop()
-                if failed:  # an incomplete run leaves no recording behind (an older one stays as it was)
-                    robot.keep_outputs = False
-                before = safe.counts.sent
-                try:
-                    safe.close()
-                except Exception:
-                    if not failed:
-                        raise
-                    safe.close(ramp=False)  # the device may be what failed: still release it
-                ramp_frames = safe.counts.sent - before
+            ramp_frames = _stop_and_rest(source, clock, robot, safe, failed=failed)
     if safe.watchdog_error is not None:
         raise safe.watchdog_error
+    return _result(source, safe, smoother, log, policy=policy, loop_end=loop_end, ramp_frames=ramp_frames)
+
+
+def _mirror_frames(
+    source: FrameSource,
+    reader: LiveFaceReader,
+    smoother: CausalSmoother,
+    mapper: BS2Action,
+    safe: SafeRobot,
+    clock: Clock,
+    log: FrameLog,
+    on_frame: Callable[[int, float, np.ndarray], None] | None,
+) -> float:
+    """Send one command per newest frame until the source closes; returns the clock at the last command (s)."""
+    fps = source.fps
+    loop_end = 0.0
+    prev_t: float | None = None
+    while True:
+        frame = source.take(timeout=STALL_S)
+        if frame is None:
+            if source.slot.closed:
+                return loop_end
+            raise VideoInputError(f"{source.name}: no frame for {STALL_S:g} s (disconnected?)")
+        if isinstance(clock, VirtualClock):
+            clock.advance_to(frame.t)
+        reading = reader.read(frame)
+        dt = None if prev_t is None else max(frame.t - prev_t, 1e-3)
+        prev_t = frame.t
+        weights, pose = smoother.step(reading.weights, reading.head_pose, dt_s=dt)
+        sent = safe.send_action(map_frame(mapper, weights, pose, fps))
+        latency = time.perf_counter() - frame.arrival
+        loop_end = clock.position_s()
+        log.add(frame, reading, latency, sent)
+        if on_frame is not None:
+            on_frame(frame.index, frame.t, frame.rgb)
+
+
+def _stop_and_rest(source: FrameSource, clock: Clock, robot: Robot, safe: SafeRobot, *, failed: bool) -> int:
+    """Stop the source and the clock, ramp the head to rest and release it; returns the ramp's commands.
+
+    After a failed run the robot keeps no recording, and a device that fails while ramping is released anyway.
+    """
+    with interrupts_ignored():
+        source.stop()
+        clock.stop()
+        if failed:  # an incomplete run leaves no recording behind (an older one stays as it was)
+            robot.keep_outputs = False
+        before = safe.counts.sent
+        try:
+            safe.close()
+        except Exception:
+            if not failed:
+                raise
+            safe.close(ramp=False)  # the device may be what failed: still release it
+        return safe.counts.sent - before
+
+
+def _result(
+    source: FrameSource,
+    safe: SafeRobot,
+    smoother: CausalSmoother,
+    log: FrameLog,
+    *,
+    policy: str,
+    loop_end: float,
+    ramp_frames: int,
+) -> MirrorResult:
     states: dict[str, int] = {}
     for s in log.state:
         states[s] = states.get(s, 0) + 1
@@ -243,7 +284,7 @@ def run_mirror(
         frames_arrived=source.delivered,
         frames_processed=len(log.t),
         frames_dropped=source.dropped,
-        source_seconds=(log.t[-1] + 1.0 / fps) if log.t else 0.0,
+        source_seconds=(log.t[-1] + 1.0 / source.fps) if log.t else 0.0,
         loop_seconds=loop_end,
         latency=summarize(np.array(log.latency_s)),
         frames_limited=safe.counts.slew_limited,

@@ -46,7 +46,8 @@ of Python's default 5 ms, so the sender wakes on time (measured: p50 send jitter
 
 
 @contextmanager
-def _gil_switch_interval(seconds: float) -> Iterator[None]:
+def gil_switch_interval(seconds: float) -> Iterator[None]:
+    """Within the block, a thread holding the GIL hands it over after ``seconds`` (Python's default: 0.005)."""
     previous = sys.getswitchinterval()
     sys.setswitchinterval(seconds)
     try:
@@ -85,7 +86,7 @@ def perform(
     samples = load_audio(song, sample_rate=info.sample_rate)
     clock = make_clock(audio_out, samples, info.sample_rate, device=audio_device)
     safe = SafeRobot(robot, fps=motors.fps, watchdog_s=watchdog_s, dry_run=dry_run, out=out)
-    with sigterm_as_interrupt(), _gil_switch_interval(GIL_SWITCH_S):
+    with sigterm_as_interrupt(), gil_switch_interval(GIL_SWITCH_S):
         try:
             safe.connect()
             ramp_in = safe.ramp_to(motors.values[0])
