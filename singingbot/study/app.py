@@ -79,15 +79,34 @@ def create_app(manifest: Manifest, store: StudyStore, *, admin_token: str) -> St
     store : the responses database
     admin_token : secret for ``/admin`` and ``/api/admin``
     """
-    clips = {q.clip: manifest.media / q.clip for q in manifest.questions}
-    clip_of = {q.number: q.clip for q in manifest.questions}
-    numbers = [q.number for q in manifest.questions]
+    survey = _Survey(manifest, store, admin_token)
+    routes = [
+        Route("/", survey.home, methods=["GET"]),
+        Route("/survey", survey.survey, methods=["GET"]),
+        Route("/api/consent", survey.consent, methods=["POST"]),
+        Route("/api/state", survey.state, methods=["GET"]),
+        Route("/api/answer", survey.answer, methods=["POST"]),
+        Route("/media/{name}", survey.media, methods=["GET"]),
+        Route("/admin", survey.admin, methods=["GET"]),
+        Route("/api/admin", survey.admin_json, methods=["GET"]),
+    ]
+    return Starlette(routes=routes)
 
-    async def current(request: Request):  # noqa: ANN202
-        return await run_in_threadpool(store.participant, request.cookies.get(COOKIE))
 
-    async def consent(request: Request) -> Response:
-        participant = await current(request)
+class _Survey:
+    """The route handlers of one study: participants by cookie, questions in each one's order, admin counts."""
+
+    def __init__(self, manifest: Manifest, store: StudyStore, admin_token: str):
+        self.manifest, self.store, self.admin_token = manifest, store, admin_token
+        self.clips = {q.clip: manifest.media / q.clip for q in manifest.questions}
+        self.clip_of = {q.number: q.clip for q in manifest.questions}
+        self.numbers = [q.number for q in manifest.questions]
+
+    async def current(self, request: Request):  # noqa: ANN201
+        return await run_in_threadpool(self.store.participant, request.cookies.get(COOKIE))
+
+    async def consent(self, request: Request) -> Response:
+        participant = await self.current(request)
         if participant is None:
             try:
                 data = await _json_body(request)
@@ -96,8 +115,8 @@ def create_app(manifest: Manifest, store: StudyStore, *, admin_token: str) -> St
             if data.get("consent") is not True:
                 return _error(422, 'consent: the study needs your consent ("consent": true) to start')
             seed = secrets.randbits(32)
-            order = random.Random(seed).sample(numbers, len(numbers))
-            pid = await run_in_threadpool(store.create_participant, order, seed)
+            order = random.Random(seed).sample(self.numbers, len(self.numbers))
+            pid = await run_in_threadpool(self.store.create_participant, order, seed)
             status = 201
         else:
             pid, status = participant.id, 200
@@ -105,82 +124,71 @@ def create_app(manifest: Manifest, store: StudyStore, *, admin_token: str) -> St
         response.set_cookie(COOKIE, pid, max_age=30 * 24 * 3600, httponly=True, samesite="strict")
         return response
 
-    async def home(request: Request) -> Response:
-        if await current(request) is not None:
+    async def home(self, request: Request) -> Response:
+        if await self.current(request) is not None:
             return RedirectResponse("/survey", status_code=303)
-        return HTMLResponse(consent_page(len(numbers), manifest.clip_s), headers=NO_STORE)
+        return HTMLResponse(consent_page(len(self.numbers), self.manifest.clip_s), headers=NO_STORE)
 
-    async def survey(request: Request) -> Response:
-        if await current(request) is None:
+    async def survey(self, request: Request) -> Response:
+        if await self.current(request) is None:
             return RedirectResponse("/", status_code=303)
-        return HTMLResponse(survey_page(manifest.reference), headers=NO_STORE)
+        return HTMLResponse(survey_page(self.manifest.reference), headers=NO_STORE)
 
-    async def state(request: Request) -> Response:
-        participant = await current(request)
+    async def state(self, request: Request) -> Response:
+        participant = await self.current(request)
         if participant is None:
             return _error(401, "unknown participant: open the consent page to start the study")
         total = len(participant.order)
         if participant.completed or participant.answered >= total:
             return JSONResponse({"position": total, "total": total, "done": True}, headers=NO_STORE)
         position = participant.answered
-        await run_in_threadpool(store.serve, participant.id, position)
-        clip = clip_of[participant.order[position]]
+        await run_in_threadpool(self.store.serve, participant.id, position)
+        clip = self.clip_of[participant.order[position]]
         return JSONResponse(
             {"position": position, "total": total, "done": False, "clip": f"/media/{clip}"}, headers=NO_STORE
         )
 
-    async def answer(request: Request) -> Response:
+    async def answer(self, request: Request) -> Response:
         try:
             pid = request.cookies.get(COOKIE)
             if not pid:
                 raise Rejected(401, "unknown participant: open the consent page to start the study")
             position, ratings, watched = parse_answer(await _json_body(request))
-            result = await run_in_threadpool(store.submit, pid, position, ratings, watched)
+            result = await run_in_threadpool(self.store.submit, pid, position, ratings, watched)
         except Rejected as exc:
             return _error(exc.status, exc.message)
         return JSONResponse(
             {"stored": True, "answered": result.answered, "done": result.completed}, status_code=201, headers=NO_STORE
         )
 
-    async def media(request: Request) -> Response:
-        path = clips.get(request.path_params["name"])
+    async def media(self, request: Request) -> Response:
+        path = self.clips.get(request.path_params["name"])
         if path is None:
             return Response("Not Found", status_code=404, media_type="text/plain")
         return FileResponse(path, media_type="video/mp4")
 
-    def authorized(request: Request) -> Response | None:
+    def denied(self, request: Request) -> Response | None:
+        """None if the request carries the admin token, else the 401/403 answer."""
         given = request.query_params.get("token") or ""
         header = request.headers.get("authorization", "")
         if header.lower().startswith("bearer "):
             given = header[7:].strip()
         if not given:
             return _error(401, "admin token required (Authorization: Bearer TOKEN or ?token=TOKEN)")
-        if not hmac.compare_digest(given.encode(), admin_token.encode()):
+        if not hmac.compare_digest(given.encode(), self.admin_token.encode()):
             return _error(403, "wrong admin token")
         return None
 
-    async def admin(request: Request) -> Response:
-        denied = authorized(request)
+    async def admin(self, request: Request) -> Response:
+        denied = self.denied(request)
         if denied is not None:
             return denied
-        counts = await run_in_threadpool(store.counts)
-        return HTMLResponse(admin_page(counts, len(numbers)), headers=NO_STORE)
+        counts = await run_in_threadpool(self.store.counts)
+        return HTMLResponse(admin_page(counts, len(self.numbers)), headers=NO_STORE)
 
-    async def admin_json(request: Request) -> Response:
-        denied = authorized(request)
+    async def admin_json(self, request: Request) -> Response:
+        denied = self.denied(request)
         if denied is not None:
             return denied
-        counts = await run_in_threadpool(store.counts)
-        return JSONResponse({**counts, "questions": len(numbers)}, headers=NO_STORE)
-
-    routes = [
-        Route("/", home, methods=["GET"]),
-        Route("/survey", survey, methods=["GET"]),
-        Route("/api/consent", consent, methods=["POST"]),
-        Route("/api/state", state, methods=["GET"]),
-        Route("/api/answer", answer, methods=["POST"]),
-        Route("/media/{name}", media, methods=["GET"]),
-        Route("/admin", admin, methods=["GET"]),
-        Route("/api/admin", admin_json, methods=["GET"]),
-    ]
-    return Starlette(routes=routes)
+        counts = await run_in_threadpool(self.store.counts)
+        return JSONResponse({**counts, "questions": len(self.numbers)}, headers=NO_STORE)

@@ -64,47 +64,69 @@ async def _body(request: Request) -> dict:
 
 def create_app(session: TuneSession, worker: FaceWorker) -> Starlette:
     """The app over ``session``; ``worker`` runs every session call (see the module docstring)."""
+    tune = _Tune(session, worker)
+    routes = [
+        Route("/", tune.page),
+        Route("/api/state", _guarded(tune.state)),
+        Route("/api/drive", _guarded(tune.drive), methods=["POST"]),
+        Route("/api/anchor", _guarded(tune.anchor), methods=["POST"]),
+        Route("/api/undo", _guarded(tune.undo), methods=["POST"]),
+        Route("/api/calibrate", _guarded(tune.calibrate), methods=["POST"]),
+        Route("/api/diff", _guarded(tune.diff)),
+        Route("/api/save", _guarded(tune.save), methods=["POST"]),
+    ]
+    return Starlette(routes=routes)
 
-    def guarded(handler: Callable) -> Callable:
-        async def endpoint(request: Request) -> JSONResponse:
-            try:
-                return await handler(request)
-            except TuneInputError as exc:
-                return _error(exc.status, str(exc))
-            except SingingBotError as exc:
-                return _error(422, str(exc))
 
-        return endpoint
+def _guarded(handler: Callable) -> Callable:
+    """``handler`` with a bad request answered as one JSON error (its status, or 422 for any SingingBotError)."""
 
-    async def state_response(fn: Callable[[], Any] | None = None) -> JSONResponse:
+    async def endpoint(request: Request) -> JSONResponse:
+        try:
+            return await handler(request)
+        except TuneInputError as exc:
+            return _error(exc.status, str(exc))
+        except SingingBotError as exc:
+            return _error(422, str(exc))
+
+    return endpoint
+
+
+class _Tune:
+    """The route handlers over one session; each session call runs on ``worker``, then the new state is answered."""
+
+    def __init__(self, session: TuneSession, worker: FaceWorker):
+        self.session, self.worker = session, worker
+
+    async def state_response(self, fn: Callable[[], Any] | None = None) -> JSONResponse:
         def work() -> dict:
             if fn is not None:
                 fn()
-            return session.state()
+            return self.session.state()
 
-        return JSONResponse(await worker.call(work), headers=NO_STORE)
+        return JSONResponse(await self.worker.call(work), headers=NO_STORE)
 
-    async def page(request: Request) -> HTMLResponse:
+    async def page(self, request: Request) -> HTMLResponse:
         return HTMLResponse(tune_page(), headers=NO_STORE)
 
-    async def state(request: Request) -> JSONResponse:
-        return await state_response()
+    async def state(self, request: Request) -> JSONResponse:
+        return await self.state_response()
 
-    async def drive(request: Request) -> JSONResponse:
+    async def drive(self, request: Request) -> JSONResponse:
         data = await _body(request)
         if data.get("reset") is True:
-            return await state_response(session.reset_drive)
-        return await state_response(lambda: session.set_drive(data.get("values")))
+            return await self.state_response(self.session.reset_drive)
+        return await self.state_response(lambda: self.session.set_drive(data.get("values")))
 
-    async def anchor(request: Request) -> JSONResponse:
+    async def anchor(self, request: Request) -> JSONResponse:
         data = await _body(request)
         unknown = set(data) - {"function", "anchor", "motor", "value", "intensity"}
         if unknown:
             raise TuneInputError(
                 f"{sorted(unknown)[0]}: unknown field; expected function, anchor, motor, value, intensity"
             )
-        return await state_response(
-            lambda: session.set_anchor(
+        return await self.state_response(
+            lambda: self.session.set_anchor(
                 data.get("function"),
                 data.get("anchor"),
                 motor=data.get("motor"),
@@ -113,35 +135,23 @@ def create_app(session: TuneSession, worker: FaceWorker) -> Starlette:
             )
         )
 
-    async def undo(request: Request) -> JSONResponse:
-        return await state_response(session.undo)
+    async def undo(self, request: Request) -> JSONResponse:
+        return await self.state_response(self.session.undo)
 
-    async def calibrate(request: Request) -> JSONResponse:
+    async def calibrate(self, request: Request) -> JSONResponse:
         data = await _body(request)
         name = data.get("function")
         if not isinstance(name, str) or not name:
             raise TuneInputError("function: expected a mapping function or Left/Right stem, e.g. jawOpen or mouthSmile")
-        return await state_response(lambda: session.calibrate(name, budget=data.get("budget")))
+        return await self.state_response(lambda: self.session.calibrate(name, budget=data.get("budget")))
 
-    async def diff(request: Request) -> JSONResponse:
-        text = await worker.call(session.diff)
-        return JSONResponse({"diff": text, "output": str(session.output)}, headers=NO_STORE)
+    async def diff(self, request: Request) -> JSONResponse:
+        text = await self.worker.call(self.session.diff)
+        return JSONResponse({"diff": text, "output": str(self.session.output)}, headers=NO_STORE)
 
-    async def save(request: Request) -> JSONResponse:
+    async def save(self, request: Request) -> JSONResponse:
         def work() -> dict:
-            saved = session.save()
-            return dict(session.state(), saved_diff=saved)
+            saved = self.session.save()
+            return dict(self.session.state(), saved_diff=saved)
 
-        return JSONResponse(await worker.call(work), headers=NO_STORE)
-
-    routes = [
-        Route("/", page),
-        Route("/api/state", guarded(state)),
-        Route("/api/drive", guarded(drive), methods=["POST"]),
-        Route("/api/anchor", guarded(anchor), methods=["POST"]),
-        Route("/api/undo", guarded(undo), methods=["POST"]),
-        Route("/api/calibrate", guarded(calibrate), methods=["POST"]),
-        Route("/api/diff", guarded(diff)),
-        Route("/api/save", guarded(save), methods=["POST"]),
-    ]
-    return Starlette(routes=routes)
+        return JSONResponse(await self.worker.call(work), headers=NO_STORE)
