@@ -6,6 +6,7 @@ import argparse
 import os
 import sys
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -115,25 +116,11 @@ def _robot(args: argparse.Namespace, fps: float, audio: Path | None) -> Robot:
 
 
 def run(args: argparse.Namespace) -> int:
-    from tqdm import tqdm
-
-    from singingbot.io.audio import audio_info, load_audio
     from singingbot.mapping import load_mapping
-    from singingbot.mirror.runtime import run_mirror
-    from singingbot.perform.clocks import make_clock
     from singingbot.sources.live.camera import CameraSource
     from singingbot.sources.live.stream import StreamSource
 
-    wav_out = Path(args.audio_out) if args.audio_out not in ("device", "none") else None
-    check_outputs(
-        {"--record": args.record, "--rrd": args.rrd, "--audio-out": wav_out},
-        inputs={"--stream": args.stream, "--mapping": args.mapping, "--robot-config": args.robot_config},
-        suffixes={"--record": ".mp4", "--rrd": ".rrd", "--audio-out": ".wav"},
-    )
-    if args.lockstep and args.stream is None:
-        raise ConfigError("--lockstep: only with --stream (a camera cannot wait)")
-    if args.lockstep and args.audio_out not in ("device", "none"):
-        raise ConfigError("--audio-out: not with --lockstep (a lockstep run plays no audio; --record still has it)")
+    _check_options(args)
     mapper = load_mapping(args.mapping)
     source: StreamSource | CameraSource
     if args.stream is not None:
@@ -144,41 +131,10 @@ def run(args: argparse.Namespace) -> int:
         audio = args.stream if isinstance(source, StreamSource) and source.has_audio else None
         if audio is None and args.audio_out not in ("device", "none"):
             raise ConfigError(f"--audio-out {args.audio_out}: the source has no audio track to play")
-        clock = None
-        if audio is not None and not args.lockstep:
-            if args.audio_out == "none":  # the audio is not played: only its length is needed, not its samples
-                sr = 16000
-                samples = np.zeros(int(round(source.duration * sr)), dtype=np.float32)
-            else:
-                sr = audio_info(audio).sample_rate
-                samples = load_audio(audio, sr)
-            clock = make_clock(args.audio_out, samples, sr, device=_device(args.audio_device))
+        clock = _audio_clock(args, audio, source.duration) if audio is not None and not args.lockstep else None
         robot = _robot(args, source.fps, audio)
-        trace = None
-        if args.rrd is not None:
-            from singingbot.mirror.trace import MirrorTrace
-
-            trace = MirrorTrace(args.rrd)
         total = int(round(source.duration * source.fps)) if isinstance(source, StreamSource) else None
-        quiet = args.quiet or os.environ.get("SINGINGBOT_QUIET") == "1"
-        bar = tqdm(total=total, desc="mirror", disable=quiet, unit="frame", leave=False, dynamic_ncols=True)
-
-        def on_frame(index: int, t: float, rgb: np.ndarray) -> None:
-            if trace is not None:
-                trace.log_frame(index, t, rgb)
-            bar.update(index + 1 - bar.n)
-
-        ok = False
-        try:
-            priority = MIRROR_PRIORITY if args.realtime_priority else None
-            result = run_mirror(source, robot, mapper, clock=clock, on_frame=on_frame, realtime_priority=priority)
-            ok = True
-        finally:
-            bar.close()
-            if trace is not None:
-                if ok:
-                    trace.log_run(result.log)
-                trace.close(keep=ok)
+        result = _mirror_traced(args, source, robot, mapper, clock, total)
     if not args.quiet:
         print(f"mirror ({args.robot}): {result.format()}", file=sys.stderr)
         missed = missed_frames_note(robot, "mirror")
@@ -187,3 +143,66 @@ def run(args: argparse.Namespace) -> int:
         if args.record is not None:
             print(f"mirror: recorded {args.record}", file=sys.stderr)
     return 0
+
+
+def _check_options(args: argparse.Namespace) -> None:
+    """Every output and option combination, before a source or the robot is opened."""
+    wav_out = Path(args.audio_out) if args.audio_out not in ("device", "none") else None
+    check_outputs(
+        {"--record": args.record, "--rrd": args.rrd, "--audio-out": wav_out},
+        inputs={"--stream": args.stream, "--mapping": args.mapping, "--robot-config": args.robot_config},
+        suffixes={"--record": ".mp4", "--rrd": ".rrd", "--audio-out": ".wav"},
+    )
+    if args.lockstep and args.stream is None:
+        raise ConfigError("--lockstep: only with --stream (a camera cannot wait)")
+    if args.lockstep and args.audio_out not in ("device", "none"):
+        raise ConfigError("--audio-out: not with --lockstep (a lockstep run plays no audio; --record still has it)")
+
+
+def _audio_clock(args: argparse.Namespace, audio: Path, duration: float) -> Any:
+    """The clock of the stream's audio: played on ``--audio-out``, or silent samples of its length (``none``)."""
+    from singingbot.io.audio import audio_info, load_audio
+    from singingbot.perform.clocks import make_clock
+
+    if args.audio_out == "none":  # the audio is not played: only its length is needed, not its samples
+        sr = 16000
+        samples = np.zeros(int(round(duration * sr)), dtype=np.float32)
+    else:
+        sr = audio_info(audio).sample_rate
+        samples = load_audio(audio, sr)
+    return make_clock(args.audio_out, samples, sr, device=_device(args.audio_device))
+
+
+def _mirror_traced(
+    args: argparse.Namespace, source: Any, robot: Robot, mapper: Any, clock: Any, total: int | None
+) -> Any:
+    """Run the mirror with a progress bar and, with ``--rrd``, the rerun trace (kept only if the run completed)."""
+    from tqdm import tqdm
+
+    from singingbot.mirror.runtime import run_mirror
+
+    trace = None
+    if args.rrd is not None:
+        from singingbot.mirror.trace import MirrorTrace
+
+        trace = MirrorTrace(args.rrd)
+    quiet = args.quiet or os.environ.get("SINGINGBOT_QUIET") == "1"
+    bar = tqdm(total=total, desc="mirror", disable=quiet, unit="frame", leave=False, dynamic_ncols=True)
+
+    def on_frame(index: int, t: float, rgb: np.ndarray) -> None:
+        if trace is not None:
+            trace.log_frame(index, t, rgb)
+        bar.update(index + 1 - bar.n)
+
+    ok = False
+    try:
+        priority = MIRROR_PRIORITY if args.realtime_priority else None
+        result = run_mirror(source, robot, mapper, clock=clock, on_frame=on_frame, realtime_priority=priority)
+        ok = True
+    finally:
+        bar.close()
+        if trace is not None:
+            if ok:
+                trace.log_run(result.log)
+            trace.close(keep=ok)
+    return result

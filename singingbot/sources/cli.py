@@ -31,6 +31,12 @@ class _DeprecatedAlias(argparse.Action):
 
 def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
     """Add the ``extract``, ``drive`` and ``avatar`` subcommands."""
+    _register_extract(subparsers, common)
+    _register_drive(subparsers, common)
+    _register_avatar(subparsers, common)
+
+
+def _register_extract(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
     p = subparsers.add_parser(
         "extract",
         parents=[common],
@@ -43,6 +49,8 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     add_fps_option(p)
     p.set_defaults(func=_run_extract)
 
+
+def _register_drive(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
     d = subparsers.add_parser(
         "drive",
         parents=[common],
@@ -72,6 +80,8 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     words.add_argument("--lyrics-file", type=Path, default=None, help="a text file of the lyrics, for forced alignment")
     d.set_defaults(func=_run_drive)
 
+
+def _register_avatar(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
     a = subparsers.add_parser(
         "avatar",
         parents=[common],

@@ -19,6 +19,7 @@ detector's (0 for filled frames). A video's own audio track is ignored here.
 from __future__ import annotations
 
 import sys
+from collections.abc import Iterable
 from pathlib import Path
 
 import numpy as np
@@ -58,6 +59,32 @@ def _to_grid(
     interp = (1 - w)[:, None] * values[lo] + w[:, None] * values[hi]
     out = np.where(both[:, None], interp, values[nearest])
     return out, missing
+
+
+def _detect_faces(
+    frames: Iterable, extractor_factory: object, half: float, fps: float
+) -> tuple[list[float], list[np.ndarray], list[bool], float]:
+    """Detect the face in every frame the ``fps`` grid needs: times, rows (52 weights, 3 pose, confidence; NaN
+    without a face), whether a face was found, and the last frame's time (s)."""
+    times: list[float] = []
+    rows: list[np.ndarray] = []
+    valid: list[bool] = []
+    t_last = 0.0
+    with extractor_factory() as extractor:  # type: ignore[operator]
+        for frame in frames:
+            t = t_last = frame.t
+            if not _needed(t, half, fps):
+                continue
+            obs = extractor.detect(frame.rgb, frame.timestamp_ms)
+            times.append(t)
+            if obs is None:
+                rows.append(np.full(_N + 4, np.nan, dtype=np.float32))
+                valid.append(False)
+            else:
+                row = np.concatenate([obs.weights, obs.head_pose, [obs.confidence]]).astype(np.float32)
+                rows.append(row)
+                valid.append(True)
+    return times, rows, valid, t_last
 
 
 def extract_video(
@@ -102,27 +129,10 @@ def extract_video(
 
         extractor_factory = FaceExtractor
 
-    times: list[float] = []
-    rows: list[np.ndarray] = []
-    valid: list[bool] = []
-    t_last = 0.0
     frames = progress(
         read_frames(path, rotation_deg=rotation), total=info.n_frames or None, desc="extract", quiet=quiet
     )
-    with extractor_factory() as extractor:  # type: ignore[operator]
-        for frame in frames:
-            t = t_last = frame.t
-            if not _needed(t, half, fps):
-                continue
-            obs = extractor.detect(frame.rgb, frame.timestamp_ms)
-            times.append(t)
-            if obs is None:
-                rows.append(np.full(_N + 4, np.nan, dtype=np.float32))
-                valid.append(False)
-            else:
-                row = np.concatenate([obs.weights, obs.head_pose, [obs.confidence]]).astype(np.float32)
-                rows.append(row)
-                valid.append(True)
+    times, rows, valid, t_last = _detect_faces(frames, extractor_factory, half, fps)
     ok = np.array(valid, dtype=bool)
     if not ok.any():
         raise NoFaceError(f"{path}: no face detected in any of the {len(times)} frames examined")
