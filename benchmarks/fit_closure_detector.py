@@ -43,7 +43,7 @@ def main() -> int:
     ap.add_argument("--shrinkage", type=float, default=0.1)
     args = ap.parse_args()
     x, y = training_dips(args.out or Path(tempfile.mkdtemp(prefix="singingbot-fit-")))
-    model = cd.fit_discriminant(x, y, args.shrinkage)
+    model = cd.fit_discriminant(x, y, shrinkage=args.shrinkage)
     z = (x - np.array(model["mean"])) / np.array(model["scale"])
     fired = z @ np.array(model["weights"]) + model["bias"] > 0
     print(

@@ -78,7 +78,7 @@ def test_style_weights_are_continuous_and_biased():
     w = ea.style_weights(path)
     assert np.abs(np.diff(w, axis=0)).max() < 0.1  # no jumps along a smooth path
     base = ea.style_weights(np.zeros((1, 2)))[0]
-    happy = ea.style_weights(np.zeros((1, 2)), "happy")[0]
+    happy = ea.style_weights(np.zeros((1, 2)), bias_style="happy")[0]
     assert happy[names.index("happy")] > base[names.index("happy")] + 0.2
     assert np.allclose(ea.mix_va(np.eye(len(names))), [ea.STYLE_VA[n] for n in names])
 

@@ -73,7 +73,9 @@ def fake_env(tmp_path, monkeypatch):
 
 def test_runs_documented_entry_point(fake_env, tmp_path):
     root, log, song, portrait = fake_env
-    out = run_hallo3(song, portrait, "a woman singing@@softly\n", tmp_path / "out" / "avatar.mp4", root, quiet=True)
+    out = run_hallo3(
+        song, portrait, "a woman singing@@softly\n", tmp_path / "out" / "avatar.mp4", hallo3_dir=root, quiet=True
+    )
     assert out == tmp_path / "out" / "avatar.mp4"
     assert video_info(out).n_frames == 10
     argv = (log / "argv.txt").read_text().splitlines()
@@ -98,7 +100,7 @@ def test_failure_is_one_line(fake_env, tmp_path, monkeypatch):
     root, _, song, portrait = fake_env
     monkeypatch.setenv("FAKE_FAIL", "1")
     with pytest.raises(Hallo3Error, match=r"Hallo3 failed with exit code 3 \(.*inference_long_batch.sh\): CUDA out"):
-        run_hallo3(song, portrait, "x", tmp_path / "a.mp4", root, quiet=True)
+        run_hallo3(song, portrait, "x", tmp_path / "a.mp4", hallo3_dir=root, quiet=True)
 
 
 def test_missing_everything_is_listed(fake_env, tmp_path, monkeypatch, capsys):
@@ -130,7 +132,7 @@ def test_bad_portrait(fake_env, tmp_path):
     from singingbot.errors import VideoInputError
 
     with pytest.raises(VideoInputError, match="p.png: cannot read as an image"):
-        run_hallo3(song, bad, "x", tmp_path / "a.mp4", root, quiet=True)
+        run_hallo3(song, bad, "x", tmp_path / "a.mp4", hallo3_dir=root, quiet=True)
 
 
 def test_inputs_are_checked_before_hallo3(tmp_path, monkeypatch, capsys):

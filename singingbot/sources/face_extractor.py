@@ -179,8 +179,8 @@ class FaceExtractor:
     def __init__(
         self,
         model_path: str | Path | None = None,
-        min_confidence: float = 0.5,
         *,
+        min_confidence: float = 0.5,
         options: FaceExtractorOptions | None = None,
     ):
         if options is not None:

@@ -50,7 +50,7 @@ def find_runs(missing: np.ndarray) -> list[tuple[int, int]]:
 
 
 def fill_gaps(
-    values: np.ndarray, missing: np.ndarray, fps: float, rest: np.ndarray, max_gap_s: float = MAX_INTERPOLATED_GAP_S
+    values: np.ndarray, missing: np.ndarray, fps: float, rest: np.ndarray, *, max_gap_s: float = MAX_INTERPOLATED_GAP_S
 ) -> tuple[np.ndarray, list[Gap]]:
     """Fill the missing rows of ``values`` by the module's rule.
 

@@ -114,6 +114,7 @@ def run_hallo3(
     portrait: str | Path,
     prompt: str,
     output: str | Path,
+    *,
     hallo3_dir: str | Path | None = None,
     quiet: bool = False,
 ) -> Path:

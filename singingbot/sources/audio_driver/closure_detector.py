@@ -92,7 +92,7 @@ def bilabial_scores(x: np.ndarray) -> np.ndarray:
     return ((x - m["mean"]) / m["scale"]) @ m["weights"] + float(m["bias"])
 
 
-def fit_discriminant(x: np.ndarray, is_bilabial: np.ndarray, shrinkage: float = 0.1) -> dict[str, list]:
+def fit_discriminant(x: np.ndarray, is_bilabial: np.ndarray, *, shrinkage: float = 0.1) -> dict[str, list]:
     """Shrinkage LDA on standardized descriptors; returns lists ``mean``, ``scale``, ``weights`` and ``bias``."""
     y = np.asarray(is_bilabial, bool)
     mean, scale = x.mean(axis=0), x.std(axis=0) + 1e-6

@@ -143,11 +143,11 @@ def drive_audio(
         jaw_gain, brow_gain = expression.jaw_gain, expression.brow_gain
         meta["emotion_arc"] = []
         meta["style_mix"] = {name: float(name == style) for name in STYLES}
-    curves = mouth_curves(act, post, clos, jaw_gain, feat.f1, feat.hf_ratio)
+    curves = mouth_curves(act, post, clos, jaw_gain=jaw_gain, f1=feat.f1, hf_ratio=feat.hf_ratio)
     curves["mouthRollLower"] = np.maximum(curves["mouthRollLower"], 0.5 * labio)
     curves["mouthUpperUpLeft"] = curves.get("mouthUpperUpLeft", 0.0) + 0.15 * labio
     curves["mouthUpperUpRight"] = curves.get("mouthUpperUpRight", 0.0) + 0.15 * labio
-    upper, prosody = upper_face(feat, act, brow_gain)
+    upper, prosody = upper_face(feat, act, brow_gain=brow_gain)
     weights = _output_weights({**curves, **upper}, act, fps, n_out)
     act_out = _to_rate(act, fps, n_out)
     if mix is None:
@@ -194,7 +194,7 @@ def _features(path: Path, duration: float, quiet: bool) -> Features:
 def _arc_mix(feat: Features, act: np.ndarray, style: str, meta: dict) -> tuple[np.ndarray, float, float]:
     """The song's emotional arc as a per-frame style mix, its jaw and brow gains; the arc goes into ``meta``."""
     phrases = song_arc(feat, act)
-    mix = style_weights(va_curve(phrases, feat.n_frames), style)
+    mix = style_weights(va_curve(phrases, feat.n_frames), bias_style=style)
     jaw_gain, brow_gain = mixed_gains(mix)
     meta["emotion_arc"] = [
         {

@@ -279,7 +279,7 @@ def va_curve(arc: list[Phrase], n_frames: int) -> np.ndarray:
     return uniform_filter1d(out, size=max(1, int(CROSSFADE_S * FRAME_RATE)), axis=0, mode="nearest")
 
 
-def style_weights(va: np.ndarray, bias_style: str = "neutral") -> np.ndarray:
+def style_weights(va: np.ndarray, *, bias_style: str = "neutral") -> np.ndarray:
     """(T, S) weights over :data:`STYLE_VA`'s styles (rows sum to 1) for (T, 2) valence-arousal, after the bias."""
     names = list(STYLE_VA)
     anchors = np.array([STYLE_VA[s] for s in names])

@@ -107,7 +107,7 @@ def _formants(power: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return f1, f2
 
 
-def analyze_frames(frames: np.ndarray, prev_bands: np.ndarray | None = None) -> tuple[dict, np.ndarray]:
+def analyze_frames(frames: np.ndarray, *, prev_bands: np.ndarray | None = None) -> tuple[dict, np.ndarray]:
     """Features of a batch of frames (N, WIN) float; returns (dict of (N,) arrays, last band levels)."""
     x = (frames - frames.mean(axis=1, keepdims=True)) * _WINDOW  # a DC offset is not sound
     spec = np.fft.rfft(x, NFFT)
@@ -180,7 +180,7 @@ def analyze(blocks: Iterable[np.ndarray]) -> Features:
         n = (len(buf) - WIN) // HOP + 1 if len(buf) >= WIN else 0
         if n > 0:
             idx = np.arange(WIN)[None, :] + HOP * np.arange(n)[:, None]
-            feats, prev_bands = analyze_frames(buf[idx], prev_bands)
+            feats, prev_bands = analyze_frames(buf[idx], prev_bands=prev_bands)
             parts.append(feats)
             carry = buf[n * HOP :]
         else:
@@ -195,7 +195,7 @@ def analyze(blocks: Iterable[np.ndarray]) -> Features:
         idx = np.arange(WIN)[None, :] + HOP * np.arange(need)[:, None]
         idx = idx[idx[:, -1] < len(tail)]
         if len(idx):
-            feats, prev_bands = analyze_frames(tail[idx], prev_bands)
+            feats, prev_bands = analyze_frames(tail[idx], prev_bands=prev_bands)
             parts.append(feats)
     keys = ("level_db", "periodicity", "f0", "f1", "f2", "hf_ratio", "centroid", "flux", "bands")
     if not parts:

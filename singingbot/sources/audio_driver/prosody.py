@@ -39,7 +39,7 @@ def vibrato_extent(semitones: np.ndarray, voiced: np.ndarray) -> np.ndarray:
     return np.where(on, np.sqrt(power) * np.sqrt(2), 0.0)  # amplitude of a sinusoid with that RMS
 
 
-def upper_face(feat: Features, act: np.ndarray, brow_gain: float = 1.0) -> tuple[dict[str, np.ndarray], dict]:
+def upper_face(feat: Features, act: np.ndarray, *, brow_gain: float = 1.0) -> tuple[dict[str, np.ndarray], dict]:
     """Brow and eye-opening curves (name -> (T,) in [0, 1]) plus the prosody curves used."""
     semis = pitch_semitones(feat)
     st = uniform_filter1d(semis, size=int(0.15 * FRAME_RATE), mode="nearest")

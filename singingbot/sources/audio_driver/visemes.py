@@ -108,7 +108,7 @@ def vowel_posteriors(feat: Features) -> np.ndarray:
     return uniform_filter1d(held, size=5, axis=0, mode="nearest")
 
 
-def follow(target: np.ndarray, attack_s: float = ATTACK_S, release_s: float = RELEASE_S) -> np.ndarray:
+def follow(target: np.ndarray, *, attack_s: float = ATTACK_S, release_s: float = RELEASE_S) -> np.ndarray:
     """Asymmetric one-pole envelope follower at :data:`FRAME_RATE` (rise with attack, fall with release)."""
     a_up = 1 - np.exp(-1 / (attack_s * FRAME_RATE))
     a_dn = 1 - np.exp(-1 / (release_s * FRAME_RATE))
@@ -167,6 +167,7 @@ def mouth_curves(
     act: np.ndarray,
     post: np.ndarray,
     closure: np.ndarray,
+    *,
     jaw_gain: float = 1.0,
     f1: np.ndarray | None = None,
     hf_ratio: np.ndarray | None = None,
@@ -191,7 +192,7 @@ def mouth_curves(
     floor = uniform_filter1d(floor, size=int(0.1 * FRAME_RATE), mode="nearest")  # no corners: they would be peaks
     jaw = np.maximum(jaw, floor) * (1 - 0.9 * closure)
     out["jawOpen"] = lead(uniform_filter1d(jaw, size=JAW_SMOOTH_FRAMES, mode="nearest"), JAW_LEAD_S)
-    shape_amount = follow(np.sqrt(np.clip(act, 0.0, 1.0)), 0.04, 0.15)
+    shape_amount = follow(np.sqrt(np.clip(act, 0.0, 1.0)), attack_s=0.04, release_s=0.15)
     for k, vowel in enumerate(VOWELS):
         for name, value in LIP_SHAPES[vowel].items():
             out[name] = out.get(name, 0.0) + value * post[:, k] * shape_amount
