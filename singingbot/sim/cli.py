@@ -95,7 +95,7 @@ def run(args: argparse.Namespace) -> int:
 
         companion = AvatarCompanion(track, face, args.size, args.identity)
     try:
-        result = _play(args, motors, track, companion)
+        result = _play_to_files(args, motors, track, companion)
     finally:
         if companion is not None:
             companion.close()
@@ -112,7 +112,7 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _play(
+def _play_to_files(
     args: argparse.Namespace, motors: MotorTrack, track: BlendshapeTrack | None, companion: "AvatarCompanion | None"
 ) -> "PlayResult":
     """Build the sim, the writer and the recorder from ``args``, play, then write the CSVs."""
