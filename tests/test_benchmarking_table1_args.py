@@ -69,7 +69,7 @@ def test_run_one_caches_and_rerenders_on_sim_change(table1, tmp_path, monkeypatc
         if len(plays) == 2:  # someone rewrites the sim model during the second render
             sim_file.write_text("v2")
 
-    monkeypatch.setattr(singingbot.sim, "play", fake_play)
+    monkeypatch.setattr(singingbot.sim, "play_song", fake_play)
     monkeypatch.setattr(singingbot.metrics, "evaluate", lambda *a, **k: _Result({"edr": 0.25}))
     args = table1.parse_args(["--out", str(tmp_path / "out")])
     track_csv = tmp_path / "track.csv"

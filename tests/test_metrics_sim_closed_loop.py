@@ -40,7 +40,7 @@ def _render(motors: MotorTrack, path: Path) -> Path:
     """The robot video, made by ``singingbot.sim.play`` when it exists (else a SimHobbs loop)."""
     import singingbot.sim as sim_pkg
 
-    if hasattr(sim_pkg, "play"):
+    if hasattr(sim_pkg, "play_song"):
         sim_pkg.play_song(SONG, motors, path, size=256, quiet=True)
         return path
     with _sim_class()(size=256, fps=motors.fps) as sim, Mp4Writer(path, motors.fps, 256, 256) as writer:
