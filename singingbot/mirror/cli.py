@@ -6,11 +6,13 @@ import argparse
 import os
 import sys
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
-from singingbot.cli_types import add_robot_arguments, render_size
+from singingbot.cli_options import add_mapping_option, add_robot_options, add_seed_option, add_size_option
 from singingbot.errors import ConfigError
+from singingbot.io.outputs import check_outputs
 from singingbot.robots.base import Robot
 from singingbot.robots.sim_head import missed_frames_note
 
@@ -45,11 +47,11 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     src = p.add_mutually_exclusive_group(required=True)
     src.add_argument("--camera", type=_camera, metavar="N", help="camera index (or device path) for OpenCV")
     src.add_argument("--stream", type=Path, metavar="VIDEO", help="a video file fed at its own frame rate in real time")
-    add_robot_arguments(p)
+    add_robot_options(p)
     p.add_argument(
         "--record", type=Path, metavar="OUT.mp4", help="sim: render what the audience sees, with the stream's audio"
     )
-    p.add_argument("--mapping", type=Path, default=None, help="BS2Action YAML (default: the bundled bs2action.yaml)")
+    add_mapping_option(p)
     p.add_argument("--viewer", action="store_true", help="sim: open MuJoCo's viewer window (needs a display)")
     p.add_argument(
         "--rrd", type=Path, metavar="TRACE.rrd", help="rerun recording: frames, blendshapes, commands, latency"
@@ -72,21 +74,9 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
         help="run the pipeline (MediaPipe included) under SCHED_FIFO where permitted: fewer drops and lower "
         "latency on a loaded machine, at the expense of everything else on it",
     )
-    p.add_argument("--size", type=render_size, default=256, help="sim: --record frame size in pixels (default 256)")
-    p.add_argument("--seed", type=int, default=0, help="sim seed (default 0)")
+    add_size_option(p, help="sim: --record frame size in pixels (default 256)")
+    add_seed_option(p, help="sim seed (default 0)")
     p.set_defaults(func=run, outputs_together=True)
-
-
-def _check_output(path: Path | None, option: str, suffix: str, inputs: list[Path]) -> None:
-    if path is None:
-        return
-    if path.suffix.lower() != suffix:
-        raise ConfigError(f"{path}: {option}: expected a {suffix} file name")
-    if not path.parent.is_dir():
-        raise ConfigError(f"{path}: {option}: folder {path.parent} does not exist")
-    for src in inputs:
-        if src.exists() and path.resolve() == src.resolve():
-            raise ConfigError(f"{path}: {option}: would overwrite the input {src}")
 
 
 def _device(text: str | None) -> int | str | None:
@@ -127,24 +117,11 @@ def _robot(args: argparse.Namespace, fps: float, audio: Path | None) -> Robot:
 
 
 def run(args: argparse.Namespace) -> int:
-    from tqdm import tqdm
-
-    from singingbot.io.audio import audio_info, load_audio
     from singingbot.mapping import load_mapping
-    from singingbot.mirror.runtime import run_mirror
-    from singingbot.perform.clocks import make_clock
     from singingbot.sources.live.camera import CameraSource
     from singingbot.sources.live.stream import StreamSource
 
-    inputs = [p for p in (args.stream, args.mapping, args.robot_config) if p is not None]
-    _check_output(args.record, "--record", ".mp4", inputs)
-    _check_output(args.rrd, "--rrd", ".rrd", inputs)
-    if args.audio_out not in ("device", "none"):
-        _check_output(Path(args.audio_out), "--audio-out", ".wav", inputs)
-    if args.lockstep and args.stream is None:
-        raise ConfigError("--lockstep: only with --stream (a camera cannot wait)")
-    if args.lockstep and args.audio_out not in ("device", "none"):
-        raise ConfigError("--audio-out: not with --lockstep (a lockstep run plays no audio; --record still has it)")
+    _check_options(args)
     mapper = load_mapping(args.mapping)
     source: StreamSource | CameraSource
     if args.stream is not None:
@@ -155,41 +132,10 @@ def run(args: argparse.Namespace) -> int:
         audio = args.stream if isinstance(source, StreamSource) and source.has_audio else None
         if audio is None and args.audio_out not in ("device", "none"):
             raise ConfigError(f"--audio-out {args.audio_out}: the source has no audio track to play")
-        clock = None
-        if audio is not None and not args.lockstep:
-            if args.audio_out == "none":  # the audio is not played: only its length is needed, not its samples
-                sr = 16000
-                samples = np.zeros(int(round(source.duration * sr)), dtype=np.float32)
-            else:
-                sr = audio_info(audio).sample_rate
-                samples = load_audio(audio, sr)
-            clock = make_clock(args.audio_out, samples, sr, device=_device(args.audio_device))
+        clock = _audio_clock(args, audio, source.duration) if audio is not None and not args.lockstep else None
         robot = _robot(args, source.fps, audio)
-        trace = None
-        if args.rrd is not None:
-            from singingbot.mirror.trace import MirrorTrace
-
-            trace = MirrorTrace(args.rrd)
         total = int(round(source.duration * source.fps)) if isinstance(source, StreamSource) else None
-        quiet = args.quiet or os.environ.get("SINGINGBOT_QUIET") == "1"
-        bar = tqdm(total=total, desc="mirror", disable=quiet, unit="frame", leave=False, dynamic_ncols=True)
-
-        def on_frame(index: int, t: float, rgb: np.ndarray) -> None:
-            if trace is not None:
-                trace.log_frame(index, t, rgb)
-            bar.update(index + 1 - bar.n)
-
-        ok = False
-        try:
-            priority = MIRROR_PRIORITY if args.realtime_priority else None
-            result = run_mirror(source, robot, mapper, clock=clock, on_frame=on_frame, realtime_priority=priority)
-            ok = True
-        finally:
-            bar.close()
-            if trace is not None:
-                if ok:
-                    trace.log_run(result.log)
-                trace.close(keep=ok)
+        result = _mirror_traced(args, source, robot, mapper, clock, total)
     if not args.quiet:
         print(f"mirror ({args.robot}): {result.format()}", file=sys.stderr)
         missed = missed_frames_note(robot, "mirror")
@@ -198,3 +144,66 @@ def run(args: argparse.Namespace) -> int:
         if args.record is not None:
             print(f"mirror: recorded {args.record}", file=sys.stderr)
     return 0
+
+
+def _check_options(args: argparse.Namespace) -> None:
+    """Every output and option combination, before a source or the robot is opened."""
+    wav_out = Path(args.audio_out) if args.audio_out not in ("device", "none") else None
+    check_outputs(
+        {"--record": args.record, "--rrd": args.rrd, "--audio-out": wav_out},
+        inputs={"--stream": args.stream, "--mapping": args.mapping, "--robot-config": args.robot_config},
+        suffixes={"--record": ".mp4", "--rrd": ".rrd", "--audio-out": ".wav"},
+    )
+    if args.lockstep and args.stream is None:
+        raise ConfigError("--lockstep: only with --stream (a camera cannot wait)")
+    if args.lockstep and args.audio_out not in ("device", "none"):
+        raise ConfigError("--audio-out: not with --lockstep (a lockstep run plays no audio; --record still has it)")
+
+
+def _audio_clock(args: argparse.Namespace, audio: Path, duration: float) -> Any:
+    """The clock of the stream's audio: played on ``--audio-out``, or silent samples of its length (``none``)."""
+    from singingbot.io.audio import audio_info, load_audio
+    from singingbot.perform.clocks import make_clock
+
+    if args.audio_out == "none":  # the audio is not played: only its length is needed, not its samples
+        sr = 16000
+        samples = np.zeros(int(round(duration * sr)), dtype=np.float32)
+    else:
+        sr = audio_info(audio).sample_rate
+        samples = load_audio(audio, sr)
+    return make_clock(args.audio_out, samples, sr, device=_device(args.audio_device))
+
+
+def _mirror_traced(
+    args: argparse.Namespace, source: Any, robot: Robot, mapper: Any, clock: Any, total: int | None
+) -> Any:
+    """Run the mirror with a progress bar and, with ``--rrd``, the rerun trace (kept only if the run completed)."""
+    from tqdm import tqdm
+
+    from singingbot.mirror.runtime import run_mirror
+
+    trace = None
+    if args.rrd is not None:
+        from singingbot.mirror.trace import MirrorTrace
+
+        trace = MirrorTrace(args.rrd)
+    quiet = args.quiet or os.environ.get("SINGINGBOT_QUIET") == "1"
+    bar = tqdm(total=total, desc="mirror", disable=quiet, unit="frame", leave=False, dynamic_ncols=True)
+
+    def on_frame(index: int, t: float, rgb: np.ndarray) -> None:
+        if trace is not None:
+            trace.log_frame(index, t, rgb)
+        bar.update(index + 1 - bar.n)
+
+    ok = False
+    try:
+        priority = MIRROR_PRIORITY if args.realtime_priority else None
+        result = run_mirror(source, robot, mapper, clock=clock, on_frame=on_frame, realtime_priority=priority)
+        ok = True
+    finally:
+        bar.close()
+        if trace is not None:
+            if ok:
+                trace.log_run(result.log)
+            trace.close(keep=ok)
+    return result

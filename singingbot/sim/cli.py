@@ -5,13 +5,27 @@ Also registered as ``singingbot play``. With only a song, the audio-only driver 
 
 import argparse
 import sys
+import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from singingbot.cli_types import add_face_source_arguments, frame_rate, render_size
+from singingbot.cli_options import (
+    add_fps_option,
+    add_latency_option,
+    add_mapping_option,
+    add_output_option,
+    add_seed_option,
+    add_size_option,
+)
 from singingbot.errors import ConfigError
 from singingbot.io.outputs import check_outputs
 from singingbot.mapping.config import mapping_path
-from singingbot.tracks import BlendshapeTrack, MotorTrack, read_blendshape_csv, read_motor_csv
+from singingbot.sources.selection import add_source_arguments, source_tracks
+from singingbot.tracks import BlendshapeTrack, MotorTrack, write_motor_csv
+
+if TYPE_CHECKING:
+    from singingbot.avatar3d.side_by_side import AvatarCompanion
+    from singingbot.sim.playback import PlayResult
 
 
 def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
@@ -24,16 +38,16 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
         "--video (face video, extracted and retargeted) or, with none of them, the audio-only driver.",
     )
     p.add_argument("song", type=Path, help="the song (wav, flac, mp3, ...)")
-    add_face_source_arguments(p, motors_help="a MotorTrack CSV to play directly")
-    p.add_argument("-o", "--output", type=Path, required=True, help="robot video to write (.mp4)")
+    add_source_arguments(p, helps={"motors": "a MotorTrack CSV to play directly"})
+    add_output_option(p, help="robot video to write (.mp4)")
     p.add_argument("--motors-out", type=Path, help="write the commanded MotorTrack CSV here")
     p.add_argument("--achieved-out", type=Path, help="write the achieved MotorTrack CSV here and print a report")
     p.add_argument("--rrd", type=Path, help="write a rerun recording here")
     p.add_argument("--spawn", action="store_true", help="also open the rerun viewer (needs a display)")
-    p.add_argument("--size", type=render_size, default=256, help="frame size in pixels (default 256)")
-    p.add_argument("--fps", type=frame_rate, default=30.0, help="output frame rate (default 30)")
-    p.add_argument("--mapping", type=Path, default=None, help="BS2Action YAML (default: the bundled bs2action.yaml)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the audio-only driver and the sim (default 0)")
+    add_size_option(p, help="frame size in pixels (default 256)")
+    add_fps_option(p)
+    add_mapping_option(p)
+    add_seed_option(p, help="seed of the audio-only driver and the sim (default 0)")
     p.add_argument(
         "--side-by-side",
         action="store_true",
@@ -41,39 +55,13 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     )
     p.add_argument("--face-model", type=Path, default=None, help="ICT face model for --side-by-side (npz or folder)")
     p.add_argument("--identity", type=int, default=0, help="ICT avatar identity for --side-by-side (default 0)")
-    p.add_argument(
-        "--no-latency-compensation",
-        action="store_true",
-        help="do not send commands earlier by the robot's measured latency (--motors are always played as is)",
+    add_latency_option(
+        p, help="do not send commands earlier by the robot's measured latency (--motors are always played as is)"
     )
     p.set_defaults(func=run, outputs_together=True)
 
 
-def source_tracks(args: argparse.Namespace) -> tuple[MotorTrack, BlendshapeTrack | None]:
-    """The command track (and the blendshape track behind it, if any) for the chosen source."""
-    if args.motors is not None:
-        return read_motor_csv(args.motors, quiet=args.quiet), None
-    from singingbot.mapping import retarget
-
-    if args.track is not None:
-        track = read_blendshape_csv(args.track, timecode_fps=args.timecode_fps, quiet=args.quiet)
-    elif args.video is not None:
-        from singingbot.sources import extract_video
-
-        track = extract_video(args.video, quiet=args.quiet)
-    else:
-        from singingbot.sources import drive_audio
-
-        track = drive_audio(args.song, fps=args.fps, seed=args.seed, quiet=args.quiet)
-    track = track.resampled(args.fps)
-    return retarget(track, config=args.mapping, compensate_latency=not args.no_latency_compensation), track
-
-
 def run(args: argparse.Namespace) -> int:
-    if args.output.suffix.lower() != ".mp4":
-        raise ConfigError(f"{args.output}: -o/--output: expected a .mp4 file name")
-    if args.rrd is not None and args.rrd.suffix.lower() != ".rrd":
-        raise ConfigError(f"{args.rrd}: --rrd: expected a .rrd file name")
     check_outputs(
         {
             "-o/--output": args.output,
@@ -89,6 +77,7 @@ def run(args: argparse.Namespace) -> int:
             "--mapping": mapping_path(args.mapping),
             "--face-model": args.face_model,
         },
+        suffixes={"-o/--output": ".mp4", "--rrd": ".rrd"},
     )
     face = None
     if args.side_by_side:
@@ -106,7 +95,7 @@ def run(args: argparse.Namespace) -> int:
 
         companion = AvatarCompanion(track, face, args.size, args.identity)
     try:
-        result = _play(args, motors, track, companion)
+        result = _play_to_files(args, motors, track, companion)
     finally:
         if companion is not None:
             companion.close()
@@ -123,21 +112,29 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _play(args: argparse.Namespace, motors: MotorTrack, track: BlendshapeTrack | None, companion: object) -> object:
+def _play_to_files(
+    args: argparse.Namespace, motors: MotorTrack, track: BlendshapeTrack | None, companion: "AvatarCompanion | None"
+) -> "PlayResult":
+    """Build the sim, the writer and the recorder from ``args``, play, then write the CSVs."""
     from singingbot.sim.playback import play
+    from singingbot.sim.song_video import fitted_to_song, open_trace, open_video, sim_robot
 
-    return play(
-        args.song,
-        motors,
-        args.output,
-        size=args.size,
-        fps=args.fps,
-        motors_out=args.motors_out,
-        achieved_out=args.achieved_out,
-        rrd=args.rrd,
-        spawn=args.spawn,
-        blendshapes=track,
-        seed=args.seed,
-        quiet=args.quiet,
-        companion=companion,
-    )
+    t_start = time.perf_counter()
+    motors = fitted_to_song(args.song, motors, fps=args.fps, quiet=args.quiet)
+    with open_trace(args.rrd, spawn=args.spawn) as recorder:
+        with sim_robot(size=args.size, fps=motors.fps, seed=args.seed, layout=motors.layout) as robot:
+            video = open_video(
+                args.output, song=args.song, fps=motors.fps, size=args.size, side_by_side=bool(companion)
+            )
+            with video as writer:
+                result = play(robot, motors, writer, recorder=recorder, companion=companion, quiet=args.quiet)
+        if recorder is not None:
+            if track is not None:
+                recorder.log_blendshapes(track)
+            recorder.log_audio(args.song, motors.fps)
+    if args.motors_out is not None:
+        write_motor_csv(motors, args.motors_out)
+    if args.achieved_out is not None:
+        write_motor_csv(result.achieved, args.achieved_out)
+    result.seconds["total"] = time.perf_counter() - t_start
+    return result

@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 from singingbot.avatar3d.scene import MSAA_SAMPLES
-from singingbot.cli_types import frame_rate
+from singingbot.cli_options import add_fps_option, add_output_option, add_seed_option
 from singingbot.io.outputs import check_outputs
 from singingbot.tracks import write_blendshape_csv
 from singingbot.vocabulary import EXPRESSION_STYLES
@@ -31,6 +31,12 @@ class _DeprecatedAlias(argparse.Action):
 
 def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
     """Add the ``extract``, ``drive`` and ``avatar`` subcommands."""
+    _register_extract(subparsers, common)
+    _register_drive(subparsers, common)
+    _register_avatar(subparsers, common)
+
+
+def _register_extract(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
     p = subparsers.add_parser(
         "extract",
         parents=[common],
@@ -39,10 +45,12 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
         "head pose relative to the clip's median pose and a per-frame confidence column.",
     )
     p.add_argument("video", type=Path, help="input video (mp4, mov, mkv, ...)")
-    p.add_argument("-o", "--output", type=Path, required=True, help="output track CSV")
-    p.add_argument("--fps", type=frame_rate, default=30.0, help="output frame rate (default 30)")
+    add_output_option(p, help="output track CSV")
+    add_fps_option(p)
     p.set_defaults(func=_run_extract)
 
+
+def _register_drive(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
     d = subparsers.add_parser(
         "drive",
         parents=[common],
@@ -52,9 +60,9 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
         "Silent audio gives a resting face.",
     )
     d.add_argument("song", type=Path, help="input audio (wav, flac, mp3, m4a, ...)")
-    d.add_argument("-o", "--output", type=Path, required=True, help="output track CSV")
-    d.add_argument("--fps", type=frame_rate, default=30.0, help="output frame rate (default 30)")
-    d.add_argument("--seed", type=int, default=0, help="seed for blinks and head motion (default 0)")
+    add_output_option(d, help="output track CSV")
+    add_fps_option(d)
+    add_seed_option(d, help="seed for blinks and head motion (default 0)")
     d.add_argument(
         "--style",
         default="neutral",
@@ -72,6 +80,8 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     words.add_argument("--lyrics-file", type=Path, default=None, help="a text file of the lyrics, for forced alignment")
     d.set_defaults(func=_run_drive)
 
+
+def _register_avatar(subparsers: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
     a = subparsers.add_parser(
         "avatar",
         parents=[common],
@@ -81,13 +91,13 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
         "audio-only driver track (or --track) and render it with the song. Prints the output video path.",
     )
     a.add_argument("song", type=Path, help="input audio (the vocal)")
-    a.add_argument("-o", "--output", type=Path, required=True, help="output mp4")
+    add_output_option(a, help="output mp4")
     a.add_argument("--renderer", choices=("hallo3", "ict"), default="hallo3", help="avatar generator (default hallo3)")
     h = a.add_argument_group("--renderer hallo3 (video diffusion, GPU)")
     h.add_argument("--portrait", type=Path, default=None, help="reference portrait image (required for hallo3)")
     h.add_argument("--prompt", default=None, help="text prompt describing the singer (required for hallo3)")
     h.add_argument("--hallo3-dir", type=Path, default=None, help="Hallo3 checkout (default: $SINGINGBOT_HALLO3_DIR)")
-    from singingbot.avatar3d.cli import add_ict_options
+    from singingbot.sources.avatar_ict import add_ict_options
 
     add_ict_options(a)
     a.set_defaults(func=_run_avatar)
@@ -143,11 +153,12 @@ def _run_avatar(args: argparse.Namespace) -> int:
         given = [_flag(d) for d in HALLO3_ONLY if getattr(args, d) is not None]
         if given:
             raise ConfigError(f"{', '.join(given)}: only used by --renderer hallo3")
-        from singingbot.avatar3d.cli import run_ict
+        from singingbot.sources.avatar_ict import run_ict
 
         check_outputs(
             {"-o/--output": args.output},
             inputs={"SONG": args.song, "--track": args.track, "--face-model": args.face_model},
+            suffixes={"-o/--output": ".mp4"},
         )
         return run_ict(args)
     given = [_flag(d) for d, default in ICT_ONLY.items() if getattr(args, d) != default]
