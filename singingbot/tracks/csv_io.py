@@ -1,106 +1,52 @@
-"""Track CSV files, exactly as docs/mapping.md specifies, plus the Live Link Face layout on input.
+"""Track CSV files, exactly as docs/mapping.md specifies; blendshape tracks in any format a reader plug-in knows.
 
 - BlendshapeTrack: ``time,<52 ARKit names>,head_pitch,head_yaw,head_roll[,confidence]``
   (seconds, weights in [0, 1], radians).
 - MotorTrack: ``time,<32 motor names>`` (seconds, commands in [0, 1]).
-- Live Link Face: ``Timecode,BlendShapeCount,EyeBlinkLeft,...,TongueOut,HeadYaw,HeadPitch,HeadRoll,...``
-  (names matched case-insensitively: app versions write ``BlendshapeCount`` too; the eye-rotation columns
-  ``LeftEyeYaw,...,RightEyeRoll`` may be there or not);
-  the timecode is ``HH:MM:SS:FF[.fff]`` with FF counting frames at the timecode rate and ``.fff`` the
-  fraction of a frame. The CSV does not store that rate: it is ``timecode_fps`` when given, else
-  inferred from the frame field (the smallest standard rate above its largest value, once the take
-  crosses a second boundary), else assumed 60. Head angles are taken as radians; eye columns are ignored.
-  The timecode is a time of day, so the first row is song time 0.
+- On input, every format of :data:`BLENDSHAPE_READERS` (one file each in ``singingbot/tracks/readers/``:
+  Live Link Face, ...), recognised by its header.
 
-Times must increase strictly and be seconds: a time column whose steps are those of milliseconds at a video
-rate (8-100 per row, a track of more than 10 minutes) is refused with a message saying to divide by 1000.
 Errors name the column as the file spells it and the position as ``row N`` (the file's line, header = row 1).
-Times must increase strictly. Our layouts keep their time offset: the row at time t is song time t
-(frame ``round(t * fps)``); frames before the first row hold the first row (no jump at its start;
-``metadata["lead_frames"]``), rows before time 0 are dropped. If times are not uniform (any step off
-the median by more than 1 %) or do not fall on the frame grid, the rows are linearly resampled onto
-it (``metadata["resampled_from_nonuniform"]``). Readers print one stderr line saying the timecode
-rate used and any offset kept (``quiet=True`` silences it).
+Times must increase strictly and be seconds; our layouts keep their time offset and non-uniform rows are
+resampled onto the frame grid (:mod:`singingbot.tracks.song_grid`; ``metadata["lead_frames"]``,
+``metadata["resampled_from_nonuniform"]``). Readers print one stderr line saying the timecode rate used and
+any offset kept (``quiet=True`` silences it).
 """
 
-import csv
-import sys
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from singingbot.errors import InvalidTrackError, TrackFormatError
 from singingbot.io.outputs import atomic_output
+from singingbot.registry import Registry
 from singingbot.robot import MOTOR_NAMES
 from singingbot.tracks.blendshape_track import BlendshapeTrack
+from singingbot.tracks.csv_cells import check_duplicates, check_unit_rows, read_rows, some_names, to_float
 from singingbot.tracks.motor_track import MotorTrack
+from singingbot.tracks.song_grid import say, song_grid
+from singingbot.tracks.track_reader import BlendshapeReader
 from singingbot.vocabulary import ARKIT_NAMES, HEAD_POSE_NAMES
 
 BLENDSHAPE_COLUMNS: tuple[str, ...] = ("time",) + ARKIT_NAMES + HEAD_POSE_NAMES
 MOTOR_COLUMNS: tuple[str, ...] = ("time",) + MOTOR_NAMES
 CONFIDENCE_COLUMN = "confidence"
-LIVELINK_HEAD = ("HeadPitch", "HeadYaw", "HeadRoll")
-DEFAULT_FPS = 30.0
-TIMECODE_RATES: tuple[float, ...] = (24.0, 25.0, 30.0, 48.0, 50.0, 60.0, 100.0, 120.0)
-"""Standard timecode rates a Live Link Face frame field is matched against."""
-ASSUMED_TIMECODE_FPS = 60.0
-MAX_START_S = 3600.0
-"""A time column starting later than this is not song time (e.g. a Unix time stamp)."""
-_UNIFORM_TOL = 0.01
-_GRID_TOL = 0.01  # of a frame: a start time this close to a frame is on the grid
-_NAME_CHARS = 40
 
-
-def _read_rows(path: Path) -> tuple[list[str], list[list[str]]]:
-    try:
-        with open(path, newline="", encoding="utf-8-sig") as f:
-            rows = [r for r in csv.reader(f) if r and any(c.strip() for c in r)]
-    except FileNotFoundError:
-        raise TrackFormatError(f"{path}: file not found") from None
-    except (OSError, UnicodeDecodeError, csv.Error) as exc:
-        raise TrackFormatError(f"{path}: cannot read as CSV: {exc}") from None
-    if not rows:
-        raise TrackFormatError(f"{path}: empty file; expected a header row and at least one data row")
-    header = [c.strip() for c in rows[0]]
-    if len(header) == 1:
-        for delimiter, name in ((";", "semicolon"), ("\t", "tab"), ("|", "pipe")):
-            if header[0].count(delimiter) >= 2:
-                raise TrackFormatError(
-                    f"{path}: the header is one column of {name}-separated names; this reader needs "
-                    f"comma-separated values (save the file with ',' as the delimiter)"
-                )
-    if len(rows) < 2:
-        raise TrackFormatError(f"{path}: header only; expected at least one data row")
-    return header, rows[1:]
-
+OUR_LAYOUT = "blendshape_csv"
+"""The reader of our own layout: it reads every header no other reader recognises (and says what is wrong)."""
+BLENDSHAPE_READERS: Registry[BlendshapeReader] = Registry(
+    "track reader", "singingbot.tracks.readers", group="singingbot.track_readers", order=(OUR_LAYOUT,)
+)
+"""Track file formats: one plug-in file each in ``singingbot/tracks/readers/``, or an entry point."""
 
 _LAYOUTS = {"BlendshapeTrack": ("time", ARKIT_NAMES[0]), "MotorTrack": ("time", MOTOR_NAMES[0])}
 
 
-def _short(name: str) -> str:
-    return name if len(name) <= _NAME_CHARS else name[: _NAME_CHARS - 3] + "..."
-
-
-def _names(names: list[str]) -> str:
-    return ", ".join(_short(n) for n in names[:5]) + (" ..." if len(names) > 5 else "")
-
-
-def _check_duplicates(path: Path, header: list[str]) -> None:
-    seen: dict[str, int] = {}
-    for j, name in enumerate(header):
-        if name in seen:
-            raise TrackFormatError(
-                f"{path}: duplicated column '{_short(name)}' (columns {seen[name] + 1} and {j + 1}); "
-                "each column may appear once"
-            )
-        seen[name] = j
-
-
-def _check_header(path: Path, header: list[str], expected: tuple[str, ...], optional: tuple[str, ...] = ()) -> None:
+def check_header(path: Path, header: list[str], expected: tuple[str, ...], *, optional: tuple[str, ...] = ()) -> None:
+    """Refuse a header other than ``expected`` (optionally followed by ``optional``), saying what differs."""
     if tuple(header) == expected or tuple(header) == expected + optional:
         return
-    _check_duplicates(path, header)
+    check_duplicates(path, header)
     wanted = next(k for k, v in _LAYOUTS.items() if v == expected[:2])
     for other, start in _LAYOUTS.items():
         if other != wanted and tuple(header[:2]) == start:
@@ -111,155 +57,30 @@ def _check_header(path: Path, header: list[str], expected: tuple[str, ...], opti
     extra = [c for c in header if c not in expected and c not in optional]
     parts = []
     if missing:
-        parts.append(f"missing column(s) {_names(missing)}")
+        parts.append(f"missing column(s) {some_names(missing)}")
     if extra:
-        parts.append(f"unexpected column(s) {_names(extra)}")
+        parts.append(f"unexpected column(s) {some_names(extra)}")
     if not parts:
         parts.append("columns are out of order")
     raise TrackFormatError(f"{path}: {'; '.join(parts)}; expected header 'time,{expected[1]},...,{expected[-1]}'")
 
 
-def _to_float(path: Path, header: list[str], rows: list[list[str]], first_col: int = 0) -> np.ndarray:
-    n = len(header)
-    out = np.empty((len(rows), n - first_col))
-    for i, row in enumerate(rows):
-        if len(row) != n:
-            raise TrackFormatError(f"{path}: row {i + 2} has {len(row)} cells, expected {n}")
-        for j in range(first_col, n):
-            try:
-                out[i, j - first_col] = float(row[j])
-            except ValueError:
-                raise TrackFormatError(
-                    f"{path}: row {i + 2}, column '{header[j]}': expected a number, got {row[j]!r}"
-                ) from None
-    bad = ~np.isfinite(out)
-    if bad.any():
-        i, j = np.argwhere(bad)[0]
-        raise TrackFormatError(
-            f"{path}: row {i + 2}, column '{header[j + first_col]}': value is {out[i, j]}, expected a finite number"
-        )
-    return out
+def blendshape_reader_for(header: list[str]) -> BlendshapeReader:
+    """The reader plug-in whose ``matches`` accepts ``header``: our layout first, then the others by name.
 
-
-def _check_unit_rows(path: Path, header: list[str], data: np.ndarray, cols: list[int], tol: float = 1e-6) -> None:
-    """Values of ``cols`` outside [0, 1]: refused naming the file's row and column (before any resampling)."""
-    block = data[:, cols]
-    bad = (block < -tol) | (block > 1 + tol)
-    if bad.any():
-        i, j = np.argwhere(bad)[0]
-        raise InvalidTrackError(
-            f"{path}: row {i + 2}, column '{header[cols[j]]}': value {block[i, j]:.6g} is outside [0, 1]"
-        )
-
-
-MS_STEP_RANGE = (8.0, 100.0)
-"""Median steps in this range, over a track longer than :data:`MS_MIN_SPAN_S`, are milliseconds at 10-120 fps."""
-MS_MIN_SPAN_S = 600.0
-
-
-def _refuse_milliseconds(path: Path, times: np.ndarray, column: str) -> None:
-    if len(times) < 3:
-        return
-    step = float(np.median(np.diff(times)))
-    span = float(times[-1] - times[0])
-    if MS_STEP_RANGE[0] <= step <= MS_STEP_RANGE[1] and span > MS_MIN_SPAN_S:
-        raise TrackFormatError(
-            f"{path}: column '{column}': times look like milliseconds (a step of {step:g} per row, "
-            f"{span:g} in all, would be a {span / 60:.0f}-minute track at {1 / step:.2f} fps); this column is "
-            f"seconds: divide it by 1000"
-        )
-
-
-@dataclass(frozen=True)
-class _SongGrid:
-    """Rows placed on the song's frame grid: frame k is song time k / fps."""
-
-    values: np.ndarray
-    fps: float
-    resampled: bool
-    start_time: float
-    lead_frames: int  # frames before the first row, holding it
-    dropped_rows: int  # rows before song time 0
-
-    def meta(self) -> dict:
-        return {
-            "resampled_from_nonuniform": self.resampled,
-            "start_time": self.start_time,
-            "lead_frames": self.lead_frames,
-            "dropped_rows": self.dropped_rows,
-        }
-
-    def note(self, path: Path) -> str | None:
-        """One line about a kept offset, or None when the track starts at 0."""
-        if self.lead_frames > 0:
-            return (
-                f"{path}: time starts at {self.start_time:.3f} s; kept as song time "
-                f"(frames 0-{self.lead_frames - 1} hold the first row)"
-            )
-        if self.dropped_rows > 0:
-            return (
-                f"{path}: time starts at {self.start_time:.3f} s; {self.dropped_rows} row(s) before song time 0 dropped"
-            )
-        return None
-
-
-def _song_grid(path: Path, times: np.ndarray, values: np.ndarray, fps: float | None, column: str = "time") -> _SongGrid:
-    """Check times increase; return the rows at song times k / fps, k = 0, 1, ..., with the fps used.
-
-    ``column`` is the time column's name as the file spells it (for messages).
+    A header no reader recognises gets our layout's reader, whose errors say which columns are missing.
     """
-    uniform = True
-    est_fps = DEFAULT_FPS
-    if len(times) > 1:
-        dt = np.diff(times)
-        if (dt <= 0).any():
-            i = int(np.argmax(dt <= 0))
-            raise TrackFormatError(
-                f"{path}: row {i + 3}, column '{column}': time {times[i + 1]} does not increase after {times[i]}"
-            )
-        if column == "time":
-            _refuse_milliseconds(path, times, column)
-        median = float(np.median(dt))
-        # The span over the count is far more precise than one 6-decimal step.
-        est_fps = (len(times) - 1) / float(times[-1] - times[0])
-        if abs(est_fps - round(est_fps, 3)) < 1e-3:
-            est_fps = round(est_fps, 3)
-        uniform = bool(np.abs(dt - median).max() <= _UNIFORM_TOL * median)
-    fps = fps or est_fps
-    start = float(times[0])
-    if start > MAX_START_S:
-        raise TrackFormatError(
-            f"{path}: row 2, column '{column}': the track starts at {start:g} s, more than {MAX_START_S:g} s into "
-            "the song; the time column is song time in seconds (shift it to start near 0)"
-        )
-    if times[-1] < 0:
-        raise TrackFormatError(
-            f"{path}: column '{column}': every row is before song time 0 (last time {times[-1]:g} s)"
-        )
-    first = start * fps
-    if uniform and abs(first - round(first)) < _GRID_TOL:
-        k0 = int(round(first))
-        if k0 >= 0:
-            values = np.concatenate([np.repeat(values[:1], k0, axis=0), values])
-        else:
-            values = values[-k0:]
-        return _SongGrid(values, fps, False, start, max(k0, 0), max(-k0, 0))
-    grid = np.arange(int(np.floor(times[-1] * fps + 1e-6)) + 1) / fps
-    # np.interp holds the first row before it
-    resampled = np.stack([np.interp(grid, times, values[:, k]) for k in range(values.shape[1])], axis=1)
-    lead = int(np.count_nonzero(grid < start - 1e-9))
-    return _SongGrid(resampled, fps, True, start, lead, int(np.count_nonzero(times < 0)))
-
-
-def _say(line: str | None, quiet: bool) -> None:
-    if line and not quiet:
-        print(line, file=sys.stderr)
+    for name in BLENDSHAPE_READERS.names():
+        reader = BLENDSHAPE_READERS.load(name)
+        if reader.matches(header):
+            return reader
+    return BLENDSHAPE_READERS.load(OUR_LAYOUT)
 
 
 def read_blendshape_csv(
-    path: str | Path, fps: float | None = None, timecode_fps: float | None = None, *, quiet: bool = False
+    path: str | Path, *, fps: float | None = None, timecode_fps: float | None = None, quiet: bool = False
 ) -> BlendshapeTrack:
-    """Read a BlendshapeTrack from our CSV layout or a Live Link Face CSV (detected by its header).
+    """Read a BlendshapeTrack from our CSV layout or any format a reader plug-in recognises by its header.
 
     Parameters
     ----------
@@ -267,7 +88,8 @@ def read_blendshape_csv(
     fps : float, optional
         Override the frame rate (default: estimated from the time column; 30 for one row).
     timecode_fps : float, optional
-        Rate of the ``FF`` field of Live Link Face timecodes (default: inferred, see the module doc).
+        Rate of the ``FF`` field of Live Link Face timecodes (default: inferred, see
+        :mod:`singingbot.tracks.readers.livelink`).
     quiet : bool
         Do not print the line about the timecode rate or a kept time offset.
 
@@ -280,110 +102,9 @@ def read_blendshape_csv(
         Weights outside [0, 1].
     """
     path = Path(path)
-    header, rows = _read_rows(path)
-    if [h.lower() for h in header[:2]] == ["timecode", "blendshapecount"]:
-        return _read_livelink(path, header, rows, timecode_fps, fps, quiet)
-    _check_header(path, header, BLENDSHAPE_COLUMNS, (CONFIDENCE_COLUMN,))
-    data = _to_float(path, header, rows)
-    unit = list(range(1, 53)) + ([56] if len(header) == 57 else [])
-    _check_unit_rows(path, header, data, unit)
-    grid = _song_grid(path, data[:, 0], data[:, 1:], fps)
-    _say(grid.note(path), quiet)
-    values = grid.values
-    meta = {"source": str(path), **grid.meta()}
-    conf = values[:, 55] if values.shape[1] == 56 else None
-    return _make_track(path, values[:, :52], values[:, 52:55], grid.fps, conf, meta)
-
-
-def _make_track(
-    path: Path, weights: np.ndarray, pose: np.ndarray, fps: float, conf: np.ndarray | None, meta: dict
-) -> BlendshapeTrack:
-    try:
-        return BlendshapeTrack(weights, pose, fps, conf, meta)
-    except InvalidTrackError as exc:
-        raise InvalidTrackError(f"{path}: {exc}") from None
-
-
-def _parse_timecodes(path: Path, rows: list[list[str]], column: str = "Timecode") -> tuple[np.ndarray, np.ndarray]:
-    """Whole seconds of the day and frame numbers (with their fraction) of ``HH:MM:SS:FF[.fff]`` cells."""
-    seconds = np.empty(len(rows))
-    frames = np.empty(len(rows))
-    for i, row in enumerate(rows):
-        parts = row[0].strip().split(":")
-        try:
-            if len(parts) != 4:
-                raise ValueError
-            h, m, sec = (int(p) for p in parts[:3])
-            seconds[i], frames[i] = h * 3600 + m * 60 + sec, float(parts[3])
-            if not 0 <= frames[i] < 1000:
-                raise ValueError
-        except ValueError:
-            raise TrackFormatError(
-                f"{path}: row {i + 2}, column '{column}': expected HH:MM:SS:FF[.fff], got {row[0]!r}"
-            ) from None
-    seconds += 86400 * np.cumsum(np.diff(seconds, prepend=seconds[0]) < -43200)  # a take across midnight
-    return seconds, frames
-
-
-def _timecode_rate(
-    path: Path, seconds: np.ndarray, frames: np.ndarray, given: float | None, column: str = "Timecode"
-) -> tuple[float, str]:
-    """The timecode rate and how it was found (given / inferred / assumed)."""
-    top = int(np.floor(frames.max()))
-    if given:
-        if top >= given:
-            raise TrackFormatError(
-                f"{path}: column '{column}': frame number {top} does not exist at the given timecode rate "
-                f"{given:g} fps (frames run 0-{given - 1:g})"
-            )
-        return float(given), "given"
-    if top >= TIMECODE_RATES[-1]:
-        raise TrackFormatError(
-            f"{path}: column '{column}': frame number {top} is above every timecode rate up to "
-            f"{TIMECODE_RATES[-1]:g} fps"
-        )
-    if (np.diff(seconds) > 0).any():
-        rate = next(r for r in TIMECODE_RATES if r > top)
-        return rate, f"inferred: frame numbers run to {top} within a second"
-    rate = ASSUMED_TIMECODE_FPS if top < ASSUMED_TIMECODE_FPS else next(r for r in TIMECODE_RATES if r > top)
-    return rate, "assumed: the take does not cross a second boundary, pass --timecode-fps to set it"
-
-
-def _read_livelink(
-    path: Path,
-    header: list[str],
-    rows: list[list[str]],
-    timecode_fps: float | None,
-    fps: float | None,
-    quiet: bool,
-) -> BlendshapeTrack:
-    _check_duplicates(path, header)
-    spelled = {name.lower(): name for name in header}  # the file's spelling of each column
-    names = {n[0].upper() + n[1:]: n for n in ARKIT_NAMES}
-    missing = [n for n in list(names) + list(LIVELINK_HEAD) if n.lower() not in spelled]
-    if missing:
-        raise TrackFormatError(f"{path}: Live Link Face CSV is missing column(s) {', '.join(missing[:5])}")
-    data = _to_float(path, header, rows, first_col=1)
-    col = {name.lower(): i - 1 for i, name in enumerate(header) if i > 0}
-    unit = [col[n.lower()] + 1 for n in names]
-    _check_unit_rows(path, header, np.hstack([np.zeros((len(data), 1)), data]), unit)
-    seconds, frames = _parse_timecodes(path, rows, header[0])
-    rate, how = _timecode_rate(path, seconds, frames, timecode_fps, header[0])
-    times = seconds + frames / rate
-    times -= times[0]  # a time of day: the take starts the song
-    weights = data[:, [col[n.lower()] for n in names]]
-    pose = data[:, [col[n.lower()] for n in LIVELINK_HEAD]]
-    grid = _song_grid(path, times, np.hstack([weights, pose]), fps, header[0])
-    values = grid.values
-    meta = {"source": str(path), "layout": "livelink", "timecode_fps": rate, "timecode_fps_from": how.split(":")[0]}
-    meta.update(grid.meta())
-    track = _make_track(path, values[:, :52], values[:, 52:], grid.fps, None, meta)
-    _say(
-        f"{path}: Live Link Face timecode at {rate:g} fps ({how}); {len(rows)} rows, "
-        f"{track.duration:.2f} s at {track.fps:g} fps",
-        quiet,
-    )
-    return track
+    header, rows = read_rows(path)
+    reader = blendshape_reader_for(header)
+    return reader.read(path, header, rows, fps=fps, timecode_fps=timecode_fps, quiet=quiet)
 
 
 def _write(path: Path, header: tuple[str, ...], times: np.ndarray, values: np.ndarray) -> None:
@@ -402,15 +123,15 @@ def write_blendshape_csv(track: BlendshapeTrack, path: str | Path) -> None:
     _write(Path(path), header, track.times, values)
 
 
-def read_motor_csv(path: str | Path, fps: float | None = None, *, quiet: bool = False) -> MotorTrack:
+def read_motor_csv(path: str | Path, *, fps: float | None = None, quiet: bool = False) -> MotorTrack:
     """Read a MotorTrack CSV (``time,<32 motors>``); time offset and errors as :func:`read_blendshape_csv`."""
     path = Path(path)
-    header, rows = _read_rows(path)
-    _check_header(path, header, MOTOR_COLUMNS)
-    data = _to_float(path, header, rows)
-    _check_unit_rows(path, header, data, list(range(1, len(header))))
-    grid = _song_grid(path, data[:, 0], data[:, 1:], fps)
-    _say(grid.note(path), quiet)
+    header, rows = read_rows(path)
+    check_header(path, header, MOTOR_COLUMNS)
+    data = to_float(path, header, rows)
+    check_unit_rows(path, header, data, list(range(1, len(header))))
+    grid = song_grid(path, data[:, 0], data[:, 1:], fps=fps)
+    say(grid.note(path), quiet=quiet)
     try:
         return MotorTrack(grid.values, grid.fps, {"source": str(path), **grid.meta()})
     except InvalidTrackError as exc:
