@@ -31,12 +31,12 @@ MELODY = "C4:1 D4:1 E4:1 G4:2 E4:1 D4:1 C4:2 R:1 E4:1 G4:1 A4:1 G4:1 E4:1 D4:1 E
 
 
 def performances() -> dict:
-    from singingbot.songs.styles import STYLES, Style
+    from singingbot.songs.styles import SINGING_STYLES, SingingStyle
 
     return {
-        "soft_low_slow": Style("soft_low_slow", 0.7, -28.0, 0.8, -5.0, 0.0, 5.0, "major"),
-        "loud_high_fast": Style("loud_high_fast", 1.4, -12.0, 1.2, 5.0, 0.0, 5.0, "major"),
-        **{k: STYLES[k] for k in ("tender", "joyful", "sad", "powerful")},
+        "soft_low_slow": SingingStyle("soft_low_slow", 0.7, -28.0, 0.8, -5.0, 0.0, 5.0, "major"),
+        "loud_high_fast": SingingStyle("loud_high_fast", 1.4, -12.0, 1.2, 5.0, 0.0, 5.0, "major"),
+        **{k: SINGING_STYLES[k] for k in ("tender", "joyful", "sad", "powerful")},
     }
 
 

@@ -282,7 +282,7 @@ def ensure_baselines(args: argparse.Namespace, sim_hash: str) -> tuple[dict[str,
         "seconds": round(t_data, 1),
         "build_meta": data.meta,
     }
-    write_json(report_file, reports)
+    write_json(reports, report_file, make_parents=True)
     return paths, reports
 
 
@@ -808,7 +808,6 @@ def main(argv: list[str] | None = None) -> int:
     (args.out / "table1.md").write_text(text, encoding="utf-8")
     per_clip = {k: {s: extract(r) for s, r in m.results.items()} for k, m in methods.items()}
     write_json(
-        args.out / "table1.json",
         {
             "header": info,
             "table1": table1,
@@ -819,6 +818,8 @@ def main(argv: list[str] | None = None) -> int:
             "per_clip": per_clip,
             "baseline_reports": {k: v for k, v in reports.items() if k != "_data"},
         },
+        args.out / "table1.json",
+        make_parents=True,
     )
     print(text)
     print(f"wrote {args.out / 'table1.md'} and {args.out / 'table1.json'}; wall time {wall:.1f} s")

@@ -44,7 +44,9 @@ def test_markdown_table_exact():
 
 
 def test_write_json_atomic_and_nan(tmp_path):
-    p = write_json(tmp_path / "a" / "t.json", {"x": float("nan"), "y": [1.5, float("inf")], "z": (1, 2)})
+    p = write_json(
+        {"x": float("nan"), "y": [1.5, float("inf")], "z": (1, 2)}, tmp_path / "a" / "t.json", make_parents=True
+    )
     assert json.loads(p.read_text()) == {"x": None, "y": [1.5, None], "z": [1, 2]}
     assert not list((tmp_path / "a").glob("*.tmp"))
 

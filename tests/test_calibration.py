@@ -3,7 +3,14 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from singingbot.calibration import CameraPerception, Reading, anchor_targets, calibrate, summarize, write_report
+from singingbot.calibration import (
+    CameraPerception,
+    Reading,
+    anchor_targets,
+    calibrate,
+    summarize_anchor_errors,
+    write_report,
+)
 from singingbot.errors import NoFaceError
 from singingbot.mapping import load_mapping_config
 from singingbot.mapping.writer import write_mapping_config
@@ -80,7 +87,7 @@ def test_calibration_reaches_the_target_and_reduces_side_effects(tmp_path):
     # jawOpen = 1.0 is out of reach (0.8 at most, and only with the lips' side effect): closer, not there.
     top = by_key["jawOpen@1"]
     assert top.achieved_before < top.achieved_after < 0.8
-    s = summarize(results)
+    s = summarize_anchor_errors(results)
     assert s["mae_after"] < s["mae_before"]
     # The calibrated anchor is in the returned config and survives a write/read round trip.
     jaw_fn = next(f for f in calibrated.functions if f.name == "jawOpen").function

@@ -26,10 +26,10 @@ def test_forty_clip_plan_covers_languages_and_styles():
     assert all(pairs.count(p) == 2 for p in set(pairs))
     for s in specs:
         mel = Melody.parse(s.melody, bpm=s.bpm)
-        from singingbot.songs.styles import get_style
-        from singingbot.songs.synth import TAIL_SECONDS, perform
+        from singingbot.songs.styles import get_singing_style
+        from singingbot.songs.synth import TAIL_SECONDS, apply_style
 
-        played = perform(mel, get_style(s.style))
+        played = apply_style(mel, get_singing_style(s.style))
         assert DURATION_RANGE[0] <= played.duration + TAIL_SECONDS <= DURATION_RANGE[1]
         assert mel.n_sung == len([x for w in s.lyrics.split() for x in w.split("-")])
 

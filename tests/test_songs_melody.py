@@ -5,8 +5,8 @@ import pytest
 from singingbot.errors import SongInputError
 from singingbot.songs import Melody, midi_to_hz, note_to_midi, syllables
 from singingbot.songs.melody import check_alignment, hz_to_midi, midi_to_note, split_words
-from singingbot.songs.styles import STYLES, get_style
-from singingbot.songs.synth import perform
+from singingbot.songs.styles import SINGING_STYLES, get_singing_style
+from singingbot.songs.synth import apply_style
 
 
 def test_note_names_scientific_pitch():
@@ -52,14 +52,14 @@ def test_melody_validation():
 
 def test_style_lookup_and_perform():
     with pytest.raises(SongInputError, match="style 'angry': expected one of"):
-        get_style("angry")
+        get_singing_style("angry")
     m = Melody.parse("C4:1 E4:1 G4:1", bpm=100)  # median E4 = 64
-    st = STYLES["powerful"]
-    p = perform(m, st)
+    st = SINGING_STYLES["powerful"]
+    p = apply_style(m, st)
     assert p.bpm == pytest.approx(100 * st.tempo_scale)
     expected = [64 + (x - 64) * st.range_scale + st.transpose for x in (60, 64, 67)]
     assert [n.midi for n in p.notes] == pytest.approx(expected)
     # the four benchmark styles really differ in tempo, loudness and range
     names = ("tender", "joyful", "sad", "powerful")
     for attr in ("tempo_scale", "rms_dbfs", "range_scale"):
-        assert len({getattr(STYLES[s], attr) for s in names}) == 4
+        assert len({getattr(SINGING_STYLES[s], attr) for s in names}) == 4

@@ -9,7 +9,7 @@ import soundfile as sf
 
 from singingbot.errors import SongInputError
 from singingbot.paths import assets_dir
-from singingbot.songs import STYLES, Melody, midi_to_hz, synthesize
+from singingbot.songs import SINGING_STYLES, Melody, midi_to_hz, synthesize
 from singingbot.songs.audio_ops import active_rms_dbfs
 from singingbot.songs.synth import TAIL_SECONDS
 
@@ -86,10 +86,10 @@ def test_style_sets_tempo_loudness_and_is_deterministic():
     lyr = "la lu-na sol"
     tender, sr = synthesize(lyr, mel, language="it", style="tender", seed=3)
     joyful, _ = synthesize(lyr, mel, language="it", style="joyful", seed=3)
-    assert len(tender) == round((mel.duration / STYLES["tender"].tempo_scale + TAIL_SECONDS) * sr)
-    assert len(joyful) == round((mel.duration / STYLES["joyful"].tempo_scale + TAIL_SECONDS) * sr)
-    assert active_rms_dbfs(tender, sr) == pytest.approx(STYLES["tender"].rms_dbfs, abs=1.0)
-    assert active_rms_dbfs(joyful, sr) == pytest.approx(STYLES["joyful"].rms_dbfs, abs=1.0)
+    assert len(tender) == round((mel.duration / SINGING_STYLES["tender"].tempo_scale + TAIL_SECONDS) * sr)
+    assert len(joyful) == round((mel.duration / SINGING_STYLES["joyful"].tempo_scale + TAIL_SECONDS) * sr)
+    assert active_rms_dbfs(tender, sr) == pytest.approx(SINGING_STYLES["tender"].rms_dbfs, abs=1.0)
+    assert active_rms_dbfs(joyful, sr) == pytest.approx(SINGING_STYLES["joyful"].rms_dbfs, abs=1.0)
     again, _ = synthesize(lyr, mel, language="it", style="tender", seed=3)
     other, _ = synthesize(lyr, mel, language="it", style="tender", seed=4)
     assert np.array_equal(tender, again)

@@ -99,15 +99,15 @@ def two_performances(tmp_path_factory):
     if shutil.which("text2wave") is None:
         pytest.skip("Festival is not installed")
     from singingbot.songs.melody import Melody
-    from singingbot.songs.styles import Style
+    from singingbot.songs.styles import SingingStyle
     from singingbot.songs.synth import synthesize
 
     out = tmp_path_factory.mktemp("arc")
     melody = Melody.parse(MELODY, bpm=100)
     songs = {}
     for name, style in {
-        "soft_low_slow": Style("soft_low_slow", 0.7, -28.0, 0.8, -5.0, 0.0, 5.0, "major"),
-        "loud_high_fast": Style("loud_high_fast", 1.4, -12.0, 1.2, 5.0, 0.0, 5.0, "major"),
+        "soft_low_slow": SingingStyle("soft_low_slow", 0.7, -28.0, 0.8, -5.0, 0.0, 5.0, "major"),
+        "loud_high_fast": SingingStyle("loud_high_fast", 1.4, -12.0, 1.2, 5.0, 0.0, 5.0, "major"),
     }.items():
         x, sr = synthesize(LYRICS, melody, style=style, engine="festival")
         write_wav(out / f"{name}.wav", x, sr)

@@ -51,13 +51,13 @@ def run_ict(args: argparse.Namespace) -> int:
     """Check every input, then drive (or read) the track and render it with the song."""
     from singingbot.avatar3d.face_model import load_face_model
     from singingbot.avatar3d.identity import identity_coefficients
-    from singingbot.avatar3d.video import check_output, render_avatar_video
+    from singingbot.avatar3d.video import check_video_output, render_avatar_video
     from singingbot.io.audio import audio_info
     from singingbot.tracks import read_blendshape_csv
 
     identity_coefficients(args.identity, 1)  # range check, one line
     inputs = [args.song] + ([args.track] if args.track is not None else [])
-    check_output(args.output, inputs)
+    check_video_output(args.output, inputs)
     audio_info(args.song)
     track = read_blendshape_csv(args.track) if args.track is not None else None
     face = load_face_model(args.face_model)

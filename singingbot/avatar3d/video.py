@@ -61,7 +61,7 @@ class AvatarResult:
         return self.duration / self.seconds["total"] if self.seconds.get("total") else float("nan")
 
 
-def check_output(output: Path, inputs: list[Path]) -> None:
+def check_video_output(output: Path, inputs: list[Path]) -> None:
     """The output is an .mp4, is none of the inputs, and its folder exists or can be made (it is made)."""
     if output.suffix.lower() != ".mp4":
         raise ConfigError(f"{output}: -o/--output: expected a .mp4 file name")
@@ -112,7 +112,7 @@ def render_avatar_video(
     AudioInputError : unreadable song
     """
     output = Path(output)
-    check_output(output, [Path(song)] if song is not None else [])
+    check_video_output(output, [Path(song)] if song is not None else [])
     if size % 2 or size < 16:
         raise ConfigError(f"--size: expected an even number of pixels >= 16, got {size}")
     if song is not None:

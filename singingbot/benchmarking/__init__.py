@@ -9,7 +9,8 @@ from singingbot.benchmarking.aggregate import extract, summarize_row, va_centroi
 from singingbot.benchmarking.cache import file_sha256, load_cached, run_key, save_result
 from singingbot.benchmarking.ordering import check_ordering, format_ordering
 from singingbot.benchmarking.paper import PAPER_TABLE1, PAPER_TABLE3
-from singingbot.benchmarking.tables import markdown_table, write_json
+from singingbot.benchmarking.tables import markdown_table
+from singingbot.io.json_file import write_json
 
 __all__ = [
     "PAPER_TABLE1",

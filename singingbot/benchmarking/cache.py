@@ -10,7 +10,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from singingbot.benchmarking.tables import write_json
+from singingbot.io.json_file import write_json
 
 
 def file_sha256(path: str | Path | None) -> str | None:
@@ -46,5 +46,5 @@ def save_result(path: str | Path, result: Mapping[str, Any], key: str, **info: A
     """Store ``result`` with ``{"bench": {"key": key, **info}}`` added; returns the stored dict."""
     data = dict(result)
     data["bench"] = {"key": key, **info}
-    write_json(path, data)
+    write_json(data, path, make_parents=True)
     return data

@@ -1,10 +1,6 @@
-"""Markdown and JSON writers for the benchmark tables."""
+"""Markdown writers for the benchmark tables (JSON: :func:`singingbot.io.json_file.write_json`)."""
 
-import json
-import math
-import os
 from collections.abc import Mapping, Sequence
-from pathlib import Path
 from typing import Any
 
 from singingbot.metrics.registry import column_index
@@ -75,23 +71,3 @@ def markdown_table(rows: Sequence[Mapping], columns: Sequence[str] | None = None
         cells.append(str(row["n_clips"]))
         body.append(cells)
     return markdown_grid(header, body)
-
-
-def _clean(obj: Any) -> Any:
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    if isinstance(obj, Mapping):
-        return {str(k): _clean(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_clean(v) for v in obj]
-    return obj
-
-
-def write_json(path: str | Path, obj: Any) -> Path:
-    """Write ``obj`` as indented JSON atomically (temporary file + rename); NaN/inf become null."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(_clean(obj), indent=1, allow_nan=False, ensure_ascii=False) + "\n", encoding="utf-8")
-    os.replace(tmp, path)
-    return path

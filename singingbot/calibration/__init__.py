@@ -1,6 +1,6 @@
 """Closed-loop calibration of BS2Action anchors and measurement of command-to-face latency."""
 
-from singingbot.calibration.anchor_calibration import AnchorResult, calibrate, summarize, write_report
+from singingbot.calibration.anchor_calibration import AnchorResult, calibrate, summarize_anchor_errors, write_report
 from singingbot.calibration.perception import CameraPerception, Perception, Reading, SimPerception
 from singingbot.calibration.targets import KEY_CHANNELS, AnchorTarget, anchor_targets
 
@@ -14,6 +14,6 @@ __all__ = [
     "SimPerception",
     "anchor_targets",
     "calibrate",
-    "summarize",
+    "summarize_anchor_errors",
     "write_report",
 ]

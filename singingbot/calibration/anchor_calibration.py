@@ -259,7 +259,9 @@ def reanchor(config: MappingConfig, targets: list[AnchorTarget], results: list[A
     return replace(config, functions=tuple(functions))
 
 
-def summarize(results: list[AnchorResult], channels: tuple[str, ...] | None = None) -> dict[str, float | None]:
+def summarize_anchor_errors(
+    results: list[AnchorResult], channels: tuple[str, ...] | None = None
+) -> dict[str, float | None]:
     """Mean absolute error of achieved vs target intensity, before and after, over the given functions."""
     chosen = [r for r in results if channels is None or set(r.functions) & set(channels)]
 
@@ -294,7 +296,7 @@ def write_report(results: list[AnchorResult], path: str | Path, calibrated: Mapp
             f"{fmt(r.error_before)} | {fmt(r.error_after)} | {fmt(r.side_effect_before)} | {fmt(r.side_effect_after)} "
             f"| {fmt(float(now[r.functions[0]][r.anchor])) if now else '-'} |"
         )
-    s = summarize(results)
+    s = summarize_anchor_errors(results)
     lines.append("")
     lines.append(f"{s['anchors']} anchors: mean abs error {fmt(s['mae_before'])} before, {fmt(s['mae_after'])} after.")
     write_text(path, "\n".join(lines) + "\n")

@@ -40,7 +40,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
 
 
 def run_calibrate(args: argparse.Namespace) -> int:
-    from singingbot.calibration.anchor_calibration import calibrate, summarize, write_report
+    from singingbot.calibration.anchor_calibration import calibrate, summarize_anchor_errors, write_report
     from singingbot.calibration.perception import SimPerception
     from singingbot.mapping.config import load_mapping_config
     from singingbot.mapping.writer import write_mapping_config
@@ -73,7 +73,7 @@ def run_calibrate(args: argparse.Namespace) -> int:
         sim.disconnect()
     write_mapping_config(calibrated, args.output, f"calibrated from {config.path.name} on the MuJoCo head")
     write_report(results, work / "report.md", calibrated)
-    s = summarize(results)
+    s = summarize_anchor_errors(results)
     if not args.quiet:
         print(
             f"calibrated {s['anchors']} anchors: mean |achieved - target| {s['mae_before']:.3f} -> {s['mae_after']:.3f}; "

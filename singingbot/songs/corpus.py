@@ -18,8 +18,8 @@ from singingbot.io.outputs import atomic_output, write_text
 from singingbot.progress import progress
 from singingbot.songs.lyrics import LYRICS
 from singingbot.songs.melody import Melody, Note, split_words
-from singingbot.songs.styles import BENCHMARK_STYLES, get_style
-from singingbot.songs.synth import TAIL_SECONDS, check_sample_rate, choose_engine, note_events, perform, synthesize
+from singingbot.songs.styles import BENCHMARK_STYLES, get_singing_style
+from singingbot.songs.synth import TAIL_SECONDS, apply_style, check_sample_rate, choose_engine, note_events, synthesize
 
 BASE_BPM = 140.0
 MAJOR = (0, 2, 4, 5, 7, 9, 11)
@@ -65,7 +65,7 @@ def clip_spec(index: int, language: str, style: str, seed: int) -> ClipSpec:
     """Draw the score of clip ``index`` (deterministic in ``seed`` and ``index``)."""
     if language not in LYRICS:
         raise SongInputError(f"corpus language {language!r}: expected one of {', '.join(LYRICS)}")
-    st = get_style(style)
+    st = get_singing_style(style)
     rng = np.random.default_rng(np.random.SeedSequence([seed, index]))
     target = float(rng.uniform(*DURATION_RANGE)) - TAIL_SECONDS
     bpm = BASE_BPM * st.tempo_scale
@@ -109,7 +109,7 @@ def render_clip(spec: ClipSpec, out_dir: Path, sample_rate: int = 16000) -> dict
     )
     name = f"clip_{spec.index:03d}_{spec.language}_{spec.style}.wav"
     write_wav(out_dir / name, x, sr)
-    played = perform(melody, get_style(spec.style))
+    played = apply_style(melody, get_singing_style(spec.style))
     starts = played.onsets()
     notes = [
         [None if hz is None else round(hz, 3), round(t0, 4), round(d, 4)]
@@ -132,7 +132,7 @@ def render_clip(spec: ClipSpec, out_dir: Path, sample_rate: int = 16000) -> dict
     }
 
 
-def write_manifest(rows: list[dict], out_dir: Path) -> None:
+def write_corpus_manifest(rows: list[dict], out_dir: Path) -> None:
     """Write ``manifest.json`` (full rows) and ``manifest.csv`` (file, language, style, lyrics, notes, duration;
     notes as ``hz@start+seconds`` separated by spaces, ``R`` for rests)."""
     write_text(out_dir / "manifest.json", json.dumps({"clips": rows}, indent=1, ensure_ascii=False) + "\n")
@@ -162,5 +162,5 @@ def build_corpus(
         render_clip(s, out, sample_rate)
         for s in progress(specs, total=len(specs), desc="songs", quiet=quiet, unit="clip")
     ]
-    write_manifest(rows, out)
+    write_corpus_manifest(rows, out)
     return rows

@@ -6,7 +6,7 @@ from singingbot.errors import SongInputError
 
 
 @dataclass(frozen=True)
-class Style:
+class SingingStyle:
     """Performance parameters applied on top of a melody.
 
     Attributes
@@ -38,22 +38,22 @@ class Style:
     mode: str
 
 
-STYLES: dict[str, Style] = {
-    "neutral": Style("neutral", 1.00, -18.0, 1.0, 0.0, 0.0, 5.0, "major"),
-    "tender": Style("tender", 0.75, -24.0, 0.6, 0.0, 20.0, 5.0, "major"),
-    "joyful": Style("joyful", 1.30, -16.0, 1.3, 3.0, 15.0, 6.0, "major"),
-    "sad": Style("sad", 0.65, -26.0, 0.7, -3.0, 30.0, 4.5, "minor"),
-    "powerful": Style("powerful", 1.10, -11.0, 1.6, 2.0, 45.0, 5.5, "major"),
+SINGING_STYLES: dict[str, SingingStyle] = {
+    "neutral": SingingStyle("neutral", 1.00, -18.0, 1.0, 0.0, 0.0, 5.0, "major"),
+    "tender": SingingStyle("tender", 0.75, -24.0, 0.6, 0.0, 20.0, 5.0, "major"),
+    "joyful": SingingStyle("joyful", 1.30, -16.0, 1.3, 3.0, 15.0, 6.0, "major"),
+    "sad": SingingStyle("sad", 0.65, -26.0, 0.7, -3.0, 30.0, 4.5, "minor"),
+    "powerful": SingingStyle("powerful", 1.10, -11.0, 1.6, 2.0, 45.0, 5.5, "major"),
 }
 
 BENCHMARK_STYLES: tuple[str, ...] = ("tender", "joyful", "sad", "powerful")
 
 
-def get_style(style: str | Style) -> Style:
-    """Look up a style by name (see :data:`STYLES`) or pass a :class:`Style` through."""
-    if isinstance(style, Style):
+def get_singing_style(style: str | SingingStyle) -> SingingStyle:
+    """Look up a style by name (see :data:`SINGING_STYLES`) or pass a :class:`SingingStyle` through."""
+    if isinstance(style, SingingStyle):
         return style
     try:
-        return STYLES[style]
+        return SINGING_STYLES[style]
     except KeyError:
-        raise SongInputError(f"style {style!r}: expected one of {', '.join(STYLES)}") from None
+        raise SongInputError(f"style {style!r}: expected one of {', '.join(SINGING_STYLES)}") from None

@@ -7,14 +7,14 @@ from singingbot.songs.audio_ops import normalize_loudness, resample
 from singingbot.songs.espeak import ESPEAK_VOICES, sing_espeak
 from singingbot.songs.festival import festival_available, sing_festival
 from singingbot.songs.melody import Melody, Note, check_alignment, midi_to_hz, split_words
-from singingbot.songs.styles import Style, get_style
+from singingbot.songs.styles import SingingStyle, get_singing_style
 
 ENGINES = ("auto", "festival", "espeak")
 LANGUAGES: tuple[str, ...] = tuple(ESPEAK_VOICES)
 TAIL_SECONDS = 0.15
 
 
-def perform(melody: Melody, style: Style) -> Melody:
+def apply_style(melody: Melody, style: SingingStyle) -> Melody:
     """Apply a style to a melody: tempo scale, range scale around the median pitch, transpose."""
     pitches = [n.midi for n in melody.notes if n.midi is not None]
     center = float(np.median(pitches)) if pitches else 0.0
@@ -55,7 +55,7 @@ def synthesize(
     lyrics: str,
     melody: Melody,
     language: str = "en",
-    style: str | Style = "neutral",
+    style: str | SingingStyle = "neutral",
     seed: int = 0,
     engine: str = "auto",
     sample_rate: int = 16000,
@@ -70,7 +70,7 @@ def synthesize(
         Notes (MIDI pitch, beats) and bpm, before the style is applied.
     language : str
         ISO code, one of :data:`LANGUAGES`.
-    style : str or Style
+    style : str or SingingStyle
         ``neutral``, ``tender``, ``joyful``, ``sad``, ``powerful`` (tempo, loudness, range, vibrato).
     seed : int
         Seeds vibrato phases; same arguments and seed give identical samples.
@@ -86,10 +86,10 @@ def synthesize(
     sample_rate : int
     """
     check_sample_rate(sample_rate)
-    st = get_style(style)
+    st = get_singing_style(style)
     check_alignment(lyrics, melody)
     eng = choose_engine(language, engine)
-    played = perform(melody, st)
+    played = apply_style(melody, st)
     events = note_events(played)
     if any(hz is not None and not 50.0 <= hz <= 1200.0 for hz, _ in events):
         raise SongInputError("melody: after the style's range/transpose a note lies outside 50-1200 Hz")

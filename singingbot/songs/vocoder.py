@@ -20,7 +20,7 @@ def _pw():  # noqa: ANN202 - module object
     return pyworld
 
 
-def analyze(x: np.ndarray, sr: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def analyze_world(x: np.ndarray, sr: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """WORLD analysis: ``(f0 (F,) Hz with 0 = unvoiced, spectral envelope (F, K), aperiodicity (F, K))``."""
     pw = _pw()
     xd = np.ascontiguousarray(x, dtype=np.float64)
@@ -31,7 +31,7 @@ def analyze(x: np.ndarray, sr: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]
 
 
 def synthesize_world(f0: np.ndarray, sp: np.ndarray, ap: np.ndarray, sr: int) -> np.ndarray:
-    """WORLD synthesis from parameters (see :func:`analyze`); float32 samples."""
+    """WORLD synthesis from parameters (see :func:`analyze_world`); float32 samples."""
     pw = _pw()
     y = pw.synthesize(
         np.ascontiguousarray(f0, dtype=np.float64),
@@ -86,7 +86,7 @@ def sing_syllable(
     ndarray (round(seconds * sr),) float32
     """
     n_out = max(1, int(round(seconds * sr)))
-    f0, sp, ap = analyze(x, sr)
+    f0, sp, ap = analyze_world(x, sr)
     n_target = max(2, int(round(seconds * 1000.0 / FRAME_MS)) + 1)
     voiced = f0 > 0
     if voiced.sum() >= 2:
@@ -119,6 +119,6 @@ def sing_syllable(
 
 def add_vibrato(x: np.ndarray, sr: int, cents: float, rate_hz: float, phase: float) -> np.ndarray:
     """Add vibrato to a sung waveform by WORLD re-synthesis (voiced frames only); same length as ``x``."""
-    f0, sp, ap = analyze(x, sr)
+    f0, sp, ap = analyze_world(x, sr)
     y = synthesize_world(f0 * vibrato_factor(len(f0), cents, rate_hz, phase, onset_s=0.0), sp, ap, sr)
     return y[: len(x)] if len(y) >= len(x) else np.pad(y, (0, len(x) - len(y)))

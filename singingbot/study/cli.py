@@ -83,9 +83,10 @@ def run_serve(args: argparse.Namespace) -> int:
 
 
 def run_report(args: argparse.Namespace) -> int:
+    from singingbot.io.json_file import write_json
     from singingbot.io.outputs import check_outputs
     from singingbot.study.ratings import load_ratings, write_ratings_csv
-    from singingbot.study.report import markdown_report, report_json, write_json
+    from singingbot.study.report import markdown_report, report_json
     from singingbot.study.stats import criterion_tests, table2
 
     check_outputs(
@@ -97,7 +98,7 @@ def run_report(args: argparse.Namespace) -> int:
     if args.export_csv is not None:
         write_ratings_csv(ratings, args.export_csv)
     if args.json is not None:
-        write_json(report_json(table, tests), args.json)
+        write_json(report_json(table, tests), args.json, indent=2)
     if args.plot is not None:
         from singingbot.study.plot import plot_table2
 

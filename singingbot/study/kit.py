@@ -10,7 +10,7 @@ from singingbot.study.clips import cut_clip
 from singingbot.study.design import plan_questions
 from singingbot.study.errors import StudyInputError
 from singingbot.study.manifest import MANIFEST_NAME, MEDIA_DIR, Manifest, Question, write_manifest
-from singingbot.study.runs import find_runs
+from singingbot.study.runs import find_study_runs
 
 MIN_CLIP_S = 0.5
 
@@ -45,7 +45,7 @@ def make_study(
     questions : number of questions, a multiple of the number of methods
     clip_s : clip length in seconds (the paper: 7)
     seed : seeds the songs, excerpts and question order (clip file names are random tokens, never seeded)
-    methods : method folder names (default: see :func:`~singingbot.study.runs.find_runs`)
+    methods : method folder names (default: see :func:`~singingbot.study.runs.find_study_runs`)
     reference : optional folder of ``<song>.mp4`` reference (avatar) videos shown left of each clip
 
     Returns
@@ -58,7 +58,7 @@ def make_study(
     if not runs_dir.is_dir():
         raise StudyInputError(f"{runs_dir}: runs folder not found")
     _check_target(out, runs_dir)
-    runs = find_runs(runs_dir, methods=methods, clip_s=clip_s)
+    runs = find_study_runs(runs_dir, methods=methods, clip_s=clip_s)
     plan = plan_questions(runs.methods, runs.durations, questions=questions, clip_s=clip_s, fps=runs.fps, seed=seed)
     refs = {}
     if reference is not None:

@@ -7,9 +7,7 @@ import numpy as np
 from singingbot.io.outputs import atomic_output
 from singingbot.study.paper import METHOD_LABELS, PAPER_ROW, PAPER_TABLE2
 from singingbot.study.ratings import Ratings
-from singingbot.study.stats import CRITERIA, participant_means
-
-TITLES = {"realism": "Realism", "resonance": "Resonance", "lipsync": "Lip-sync"}
+from singingbot.study.stats import CRITERIA, CRITERION_TITLES, participant_means
 
 
 def plot_table2(ratings: Ratings, path: str | Path) -> None:
@@ -34,7 +32,7 @@ def plot_table2(ratings: Ratings, path: str | Path) -> None:
             ax.plot(*zip(*paper, strict=True), "rx", markersize=9, label="paper mean")
             ax.legend(loc="upper left", fontsize=8)
         ax.set_xticks(positions, [METHOD_LABELS.get(m, m) for m in methods], rotation=20)
-        ax.set_title(f"{TITLES[c]} (n = {len(ratings.participants)} participants)")
+        ax.set_title(f"{CRITERION_TITLES[c]} (n = {len(ratings.participants)} participants)")
         ax.set_ylim(0.8, 5.2)
         ax.grid(axis="y", alpha=0.3)
     axes[0].set_ylabel("mean rating per participant (1-5)")

@@ -1,25 +1,13 @@
 """Table II as Markdown (measured beside the paper's) and as JSON (``{"table2": ..., "tests": ...}``)."""
 
-import json
-from pathlib import Path
-
-from singingbot.io.outputs import atomic_output
 from singingbot.study.paper import METHOD_LABELS, PAPER_N_SUBMISSIONS, PAPER_ROW, PAPER_TABLE2
 from singingbot.study.ratings import Ratings
-from singingbot.study.stats import CRITERIA
-
-TITLES = {"realism": "Realism", "resonance": "Resonance", "lipsync": "Lip-sync"}
+from singingbot.study.stats import CRITERIA, CRITERION_TITLES
 
 
 def report_json(table: dict, tests: dict) -> dict:
     """The JSON document: ``{"table2": {METHOD: {CRITERION: {mean, std, n}}}, "tests": {CRITERION: {...}}}``."""
     return {"table2": table, "tests": tests}
-
-
-def write_json(doc: dict, path: str | Path) -> None:
-    path = Path(path)
-    with atomic_output(path) as tmp:
-        tmp.write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
 
 
 def _grid(header: list[str], rows: list[list[str]]) -> list[str]:
@@ -45,7 +33,7 @@ def markdown_report(ratings: Ratings, table: dict, tests: dict) -> str:
         + ". Ratings 1-5, mean ± std (ddof 1) over all ratings (n = ratings).",
         "",
     ]
-    header = ["Method", *(TITLES[c] for c in CRITERIA), *(f"{TITLES[c]} (paper)" for c in CRITERIA)]
+    header = ["Method", *(CRITERION_TITLES[c] for c in CRITERIA), *(f"{CRITERION_TITLES[c]} (paper)" for c in CRITERIA)]
     rows = []
     for m in ratings.methods:
         cells = [METHOD_LABELS.get(m, m)]
@@ -68,7 +56,7 @@ def markdown_report(ratings: Ratings, table: dict, tests: dict) -> str:
         ["Criterion", "chi²", "p", "k methods", "participants"],
         [
             [
-                TITLES[c],
+                CRITERION_TITLES[c],
                 _num(tests[c]["friedman"]["statistic"], ".3f"),
                 _p(tests[c]["friedman"]["p"]),
                 str(len(ratings.methods)),
@@ -83,7 +71,14 @@ def markdown_report(ratings: Ratings, table: dict, tests: dict) -> str:
         for pair in tests[c]["pairs"]:
             label = f"{METHOD_LABELS.get(pair['a'], pair['a'])} vs {METHOD_LABELS.get(pair['b'], pair['b'])}"
             body.append(
-                [TITLES[c], label, _num(pair["statistic"], ".1f"), _p(pair["p"]), _p(pair["p_holm"]), str(pair["n"])]
+                [
+                    CRITERION_TITLES[c],
+                    label,
+                    _num(pair["statistic"], ".1f"),
+                    _p(pair["p"]),
+                    _p(pair["p_holm"]),
+                    str(pair["n"]),
+                ]
             )
     lines += _grid(["Criterion", "Pair", "W", "p", "p (Holm)", "n"], body)
     return "\n".join(lines) + "\n"

@@ -49,7 +49,7 @@ def _method_folders(folder: Path) -> dict[str, set[str]]:
     return found
 
 
-def find_runs(folder: str | Path, *, methods: tuple[str, ...] | None = None, clip_s: float) -> Runs:
+def find_study_runs(folder: str | Path, *, methods: tuple[str, ...] | None = None, clip_s: float) -> Runs:
     """Check a runs folder and list the songs every method has, with their usable length.
 
     Parameters

@@ -15,6 +15,8 @@ from scipy import stats as sps
 from singingbot.study.ratings import Ratings
 
 CRITERIA: tuple[str, ...] = ("realism", "resonance", "lipsync")
+CRITERION_TITLES: dict[str, str] = {"realism": "Realism", "resonance": "Resonance", "lipsync": "Lip-sync"}
+"""Each criterion's name in tables and plot titles."""
 
 
 def _finite_or_none(x: float) -> float | None:

@@ -15,7 +15,7 @@ import numpy as np
 
 from singingbot.errors import TrackFormatError
 
-DEFAULT_FPS = 30.0
+DEFAULT_TRACK_FPS = 30.0
 MAX_START_S = 3600.0
 """A time column starting later than this is not song time (e.g. a Unix time stamp)."""
 MS_STEP_RANGE = (8.0, 100.0)
@@ -75,7 +75,7 @@ class SongGrid:
 def _check_times(path: Path, times: np.ndarray, column: str) -> tuple[float, bool]:
     """Refuse times that do not increase; ``(fps estimated from the times, steps uniform)``."""
     if len(times) < 2:
-        return DEFAULT_FPS, True
+        return DEFAULT_TRACK_FPS, True
     dt = np.diff(times)
     if (dt <= 0).any():
         i = int(np.argmax(dt <= 0))
