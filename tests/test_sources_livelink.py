@@ -122,8 +122,8 @@ def test_livelink_rate_is_inferred_and_said(tmp_path, capsys, timecode_fps, capt
 
 
 def test_livelink_30fps_take_maps_like_the_same_data_in_our_layout(tmp_path, capsys):
-    """Through ``singingbot map``: the motors of the LLF take equal the motors of our CSV (the old reader,
-    taking the timecode as 60 fps, played the take twice as fast: jaw r 0.165)."""
+    """Through ``singingbot map``: the motors of the LLF take equal the motors of our CSV (a reader taking
+    the timecode as 60 fps would play the take twice as fast: jaw r 0.165)."""
     from singingbot.cli import main
     from singingbot.tracks import read_motor_csv
 

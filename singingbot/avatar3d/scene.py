@@ -3,10 +3,10 @@
 Units are metres (ICT's centimetres x :data:`CM`) in a world whose camera looks down -z with +y up. The
 head rotates about the neck pivot :data:`NECK_PIVOT_M` by the track's head pitch/yaw/roll.
 
-These are the values the first version of the avatar compiled into a MuJoCo scene and rendered with
-MuJoCo's classic renderer (a headlight plus two spot lights, MuJoCo's default geom material, no shadows);
-:mod:`singingbot.avatar3d.renderer` draws the same scene with OpenGL's fixed-function lighting, set up
-the way MuJoCo sets it, so the faces look as before and MediaPipe reads them as before.
+These are the values of a MuJoCo scene rendered with MuJoCo's classic renderer (a headlight plus two spot
+lights, MuJoCo's default geom material, no shadows); :mod:`singingbot.avatar3d.renderer` draws the same scene
+with OpenGL's fixed-function lighting, set up the way MuJoCo sets it, so the faces match MuJoCo's rendering
+and MediaPipe reads them the same.
 """
 
 from __future__ import annotations
