@@ -192,7 +192,7 @@ CASES += [
     pytest.param("calibrate --config {mapping.yaml} -o {kit}/c.yaml --work-dir {afile}", "expected a folder, found a file", id="output-file-as-folder-calibrate"),
 ]  # fmt: skip
 
-# outputs that are an input of the same command (the issue's 5 clobbers first), or another output
+# outputs that are an input of the same command (the 5 commands' clobbers first), or another output
 CASES += [
     pytest.param("drive {song} -o {song}", "is also the input SONG", id="clobber-drive-song"),
     pytest.param("map {track} -o {track}", "is also the input TRACK", id="clobber-map-track"),

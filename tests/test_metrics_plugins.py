@@ -151,7 +151,7 @@ def test_eval_plot_prints_the_edr_eval_printed(tmp_path):
     from singingbot.metrics.compare_plot import compare_plot
 
     points = np.random.default_rng(2).uniform(-0.6, 0.6, (40, 2))
-    # the 4-decimal rounding eval's JSON used to store moves this set's EDR in the 4th decimal
+    # rounding the points to 4 decimals (as a 4-decimal JSON would) moves this set's EDR in the 4th decimal
     assert f"{emotion_dynamic_range(points.round(4)).area:.4f}" != f"{emotion_dynamic_range(points).area:.4f}"
     score = _edr_of([tuple(p) for p in points])
     path = tmp_path / "run.json"

@@ -253,5 +253,5 @@ def test_close_lips_narrows_the_mouth_gap_and_moves_nothing_else():
     assert set(moved.tolist()) == {i for pair in LIP_PAIRS for i in pair}
     for (a, b), share in LIP_PAIRS.items():  # each pair's gap shrinks by 2 x fraction x share, along the gap
         assert np.allclose(closed[a] - closed[b], (v[a] - v[b]) * (1 - 2 * LIP_CLOSE * share))
-    # the centre gap (5.5 mm in the canonical mesh) is now under 3 mm, and the lips still do not touch
+    # the centre gap (5.5 mm in the canonical mesh) is under 3 mm when closed, and the lips still do not touch
     assert 0.001 < np.linalg.norm(closed[13] - closed[14]) < 0.003

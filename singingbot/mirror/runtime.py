@@ -11,7 +11,7 @@ Lockstep (``--lockstep``, stream only): every frame is processed and the run's c
 set to each frame's source time, so the run is deterministic (same input -> same commands and
 recording) whatever the machine's load; latencies are then processing times only.
 
-Safety and stopping. Every command goes through the perform branch's safety layer
+Safety and stopping. Every command goes through the robot safety layer
 (:class:`~singingbot.robots.safety.SafeRobot`: clip to [0, 1], slew limit per command, watchdog). At the
 end of the source, on an error (a camera that stops, a stream without a face), on Ctrl-C and on SIGTERM
 the head is ramped to rest and the robot disconnected; the error is then re-raised (one line, exit 2,

@@ -3,7 +3,7 @@
 # its contribution is (pose - rest) for the motors it names, interpolated linearly between anchors
 # (intensity 0 contributes nothing; beyond the last anchor the contribution holds).
 # Inline poses are normalized commands in [0, 1]; pose files may give servo angles in degrees.
-# First hand-made version: the sim issue tunes these numbers against the rendered face.
+# Hand-made; bs2action_calibrated.yaml holds these numbers tuned against the rendered face.
 description: Hobbs BS2Action v1 (hand-made, untuned)
 robot: hobbs.yaml
 rest: {}  # overrides of configs/hobbs.yaml's rest pose (the one rest pose); none

@@ -9,7 +9,7 @@
                ``$SINGINGBOT_HSEMOTION_MODEL``) (:mod:`~singingbot.metrics.emotion_recognition.hsemotion`).
 =============  ======================================================================================
 
-Without a backend name, a named HSEmotion model selects ``hsemotion`` (as before this registry existed),
+Without a backend name, a named HSEmotion model selects ``hsemotion``,
 otherwise ``facs``. Add a backend by adding an entry to :data:`BACKENDS`: a function from the model path
 (or None) to a recognizer (:class:`~singingbot.metrics.emotion_recognition.recognizer.EmotionRecognizer`, or
 one with ``reads_blendshapes = True`` and ``predict_clip(weights, times)``).
