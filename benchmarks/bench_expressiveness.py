@@ -27,22 +27,14 @@ import numpy as np
 os.environ.setdefault("MUJOCO_GL", "egl")
 os.environ.setdefault("GLOG_minloglevel", "2")
 
-from singingbot.calibration.targets import KEY_CHANNELS  # noqa: E402  (side effects: drift of these from rest)
+from singingbot.calibration.targets import CHANNEL_GROUPS, KEY_CHANNELS  # noqa: E402  (side effects: drift of these from rest)
 from singingbot.mapping import load_mapping_config  # noqa: E402
 from singingbot.sim import SimHobbs  # noqa: E402
 from singingbot.sources.face_extractor import FaceExtractor  # noqa: E402
 from singingbot.vocabulary import ARKIT_INDEX  # noqa: E402
 
 PROBES: dict[str, tuple[str, ...]] = {
-    "jawOpen": ("jawOpen",),
-    "mouthFunnel": ("mouthFunnel",),
-    "mouthPucker": ("mouthPucker",),
-    "mouthSmile": ("mouthSmileLeft", "mouthSmileRight"),
-    "mouthStretch": ("mouthStretchLeft", "mouthStretchRight"),
-    "eyeBlink": ("eyeBlinkLeft", "eyeBlinkRight"),
-    "browInnerUp": ("browInnerUp",),
-    "browOuterUp": ("browOuterUpLeft", "browOuterUpRight"),
-    "browDown": ("browDownLeft", "browDownRight"),
+    **CHANNEL_GROUPS,
     "noseSneer": ("noseSneer",),
     "mouthFrown": ("mouthFrownLeft", "mouthFrownRight"),
     "cheekSquint": ("cheekSquintLeft", "cheekSquintRight"),

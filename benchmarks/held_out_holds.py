@@ -19,19 +19,10 @@ from pathlib import Path
 
 import numpy as np
 
+from singingbot.calibration.targets import CHANNEL_GROUPS
 from singingbot.paths import configs_dir
 
-GROUPS: dict[str, tuple[str, ...]] = {
-    "jawOpen": ("jawOpen",),
-    "mouthFunnel": ("mouthFunnel",),
-    "mouthPucker": ("mouthPucker",),
-    "mouthSmile": ("mouthSmileLeft", "mouthSmileRight"),
-    "mouthStretch": ("mouthStretchLeft", "mouthStretchRight"),
-    "eyeBlink": ("eyeBlinkLeft", "eyeBlinkRight"),
-    "browInnerUp": ("browInnerUp",),
-    "browOuterUp": ("browOuterUpLeft", "browOuterUpRight"),
-    "browDown": ("browDownLeft", "browDownRight"),
-}
+GROUPS = CHANNEL_GROUPS
 """The channel groups the mapping drives, each held with all its channels at one intensity."""
 
 

@@ -7,43 +7,22 @@ peaks > 0.3 that fall on a bilabial), audio only and with the sentence as ``lyri
 """
 
 import shutil
-import subprocess
 
 import pytest
 from scipy.signal import find_peaks
 
+from singingbot.benchmarking.lipsync_truth import BILABIALS, SPEECH_DEV, SPEECH_SENTENCES, VOWELS, say_festival
 from singingbot.sources import drive_audio
 
 pytestmark = pytest.mark.skipif(shutil.which("festival") is None, reason="Festival is not installed")
 
-SENTENCES = (
-    "Bob might buy the map, but Pam made a bamboo boat for the man.",
-    "The quick brown fox jumps over the lazy dog.",
-    "Please remember to bring the big blue umbrella to my mother.",
-    "She sells sea shells by the sea shore, and the shells she sells are surely seashells.",
-    "A good cook could cook as many cookies as a good cook who could cook cookies.",
-    "Mary and Tim played beautiful music in the empty temple at midnight.",
-)
-VOWELS = set("aa ae ah ao aw ax ay eh er ey ih iy ow oy uh uw".split())
-BILABIALS = {"p", "b", "m"}
-
 
 @pytest.fixture(scope="module")
 def corpus(tmp_path_factory):
+    """``(wav, sentence, [(start, end, phone), ...])`` of the dev sentences, said by Festival's default voice."""
     out = tmp_path_factory.mktemp("festival")
-    items = []
-    for i, text in enumerate(SENTENCES):
-        wav, segs_file = out / f"{i}.wav", out / f"{i}.segs"
-        scm = f'(set! utt (Utterance Text "{text}"))(utt.synth utt)(utt.save.wave utt "{wav}")(utt.save.segs utt "{segs_file}")'
-        subprocess.run(["festival", "-b", f"(begin {scm})"], check=True, capture_output=True, timeout=60)
-        segs, prev = [], 0.0
-        for line in segs_file.read_text().splitlines():
-            parts = line.split()
-            if len(parts) == 3 and parts[0] != "#":
-                segs.append((prev, float(parts[0]), parts[2]))
-                prev = float(parts[0])
-        items.append((wav, text, segs))
-    return items
+    clips = [say_festival(text, out, str(i)) for i, text in enumerate(SPEECH_SENTENCES[:SPEECH_DEV])]
+    return [(clip.wav, clip.text, [(p.start, p.end, p.name) for p in clip.phones]) for clip in clips]
 
 
 def score(corpus, lyrics: bool) -> dict:

@@ -24,10 +24,11 @@ def matches(header):
     return header[:1] == ["toy_frame"]
 
 
-def read(path, header, rows, *, fps, timecode_fps, quiet):
-    data = to_float(path, header, rows, first_col=1)
-    meta = {"source": str(path), "layout": "toy"}
-    return make_blendshape_track(path, data, np.zeros((len(data), 3)), fps=fps or 10.0, confidence=None, meta=meta)
+def read(table, options):
+    data = to_float(table.path, table.header, table.rows, first_col=1)
+    meta = {"source": str(table.path), "layout": "toy"}
+    pose = np.zeros((len(data), 3))
+    return make_blendshape_track(table.path, data, pose, fps=options.fps or 10.0, confidence=None, meta=meta)
 
 
 PLUGIN = BlendshapeReader(matches=matches, read=read)

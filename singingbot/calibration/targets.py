@@ -22,6 +22,19 @@ KEY_CHANNELS: tuple[str, ...] = (
 )  # fmt: skip
 """Channels whose calibration is reported, and whose drift from rest counts as a side effect."""
 
+CHANNEL_GROUPS: dict[str, tuple[str, ...]] = {
+    "jawOpen": ("jawOpen",),
+    "mouthFunnel": ("mouthFunnel",),
+    "mouthPucker": ("mouthPucker",),
+    "mouthSmile": ("mouthSmileLeft", "mouthSmileRight"),
+    "mouthStretch": ("mouthStretchLeft", "mouthStretchRight"),
+    "eyeBlink": ("eyeBlinkLeft", "eyeBlinkRight"),
+    "browInnerUp": ("browInnerUp",),
+    "browOuterUp": ("browOuterUpLeft", "browOuterUpRight"),
+    "browDown": ("browDownLeft", "browDownRight"),
+}
+"""The channel groups the mapping drives (a name -> its channels, L and R together), each posed or held as one."""
+
 
 @dataclass(frozen=True)
 class AnchorTarget:

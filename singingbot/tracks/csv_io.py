@@ -25,7 +25,7 @@ from singingbot.tracks.blendshape_track import BlendshapeTrack
 from singingbot.tracks.csv_cells import check_duplicates, check_unit_rows, read_rows, some_names, to_float
 from singingbot.tracks.motor_track import MotorTrack
 from singingbot.tracks.song_grid import say, song_grid
-from singingbot.tracks.track_reader import BlendshapeReader
+from singingbot.tracks.track_reader import BlendshapeReader, ReadOptions, TrackTable
 from singingbot.vocabulary import ARKIT_NAMES, HEAD_POSE_NAMES
 
 BLENDSHAPE_COLUMNS: tuple[str, ...] = ("time",) + ARKIT_NAMES + HEAD_POSE_NAMES
@@ -103,8 +103,8 @@ def read_blendshape_csv(
     """
     path = Path(path)
     header, rows = read_rows(path)
-    reader = blendshape_reader_for(header)
-    return reader.read(path, header, rows, fps=fps, timecode_fps=timecode_fps, quiet=quiet)
+    options = ReadOptions(fps=fps, timecode_fps=timecode_fps, quiet=quiet)
+    return blendshape_reader_for(header).read(TrackTable(path, header, rows), options)
 
 
 def _write(path: Path, header: tuple[str, ...], times: np.ndarray, values: np.ndarray) -> None:

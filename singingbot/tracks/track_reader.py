@@ -10,7 +10,6 @@ our own layout's reader, whose message says what is missing.
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Protocol
 
 import numpy as np
 
@@ -18,17 +17,35 @@ from singingbot.errors import InvalidTrackError
 from singingbot.tracks.blendshape_track import BlendshapeTrack
 
 
-class ReadRows(Protocol):
-    def __call__(
-        self,
-        path: Path,
-        header: list[str],
-        rows: list[list[str]],
-        *,
-        fps: float | None,
-        timecode_fps: float | None,
-        quiet: bool,
-    ) -> BlendshapeTrack: ...
+@dataclass(frozen=True)
+class TrackTable:
+    """A track file's cells: its header (cells stripped, as the file spells them) and its data rows.
+
+    Data row ``i`` is the file's line ``i + 2`` (the header is row 1), for messages.
+    """
+
+    path: Path
+    header: list[str]
+    rows: list[list[str]]
+
+
+@dataclass(frozen=True)
+class ReadOptions:
+    """What the caller asks of every reader.
+
+    Attributes
+    ----------
+    fps : float or None
+        Frame rate to place the rows on (None: estimated from the times).
+    timecode_fps : float or None
+        Rate of a timecode's frame field, for formats that have one (None: inferred).
+    quiet : bool
+        Print no stderr line about the rate used or a kept offset.
+    """
+
+    fps: float | None = None
+    timecode_fps: float | None = None
+    quiet: bool = False
 
 
 @dataclass(frozen=True)
@@ -40,13 +57,13 @@ class BlendshapeReader:
     matches : callable
         ``matches(header) -> bool``: is this header (cells stripped, as the file spells them) this format?
     read : callable
-        ``read(path, header, rows, *, fps, timecode_fps, quiet) -> BlendshapeTrack``; ``rows`` are the data
-        rows (file line ``i + 2``); raises :class:`~singingbot.errors.TrackFormatError` /
-        :class:`~singingbot.errors.InvalidTrackError` with messages naming the file, column and row.
+        ``read(table: TrackTable, options: ReadOptions) -> BlendshapeTrack``; raises
+        :class:`~singingbot.errors.TrackFormatError` / :class:`~singingbot.errors.InvalidTrackError` with
+        messages naming the file, column and row.
     """
 
     matches: Callable[[list[str]], bool]
-    read: ReadRows
+    read: Callable[[TrackTable, ReadOptions], BlendshapeTrack]
 
 
 def make_blendshape_track(

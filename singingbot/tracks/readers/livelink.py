@@ -16,7 +16,7 @@ from singingbot.errors import TrackFormatError
 from singingbot.tracks.blendshape_track import BlendshapeTrack
 from singingbot.tracks.csv_cells import check_duplicates, check_unit_rows, to_float
 from singingbot.tracks.song_grid import say, song_grid
-from singingbot.tracks.track_reader import BlendshapeReader, make_blendshape_track
+from singingbot.tracks.track_reader import BlendshapeReader, ReadOptions, TrackTable, make_blendshape_track
 from singingbot.vocabulary import ARKIT_NAMES
 
 LIVELINK_HEAD = ("HeadPitch", "HeadYaw", "HeadRoll")
@@ -75,16 +75,9 @@ def timecode_rate(
     return rate, "assumed: the take does not cross a second boundary, pass --timecode-fps to set it"
 
 
-def read(
-    path: Path,
-    header: list[str],
-    rows: list[list[str]],
-    *,
-    fps: float | None,
-    timecode_fps: float | None,
-    quiet: bool,
-) -> BlendshapeTrack:
-    """Read a Live Link Face CSV; prints one line saying the timecode rate used unless ``quiet``."""
+def read(table: TrackTable, options: ReadOptions) -> BlendshapeTrack:
+    """Read a Live Link Face CSV; prints one line saying the timecode rate used unless ``options.quiet``."""
+    path, header, rows = table.path, table.header, table.rows
     check_duplicates(path, header)
     spelled = {name.lower(): name for name in header}  # the file's spelling of each column
     names = {n[0].upper() + n[1:]: n for n in ARKIT_NAMES}
@@ -96,12 +89,12 @@ def read(
     unit = [col[n.lower()] + 1 for n in names]
     check_unit_rows(path, header, np.hstack([np.zeros((len(data), 1)), data]), unit)
     seconds, frames = parse_timecodes(path, rows, column=header[0])
-    rate, how = timecode_rate(path, seconds, frames, given=timecode_fps, column=header[0])
+    rate, how = timecode_rate(path, seconds, frames, given=options.timecode_fps, column=header[0])
     times = seconds + frames / rate
     times -= times[0]  # a time of day: the take starts the song
     weights = data[:, [col[n.lower()] for n in names]]
     pose = data[:, [col[n.lower()] for n in LIVELINK_HEAD]]
-    grid = song_grid(path, times, np.hstack([weights, pose]), fps=fps, column=header[0])
+    grid = song_grid(path, times, np.hstack([weights, pose]), fps=options.fps, column=header[0])
     values = grid.values
     meta = {"source": str(path), "layout": "livelink", "timecode_fps": rate, "timecode_fps_from": how.split(":")[0]}
     meta.update(grid.meta())
@@ -109,7 +102,7 @@ def read(
     say(
         f"{path}: Live Link Face timecode at {rate:g} fps ({how}); {len(rows)} rows, "
         f"{track.duration:.2f} s at {track.fps:g} fps",
-        quiet=quiet,
+        quiet=options.quiet,
     )
     return track
 
