@@ -39,7 +39,7 @@ def make_song(path: Path, minutes: float, sr: int = 16000) -> Path:
     return path
 
 
-def make_video(path: Path, song: Path, minutes: float, fps: int = 25, size: int = 160) -> Path:
+def make_video(path: Path, song: Path, minutes: float, *, fps: int = 25, size: int = 160) -> Path:
     from skimage import data
     from skimage.transform import resize
 

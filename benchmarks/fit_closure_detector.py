@@ -25,7 +25,7 @@ MODEL = Path(cd.__file__).with_name("closure_model.py")
 def training_dips(out: Path) -> tuple[np.ndarray, np.ndarray]:
     xs, ys = [], []
     for clip in build_training_corpus(out):
-        feat = analyze(iter_audio_blocks(clip.wav, SR, 30.0))
+        feat = analyze(iter_audio_blocks(clip.wav, sample_rate=SR, block_seconds=30.0))
         idx, _, peak, _ = cd.candidate_dips(feat, activity(feat, reference_level(feat)))
         t = idx / FRAME_RATE
         near = np.zeros(len(idx), bool)

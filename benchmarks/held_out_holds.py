@@ -37,7 +37,7 @@ def hold_command(mapper, channels: tuple[str, ...], intensity: float) -> np.ndar
     return mapper.unlimited(BlendshapeTrack(weights, np.zeros((1, 3)), 30.0))[0]
 
 
-def read_holds(configs: list[Path], intensities: list[float], size: int = 256, settle: float = 0.4) -> dict:
+def read_holds(configs: list[Path], intensities: list[float], *, size: int = 256, settle: float = 0.4) -> dict:
     """{config: {"group@b": reading}} for every group and intensity, read on one sim and extractor."""
     from singingbot.calibration.perception import SimPerception
     from singingbot.mapping import load_mapping

@@ -194,7 +194,7 @@ def ensure_corpus(args: argparse.Namespace) -> tuple[Path, list[dict]]:
             raise ConfigError(f"{folder}/manifest.json: expected a `singingbot songs` manifest ({exc})") from None
         return folder, rows[: args.n_clips]
     folder = args.out / ("corpus_quick" if args.quick else f"corpus_{args.n_clips}")
-    specs = corpus_specs(N_CORPUS, args.seed)
+    specs = corpus_specs(N_CORPUS, seed=args.seed)
     if args.quick:
         chosen = [specs[i] for i in spread_indices(args.n_clips, len(LYRICS), len(BENCHMARK_STYLES), N_CORPUS)]
     else:
@@ -784,9 +784,11 @@ def main(argv: list[str] | None = None) -> int:
         summarize(methods, "wo_diffusion", None, PAPER_TABLE3["w/o Diffusion Prior"]),
     ]
     styles = style_rows(methods, args.styles)
-    checks = check_ordering(table1, "ours", ["rt", "nnr", "zhu"], "rt")
+    checks = check_ordering(table1, "ours", ["rt", "nnr", "zhu"], worst="rt")
     if not table1["ours_avatar"]["status"]:
-        checks += [c for c in check_ordering(table1, "ours_avatar", ["rt", "nnr", "zhu"], "rt") if c["claim"] == "best"]
+        checks += [
+            c for c in check_ordering(table1, "ours_avatar", ["rt", "nnr", "zhu"], worst="rt") if c["claim"] == "best"
+        ]
     stems = [Path(c["file"]).stem for c in clips]
     plots = make_plots(args, methods, [k for k in table_keys if methods[k].results], stems)
     all_results = [r for m in methods.values() for r in m.results.values()]

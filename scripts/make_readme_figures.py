@@ -81,7 +81,7 @@ def write_motor_trace(song: Path, motors_csv: Path, indices: np.ndarray, out: Pa
     motors = read_motor_csv(motors_csv, quiet=True)
     t = np.arange(motors.n_frames) / motors.fps
     sr = 16000
-    audio = load_audio(song, sr)
+    audio = load_audio(song, sample_rate=sr)
     hop = sr // 100
     rms = np.sqrt(np.convolve(audio**2, np.ones(hop) / hop, mode="same")[::hop])
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 3.4), dpi=100, sharex=True, height_ratios=(1, 2.6))

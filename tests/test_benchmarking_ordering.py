@@ -22,7 +22,7 @@ def by(checks, metric, claim):
 
 
 def test_ordering_holds():
-    checks = check_ordering(rows(0.6, 0.1), "ours", ["rt", "nnr", "zhu"], "rt")
+    checks = check_ordering(rows(0.6, 0.1), "ours", ["rt", "nnr", "zhu"], worst="rt")
     assert by(checks, "sync_r0", "best")["holds"] is True
     assert by(checks, "sync_r0", "best")["detail"] == "0.600 vs best baseline NNR 0.300"
     assert by(checks, "sync_r0", "worst")["holds"] is True
@@ -34,14 +34,14 @@ def test_ordering_holds():
 
 
 def test_ordering_fails_and_ties_fail():
-    checks = check_ordering(rows(0.3, 0.4, nnr_r0=0.3, ours_edr=0.02), "ours", ["rt", "nnr", "zhu"], "rt")
+    checks = check_ordering(rows(0.3, 0.4, nnr_r0=0.3, ours_edr=0.02), "ours", ["rt", "nnr", "zhu"], worst="rt")
     assert by(checks, "sync_r0", "best")["holds"] is False  # RT 0.4 beats Ours 0.3
     assert by(checks, "sync_r0", "worst")["holds"] is False
     assert by(checks, "edr", "best")["holds"] is False  # tie with NNR 0.02 is not "best"
 
 
 def test_unavailable_metric_not_checked():
-    checks = check_ordering(rows(0.6, 0.1), "ours", ["rt", "nnr", "zhu"], "rt")
+    checks = check_ordering(rows(0.6, 0.1), "ours", ["rt", "nnr", "zhu"], worst="rt")
     lse = by(checks, "lse_d", "best")
     assert lse["holds"] is None
     assert lse["detail"] == "not checked: Ours or a compared row has no value (no SyncNet weights given)"
@@ -52,11 +52,11 @@ def test_lower_is_better_for_lse_d():
         return summarize_row(label, [result(lse_d=d)])
 
     r = {"rt": row("RT", 14.0), "nnr": row("NNR", 12.0), "zhu": row("Zhu", 12.5), "ours": row("Ours", 11.0)}
-    checks = check_ordering(r, "ours", ["rt", "nnr", "zhu"], "rt")
+    checks = check_ordering(r, "ours", ["rt", "nnr", "zhu"], worst="rt")
     assert by(checks, "lse_d", "best")["holds"] is True
     assert by(checks, "lse_d", "worst")["holds"] is True
     r["ours"] = row("Ours", 15.0)
-    checks = check_ordering(r, "ours", ["rt", "nnr", "zhu"], "rt")
+    checks = check_ordering(r, "ours", ["rt", "nnr", "zhu"], worst="rt")
     assert by(checks, "lse_d", "best")["holds"] is False
     assert by(checks, "lse_d", "worst")["holds"] is False  # Ours 15.0 is worse than RT 14.0
 
@@ -64,7 +64,7 @@ def test_lower_is_better_for_lse_d():
 def test_status_row_is_not_checked_and_format():
     r = rows(0.6, 0.1)
     r["ours"] = summarize_row("Ours (avatar-driven)", [], "needs avatar videos")
-    checks = check_ordering(r, "ours", ["rt", "nnr", "zhu"], "rt")
+    checks = check_ordering(r, "ours", ["rt", "nnr", "zhu"], worst="rt")
     assert all(c["holds"] is None for c in checks if c["claim"] == "best")
     line = format_ordering([by(checks, "edr", "best")])[0]
     assert line.startswith("- EDR: Ours (avatar-driven) best vs every baseline: NOT CHECKED (not checked:")

@@ -34,7 +34,7 @@ def test_formatting():
 def test_markdown_table_exact():
     rt = summarize_row("RT", [result(r0=0.1, edr=0.01), result(r0=0.3, edr=0.03)], paper={"edr": 0.0044})
     av = summarize_row("Ours (avatar-driven)", [], "needs avatar videos", {"lse_d": 11.095, "edr": 0.0389})
-    text = markdown_table([rt, av], ["lse_d", "sync_r0", "edr"])
+    text = markdown_table([rt, av], columns=["lse_d", "sync_r0", "edr"])
     assert text.splitlines() == [
         "| Method | LSE-D (sim) | LSE-D (paper) | env-sync r@0 | EDR (sim) | EDR (paper) | clips |",
         "|---|---|---|---|---|---|---|",

@@ -56,7 +56,7 @@ def test_left_right_pairs_are_calibrated_together_and_split_back():
     from singingbot.calibration.anchor_calibration import AnchorResult, apply_results
 
     cfg = load_mapping_config()
-    (smile,) = [t for t in anchor_targets(cfg, ["mouthSmile"]) if t.anchor == 1]
+    (smile,) = [t for t in anchor_targets(cfg, functions=["mouthSmile"]) if t.anchor == 1]
     assert smile.key == "mouthSmile[L+R]@1" and smile.inputs == ("mouthSmileLeft", "mouthSmileRight")
     pull_l, pull_r = MOTOR_INDEX["mouth_corner_pull_l"], MOTOR_INDEX["mouth_corner_pull_r"]
     assert {pull_l, pull_r} <= set(smile.motors.tolist())
@@ -220,7 +220,7 @@ def test_reanchor_moves_only_partly_reachable_anchors():
     from singingbot.calibration.anchor_calibration import AnchorResult, reanchor
 
     cfg = load_mapping_config()
-    targets = [t for t in anchor_targets(cfg, ["jawOpen", "mouthPucker"])]
+    targets = [t for t in anchor_targets(cfg, functions=["jawOpen", "mouthPucker"])]
     reads = {"jawOpen@0.15": 0.16, "jawOpen@0.5": 0.3, "jawOpen@1": 0.62, "mouthPucker@1": 0.2}
     results = [
         AnchorResult(t.key, t.functions, t.anchor, t.intensity, None, reads[t.key], None, None, {}, {}) for t in targets
@@ -234,7 +234,7 @@ def test_pairs_are_searched_symmetrically():
     from singingbot.calibration.search import mirrored_groups
 
     cfg = load_mapping_config()
-    (blink,) = [t for t in anchor_targets(cfg, ["eyeBlink"]) if t.anchor == 0]
+    (blink,) = [t for t in anchor_targets(cfg, functions=["eyeBlink"]) if t.anchor == 0]
     groups = mirrored_groups(blink)
     assert len(groups) == 1 and sorted(blink.motors[groups[0]].tolist()) == [
         MOTOR_INDEX["upper_lid_l"],
@@ -266,10 +266,10 @@ def test_midline_channels_move_mirrored_motors_together_and_one_sided_ones_do_no
     from singingbot.calibration.search import mirrored_groups
 
     cfg = load_mapping_config()
-    (jaw,) = [t for t in anchor_targets(cfg, ["jawOpen"]) if t.anchor == 1]
+    (jaw,) = [t for t in anchor_targets(cfg, functions=["jawOpen"]) if t.anchor == 1]
     groups = [[MOTOR_NAMES[jaw.motors[i]] for i in g] for g in mirrored_groups(jaw)]
     assert ["lower_lip_depress_l", "lower_lip_depress_r"] in groups and ["jaw_open"] in groups
-    (left,) = [t for t in anchor_targets(cfg, ["mouthSmileLeft"], pair_sides=False) if t.anchor == 1]
+    (left,) = [t for t in anchor_targets(cfg, functions=["mouthSmileLeft"], pair_sides=False) if t.anchor == 1]
     assert all(len(g) == 1 for g in mirrored_groups(left))
 
 
@@ -288,7 +288,7 @@ def test_a_flat_start_is_replaced_by_the_strongest_pose_scaled_down():
     from singingbot.calibration.targets import AnchorTarget
 
     cfg = load_mapping_config()
-    (mid,) = [t for t in anchor_targets(cfg, ["jawOpen"]) if t.anchor == 1]
+    (mid,) = [t for t in anchor_targets(cfg, functions=["jawOpen"]) if t.anchor == 1]
     assert mid.alternatives[0][J] == pytest.approx(cfg.rest[J] + 0.5 * (1.0 - cfg.rest[J]))
     flat, scaled = cfg.rest.copy(), cfg.rest.copy()
     flat[J], scaled[J] = 0.0, 0.75  # 0.0 +- 0.25 reads nothing: the compass search alone never moves
@@ -304,7 +304,7 @@ def test_the_motor_an_anchor_moves_most_is_searched_first():
     from singingbot.calibration.search import search_anchor
 
     cfg = load_mapping_config()
-    (top,) = [t for t in anchor_targets(cfg, ["jawOpen"]) if t.anchor == 2]
+    (top,) = [t for t in anchor_targets(cfg, functions=["jawOpen"]) if t.anchor == 2]
     seen = []
 
     class Recorder(LinearFace):
@@ -327,8 +327,10 @@ def test_an_unknown_function_name_is_a_clear_error():
     with pytest.raises(
         ConfigError, match=r"bs2action\.yaml: no mapping function 'mouthSmil' \(did you mean 'mouthSmile'\?\)$"
     ):
-        anchor_targets(cfg, ["mouthSmil"])
-    assert {t.functions for t in anchor_targets(cfg, ["mouthSmile"])} == {("mouthSmileLeft", "mouthSmileRight")}
+        anchor_targets(cfg, functions=["mouthSmil"])
+    assert {t.functions for t in anchor_targets(cfg, functions=["mouthSmile"])} == {
+        ("mouthSmileLeft", "mouthSmileRight")
+    }
 
 
 def test_resume_is_said_and_other_settings_are_refused(tmp_path, capsys):

@@ -226,7 +226,10 @@ def test_audio_gap_is_silence_at_the_lost_packets_time(corpus, capsys):
 
     from singingbot.io.audio import load_audio
 
-    clean, bad = load_audio(corpus["clean"], 16000), load_audio(corpus["audio_packet_mid"], 16000)
+    clean, bad = (
+        load_audio(corpus["clean"], sample_rate=16000),
+        load_audio(corpus["audio_packet_mid"], sample_rate=16000),
+    )
     line = capsys.readouterr().err.strip()
     assert line.startswith(f"{corpus['audio_packet_mid']}: warning: audio: 1 damaged packet skipped, 64 ms at ")
     at = float(line.split(" at ")[1].split(" s")[0])

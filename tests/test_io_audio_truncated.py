@@ -33,7 +33,7 @@ def test_truncated_wav_is_used_with_its_real_length_and_said_once(tmp_path, caps
     cut = truncated_wav(tmp_path)
     assert declared_wav_frames(cut) == 146400 and declared_wav_frames(tmp_path / "full.wav") == 146400
     info = audio_info(cut)
-    samples = load_audio(cut, 8000)
+    samples = load_audio(cut, sample_rate=8000)
     assert info.duration == pytest.approx(3.0) and len(samples) == 24000
     assert capsys.readouterr().err == (
         f"{cut}: warning: the header says 9.15 s of audio but the file holds 3.00 s (truncated?); "
@@ -60,7 +60,7 @@ def test_truncated_flac_decodes_what_is_there_and_says_so(tmp_path, capsys):
     cut = tmp_path / "cut.flac"
     cut.write_bytes(data[: len(data) // 3])
     info = audio_info(cut)  # the FLAC header says 9.15 s: the real length comes from decoding
-    samples = load_audio(cut, SR)
+    samples = load_audio(cut, sample_rate=SR)
     err = capsys.readouterr().err
     assert 2.0 < len(samples) / SR < 4.0 and info.frames == len(samples)
     assert err == (

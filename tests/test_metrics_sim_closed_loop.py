@@ -90,7 +90,7 @@ def test_envelope_sync_separates_driven_shifted_and_rest(tmp_path):
     track = drive_audio(SONG, quiet=True)
     driven = _render(retarget(track), tmp_path / "driven.mp4")
     rest = _render(MotorTrack(np.tile(load_robot_config().rest, (track.n_frames, 1)), track.fps), tmp_path / "rest.mp4")
-    x = load_audio(SONG, 16000)
+    x = load_audio(SONG, sample_rate=16000)
     shifted = tmp_path / "shifted.wav"
     write_wav(shifted, np.concatenate([np.zeros(8000, np.float32), x])[: len(x)], 16000)  # audio 0.5 s late
     res = {

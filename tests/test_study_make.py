@@ -49,7 +49,7 @@ def test_clips_are_balanced_anonymous_and_cut_from_the_planned_window(study):
         channel = ("rt", "nnr", "zhu", "ours").index(q.method) % 3
         assert first[24, -1, channel] > 40
         # sound: the song's own tone
-        audio = load_audio(clip, 16000)
+        audio = load_audio(clip, sample_rate=16000)
         spectrum = np.abs(np.fft.rfft(audio[2000:14000]))
         peak = np.fft.rfftfreq(12000, 1 / 16000)[spectrum.argmax()]
         assert abs(peak - SONG_HZ[q.song]) < 3, (q, peak)

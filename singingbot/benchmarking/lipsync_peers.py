@@ -91,4 +91,4 @@ def ours(wav: Path, *, lyrics: str | None = None, **options) -> tuple[np.ndarray
 
 
 def read_clip(wav: Path) -> np.ndarray:
-    return load_audio(wav, SR)
+    return load_audio(wav, sample_rate=SR)

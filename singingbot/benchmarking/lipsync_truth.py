@@ -241,7 +241,7 @@ def _scheme_string(path: Path) -> str:
     return str(path).replace("\\", "\\\\").replace('"', '\\"')
 
 
-def say_festival(text: str, out_dir: Path, name: str, split: str = "dev", voice: str = "kal_diphone") -> TruthClip:
+def say_festival(text: str, out_dir: Path, name: str, *, split: str = "dev", voice: str = "kal_diphone") -> TruthClip:
     """Festival speech of ``text`` in ``voice`` with its exact phone times."""
     wav, segs = out_dir / f"{name}.wav", out_dir / f"{name}.segs"
     clean = text.replace('"', "")
@@ -314,7 +314,7 @@ def build_training_corpus(out_dir: str | Path) -> list[TruthClip]:
     out.mkdir(parents=True, exist_ok=True)
     voices = ["kal_diphone", *[v for v in OTHER_VOICES if voice_available(v)]]
     clips = [
-        say_festival(text, out, f"train_{v.split('_')[0]}_{i:02d}", "train", v)
+        say_festival(text, out, f"train_{v.split('_')[0]}_{i:02d}", split="train", voice=v)
         for v in voices
         for i, text in enumerate(TRAIN_SENTENCES)
     ]
@@ -347,10 +347,10 @@ def build_truth_corpus(
     if arctic and arctic_sdist() is not None:
         clips.append(load_arctic(out))
     for i, text in enumerate(SPEECH_SENTENCES[:n_speech]):
-        clips.append(say_festival(text, out, f"speech_{i:02d}", "dev" if i < SPEECH_DEV else "heldout"))
+        clips.append(say_festival(text, out, f"speech_{i:02d}", split="dev" if i < SPEECH_DEV else "heldout"))
     for voice in [v for v in OTHER_VOICES if other_voices and voice_available(v)]:
         for i, text in enumerate(SPEECH_SENTENCES[SPEECH_DEV:n_speech], start=SPEECH_DEV):
-            clips.append(say_festival(text, out, f"speech_{voice.split('_')[0]}_{i:02d}", "heldout", voice))
+            clips.append(say_festival(text, out, f"speech_{voice.split('_')[0]}_{i:02d}", split="heldout", voice=voice))
     for i, (sylls, melody, bpm) in enumerate(SONGS[:n_songs]):
         syllables, events = parse_song(sylls, melody, bpm)
         clips.append(

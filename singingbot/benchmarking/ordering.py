@@ -25,6 +25,7 @@ def check_ordering(
     rows: Mapping[str, Mapping],
     ours: str,
     baselines: Sequence[str],
+    *,
     worst: str = "rt",
     metrics: Sequence[Column] | None = None,
 ) -> list[dict]:

@@ -20,7 +20,7 @@ TRACE_MOTORS: tuple[str, ...] = (
 
 
 def plot_motor_traces(
-    tracks: Mapping[str, MotorTrack], path: str | Path, motors: Sequence[str] = TRACE_MOTORS, title: str = ""
+    tracks: Mapping[str, MotorTrack], path: str | Path, *, motors: Sequence[str] = TRACE_MOTORS, title: str = ""
 ) -> Path:
     """One subplot per motor (normalized command in [0, 1] vs seconds), one line per method.
 

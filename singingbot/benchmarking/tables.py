@@ -37,7 +37,7 @@ def markdown_grid(header: Sequence[str], body: Sequence[Sequence[str]]) -> str:
     return "\n".join([line(header), "|" + "---|" * len(header), *(line(r) for r in body)])
 
 
-def markdown_table(rows: Sequence[Mapping], columns: Sequence[str] | None = None, *, paper: bool = True) -> str:
+def markdown_table(rows: Sequence[Mapping], *, columns: Sequence[str] | None = None, paper: bool = True) -> str:
     """Rows from :func:`~singingbot.benchmarking.aggregate.summarize_row` as a Markdown table.
 
     Parameters

@@ -112,7 +112,7 @@ def calibrate(
     work.mkdir(parents=True, exist_ok=True)
     state_path = work / STATE_FILE
     state = _load_state(state_path)
-    targets = anchor_targets(config, functions)
+    targets = anchor_targets(config, functions=functions)
     current = {"budget": int(budget), "mapping": mapping_digest(config), **(settings or {})}
     resumed = [t.key for t in targets if t.key in state.get("anchors", {})]
     _check_settings(work, state, current)

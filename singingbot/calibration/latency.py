@@ -83,7 +83,7 @@ def half_rise_lag(commanded: np.ndarray, perceived: np.ndarray, reference: np.nd
 
 
 def step_response(
-    sim: Any, clock: ExtractorClock, config: MappingConfig, group: str, hold_frames: int = 15, cycles: int = 3
+    sim: Any, clock: ExtractorClock, config: MappingConfig, group: str, *, hold_frames: int = 15, cycles: int = 3
 ) -> StepResponse:
     """Drive ``sim`` (``send_action`` advances one frame) with a rest/pose square wave and read each frame.
 

@@ -151,6 +151,7 @@ def compass_search(
     cost: Callable[[np.ndarray], float],
     x0: np.ndarray,
     budget: int,
+    *,
     step: float = 0.25,
     min_step: float = 0.01,
     lower: np.ndarray | None = None,

@@ -110,7 +110,7 @@ def _groups(config: MappingConfig, pair_sides: bool) -> list[tuple[MappingFuncti
 
 
 def anchor_targets(
-    config: MappingConfig, functions: list[str] | None = None, pair_sides: bool = True
+    config: MappingConfig, *, functions: list[str] | None = None, pair_sides: bool = True
 ) -> list[AnchorTarget]:
     """Every anchor of every mapping function (or of the named ones, by function name or pair stem).
 

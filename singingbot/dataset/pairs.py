@@ -78,7 +78,7 @@ class PairedData:
         )
 
     @classmethod
-    def concatenate(cls, parts: list["PairedData"], seed: int = 0, meta: dict | None = None) -> "PairedData":
+    def concatenate(cls, parts: list["PairedData"], *, seed: int = 0, meta: dict | None = None) -> "PairedData":
         if not parts:
             return cls(
                 np.zeros((0, N_MOTORS)),

@@ -107,6 +107,7 @@ def build_dataset(
     n: int,
     out: str | Path,
     rig_factory: Callable[[], Any],
+    *,
     workers: int = 2,
     seed: int = 0,
     resume: bool = False,

@@ -389,7 +389,7 @@ def _finite(path: Path, samples: np.ndarray) -> np.ndarray:
     return samples
 
 
-def load_audio(path: str | Path, sample_rate: int = 16000, max_seconds: float | None = None) -> np.ndarray:
+def load_audio(path: str | Path, *, sample_rate: int = 16000, max_seconds: float | None = None) -> np.ndarray:
     """Decode a whole file to mono float32 at ``sample_rate``.
 
     Parameters
@@ -431,7 +431,9 @@ def load_audio(path: str | Path, sample_rate: int = 16000, max_seconds: float | 
     return _finite(path, resample(samples, int(sr), sample_rate))
 
 
-def iter_audio_blocks(path: str | Path, sample_rate: int = 16000, block_seconds: float = 10.0) -> Iterator[np.ndarray]:
+def iter_audio_blocks(
+    path: str | Path, *, sample_rate: int = 16000, block_seconds: float = 10.0
+) -> Iterator[np.ndarray]:
     """Stream a file as consecutive mono float32 blocks at ``sample_rate`` (bounded memory).
 
     Each block holds ``block_seconds`` of audio (the last one less). Blocks are resampled with
@@ -460,7 +462,7 @@ def iter_audio_blocks(path: str | Path, sample_rate: int = 16000, block_seconds:
                 b = int(round((min(start + block, info.frames) - lo) * out_per_in))
                 yield _finite(path, res[a:b])
     except (sf.LibsndfileError, RuntimeError, TypeError):
-        samples = load_audio(path, sample_rate)
+        samples = load_audio(path, sample_rate=sample_rate)
         step = int(block_seconds * sample_rate)
         for start in range(0, len(samples), step):
             yield samples[start : start + step]

@@ -299,7 +299,7 @@ class Mp4Writer:
         chunk = 1024
         start = 0
         try:
-            for block in iter_audio_blocks(self._audio, sr, 10.0):
+            for block in iter_audio_blocks(self._audio, sample_rate=sr, block_seconds=10.0):
                 block = np.asarray(block, dtype=np.float32)
                 for k in range(0, len(block), chunk):
                     frame = av.AudioFrame.from_ndarray(block[None, k : k + chunk].copy(), format="fltp", layout="mono")

@@ -190,7 +190,7 @@ def evaluate(
     video, audio = Path(video), Path(audio)
     info = video_info(video)
     with timer("audio"):
-        samples = load_audio(audio, AUDIO_RATE)
+        samples = load_audio(audio, sample_rate=AUDIO_RATE)
     driving, track_name = _driving_track(track, quiet=quiet)
     options = {
         "syncnet_weights": syncnet_weights,

@@ -161,7 +161,7 @@ def run(args: argparse.Namespace) -> int:
                 samples = np.zeros(int(round(source.duration * sr)), dtype=np.float32)
             else:
                 sr = audio_info(audio).sample_rate
-                samples = load_audio(audio, sr)
+                samples = load_audio(audio, sample_rate=sr)
             clock = make_clock(args.audio_out, samples, sr, device=_device(args.audio_device))
         robot = _robot(args, source.fps, audio)
         trace = None

@@ -43,20 +43,13 @@ import numpy as np
 from scipy.signal import lfilter
 
 from singingbot.errors import ConfigError
-from singingbot.smoothing.gaussian import HEAD_POSE_GROUP
+from singingbot.smoothing.gaussian import DEFAULT_SIGMAS_S, HEAD_POSE_GROUP
 from singingbot.tracks.blendshape_track import BlendshapeTrack
 from singingbot.vocabulary import ARKIT_INDEX, ARKIT_NAMES, BLENDSHAPE_GROUPS
 
-DEFAULT_TIME_CONSTANTS_S: dict[str, float] = {
-    "mouth": 0.02,
-    "eyelids": 0.01,
-    "gaze": 0.04,
-    "brows": 0.06,
-    "cheeks_nose": 0.05,
-    "tongue": 0.02,
-    HEAD_POSE_GROUP: 0.10,
-}
-"""Time constant ``tau`` in seconds of each channel group's exponential kernel (see the module docstring)."""
+DEFAULT_TIME_CONSTANTS_S: dict[str, float] = dict(DEFAULT_SIGMAS_S)
+"""Time constant ``tau`` in seconds of each channel group's exponential kernel (see the module docstring): the
+same per-group time scale as the offline Gaussian's sigma."""
 
 _N_WEIGHTS = len(ARKIT_NAMES)
 

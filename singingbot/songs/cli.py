@@ -33,7 +33,15 @@ def run(args: argparse.Namespace) -> int:
     from singingbot.songs.corpus import build_corpus
 
     check_outputs({"-o/--out": args.out}, folders=("-o/--out",))
-    rows = build_corpus(args.n, args.out, args.seed, args.languages, args.styles, args.sample_rate, args.quiet)
+    rows = build_corpus(
+        args.n,
+        args.out,
+        seed=args.seed,
+        languages=args.languages,
+        styles=args.styles,
+        sample_rate=args.sample_rate,
+        quiet=args.quiet,
+    )
     if not args.quiet:
         total = sum(r["duration"] for r in rows)
         langs = sorted({r["language"] for r in rows})

@@ -90,7 +90,7 @@ def clip_spec(index: int, language: str, style: str, seed: int) -> ClipSpec:
 
 
 def corpus_specs(
-    n: int, seed: int = 0, languages: tuple[str, ...] = tuple(LYRICS), styles: tuple[str, ...] = BENCHMARK_STYLES
+    n: int, *, seed: int = 0, languages: tuple[str, ...] = tuple(LYRICS), styles: tuple[str, ...] = BENCHMARK_STYLES
 ) -> list[ClipSpec]:
     """Scores for ``n`` clips cycling through languages, then styles."""
     if n < 1:
@@ -105,7 +105,12 @@ def render_clip(spec: ClipSpec, out_dir: Path, sample_rate: int = 16000) -> dict
     """Sing one clip into ``out_dir`` and return its manifest row."""
     melody = Melody.parse(spec.melody, bpm=spec.bpm)
     x, sr = synthesize(
-        spec.lyrics, melody, spec.language, spec.style, seed=spec.seed * 100003 + spec.index, sample_rate=sample_rate
+        spec.lyrics,
+        melody,
+        language=spec.language,
+        style=spec.style,
+        seed=spec.seed * 100003 + spec.index,
+        sample_rate=sample_rate,
     )
     name = f"clip_{spec.index:03d}_{spec.language}_{spec.style}.wav"
     write_wav(out_dir / name, x, sr)
@@ -147,6 +152,7 @@ def write_corpus_manifest(rows: list[dict], out_dir: Path) -> None:
 def build_corpus(
     n: int,
     out_dir: str | Path,
+    *,
     seed: int = 0,
     languages: tuple[str, ...] = tuple(LYRICS),
     styles: tuple[str, ...] = BENCHMARK_STYLES,
@@ -157,7 +163,7 @@ def build_corpus(
     check_sample_rate(sample_rate)  # before the folder and the progress bar: one clean line on error
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    specs = corpus_specs(n, seed, languages, styles)
+    specs = corpus_specs(n, seed=seed, languages=languages, styles=styles)
     rows = [
         render_clip(s, out, sample_rate)
         for s in progress(specs, total=len(specs), desc="songs", quiet=quiet, unit="clip")

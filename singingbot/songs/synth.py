@@ -54,6 +54,7 @@ def check_sample_rate(sample_rate: int) -> int:
 def synthesize(
     lyrics: str,
     melody: Melody,
+    *,
     language: str = "en",
     style: str | SingingStyle = "neutral",
     seed: int = 0,

@@ -149,7 +149,7 @@ def run_hallo3(
         Hallo3 exited non-zero or wrote no mp4.
     """
     # the user's own inputs first (song, portrait), then what Hallo3 needs
-    samples = load_audio(song, AUDIO_RATE)
+    samples = load_audio(song, sample_rate=AUDIO_RATE)
     portrait = Path(portrait).resolve()
     _check_portrait(portrait, quiet)
     output = Path(output)

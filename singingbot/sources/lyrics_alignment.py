@@ -151,7 +151,7 @@ def align_lyrics(song: str | Path, lyrics: str) -> tuple[list[PhoneSegment], lis
 
 def _decode(decoder: object, song: str | Path) -> None:
     decoder.start_utt()  # type: ignore[attr-defined]
-    for block in iter_audio_blocks(song, 16000, 10.0):
+    for block in iter_audio_blocks(song, sample_rate=16000, block_seconds=10.0):
         pcm = (np.clip(block, -1.0, 1.0) * 32767).astype("<i2").tobytes()
         decoder.process_raw(pcm, no_search=False, full_utt=False)  # type: ignore[attr-defined]
     decoder.end_utt()  # type: ignore[attr-defined]

@@ -70,7 +70,7 @@ def cut_clip(
         info = video_info(video)
         fps = info.fps
         first, n = int(round(start_s * fps)), int(round(clip_s * fps))
-        samples = load_audio(video, AUDIO_RATE)
+        samples = load_audio(video, sample_rate=AUDIO_RATE)
     except (VideoInputError, AudioInputError) as exc:
         raise StudyInputError(str(exc)) from None
     a = int(round(start_s * AUDIO_RATE))

@@ -93,7 +93,7 @@ class RerunRecorder:
                 file=sys.stderr,
             )
         sr = 16000
-        x = load_audio(song, sr)
+        x = load_audio(song, sample_rate=sr)
         hop = max(1, int(round(sr / fps)))
         n = len(x) // hop
         if n:

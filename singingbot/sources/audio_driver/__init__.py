@@ -157,7 +157,11 @@ def drive_audio(
         )
     n_blocks = int(np.ceil(info.duration / BLOCK_SECONDS))
     blocks = progress(
-        iter_audio_blocks(path, SR, BLOCK_SECONDS), total=n_blocks, desc="drive", quiet=quiet, unit="block"
+        iter_audio_blocks(path, sample_rate=SR, block_seconds=BLOCK_SECONDS),
+        total=n_blocks,
+        desc="drive",
+        quiet=quiet,
+        unit="block",
     )
     feat = analyze(blocks)
     n_out = max(1, int(round(info.duration * fps)))
