@@ -277,6 +277,81 @@ def _frame_channels(frame: Any) -> np.ndarray:
     return arr.reshape(-1, frame.layout.nb_channels)
 
 
+class _TimedSamples:
+    """Decoded audio frames placed at their timestamps: a forward gap (up to :data:`MAX_FILLED_GAP_S`) is
+    filled with silence; the mono mix is kept, and the first channel alone in case the channels cancel."""
+
+    def __init__(self, sr: int, time_base: Any, origin: float | None, report: Any) -> None:
+        self.sr, self.tb, self.origin, self.report = sr, time_base, origin, report
+        self.chunks: list[np.ndarray] = []
+        self.firsts: list[np.ndarray] = []  # the first channel alone
+        self.power = [0.0, 0.0, 0]  # sum of squares over all channels, over the mix; samples
+        self.channels = 1
+        self.pos = 0
+        self.tol = max(2, sr // 500)  # 2 ms: rounding of timestamps, not a gap
+        self.max_gap = int(MAX_FILLED_GAP_S * sr)
+
+    def place(self, frame: Any) -> None:
+        data = _frame_channels(frame)
+        mono = data.mean(axis=1)
+        self.channels = data.shape[1]
+        if self.channels > 1:
+            self.power[0] += float(np.mean(np.square(data, dtype=np.float64))) * len(data)
+            self.power[1] += float(np.square(mono, dtype=np.float64).sum())
+            self.power[2] += len(data)
+        if frame.pts is not None and self.tb and self.origin is not None:
+            gap = int(round((float(frame.pts * self.tb) - self.origin) * self.sr)) - self.pos
+            if self.tol < gap <= self.max_gap:
+                self.chunks.append(np.zeros(gap, dtype=np.float32))
+                if self.channels > 1:
+                    self.firsts.append(self.chunks[-1])
+                self.pos += gap
+            elif gap < -self.tol:
+                self.report.backwards += 1
+        self.chunks.append(mono)
+        if self.channels > 1:
+            self.firsts.append(np.ascontiguousarray(data[:, 0]))
+        self.pos += len(mono)
+
+    def samples(self, path: Path) -> np.ndarray:
+        """The mono mix, or the first channel when the channels cancel in it (said on stderr)."""
+        n = max(self.power[2], 1)
+        chunks = self.chunks
+        if len(self.firsts) == len(chunks) and _cancelling(path, self.channels, self.power[0] / n, self.power[1] / n):
+            chunks = self.firsts
+        return np.concatenate(chunks).astype(np.float32)
+
+
+def _decode_packets(container: Any, stream: Any, placed: _TimedSamples, report: Any) -> int:
+    """Decode every packet into ``placed``, a damaged one leaving silence; returns the lost packets before the
+    latest good one."""
+    from singingbot.io.damage import demux_packets
+
+    tb, sr = placed.tb, placed.sr
+    good_after = 0
+    for packet in demux_packets(container, stream, report):
+        t = float(packet.pts * tb) if packet.pts is not None and tb else None
+        if placed.origin is None and t is not None:
+            placed.origin = t
+            report.origin = t
+        try:
+            frames = packet.decode()
+        except Exception:  # noqa: BLE001 - a damaged packet: skipped, its time left silent
+            start = t if t is not None else (placed.origin or 0.0) + placed.pos / sr
+            report.skip(start, float(packet.duration * tb) if packet.duration and tb else 0.0)
+            continue
+        if frames:
+            good_after = len(report.lost)
+        for frame in frames:
+            placed.place(frame)
+    try:
+        for frame in stream.codec_context.decode(None):  # frames the decoder still holds
+            placed.place(frame)
+    except Exception:  # noqa: BLE001 - a decoder that cannot be flushed has nothing more to give
+        pass
+    return good_after
+
+
 def _decode_with_av(path: Path, *, cut_said: bool = False) -> tuple[np.ndarray, int]:
     """Decode the first audio stream packet by packet, reading around damage (:mod:`singingbot.io.damage`).
 
@@ -287,18 +362,13 @@ def _decode_with_av(path: Path, *, cut_said: bool = False) -> tuple[np.ndarray, 
     """
     import av
 
-    from singingbot.io.damage import DamageReport, declared_seconds, demux_packets, media_error_words
+    from singingbot.io.damage import DamageReport, declared_seconds, media_error_words
 
     try:
         container = av.open(str(path))
     except Exception as exc:  # noqa: BLE001 - PyAV raises many error types for what is not media
         raise AudioInputError(f"{path}: cannot read as audio: {media_error_words(exc)}") from None
     report = DamageReport(path, "audio")
-    chunks: list[np.ndarray] = []
-    firsts: list[np.ndarray] = []  # the first channel alone, in case the channels cancel in the mix
-    power = [0.0, 0.0, 0]  # sum of squares over all channels, over the mix; samples
-    channels = 1
-    pos = 0
     with container:
         if not container.streams.audio:
             raise AudioInputError(f"{path}: no audio stream in this file")
@@ -309,67 +379,18 @@ def _decode_with_av(path: Path, *, cut_said: bool = False) -> tuple[np.ndarray, 
         tb = stream.time_base
         report.declared_s = None if cut_said else declared_seconds(container, stream)
         origin: float | None = float(stream.start_time * tb) if stream.start_time is not None and tb else None
-        tol = max(2, sr // 500)  # 2 ms: rounding of timestamps, not a gap
-        max_gap = int(MAX_FILLED_GAP_S * sr)
-
-        def place(frame: Any) -> None:
-            nonlocal pos, channels
-            data = _frame_channels(frame)
-            mono = data.mean(axis=1)
-            channels = data.shape[1]
-            if channels > 1:
-                power[0] += float(np.mean(np.square(data, dtype=np.float64))) * len(data)
-                power[1] += float(np.square(mono, dtype=np.float64).sum())
-                power[2] += len(data)
-            if frame.pts is not None and tb and origin is not None:
-                gap = int(round((float(frame.pts * tb) - origin) * sr)) - pos
-                if tol < gap <= max_gap:
-                    chunks.append(np.zeros(gap, dtype=np.float32))
-                    if channels > 1:
-                        firsts.append(chunks[-1])
-                    pos += gap
-                elif gap < -tol:
-                    report.backwards += 1
-            chunks.append(mono)
-            if channels > 1:
-                firsts.append(np.ascontiguousarray(data[:, 0]))
-            pos += len(mono)
-
-        good_after = 0  # lost packets before the latest good one
-        for packet in demux_packets(container, stream, report):
-            t = float(packet.pts * tb) if packet.pts is not None and tb else None
-            if origin is None and t is not None:
-                origin = t
-                report.origin = t
-            try:
-                frames = packet.decode()
-            except Exception:  # noqa: BLE001 - a damaged packet: skipped, its time left silent
-                start = t if t is not None else (origin or 0.0) + pos / sr
-                report.skip(start, float(packet.duration * tb) if packet.duration and tb else 0.0)
-                continue
-            if frames:
-                good_after = len(report.lost)
-            for frame in frames:
-                place(frame)
-        try:
-            for frame in stream.codec_context.decode(None):  # frames the decoder still holds
-                place(frame)
-        except Exception:  # noqa: BLE001 - a decoder that cannot be flushed has nothing more to give
-            pass
-    if not chunks:
+        placed = _TimedSamples(sr, tb, origin, report)
+        good_after = _decode_packets(container, stream, placed, report)
+    if not placed.chunks:
         if report.lost:
             raise AudioInputError(f"{path}: no audio packet could be decoded ({len(report.lost)} damaged)")
         raise AudioInputError(f"{path}: audio stream holds no samples")
-    if chunks and len(report.lost) > good_after:  # only a cut-off end failed after the last good packet
+    if len(report.lost) > good_after:  # only a cut-off end failed after the last good packet
         if report.cut_at is None and not cut_said:
             report.cut_at = report.lost[good_after][0]
         del report.lost[good_after:]
-    total = max(pos / sr, report.lost_end)
-    report.finish(total)
-    n = max(power[2], 1)
-    if len(firsts) == len(chunks) and _cancelling(path, channels, power[0] / n, power[1] / n):
-        chunks = firsts
-    return np.concatenate(chunks).astype(np.float32), sr
+    report.finish(max(placed.pos / sr, report.lost_end))
+    return placed.samples(path), sr
 
 
 def resample(samples: np.ndarray, sr_in: int, sr_out: int) -> np.ndarray:
