@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
 from types import TracebackType
+from typing import Any
 
 import av
 import numpy as np
@@ -118,78 +119,94 @@ def iter_frames(path: str | Path, *, until_s: float | None = None) -> Iterator[t
     path = Path(path)
     container = _open(path)
     report = DamageReport(path, "video")
-    got = 0
-    t_first: float | None = None
-    t_last: float | None = None
+    timeline: _FrameTimeline | None = None
     try:
         stream = container.streams.video[0]
         stream.thread_type = "AUTO"
-        tb = stream.time_base
         report.declared_s = declared_seconds(container, stream)
         rate = stream.average_rate or stream.guessed_rate
-        period = 1.0 / float(rate) if rate else 1.0 / 30.0
-        lost: list[float] = []  # times of skipped packets not yet replaced by a held frame
-        sent: set[int] = set()  # pts of packets given to the decoder that have not come out as a frame yet
-        track_sent = True  # off when frames do not carry their packet's pts (then only failed packets count)
-        last: np.ndarray | None = None
-
-        def held_until(t: float, rgb: np.ndarray) -> Iterator[tuple[float, np.ndarray]]:
-            nonlocal lost
-            due = sorted(x for x in lost if x < t - 1e-6)
-            lost = [x for x in lost if x >= t - 1e-6]
-            for x in due:
-                if t_last is None or x > t_last + 1e-6:
-                    yield x, (last if last is not None else rgb)
-
-        def dropped_before(pts: int | None, *, end: bool = False) -> None:
-            """Packets before ``pts`` that the decoder swallowed without a frame (damage it concealed by dropping)."""
-            nonlocal track_sent
-            if not track_sent or not tb:
-                return
-            if not end and (pts is None or pts not in sent):
-                track_sent = False
-                return
-            for q in sorted(q for q in sent if end or q < pts):
-                sent.discard(q)
-                report.skip(float(q * tb), period)
-                lost.append(float(q * tb))
-            if pts is not None:
-                sent.discard(pts)
-
-        for packet in demux_packets(container, stream, report):
-            try:
-                frames = packet.decode()
-            except Exception:  # noqa: BLE001 - a damaged packet: the frame before is held in its place
-                t = float(packet.pts * tb) if packet.pts is not None and tb else (t_last or 0.0) + period
-                report.skip(t, period)
-                lost.append(t)
-                continue
-            if packet.pts is not None and packet.size:
-                sent.add(int(packet.pts))
-            for frame in frames:
-                dropped_before(frame.pts)
-                t = float(frame.time) if frame.time is not None else (t_last + period if t_last is not None else 0.0)
-                rgb = frame.to_ndarray(format="rgb24")
-                if t_first is None:
-                    t_first = min([t, *lost])
-                    report.origin = t_first
-                yield from held_until(t, rgb)
-                got += 1
-                last, t_last = rgb, t
-                yield t, rgb
-                if until_s is not None and t >= until_s - 1e-9:
-                    raise _ReadEnough
-        if last is not None:
-            dropped_before(None, end=True)
-            yield from held_until(float("inf"), last)
+        timeline = _FrameTimeline(report, stream.time_base, 1.0 / float(rate) if rate else 1.0 / 30.0)
+        yield from timeline.frames(demux_packets(container, stream, report), until_s=until_s)
     except _ReadEnough:
-        report.finish_early(max((t_last or 0.0) - (t_first or 0.0) + period, report.lost_end))
+        assert timeline is not None
+        report.finish_early(timeline.span())
         return
     finally:
         container.close()
-    if not got:
+    if not timeline.got:
         raise VideoInputError(f"{path}: the video holds no decodable frames")
-    report.finish(max((t_last or 0.0) - (t_first or 0.0) + period, report.lost_end))
+    report.finish(timeline.span())
+
+
+class _FrameTimeline:
+    """Decoded frames at their times, with each lost packet's time filled by the frame before it."""
+
+    def __init__(self, report: DamageReport, time_base: Any, period: float) -> None:
+        self.report, self.tb, self.period = report, time_base, period
+        self.lost: list[float] = []  # times of skipped packets not yet replaced by a held frame
+        self.sent: set[int] = set()  # pts of packets given to the decoder that have not come out as a frame yet
+        self.track_sent = True  # off when frames do not carry their packet's pts (then only failed packets count)
+        self.last: np.ndarray | None = None
+        self.got = 0
+        self.t_first: float | None = None
+        self.t_last: float | None = None
+
+    def span(self) -> float:
+        """Seconds from the first frame to the end of the last (or of the last lost packet)."""
+        return max((self.t_last or 0.0) - (self.t_first or 0.0) + self.period, self.report.lost_end)
+
+    def held_until(self, t: float, rgb: np.ndarray) -> Iterator[tuple[float, np.ndarray]]:
+        """The held frame at every lost time before ``t``."""
+        due = sorted(x for x in self.lost if x < t - 1e-6)
+        self.lost = [x for x in self.lost if x >= t - 1e-6]
+        for x in due:
+            if self.t_last is None or x > self.t_last + 1e-6:
+                yield x, (self.last if self.last is not None else rgb)
+
+    def dropped_before(self, pts: int | None, *, end: bool = False) -> None:
+        """Packets before ``pts`` that the decoder swallowed without a frame (damage it concealed by dropping)."""
+        if not self.track_sent or not self.tb:
+            return
+        if not end and (pts is None or pts not in self.sent):
+            self.track_sent = False
+            return
+        for q in sorted(q for q in self.sent if end or q < pts):
+            self.sent.discard(q)
+            self.report.skip(float(q * self.tb), self.period)
+            self.lost.append(float(q * self.tb))
+        if pts is not None:
+            self.sent.discard(pts)
+
+    def frames(self, packets: Iterator[Any], *, until_s: float | None) -> Iterator[tuple[float, np.ndarray]]:
+        """``(time, rgb)`` of every frame of ``packets`` and of every lost packet; raises _ReadEnough at ``until_s``."""
+        tb, period = self.tb, self.period
+        for packet in packets:
+            try:
+                frames = packet.decode()
+            except Exception:  # noqa: BLE001 - a damaged packet: the frame before is held in its place
+                t = float(packet.pts * tb) if packet.pts is not None and tb else (self.t_last or 0.0) + period
+                self.report.skip(t, period)
+                self.lost.append(t)
+                continue
+            if packet.pts is not None and packet.size:
+                self.sent.add(int(packet.pts))
+            for frame in frames:
+                self.dropped_before(frame.pts)
+                t_last = self.t_last
+                t = float(frame.time) if frame.time is not None else (t_last + period if t_last is not None else 0.0)
+                rgb = frame.to_ndarray(format="rgb24")
+                if self.t_first is None:
+                    self.t_first = min([t, *self.lost])
+                    self.report.origin = self.t_first
+                yield from self.held_until(t, rgb)
+                self.got += 1
+                self.last, self.t_last = rgb, t
+                yield t, rgb
+                if until_s is not None and t >= until_s - 1e-9:
+                    raise _ReadEnough
+        if self.last is not None:
+            self.dropped_before(None, end=True)
+            yield from self.held_until(float("inf"), self.last)
 
 
 _AUDIO_DONE = object()
