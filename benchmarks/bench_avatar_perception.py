@@ -82,7 +82,7 @@ def read_frames(
     return out
 
 
-def main(argv: list[str] | None = None) -> int:
+def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--face-model", type=Path, default=None)
     p.add_argument("--mixtures", type=int, default=60, help="random mixture frames per identity (default 60)")
@@ -93,7 +93,41 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--msaa", type=int, default=MSAA_SAMPLES, help=f"anti-aliasing samples (default {MSAA_SAMPLES})")
     p.add_argument("--json", type=Path, default=None)
     p.add_argument("--quiet", action="store_true")
-    args = p.parse_args(argv)
+    return p
+
+
+def _channel_rows(single_w: np.ndarray, single_r: np.ndarray, truth: np.ndarray, read: np.ndarray) -> dict:
+    """Per channel: its sweep's and the pooled frames' stats, its sweep readings, whether it is carried."""
+    rows = {}
+    for c, name in enumerate(ARKIT_NAMES):
+        sl = slice(c * len(LEVELS), (c + 1) * len(LEVELS))
+        sweep = stats(single_w[sl, c], single_r[sl, c])
+        pooled = stats(truth[:, c], read[:, c])
+        carried = bool(np.isfinite(sweep["r"]) and sweep["r"] >= CARRIED_R and sweep["slope"] >= CARRIED_SLOPE)
+        rows[name] = {"sweep": sweep, "sweep_readings": single_r[sl, c].round(3).tolist(), "pooled": pooled,
+                      "carried": carried, "note": UNSUPPORTED.get(name, "")}  # fmt: skip
+    return rows
+
+
+def _table_lines(rows: dict) -> list[str]:
+    """The per-channel table under its column header."""
+    lines = [
+        f"{'channel':22s} {'sweep r':>8s} {'slope':>6s} {'MAE':>6s}  readings at 0..1 in 0.25 steps      "
+        f"{'pooled r':>8s} {'slope':>6s} {'MAE':>6s} carried",
+    ]
+    for name, row in rows.items():
+        s, q = row["sweep"], row["pooled"]
+        readings = " ".join(f"{v:4.2f}" for v in row["sweep_readings"])
+        lines.append(
+            f"{name:22s} {s['r']:8.3f} {s['slope']:6.2f} {s['mae']:6.3f}  {readings:34s} "
+            f"{q['r']:8.3f} {q['slope']:6.2f} {q['mae']:6.3f} {'yes' if row['carried'] else 'no'}"
+            + (f"  ({row['note']})" if row["note"] else "")
+        )
+    return lines
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
     t_start = time.perf_counter()
     face = load_face_model(args.face_model)
     rng = np.random.default_rng(args.seed)
@@ -124,29 +158,13 @@ def main(argv: list[str] | None = None) -> int:
             truth_parts.append(w)
     truth, read = np.concatenate(truth_parts), np.concatenate(read_parts)
     found = np.isfinite(read[:, 0])
-    rows = {}
-    for c, name in enumerate(ARKIT_NAMES):
-        sl = slice(c * len(LEVELS), (c + 1) * len(LEVELS))
-        sweep = stats(single_w[sl, c], single_r[sl, c])
-        pooled = stats(truth[:, c], read[:, c])
-        carried = bool(np.isfinite(sweep["r"]) and sweep["r"] >= CARRIED_R and sweep["slope"] >= CARRIED_SLOPE)
-        rows[name] = {"sweep": sweep, "sweep_readings": single_r[sl, c].round(3).tolist(), "pooled": pooled,
-                      "carried": carried, "note": UNSUPPORTED.get(name, "")}  # fmt: skip
+    rows = _channel_rows(single_w, single_r, truth, read)
     wall = time.perf_counter() - t_start
     lines = [
         f"ICT avatar -> MediaPipe read-back: {len(truth)} frames, face found in {int(found.sum())} "
         f"({found.mean():.1%}); identities {args.identities}; msaa {args.msaa}; {wall:.0f} s",
-        f"{'channel':22s} {'sweep r':>8s} {'slope':>6s} {'MAE':>6s}  readings at 0..1 in 0.25 steps      "
-        f"{'pooled r':>8s} {'slope':>6s} {'MAE':>6s} carried",
+        *_table_lines(rows),
     ]
-    for name, row in rows.items():
-        s, q = row["sweep"], row["pooled"]
-        readings = " ".join(f"{v:4.2f}" for v in row["sweep_readings"])
-        lines.append(
-            f"{name:22s} {s['r']:8.3f} {s['slope']:6.2f} {s['mae']:6.3f}  {readings:34s} "
-            f"{q['r']:8.3f} {q['slope']:6.2f} {q['mae']:6.3f} {'yes' if row['carried'] else 'no'}"
-            + (f"  ({row['note']})" if row["note"] else "")
-        )
     carried = [k for k, v in rows.items() if v["carried"]]
     lines.append(
         f"carried (sweep r >= {CARRIED_R}, slope >= {CARRIED_SLOPE}): {len(carried)} of 52: {', '.join(carried)}"

@@ -123,7 +123,7 @@ def play_robot(rung: Rung, out: Path, work: Path) -> Path:
     return out
 
 
-def main(argv: list[str] | None = None) -> int:
+def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--identities", type=int, nargs="+", default=[0, 7, 42], help="ICT avatar identities")
     p.add_argument("--no-robot", action="store_true", help="skip the robot face")
@@ -139,24 +139,62 @@ def main(argv: list[str] | None = None) -> int:
         "for the same ladder are reused (delete the folder to re-render)",
     )
     p.add_argument("--json", type=Path, help="write every number as JSON here")
-    args = p.parse_args(argv)
+    return p
 
-    from singingbot.avatar3d.face_model import load_face_model
 
-    names = args.backends or list(BACKENDS)
+def _open_backends(names: list[str], model: Path | None) -> tuple[dict, dict[str, str]]:
+    """``({name: backend}, {name: why unavailable})``; each unavailable one is said."""
     backends, unavailable = {}, {}
     for name in names:
-        opened = open_backend(name, model=args.emotion_model)
+        opened = open_backend(name, model=model)
         if isinstance(opened, str):
             unavailable[name] = opened
         else:
             backends[name] = opened
     for name, why in unavailable.items():
         print(f"backend {name}: unavailable: {why}")
+    return backends, unavailable
+
+
+def _read_faces(
+    faces: list[str], ladder: dict, backends: dict, work: Path, tag: str
+) -> dict[str, dict[str, FaceReading]]:
+    """Every face's reading of every rung: rendered (or played on the robot) and read, or reused from ``work``."""
+    from singingbot.avatar3d.face_model import load_face_model
+
+    face = load_face_model(None)
+    readings: dict[str, dict[str, FaceReading]] = {}
+    for face_name in faces:
+        readings[face_name] = {}
+        for rung_name in RUNGS:
+            rung = ladder[rung_name]
+            video = work / f"{face_name.replace(':', '_')}_{rung_name}_{tag}.mp4"
+            cached = load_reading(video.with_suffix(".npz"), backends)
+            if cached is not None:
+                readings[face_name][rung_name] = cached
+                continue
+            t0 = time.perf_counter()
+            if face_name == "robot":
+                play_robot(rung, video, work)
+            else:
+                render_avatar(rung, int(face_name.split(":")[1]), video, face)
+            t1 = time.perf_counter()
+            readings[face_name][rung_name] = read_video(video, backends)
+            save_reading(video.with_suffix(".npz"), readings[face_name][rung_name])
+            print(
+                f"  {face_name} {rung_name}: {rung.track.n_frames} frames, made in {t1 - t0:.1f} s, "
+                f"read in {time.perf_counter() - t1:.1f} s",
+                file=sys.stderr,
+            )
+    return readings
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    backends, unavailable = _open_backends(args.backends or list(BACKENDS), args.emotion_model)
     ladder = build_ladder(
         seed=args.seed, timing=LadderTiming(twitch_period=args.twitch_period, intensity=args.intensity)
     )
-    face = load_face_model(None)
     faces = [f"avatar:{i}" for i in args.identities] + ([] if args.no_robot else ["robot"])
     results: dict = {
         "seed": args.seed,
@@ -170,29 +208,7 @@ def main(argv: list[str] | None = None) -> int:
     with tempfile.TemporaryDirectory() as tmp:
         work = args.work or Path(tmp)
         work.mkdir(parents=True, exist_ok=True)
-        readings: dict[str, dict[str, FaceReading]] = {}
-        for face_name in faces:
-            readings[face_name] = {}
-            for rung_name in RUNGS:
-                rung = ladder[rung_name]
-                video = work / f"{face_name.replace(':', '_')}_{rung_name}_{tag}.mp4"
-                cached = load_reading(video.with_suffix(".npz"), backends)
-                if cached is not None:
-                    readings[face_name][rung_name] = cached
-                    continue
-                t0 = time.perf_counter()
-                if face_name == "robot":
-                    play_robot(rung, video, work)
-                else:
-                    render_avatar(rung, int(face_name.split(":")[1]), video, face)
-                t1 = time.perf_counter()
-                readings[face_name][rung_name] = read_video(video, backends)
-                save_reading(video.with_suffix(".npz"), readings[face_name][rung_name])
-                print(
-                    f"  {face_name} {rung_name}: {rung.track.n_frames} frames, made in {t1 - t0:.1f} s, "
-                    f"read in {time.perf_counter() - t1:.1f} s",
-                    file=sys.stderr,
-                )
+        readings = _read_faces(faces, ladder, backends, work, tag)
     for face_name in faces:
         results["faces"][face_name] = {}
         for name, backend in backends.items():
