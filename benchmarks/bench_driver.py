@@ -114,6 +114,20 @@ def main(argv: list[str] | None = None) -> int:
     if args.speed:
         speed(clips, args.speed)
         return 0
+    per_clip, seconds = _score_methods(clips, methods)
+    audio_s = sum(len(read_clip(c.wav)) / 16000 for c in clips)
+    result: dict = {"clips": [c.name for c in clips], "audio_seconds": audio_s, "methods": {}}
+    _print_pooled(clips, methods, per_clip, result)
+    print("\nseconds per method:", {m: round(s, 1) for m, s in seconds.items()}, f"(audio {audio_s:.1f} s)")
+    result["per_clip"] = per_clip
+    result["seconds"] = seconds
+    if args.json:
+        args.json.write_text(json.dumps(result, indent=1, default=float) + "\n")
+    return 0
+
+
+def _score_methods(clips: list, methods: list[str]) -> tuple[dict[str, dict[str, dict]], dict[str, float]]:
+    """``({method: {clip: scores}}, {method: seconds spent})``; a method missing its resource is skipped."""
     per_clip: dict[str, dict[str, dict]] = {m: {} for m in methods}
     seconds: dict[str, float] = dict.fromkeys(methods, 0.0)
     for clip in clips:
@@ -135,8 +149,11 @@ def main(argv: list[str] | None = None) -> int:
                 "kind": clip.kind,
                 **score_clip(times, jaw[:n], lip[:n], clip.phones, level[:n]),
             }
-    audio_s = sum(len(read_clip(c.wav)) / 16000 for c in clips)
-    result: dict = {"clips": [c.name for c in clips], "audio_seconds": audio_s, "methods": {}}
+    return per_clip, seconds
+
+
+def _print_pooled(clips: list, methods: list[str], per_clip: dict, result: dict) -> None:
+    """Print the pooled tables (per split, per kind) and the per-clip line; the pooled rows go into ``result``."""
     for split in ("dev", "heldout", "all"):
         rows = {}
         for m in methods:
@@ -166,12 +183,6 @@ def main(argv: list[str] | None = None) -> int:
                     f"{m} {s['bilabial_recall']:.2f}/{s['bilabial_precision']:.2f}/{s['jaw_peaks_in_vowels']:.2f}"
                 )
         print(f"  {clip.name:14s} [{clip.split}] " + "  ".join(cells))
-    print("\nseconds per method:", {m: round(s, 1) for m, s in seconds.items()}, f"(audio {audio_s:.1f} s)")
-    result["per_clip"] = per_clip
-    result["seconds"] = seconds
-    if args.json:
-        args.json.write_text(json.dumps(result, indent=1, default=float) + "\n")
-    return 0
 
 
 if __name__ == "__main__":
