@@ -182,7 +182,7 @@ def ensure_corpus(args: argparse.Namespace) -> tuple[Path, list[dict]]:
     """The clips (manifest rows); sung into ``out/corpus[_quick]`` unless ``--corpus`` is given."""
     import json
 
-    from singingbot.songs.corpus import corpus_specs, render_clip, write_manifest
+    from singingbot.songs.corpus import corpus_specs, render_clip, write_corpus_manifest
     from singingbot.songs.lyrics import LYRICS
     from singingbot.songs.styles import BENCHMARK_STYLES
 
@@ -222,7 +222,7 @@ def ensure_corpus(args: argparse.Namespace) -> tuple[Path, list[dict]]:
         rows = [by_index[spec.index] for spec in chosen]
     else:
         rows = [render_clip(s, folder) for s in progress(chosen, len(chosen), "songs", args.quiet, "clip")]
-    write_manifest(rows, folder)
+    write_corpus_manifest(rows, folder)
     return folder, rows
 
 

@@ -184,7 +184,7 @@ def inputs(tmp_path_factory: pytest.TempPathFactory) -> Path:
     from singingbot.tracks import BlendshapeTrack, read_blendshape_csv, write_blendshape_csv, write_motor_csv
 
     folder = tmp_path_factory.mktemp("doc-inputs")
-    song = load_audio(assets_dir() / "default_song.wav", 16000)
+    song = load_audio(assets_dir() / "default_song.wav", sample_rate=16000)
     write_wav(folder / "song.wav", song[: int(2.5 * 16000)], 16000)
     demo = read_blendshape_csv(assets_dir() / "demo_track.csv", quiet=True)
     n = int(2.5 * demo.fps)
