@@ -54,6 +54,30 @@ def _states(frames: int, seed: int = 0) -> list[np.ndarray]:
     return out
 
 
+def _pack_buffers(size: int) -> list:
+    """Two pixel-pack buffers of one RGBA frame each, for reads one frame late."""
+    from OpenGL import GL
+
+    pbo = GL.glGenBuffers(2)
+    for b in pbo:
+        GL.glBindBuffer(GL.GL_PIXEL_PACK_BUFFER, b)
+        GL.glBufferData(GL.GL_PIXEL_PACK_BUFFER, size * size * 4, None, GL.GL_STREAM_READ)
+    GL.glBindBuffer(GL.GL_PIXEL_PACK_BUFFER, 0)
+    return pbo
+
+
+def _mapped_frame(buffer: int, size: int) -> np.ndarray:
+    """The RGB frame (top row first) held by pixel-pack ``buffer``; leaves it bound."""
+    from OpenGL import GL
+
+    GL.glBindBuffer(GL.GL_PIXEL_PACK_BUFFER, buffer)
+    ptr = GL.glMapBuffer(GL.GL_PIXEL_PACK_BUFFER, GL.GL_READ_ONLY)
+    buf = (GL.GLubyte * (size * size * 4)).from_address(ptr)
+    frame = np.frombuffer(buf, np.uint8).reshape(size, size, 4)[::-1, :, :3].copy()
+    GL.glUnmapBuffer(GL.GL_PIXEL_PACK_BUFFER)
+    return frame
+
+
 def render_variant(name: str, size: int, states: list[np.ndarray]) -> dict:
     """Render ``states`` with one variant; {wall_ms, cpu_ms, sha256 of all frames}."""
     import mujoco
@@ -69,13 +93,7 @@ def render_variant(name: str, size: int, states: list[np.ndarray]) -> dict:
     r = OffscreenRenderer(model, size)
     digest = hashlib.sha256()
     rgba = np.empty((size, size, 4), np.uint8)
-    pbo = None
-    if name == "pbo_readback":
-        pbo = GL.glGenBuffers(2)
-        for b in pbo:
-            GL.glBindBuffer(GL.GL_PIXEL_PACK_BUFFER, b)
-            GL.glBufferData(GL.GL_PIXEL_PACK_BUFFER, size * size * 4, None, GL.GL_STREAM_READ)
-        GL.glBindBuffer(GL.GL_PIXEL_PACK_BUFFER, 0)
+    pbo = _pack_buffers(size) if name == "pbo_readback" else None
     pending = None
     wall = cpu = 0.0
     for i, q in enumerate(states):
@@ -100,11 +118,7 @@ def render_variant(name: str, size: int, states: list[np.ndarray]) -> dict:
             GL.glBindBuffer(GL.GL_PIXEL_PACK_BUFFER, pbo[i % 2])
             GL.glReadPixels(0, 0, size, size, GL.GL_RGBA, GL.GL_UNSIGNED_BYTE, 0)
             if pending is not None:
-                GL.glBindBuffer(GL.GL_PIXEL_PACK_BUFFER, pbo[pending])
-                ptr = GL.glMapBuffer(GL.GL_PIXEL_PACK_BUFFER, GL.GL_READ_ONLY)
-                buf = (GL.GLubyte * (size * size * 4)).from_address(ptr)
-                frame = np.frombuffer(buf, np.uint8).reshape(size, size, 4)[::-1, :, :3].copy()
-                GL.glUnmapBuffer(GL.GL_PIXEL_PACK_BUFFER)
+                frame = _mapped_frame(pbo[pending], size)
             GL.glBindBuffer(GL.GL_PIXEL_PACK_BUFFER, 0)
             pending = i % 2
         if i >= WARMUP:
@@ -113,11 +127,7 @@ def render_variant(name: str, size: int, states: list[np.ndarray]) -> dict:
         if frame is not None:
             digest.update(frame.tobytes())
     if pending is not None:  # the last frame
-        GL.glBindBuffer(GL.GL_PIXEL_PACK_BUFFER, pbo[pending])
-        ptr = GL.glMapBuffer(GL.GL_PIXEL_PACK_BUFFER, GL.GL_READ_ONLY)
-        buf = (GL.GLubyte * (size * size * 4)).from_address(ptr)
-        digest.update(np.frombuffer(buf, np.uint8).reshape(size, size, 4)[::-1, :, :3].copy().tobytes())
-        GL.glUnmapBuffer(GL.GL_PIXEL_PACK_BUFFER)
+        digest.update(_mapped_frame(pbo[pending], size).tobytes())
         GL.glBindBuffer(GL.GL_PIXEL_PACK_BUFFER, 0)
     r.close()
     n = len(states) - WARMUP
