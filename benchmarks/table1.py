@@ -71,6 +71,7 @@ from singingbot.benchmarking.paper import PAPER_AUDIO_DRIVEN, PAPER_TABLE3  # no
 from singingbot.benchmarking.selection import spread_indices  # noqa: E402
 from singingbot.benchmarking.tables import fmt_mean_std, markdown_grid, short_reason  # noqa: E402
 from singingbot.errors import ConfigError, SingingBotError  # noqa: E402
+from singingbot.metrics.emotion_recognition.registry import DEFAULT_BACKEND, backend_names  # noqa: E402
 from singingbot.paths import configs_dir, models_dir, project_root  # noqa: E402
 from singingbot.progress import progress  # noqa: E402
 from singingbot.tracks import BlendshapeTrack, MotorTrack  # noqa: E402
@@ -124,7 +125,8 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument(
         "--emotion-backend",
         default=None,
-        help="EDR's emotion backend: facs (default), fer, hsemotion (singingbot.metrics.emotion_recognition.registry)",
+        help=f"EDR's emotion backend: {', '.join(backend_names())} (default {DEFAULT_BACKEND}; "
+        "singingbot.metrics.emotion_recognition.registry)",
     )
     p.add_argument(
         "--face-model", type=Path, default=None, help="ICT face model for the 'w/o Diffusion Prior' row (npz or folder)"
@@ -271,7 +273,7 @@ def ensure_baselines(args: argparse.Namespace, sim_hash: str) -> tuple[dict[str,
             ray_address=args.ray_address,
         )
     t_data = time.perf_counter() - t0
-    reports = train_baselines(data, model_dir, ("rt", "nnr"), args.seed)
+    reports = train_baselines(data, model_dir, methods=("rt", "nnr"), seed=args.seed)
     zhu = DirectRegression(epochs=args.zhu_epochs, seed=args.seed)
     reports["zhu"] = zhu.fit(data)
     reports["zhu"]["path"] = str(zhu.save(paths["zhu"]))
@@ -288,7 +290,7 @@ def ensure_baselines(args: argparse.Namespace, sim_hash: str) -> tuple[dict[str,
 
 # -- methods --------------------------------------------------------------------------------------------------------
 def build_methods(args: argparse.Namespace, baseline_paths: dict[str, Path]) -> dict[str, Method]:
-    from singingbot.baselines import LABELS, load_baseline
+    from singingbot.baselines import baseline_labels, load_baseline
     from singingbot.mapping import load_mapping, retarget
 
     default_map = configs_dir() / "bs2action.yaml"
@@ -298,10 +300,11 @@ def build_methods(args: argparse.Namespace, baseline_paths: dict[str, Path]) -> 
         "robot": file_sha256(configs_dir() / "hobbs.yaml"),
     }
     methods: dict[str, Method] = {}
+    labels = baseline_labels()
     for key in ("rt", "nnr", "zhu"):
         model = load_baseline(baseline_paths[key])
         spec = {"kind": key, "model": file_sha256(baseline_paths[key])}
-        methods[key] = Method(key, LABELS[key], model.map, spec)
+        methods[key] = Method(key, labels[key], model.map, spec)
     mapper = load_mapping(default_map)
     methods["ours"] = Method("ours", "Ours (audio-driven BS2Action)", lambda t: retarget(t, config=mapper), ours_spec)
     methods["ours_avatar"] = Method(
@@ -489,7 +492,7 @@ def run_one(args: argparse.Namespace, method: Method, wav: Path, track_csv: Path
 
     stem = wav.stem
     folder = args.out / "runs" / method.key
-    # the key "emotion" (the style's old name) is kept so runs cached before the rename stay valid
+    # the style is keyed "emotion" so that cached runs keep their keys
     parts = {"method": method.spec, "emotion": method.style, "track": file_sha256(track_csv), **common}
     sim_hash = file_sha256(SIM_MODEL)
     cached = load_cached(folder / f"{stem}.json", run_key({**parts, "sim_model": sim_hash}))
@@ -554,18 +557,18 @@ def rescore_emotion(args: argparse.Namespace, path: Path, parts: dict, wav: Path
 
 def emotion_backend_key(args: argparse.Namespace) -> str:
     """The EDR backend (and the facs backend's version) for the run cache: another backend or version rescores."""
-    from singingbot.metrics.emotion_recognition.facs import BACKEND_VERSION
+    from singingbot.metrics.emotion_recognition.backends.facs import BACKEND_VERSION
     from singingbot.metrics.emotion_recognition.registry import backend_name
 
-    name = backend_name(args.emotion_backend, args.emotion_model)
+    name = backend_name(args.emotion_backend, model=args.emotion_model)
     return f"facs:{BACKEND_VERSION}" if name == "facs" else name
 
 
 # -- tables ---------------------------------------------------------------------------------------------------------
-def summarize(methods: dict[str, Method], key: str, label: str | None = None, paper: dict | None = None) -> dict:
+def summarize(methods: dict[str, Method], key: str, *, label: str | None = None, paper: dict | None = None) -> dict:
     m = methods[key]
     status = "needs avatar videos" if m.avatar and not m.results else (m.status if not m.results else "")
-    return summarize_row(label or m.label, list(m.results.values()), status, paper)
+    return summarize_row(label or m.label, list(m.results.values()), status=status, paper=paper)
 
 
 def style_rows(methods: dict[str, Method], styles: tuple[str, ...]) -> list[dict]:
@@ -574,9 +577,15 @@ def style_rows(methods: dict[str, Method], styles: tuple[str, ...]) -> list[dict
         m = methods["ours" if style == "neutral" else f"style_{style}"]
         results = list(m.results.values())
         edr = stat([extract(r)["edr"] for r in results])
-        sync = stat([extract(r)["sync_r0"] for r in results])
+        sync = stat([extract(r)["envelope_sync_r0"] for r in results])
         rows.append(
-            {"style": style, "edr": edr, "sync_r0": sync, "va_centroid": va_centroid(results), "n_clips": len(results)}
+            {
+                "style": style,
+                "edr": edr,
+                "envelope_sync_r0": sync,
+                "va_centroid": va_centroid(results),
+                "n_clips": len(results),
+            }
         )
     return rows
 
@@ -591,7 +600,7 @@ def style_markdown(rows: list[dict]) -> str:
                 fmt_mean_std(r["edr"]["mean"], r["edr"]["std"], 4),
                 fmt_mean_std(c["valence"], c["valence_std"], 3),
                 fmt_mean_std(c["arousal"], c["arousal_std"], 3),
-                fmt_mean_std(r["sync_r0"]["mean"], r["sync_r0"]["std"], 3),
+                fmt_mean_std(r["envelope_sync_r0"]["mean"], r["envelope_sync_r0"]["std"], 3),
                 str(r["n_clips"]),
             ]
         )
@@ -615,7 +624,7 @@ def make_plots(
             return
         jsons = [args.out / "runs" / k / f"{stem}.json" for k in have]
         try:
-            compare_plot(jsons, out, [(labels or {}).get(k, methods[k].label) for k in have])
+            compare_plot(jsons, out, labels=[(labels or {}).get(k, methods[k].label) for k in have])
             written.append(str(out))
         except SingingBotError as exc:
             notes.append(f"{out.name}: {exc}")
@@ -636,7 +645,8 @@ def make_plots(
     return written + [f"(not drawn) {n}" for n in notes]
 
 
-def header_lines(args, corpus_dir, clips, reports, all_results, sim_hash, wall, counts) -> tuple[list[str], dict]:
+def header_info(args, corpus_dir, clips, reports, all_results, sim_hash, wall, counts) -> dict:
+    """What ran, on what, with which backends: the ``header`` of ``table1.json``."""
     lse_reasons = {r.get("lse_reason") for r in all_results if r.get("lse_d") is None and r.get("lse_reason")}
     edr_backends = sorted({r.get("edr_backend") for r in all_results if r.get("edr_backend")})
     comparable = sorted({bool(r.get("edr_paper_comparable")) for r in all_results if r.get("edr_backend")})
@@ -680,6 +690,13 @@ def header_lines(args, corpus_dir, clips, reports, all_results, sim_hash, wall, 
         "backend_fidelity": "closed loop: MediaPipe blendshapes re-read from the render vs the driving track, "
         "mean over channels of Pearson r at the best lag",
     }
+    return info
+
+
+def header_lines(args, corpus_dir, clips, reports, all_results, sim_hash, wall, counts) -> tuple[list[str], dict]:
+    """The header of ``table1.md`` (one line per fact) and :func:`header_info`."""
+    info = header_info(args, corpus_dir, clips, reports, all_results, sim_hash, wall, counts)
+    lse, sims = info["backend_lse"], info["sim_models_rendered"]
     zrmse = f"{info['zhu_val_rmse']:.3f}" if info["zhu_val_rmse"] is not None else "n/a"
     lines = [
         f"- run {info['date_utc']}, mode {info['mode']}, wall time {info['wall_seconds']:.1f} s measured for this "
@@ -708,39 +725,13 @@ def header_lines(args, corpus_dir, clips, reports, all_results, sim_hash, wall, 
     return lines, info
 
 
-def main(argv: list[str] | None = None) -> int:
-    t_start = time.perf_counter()
-    args = parse_args(argv)
-    load_face(args)
-    args.out.mkdir(parents=True, exist_ok=True)
-    sim_hash = file_sha256(SIM_MODEL) or "missing"
-    corpus_dir, clips = ensure_corpus(args)
-    log(args, f"corpus: {len(clips)} clips in {corpus_dir} ({time.perf_counter() - t_start:.1f} s)")
-    baseline_paths, reports = ensure_baselines(args, sim_hash)
-    log(args, f"baselines ready ({time.perf_counter() - t_start:.1f} s)")
-    methods = build_methods(args, baseline_paths)
-    common = {
-        "wav": None,
-        "robot": file_sha256(configs_dir() / "hobbs.yaml"),
-        "size": args.size,
-        "seed": args.seed,
-        "syncnet": file_sha256(args.syncnet_weights),
-        "emotion_model": file_sha256(args.emotion_model),
-        "emotion_backend": emotion_backend_key(args),
-    }
+def run_all(
+    args: argparse.Namespace, methods: dict[str, Method], tasks: list[RunTask], baseline_paths: dict, *, t_start: float
+) -> dict:
+    """Every (method, clip) run on the workers, results into ``methods``; returns the run counts and timings."""
     from singingbot.executor import run_tasks, summarize_workers
 
-    t_drivers = time.perf_counter()
-    n_drivers = prepare_drivers(args, corpus_dir, clips, methods)
-    log(
-        args,
-        f"driver tracks: {n_drivers} (clip, style) tracks computed once in {time.perf_counter() - t_drivers:.1f} s",
-    )
-    tasks = []
-    for clip in clips:  # clip-major: the workers start on different songs
-        wav = corpus_dir / clip["file"]
-        tasks += [RunTask(m.key, str(wav), {**common, "wav": file_sha256(wav)}) for m in methods.values()]
-    counts = {"computed": 0, "cached": 0}
+    counts: dict[str, Any] = {"computed": 0, "cached": 0}
     t_runs, busy, finished = time.perf_counter(), 0.0, []
     results = run_tasks(
         _run_task,
@@ -772,29 +763,29 @@ def main(argv: list[str] | None = None) -> int:
         f"peak memory per worker {', '.join(f'{mb:.0f}' for mb in peaks.values()) or '-'} MB; load average "
         f"{os.getloadavg()[0]:.1f} ({time.perf_counter() - t_start:.1f} s since start)",
     )
+    return counts
 
-    table_keys = ["rt", "nnr", "zhu", "ours", "ours_avatar", *[f"map_{n}" for n, _ in args.mappings]]
-    paper = {**PAPER_TABLE1, "ours": PAPER_AUDIO_DRIVEN}
-    table1 = {k: summarize(methods, k, paper=paper.get(k)) for k in table_keys}
-    ablation = [
-        summarize(methods, "ours", "Ours audio-driven, with smoothing (paper: w/o Avatar-driven)", PAPER_AUDIO_DRIVEN),
-        summarize(methods, "ours_one_style", "Ours audio-driven, one style (no emotional arc)"),
-        summarize(methods, "ours_nosmooth", "Ours audio-driven, w/o smoothing"),
-        summarize(methods, "ours_avatar", "Ours avatar-driven (paper: Ours)", PAPER_TABLE3["Ours"]),
-        summarize(methods, "wo_diffusion", None, PAPER_TABLE3["w/o Diffusion Prior"]),
+
+def ablation_rows(methods: dict[str, Method]) -> list[dict]:
+    """Table III analogue: Ours with and without each part."""
+    return [
+        summarize(
+            methods,
+            "ours",
+            label="Ours audio-driven, with smoothing (paper: w/o Avatar-driven)",
+            paper=PAPER_AUDIO_DRIVEN,
+        ),
+        summarize(methods, "ours_one_style", label="Ours audio-driven, one style (no emotional arc)"),
+        summarize(methods, "ours_nosmooth", label="Ours audio-driven, w/o smoothing"),
+        summarize(methods, "ours_avatar", label="Ours avatar-driven (paper: Ours)", paper=PAPER_TABLE3["Ours"]),
+        summarize(methods, "wo_diffusion", paper=PAPER_TABLE3["w/o Diffusion Prior"]),
     ]
-    styles = style_rows(methods, args.styles)
-    checks = check_ordering(table1, "ours", ["rt", "nnr", "zhu"], worst="rt")
-    if not table1["ours_avatar"]["status"]:
-        checks += [
-            c for c in check_ordering(table1, "ours_avatar", ["rt", "nnr", "zhu"], worst="rt") if c["claim"] == "best"
-        ]
-    stems = [Path(c["file"]).stem for c in clips]
-    plots = make_plots(args, methods, [k for k in table_keys if methods[k].results], stems)
-    all_results = [r for m in methods.values() for r in m.results.values()]
-    wall = time.perf_counter() - t_start
-    lines, info = header_lines(args, corpus_dir, clips, reports, all_results, sim_hash, wall, counts)
 
+
+def report_markdown(
+    lines: list[str], table1: dict, checks: list, ablation: list[dict], styles: list[dict], plots: list
+) -> str:
+    """``table1.md``: the header lines, Table I, the ordering check, Table III, the style study, the plots."""
     md = ["# Table I analogue: the paper's methods in the MuJoCo sim", "", *lines, ""]
     md += [markdown_table(list(table1.values())), ""]
     md += ["Ordering check (means; the paper: Ours best on sync and EDR, RT worst on sync):", ""]
@@ -806,7 +797,57 @@ def main(argv: list[str] | None = None) -> int:
     notes = sorted({short_reason(r) for r in (c["metrics"]["lse_d"]["reason"] for c in table1.values()) if r})
     if notes:
         md += [f"LSE-D/LSE-C unavailable: {'; '.join(notes)}.", ""]
-    text = "\n".join(md)
+    return "\n".join(md)
+
+
+def main(argv: list[str] | None = None) -> int:
+    t_start = time.perf_counter()
+    args = parse_args(argv)
+    load_face(args)
+    args.out.mkdir(parents=True, exist_ok=True)
+    sim_hash = file_sha256(SIM_MODEL) or "missing"
+    corpus_dir, clips = ensure_corpus(args)
+    log(args, f"corpus: {len(clips)} clips in {corpus_dir} ({time.perf_counter() - t_start:.1f} s)")
+    baseline_paths, reports = ensure_baselines(args, sim_hash)
+    log(args, f"baselines ready ({time.perf_counter() - t_start:.1f} s)")
+    methods = build_methods(args, baseline_paths)
+    common = {
+        "wav": None,
+        "robot": file_sha256(configs_dir() / "hobbs.yaml"),
+        "size": args.size,
+        "seed": args.seed,
+        "syncnet": file_sha256(args.syncnet_weights),
+        "emotion_model": file_sha256(args.emotion_model),
+        "emotion_backend": emotion_backend_key(args),
+    }
+    t_drivers = time.perf_counter()
+    n_drivers = prepare_drivers(args, corpus_dir, clips, methods)
+    log(
+        args,
+        f"driver tracks: {n_drivers} (clip, style) tracks computed once in {time.perf_counter() - t_drivers:.1f} s",
+    )
+    tasks = []
+    for clip in clips:  # clip-major: the workers start on different songs
+        wav = corpus_dir / clip["file"]
+        tasks += [RunTask(m.key, str(wav), {**common, "wav": file_sha256(wav)}) for m in methods.values()]
+    counts = run_all(args, methods, tasks, baseline_paths, t_start=t_start)
+
+    table_keys = ["rt", "nnr", "zhu", "ours", "ours_avatar", *[f"map_{n}" for n, _ in args.mappings]]
+    paper = {**PAPER_TABLE1, "ours": PAPER_AUDIO_DRIVEN}
+    table1 = {k: summarize(methods, k, paper=paper.get(k)) for k in table_keys}
+    ablation = ablation_rows(methods)
+    styles = style_rows(methods, args.styles)
+    checks = check_ordering(table1, "ours", ["rt", "nnr", "zhu"], worst="rt")
+    if not table1["ours_avatar"]["status"]:
+        checks += [
+            c for c in check_ordering(table1, "ours_avatar", ["rt", "nnr", "zhu"], worst="rt") if c["claim"] == "best"
+        ]
+    stems = [Path(c["file"]).stem for c in clips]
+    plots = make_plots(args, methods, [k for k in table_keys if methods[k].results], stems)
+    all_results = [r for m in methods.values() for r in m.results.values()]
+    wall = time.perf_counter() - t_start
+    lines, info = header_lines(args, corpus_dir, clips, reports, all_results, sim_hash, wall, counts)
+    text = report_markdown(lines, table1, checks, ablation, styles, plots)
     (args.out / "table1.md").write_text(text, encoding="utf-8")
     per_clip = {k: {s: extract(r) for s, r in m.results.items()} for k, m in methods.items()}
     write_json(

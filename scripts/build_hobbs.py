@@ -1,4 +1,4 @@
-"""Regenerate the model folder singingbot/data/models/hobbs/: hobbs.xml, scene.xml and assets/hobbs_skin.png.
+"""Regenerate the model folder singingbot/data/models/hobbs/: hobbs.xml, scene.xml, assets/hobbs_skin.png and assets/*.obj.
 
 Usage: python scripts/build_hobbs.py [--robot-config singingbot/data/configs/hobbs.yaml] [--out singingbot/data/models/hobbs]
 
@@ -16,7 +16,7 @@ from singingbot.sim.model.build import write_model
 
 
 def _main(args: argparse.Namespace) -> int:
-    path = write_model(Path(args.out), Path(args.robot_config) if args.robot_config else None)
+    path = write_model(Path(args.out), layout_file=Path(args.robot_config) if args.robot_config else None)
     print(f"wrote {path.parent}/{{hobbs.xml, scene.xml, assets/}}")
     return 0
 

@@ -33,7 +33,7 @@ def test_formatting():
 
 def test_markdown_table_exact():
     rt = summarize_row("RT", [result(r0=0.1, edr=0.01), result(r0=0.3, edr=0.03)], paper={"edr": 0.0044})
-    av = summarize_row("Ours (avatar-driven)", [], "needs avatar videos", {"lse_d": 11.095, "edr": 0.0389})
+    av = summarize_row("Ours (avatar-driven)", [], status="needs avatar videos", paper={"lse_d": 11.095, "edr": 0.0389})
     text = markdown_table([rt, av], columns=["lse_d", "sync_r0", "edr"])
     assert text.splitlines() == [
         "| Method | LSE-D (sim) | LSE-D (paper) | env-sync r@0 | EDR (sim) | EDR (paper) | clips |",
@@ -79,7 +79,9 @@ def test_motor_trace_plot(tmp_path):
     values[:, 26] = t  # jaw_open ramps
     out = plot_motor_traces({"A": MotorTrack(values, 30.0), "B": MotorTrack(values * 0.5, 30.0)}, tmp_path / "m.png")
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    with pytest.raises(ConfigError, match=r"unknown motor\(s\) jaw; expected names from MOTOR_NAMES"):
+    with pytest.raises(
+        ConfigError, match=r"unknown motor\(s\) jaw; expected motor names of singingbot/data/configs/hobbs.yaml"
+    ):
         plot_motor_traces({"A": MotorTrack(values, 30.0)}, tmp_path / "n.png", motors=("jaw",))
     with pytest.raises(ConfigError, match="no motor tracks given"):
         plot_motor_traces({}, tmp_path / "n.png")

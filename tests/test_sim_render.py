@@ -13,8 +13,8 @@ pytest.importorskip("mujoco")
 os.environ.setdefault("MUJOCO_GL", "egl")
 
 from singingbot.paths import project_root  # noqa: E402
-from singingbot.sim.hobbs import SimHobbs  # noqa: E402
-from singingbot.sim.poses import POSES, pose_command  # noqa: E402
+from singingbot.sim.poses import POSES  # noqa: E402
+from singingbot.sim.reference_runs import pose_frames  # noqa: E402
 from singingbot.vocabulary import ARKIT_INDEX  # noqa: E402
 
 GOLDEN = project_root() / "tests" / "golden" / "sim"
@@ -27,14 +27,8 @@ TILE, TILE_TOL = 8, 10.0  # worst 8x8-tile mean absolute difference, grey levels
 
 
 def render_poses(size: int) -> dict[str, np.ndarray]:
-    frames = {}
-    with SimHobbs(size=size, fps=30.0) as sim:
-        rest = pose_command("rest", sim.robot)
-        for name in POSES:
-            sim.settle(rest, 0.5)
-            sim.settle(pose_command(name, sim.robot), 0.8)
-            frames[name] = sim.render()
-            assert sim.warnings() == {}
+    frames, warnings = pose_frames(size, fps=30.0)
+    assert warnings == {}
     return frames
 
 
@@ -112,7 +106,7 @@ def test_every_pose_is_detected_as_a_face(observations):
 def test_mediapipe_reads_the_expression(observations, pose, channels):
     rest, ob = observations["rest"], observations[pose]
     # minimum rise per pose; measured on this model: jaw 0.70, smile 0.85, blink 0.59, brow 0.83, stretch 0.70,
-    # brow down 0.30 (the first model read 0.04 for brow down and 0.01 for stretch)
+    # brow down 0.30
     need = {"jaw_open": 0.5, "smile": 0.55, "blink": 0.45, "brow_raise": 0.55, "stretch": 0.35, "brow_down": 0.15}[pose]
     for ch in channels:
         rise = ob.weights[ARKIT_INDEX[ch]] - rest.weights[ARKIT_INDEX[ch]]

@@ -1,19 +1,47 @@
-"""Robots: one interface (LeRobot-shaped), its backends, the factory and the safety layer.
+"""Robots: one interface (LeRobot-shaped), its configs, its backends, the factory and the safety layer.
 
 - :class:`Robot` (``base.py``): ``connect / send_action(command in [0, 1]) -> sent / get_observation /
-  disconnect``, ``action_features``, ``is_connected``; the motor layout comes from the robot YAML.
-- :class:`RobotOptions` (``options.py``): the config dataclass a backend is made from.
-- :func:`make_robot` (``factory.py``): ``"sim"``, ``"maestro"`` or ``"MODULE:CLASS"`` -> a robot.
+  disconnect``, ``action_features``, ``is_connected``, and the runtime hooks ``on_song_start``,
+  ``keep_outputs``, ``late_frames``; the motor layout (:class:`~singingbot.motor_layout.MotorLayout`) comes
+  from the robot YAML.
+- :class:`RobotConfig` (``config.py``): the config dataclass every backend's own extends: ``SimHeadConfig``
+  (``config_sim_head.py``), ``MaestroConfig`` (``config_maestro.py``), ``PluginConfig`` (``plugin.py``).
+- :func:`make_robot` (``factory.py``): a backend of the ``robot`` registry (``backends/``: ``sim``,
+  ``maestro``) or ``"MODULE:CLASS"`` -> a robot; :func:`robot_help` is the ``--robot`` help.
 - :class:`SafeRobot` (``safety.py``): clip + slew limit at the wire, ramps, watchdog, rest on stop, dry run.
-- backends: ``sim.py`` (MuJoCo in real time), ``maestro.py`` (Pololu Maestro), ``plugin.py`` (any class,
-  LeRobot robots built from their ``config_class``).
+- implementations: ``sim_head.py`` (the MuJoCo head in real time, physics in ``sim_physics.py``),
+  ``maestro.py`` (Pololu Maestro), ``plugin.py`` (any class, LeRobot robots built from their ``config_class``).
 - a plug-in's dict actions: ``feature_map.py`` (our motors -> its action features: table, name, order) and
   ``units.py`` (LeRobot's ``RANGE_M100_100`` / ``RANGE_0_100`` / ``DEGREES``).
 """
 
-from singingbot.robots.base import Robot
-from singingbot.robots.factory import BACKENDS, make_robot
-from singingbot.robots.options import RobotOptions
-from singingbot.robots.safety import WATCHDOG_S, SafeRobot, SafetyCounts
+import importlib
+from typing import Any
 
-__all__ = ["BACKENDS", "WATCHDOG_S", "Robot", "RobotOptions", "SafeRobot", "SafetyCounts", "make_robot"]
+_EXPORTS = {
+    "Robot": "singingbot.robots.base",
+    "RobotConfig": "singingbot.robots.config",
+    "MaestroConfig": "singingbot.robots.config_maestro",
+    "SimHeadConfig": "singingbot.robots.config_sim_head",
+    "ROBOTS": "singingbot.robots.factory",
+    "make_config": "singingbot.robots.factory",
+    "make_robot": "singingbot.robots.factory",
+    "robot_choices": "singingbot.robots.factory",
+    "robot_help": "singingbot.robots.factory",
+    "WATCHDOG_S": "singingbot.robots.safety",
+    "SafeRobot": "singingbot.robots.safety",
+    "SafetyCounts": "singingbot.robots.safety",
+}
+"""Public name -> module; imported on first use, so ``--robot``'s help does not load the safety layer's SciPy."""
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _EXPORTS:
+        raise AttributeError(f"module 'singingbot.robots' has no attribute {name!r}")
+    return getattr(importlib.import_module(_EXPORTS[name]), name)
+
+
+def __dir__() -> list[str]:
+    return [*globals(), *_EXPORTS]

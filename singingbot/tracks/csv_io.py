@@ -2,7 +2,7 @@
 
 - BlendshapeTrack: ``time,<52 ARKit names>,head_pitch,head_yaw,head_roll[,confidence]``
   (seconds, weights in [0, 1], radians).
-- MotorTrack: ``time,<32 motor names>`` (seconds, commands in [0, 1]).
+- MotorTrack: ``time,<motor names of the layout>`` (Hobbs: 32; seconds, commands in [0, 1]).
 - On input, every format of :data:`BLENDSHAPE_READERS` (one file each in ``singingbot/tracks/readers/``:
   Live Link Face, ...), recognised by its header.
 
@@ -19,8 +19,8 @@ import numpy as np
 
 from singingbot.errors import InvalidTrackError, TrackFormatError
 from singingbot.io.outputs import atomic_output
+from singingbot.motor_layout import MotorLayout, default_layout
 from singingbot.registry import Registry
-from singingbot.robot import MOTOR_NAMES
 from singingbot.tracks.blendshape_track import BlendshapeTrack
 from singingbot.tracks.csv_cells import check_duplicates, check_unit_rows, read_rows, some_names, to_float
 from singingbot.tracks.motor_track import MotorTrack
@@ -29,7 +29,6 @@ from singingbot.tracks.track_reader import BlendshapeReader, ReadOptions, TrackT
 from singingbot.vocabulary import ARKIT_NAMES, HEAD_POSE_NAMES
 
 BLENDSHAPE_COLUMNS: tuple[str, ...] = ("time",) + ARKIT_NAMES + HEAD_POSE_NAMES
-MOTOR_COLUMNS: tuple[str, ...] = ("time",) + MOTOR_NAMES
 CONFIDENCE_COLUMN = "confidence"
 
 OUR_LAYOUT = "blendshape_csv"
@@ -39,16 +38,36 @@ BLENDSHAPE_READERS: Registry[BlendshapeReader] = Registry(
 )
 """Track file formats: one plug-in file each in ``singingbot/tracks/readers/``, or an entry point."""
 
-_LAYOUTS = {"BlendshapeTrack": ("time", ARKIT_NAMES[0]), "MotorTrack": ("time", MOTOR_NAMES[0])}
+
+def motor_columns(layout: MotorLayout | None = None) -> tuple[str, ...]:
+    """A motor CSV's header: ``time`` and the layout's motors (default layout: :func:`default_layout`)."""
+    return ("time",) + (layout or default_layout()).motor_names
 
 
-def check_header(path: Path, header: list[str], expected: tuple[str, ...], *, optional: tuple[str, ...] = ()) -> None:
-    """Refuse a header other than ``expected`` (optionally followed by ``optional``), saying what differs."""
+def _layouts(motors: tuple[str, ...]) -> dict[str, tuple[str, str]]:
+    """Each track kind's first two columns (``motors``: a motor CSV's header, which depends on the head)."""
+    return {"BlendshapeTrack": ("time", ARKIT_NAMES[0]), "MotorTrack": motors[:2]}
+
+
+def check_header(
+    path: Path,
+    header: list[str],
+    expected: tuple[str, ...],
+    *,
+    optional: tuple[str, ...] = (),
+    motors: tuple[str, ...] | None = None,
+) -> None:
+    """Refuse a header other than ``expected`` (optionally followed by ``optional``), saying what differs.
+
+    ``motors``: a motor CSV's header for the head in use (default: :func:`motor_columns`), to name a motor file
+    given where a blendshape file is expected and the other way round.
+    """
     if tuple(header) == expected or tuple(header) == expected + optional:
         return
     check_duplicates(path, header)
-    wanted = next(k for k, v in _LAYOUTS.items() if v == expected[:2])
-    for other, start in _LAYOUTS.items():
+    layouts = _layouts(motors or motor_columns())
+    wanted = "BlendshapeTrack" if expected[:2] == layouts["BlendshapeTrack"] else "MotorTrack"
+    for other, start in layouts.items():
         if other != wanted and tuple(header[:2]) == start:
             raise TrackFormatError(
                 f"{path}: this is a {other} CSV; expected a {wanted} CSV ('{','.join(expected[:2])},...')"
@@ -123,21 +142,28 @@ def write_blendshape_csv(track: BlendshapeTrack, path: str | Path) -> None:
     _write(Path(path), header, track.times, values)
 
 
-def read_motor_csv(path: str | Path, *, fps: float | None = None, quiet: bool = False) -> MotorTrack:
-    """Read a MotorTrack CSV (``time,<32 motors>``); time offset and errors as :func:`read_blendshape_csv`."""
+def read_motor_csv(
+    path: str | Path, *, fps: float | None = None, quiet: bool = False, layout: MotorLayout | None = None
+) -> MotorTrack:
+    """Read a MotorTrack CSV (``time,<layout's motors>``); time offset and errors as :func:`read_blendshape_csv`.
+
+    ``layout``: the head whose motors the columns must be (default :func:`default_layout`, Hobbs' 32).
+    """
     path = Path(path)
+    layout = layout or default_layout()
     header, rows = read_rows(path)
-    check_header(path, header, MOTOR_COLUMNS)
+    columns = motor_columns(layout)
+    check_header(path, header, columns, motors=columns)
     data = to_float(path, header, rows)
     check_unit_rows(path, header, data, list(range(1, len(header))))
     grid = song_grid(path, data[:, 0], data[:, 1:], fps=fps)
     say(grid.note(path), quiet=quiet)
     try:
-        return MotorTrack(grid.values, grid.fps, {"source": str(path), **grid.meta()})
+        return MotorTrack(grid.values, grid.fps, {"source": str(path), **grid.meta()}, layout=layout)
     except InvalidTrackError as exc:
         raise InvalidTrackError(f"{path}: {exc}") from None
 
 
 def write_motor_csv(track: MotorTrack, path: str | Path) -> None:
-    """Write a MotorTrack (6 decimals)."""
-    _write(Path(path), MOTOR_COLUMNS, track.times, track.values)
+    """Write a MotorTrack (6 decimals), one column per motor of its layout."""
+    _write(Path(path), motor_columns(track.layout), track.times, track.values)
