@@ -19,19 +19,10 @@ from pathlib import Path
 
 import numpy as np
 
+from singingbot.calibration.targets import CHANNEL_GROUPS
 from singingbot.paths import configs_dir
 
-GROUPS: dict[str, tuple[str, ...]] = {
-    "jawOpen": ("jawOpen",),
-    "mouthFunnel": ("mouthFunnel",),
-    "mouthPucker": ("mouthPucker",),
-    "mouthSmile": ("mouthSmileLeft", "mouthSmileRight"),
-    "mouthStretch": ("mouthStretchLeft", "mouthStretchRight"),
-    "eyeBlink": ("eyeBlinkLeft", "eyeBlinkRight"),
-    "browInnerUp": ("browInnerUp",),
-    "browOuterUp": ("browOuterUpLeft", "browOuterUpRight"),
-    "browDown": ("browDownLeft", "browDownRight"),
-}
+GROUPS = CHANNEL_GROUPS
 """The channel groups the mapping drives, each held with all its channels at one intensity."""
 
 
@@ -46,7 +37,7 @@ def hold_command(mapper, channels: tuple[str, ...], intensity: float) -> np.ndar
     return mapper.unlimited(BlendshapeTrack(weights, np.zeros((1, 3)), 30.0))[0]
 
 
-def read_holds(configs: list[Path], intensities: list[float], size: int = 256, settle: float = 0.4) -> dict:
+def read_holds(configs: list[Path], intensities: list[float], *, size: int = 256, settle: float = 0.4) -> dict:
     """{config: {"group@b": reading}} for every group and intensity, read on one sim and extractor."""
     from singingbot.calibration.perception import SimPerception
     from singingbot.mapping import load_mapping

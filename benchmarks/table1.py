@@ -184,7 +184,7 @@ def ensure_corpus(args: argparse.Namespace) -> tuple[Path, list[dict]]:
     """The clips (manifest rows); sung into ``out/corpus[_quick]`` unless ``--corpus`` is given."""
     import json
 
-    from singingbot.songs.corpus import corpus_specs, render_clip, write_manifest
+    from singingbot.songs.corpus import corpus_specs, render_clip, write_corpus_manifest
     from singingbot.songs.lyrics import LYRICS
     from singingbot.songs.styles import BENCHMARK_STYLES
 
@@ -196,7 +196,7 @@ def ensure_corpus(args: argparse.Namespace) -> tuple[Path, list[dict]]:
             raise ConfigError(f"{folder}/manifest.json: expected a `singingbot songs` manifest ({exc})") from None
         return folder, rows[: args.n_clips]
     folder = args.out / ("corpus_quick" if args.quick else f"corpus_{args.n_clips}")
-    specs = corpus_specs(N_CORPUS, args.seed)
+    specs = corpus_specs(N_CORPUS, seed=args.seed)
     if args.quick:
         chosen = [specs[i] for i in spread_indices(args.n_clips, len(LYRICS), len(BENCHMARK_STYLES), N_CORPUS)]
     else:
@@ -224,7 +224,7 @@ def ensure_corpus(args: argparse.Namespace) -> tuple[Path, list[dict]]:
         rows = [by_index[spec.index] for spec in chosen]
     else:
         rows = [render_clip(s, folder) for s in progress(chosen, len(chosen), "songs", args.quiet, "clip")]
-    write_manifest(rows, folder)
+    write_corpus_manifest(rows, folder)
     return folder, rows
 
 
@@ -284,7 +284,7 @@ def ensure_baselines(args: argparse.Namespace, sim_hash: str) -> tuple[dict[str,
         "seconds": round(t_data, 1),
         "build_meta": data.meta,
     }
-    write_json(report_file, reports)
+    write_json(reports, report_file, make_parents=True)
     return paths, reports
 
 
@@ -837,9 +837,11 @@ def main(argv: list[str] | None = None) -> int:
     table1 = {k: summarize(methods, k, paper=paper.get(k)) for k in table_keys}
     ablation = ablation_rows(methods)
     styles = style_rows(methods, args.styles)
-    checks = check_ordering(table1, "ours", ["rt", "nnr", "zhu"], "rt")
+    checks = check_ordering(table1, "ours", ["rt", "nnr", "zhu"], worst="rt")
     if not table1["ours_avatar"]["status"]:
-        checks += [c for c in check_ordering(table1, "ours_avatar", ["rt", "nnr", "zhu"], "rt") if c["claim"] == "best"]
+        checks += [
+            c for c in check_ordering(table1, "ours_avatar", ["rt", "nnr", "zhu"], worst="rt") if c["claim"] == "best"
+        ]
     stems = [Path(c["file"]).stem for c in clips]
     plots = make_plots(args, methods, [k for k in table_keys if methods[k].results], stems)
     all_results = [r for m in methods.values() for r in m.results.values()]
@@ -849,7 +851,6 @@ def main(argv: list[str] | None = None) -> int:
     (args.out / "table1.md").write_text(text, encoding="utf-8")
     per_clip = {k: {s: extract(r) for s, r in m.results.items()} for k, m in methods.items()}
     write_json(
-        args.out / "table1.json",
         {
             "header": info,
             "table1": table1,
@@ -860,6 +861,8 @@ def main(argv: list[str] | None = None) -> int:
             "per_clip": per_clip,
             "baseline_reports": {k: v for k, v in reports.items() if k != "_data"},
         },
+        args.out / "table1.json",
+        make_parents=True,
     )
     print(text)
     print(f"wrote {args.out / 'table1.md'} and {args.out / 'table1.json'}; wall time {wall:.1f} s")

@@ -34,7 +34,7 @@ def test_formatting():
 def test_markdown_table_exact():
     rt = summarize_row("RT", [result(r0=0.1, edr=0.01), result(r0=0.3, edr=0.03)], paper={"edr": 0.0044})
     av = summarize_row("Ours (avatar-driven)", [], status="needs avatar videos", paper={"lse_d": 11.095, "edr": 0.0389})
-    text = markdown_table([rt, av], ["lse_d", "sync_r0", "edr"])
+    text = markdown_table([rt, av], columns=["lse_d", "sync_r0", "edr"])
     assert text.splitlines() == [
         "| Method | LSE-D (sim) | LSE-D (paper) | env-sync r@0 | EDR (sim) | EDR (paper) | clips |",
         "|---|---|---|---|---|---|---|",
@@ -44,7 +44,9 @@ def test_markdown_table_exact():
 
 
 def test_write_json_atomic_and_nan(tmp_path):
-    p = write_json(tmp_path / "a" / "t.json", {"x": float("nan"), "y": [1.5, float("inf")], "z": (1, 2)})
+    p = write_json(
+        {"x": float("nan"), "y": [1.5, float("inf")], "z": (1, 2)}, tmp_path / "a" / "t.json", make_parents=True
+    )
     assert json.loads(p.read_text()) == {"x": None, "y": [1.5, None], "z": [1, 2]}
     assert not list((tmp_path / "a").glob("*.tmp"))
 

@@ -22,6 +22,19 @@ KEY_CHANNELS: tuple[str, ...] = (
 )  # fmt: skip
 """Channels whose calibration is reported, and whose drift from rest counts as a side effect."""
 
+CHANNEL_GROUPS: dict[str, tuple[str, ...]] = {
+    "jawOpen": ("jawOpen",),
+    "mouthFunnel": ("mouthFunnel",),
+    "mouthPucker": ("mouthPucker",),
+    "mouthSmile": ("mouthSmileLeft", "mouthSmileRight"),
+    "mouthStretch": ("mouthStretchLeft", "mouthStretchRight"),
+    "eyeBlink": ("eyeBlinkLeft", "eyeBlinkRight"),
+    "browInnerUp": ("browInnerUp",),
+    "browOuterUp": ("browOuterUpLeft", "browOuterUpRight"),
+    "browDown": ("browDownLeft", "browDownRight"),
+}
+"""The channel groups the mapping drives (a name -> its channels, L and R together), each posed or held as one."""
+
 
 @dataclass(frozen=True)
 class AnchorTarget:
@@ -97,7 +110,7 @@ def _groups(config: MappingConfig, pair_sides: bool) -> list[tuple[MappingFuncti
 
 
 def anchor_targets(
-    config: MappingConfig, functions: list[str] | None = None, pair_sides: bool = True
+    config: MappingConfig, *, functions: list[str] | None = None, pair_sides: bool = True
 ) -> list[AnchorTarget]:
     """Every anchor of every mapping function (or of the named ones, by function name or pair stem).
 

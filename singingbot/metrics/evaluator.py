@@ -177,7 +177,7 @@ def evaluate(
     video, audio = Path(video), Path(audio)
     info = video_info(video)
     with timer("audio"):
-        samples = load_audio(audio, AUDIO_RATE)
+        samples = load_audio(audio, sample_rate=AUDIO_RATE)
     driving, track_name = _driving_track(track, quiet=quiet)
     inputs = EvalInputs(video, info.fps, driving, opts)
     result = EvalResult(str(video), str(audio), track_name, info.fps, 0, 0, 0.0)

@@ -170,7 +170,7 @@ def _audio_clock(args: argparse.Namespace, audio: Path, duration: float) -> Any:
         samples = np.zeros(int(round(duration * sr)), dtype=np.float32)
     else:
         sr = audio_info(audio).sample_rate
-        samples = load_audio(audio, sr)
+        samples = load_audio(audio, sample_rate=sr)
     return make_clock(args.audio_out, samples, sr, device=_device(args.audio_device))
 
 

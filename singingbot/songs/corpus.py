@@ -18,8 +18,8 @@ from singingbot.io.outputs import atomic_output, write_text
 from singingbot.progress import progress
 from singingbot.songs.lyrics import LYRICS
 from singingbot.songs.melody import Melody, Note, split_words
-from singingbot.songs.styles import BENCHMARK_STYLES, get_style
-from singingbot.songs.synth import TAIL_SECONDS, check_sample_rate, choose_engine, note_events, perform, synthesize
+from singingbot.songs.styles import BENCHMARK_STYLES, get_singing_style
+from singingbot.songs.synth import TAIL_SECONDS, apply_style, check_sample_rate, choose_engine, note_events, synthesize
 
 BASE_BPM = 140.0
 MAJOR = (0, 2, 4, 5, 7, 9, 11)
@@ -65,7 +65,7 @@ def clip_spec(index: int, language: str, style: str, seed: int) -> ClipSpec:
     """Draw the score of clip ``index`` (deterministic in ``seed`` and ``index``)."""
     if language not in LYRICS:
         raise SongInputError(f"corpus language {language!r}: expected one of {', '.join(LYRICS)}")
-    st = get_style(style)
+    st = get_singing_style(style)
     rng = np.random.default_rng(np.random.SeedSequence([seed, index]))
     target = float(rng.uniform(*DURATION_RANGE)) - TAIL_SECONDS
     bpm = BASE_BPM * st.tempo_scale
@@ -90,7 +90,7 @@ def clip_spec(index: int, language: str, style: str, seed: int) -> ClipSpec:
 
 
 def corpus_specs(
-    n: int, seed: int = 0, languages: tuple[str, ...] = tuple(LYRICS), styles: tuple[str, ...] = BENCHMARK_STYLES
+    n: int, *, seed: int = 0, languages: tuple[str, ...] = tuple(LYRICS), styles: tuple[str, ...] = BENCHMARK_STYLES
 ) -> list[ClipSpec]:
     """Scores for ``n`` clips cycling through languages, then styles."""
     if n < 1:
@@ -105,11 +105,16 @@ def render_clip(spec: ClipSpec, out_dir: Path, sample_rate: int = 16000) -> dict
     """Sing one clip into ``out_dir`` and return its manifest row."""
     melody = Melody.parse(spec.melody, bpm=spec.bpm)
     x, sr = synthesize(
-        spec.lyrics, melody, spec.language, spec.style, seed=spec.seed * 100003 + spec.index, sample_rate=sample_rate
+        spec.lyrics,
+        melody,
+        language=spec.language,
+        style=spec.style,
+        seed=spec.seed * 100003 + spec.index,
+        sample_rate=sample_rate,
     )
     name = f"clip_{spec.index:03d}_{spec.language}_{spec.style}.wav"
     write_wav(out_dir / name, x, sr)
-    played = perform(melody, get_style(spec.style))
+    played = apply_style(melody, get_singing_style(spec.style))
     starts = played.onsets()
     notes = [
         [None if hz is None else round(hz, 3), round(t0, 4), round(d, 4)]
@@ -132,7 +137,7 @@ def render_clip(spec: ClipSpec, out_dir: Path, sample_rate: int = 16000) -> dict
     }
 
 
-def write_manifest(rows: list[dict], out_dir: Path) -> None:
+def write_corpus_manifest(rows: list[dict], out_dir: Path) -> None:
     """Write ``manifest.json`` (full rows) and ``manifest.csv`` (file, language, style, lyrics, notes, duration;
     notes as ``hz@start+seconds`` separated by spaces, ``R`` for rests)."""
     write_text(out_dir / "manifest.json", json.dumps({"clips": rows}, indent=1, ensure_ascii=False) + "\n")
@@ -147,6 +152,7 @@ def write_manifest(rows: list[dict], out_dir: Path) -> None:
 def build_corpus(
     n: int,
     out_dir: str | Path,
+    *,
     seed: int = 0,
     languages: tuple[str, ...] = tuple(LYRICS),
     styles: tuple[str, ...] = BENCHMARK_STYLES,
@@ -157,10 +163,10 @@ def build_corpus(
     check_sample_rate(sample_rate)  # before the folder and the progress bar: one clean line on error
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    specs = corpus_specs(n, seed, languages, styles)
+    specs = corpus_specs(n, seed=seed, languages=languages, styles=styles)
     rows = [
         render_clip(s, out, sample_rate)
         for s in progress(specs, total=len(specs), desc="songs", quiet=quiet, unit="clip")
     ]
-    write_manifest(rows, out)
+    write_corpus_manifest(rows, out)
     return rows

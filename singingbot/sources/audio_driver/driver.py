@@ -186,7 +186,11 @@ def _features(path: Path, duration: float, quiet: bool) -> Features:
     """The 100 Hz features of the song, streamed in blocks of :data:`BLOCK_SECONDS`."""
     n_blocks = int(np.ceil(duration / BLOCK_SECONDS))
     blocks = progress(
-        iter_audio_blocks(path, SR, BLOCK_SECONDS), total=n_blocks, desc="drive", quiet=quiet, unit="block"
+        iter_audio_blocks(path, sample_rate=SR, block_seconds=BLOCK_SECONDS),
+        total=n_blocks,
+        desc="drive",
+        quiet=quiet,
+        unit="block",
     )
     return analyze(blocks)
 
