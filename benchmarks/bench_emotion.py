@@ -33,7 +33,7 @@ os.environ.setdefault("GLOG_minloglevel", "2")
 import numpy as np  # noqa: E402
 
 from singingbot.metrics.emotion_benchmark import (  # noqa: E402
-    FaceReading,
+    RungReading,
     format_face_report,
     robot_formability,
     score_face,
@@ -50,7 +50,7 @@ def _silence(path: Path, seconds: float) -> Path:
     return path
 
 
-def read_video(video: Path, backends: dict) -> FaceReading:
+def read_video(video: Path, backends: dict) -> RungReading:
     """One MediaPipe pass over ``video`` (as ``eval`` reads it); pixel backends see each face frame now,
     blendshape backends score the whole clip later (:func:`~singingbot.metrics.emotion_benchmark.score_face`)."""
     from singingbot.io.frames import read_frames
@@ -73,10 +73,10 @@ def read_video(video: Path, backends: dict) -> FaceReading:
                 t0 = time.perf_counter()
                 frames[name].append(backends[name].predict(frame.rgb, obs.landmarks))
                 seconds[name] += time.perf_counter() - t0
-    return FaceReading(np.array(weights), np.array(found, dtype=bool), frames, seconds, video_info(video).fps)
+    return RungReading(np.array(weights), np.array(found, dtype=bool), frames, seconds, video_info(video).fps)
 
 
-def save_reading(path: Path, reading: FaceReading) -> None:
+def save_reading(path: Path, reading: RungReading) -> None:
     """Cache what a pass read (weights, faces, pixel backends' points and labels) beside the video."""
     extra = {}
     for name, frames in reading.pixel_frames.items():
@@ -86,7 +86,7 @@ def save_reading(path: Path, reading: FaceReading) -> None:
     np.savez(path, weights=reading.weights, found=reading.found, fps=reading.fps, **extra)
 
 
-def load_reading(path: Path, backends: dict) -> FaceReading | None:
+def load_reading(path: Path, backends: dict) -> RungReading | None:
     """A cached reading, or None when absent or missing a pixel backend."""
     from singingbot.metrics.emotion_recognition.recognizer import EmotionFrame
 
@@ -104,7 +104,7 @@ def load_reading(path: Path, backends: dict) -> FaceReading | None:
             for (v, a), lab, ok in zip(d[f"{name}_va"], d[f"{name}_label"], d["found"], strict=True)
         ]
         seconds[name] = float(d[f"{name}_seconds"])
-    return FaceReading(d["weights"], d["found"].astype(bool), frames, seconds, float(d["fps"]))
+    return RungReading(d["weights"], d["found"].astype(bool), frames, seconds, float(d["fps"]))
 
 
 def render_avatar(rung: Rung, identity: int, out: Path, face) -> Path:
@@ -160,12 +160,12 @@ def _open_backends(names: list[str], model: Path | None) -> tuple[dict, dict[str
 
 def _read_faces(
     faces: list[str], ladder: dict, backends: dict, work: Path, tag: str
-) -> dict[str, dict[str, FaceReading]]:
+) -> dict[str, dict[str, RungReading]]:
     """Every face's reading of every rung: rendered (or played on the robot) and read, or reused from ``work``."""
     from singingbot.avatar3d.face_model import load_face_model
 
     face = load_face_model(None)
-    readings: dict[str, dict[str, FaceReading]] = {}
+    readings: dict[str, dict[str, RungReading]] = {}
     for face_name in faces:
         readings[face_name] = {}
         for rung_name in RUNGS:

@@ -83,10 +83,10 @@ def render_variant(name: str, size: int, states: list[np.ndarray]) -> dict:
     import mujoco
     from OpenGL import GL
 
-    from singingbot.sim.hobbs import load_model
+    from singingbot.sim.hobbs import load_mjmodel
     from singingbot.sim.render import OffscreenRenderer
 
-    model = load_model()
+    model = load_mjmodel()
     if name == "offscreen_at_size":
         model.vis.global_.offwidth = model.vis.global_.offheight = size
     data = mujoco.MjData(model)
@@ -210,10 +210,10 @@ def main() -> int:
     # encoder variants on the baseline frames
     import mujoco
 
-    from singingbot.sim.hobbs import load_model
+    from singingbot.sim.hobbs import load_mjmodel
     from singingbot.sim.render import OffscreenRenderer
 
-    model = load_model()
+    model = load_mjmodel()
     data = mujoco.MjData(model)
     r = OffscreenRenderer(model, args.size)
     frames = []

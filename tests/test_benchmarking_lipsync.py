@@ -94,7 +94,7 @@ def test_fit_discriminant_separates_two_classes():
     z = (x - np.array(m["mean"])) / np.array(m["scale"])
     score = z @ np.array(m["weights"]) + m["bias"]
     assert ((score > 0) == y).mean() > 0.8
-    shipped = cd.load_model()
+    shipped = cd.load_closure_model()
     assert shipped["weights"].shape == (len(cd.OFFSETS) * 16,) == shipped["mean"].shape
 
 

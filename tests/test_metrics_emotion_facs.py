@@ -11,7 +11,7 @@ from singingbot.errors import ConfigError
 from singingbot.metrics.action_units import AU_NUMBERS, arkit_to_aus, au_column, aus_to_arkit
 from singingbot.metrics.edr_math import emotion_dynamic_range
 from singingbot.metrics.emfacs import EMOTIONS, PROTOTYPES
-from singingbot.metrics.emotion_benchmark import FaceReading, held_segments, quadrant, score_face
+from singingbot.metrics.emotion_benchmark import RungReading, held_segments, quadrant, score_face
 from singingbot.metrics.emotion_ladder import RUNGS, LadderTiming, build_ladder
 from singingbot.metrics.emotion_recognition.backends import facs
 from singingbot.metrics.emotion_recognition.backends.facs import FacsEmotion, _steadiness
@@ -157,7 +157,7 @@ def test_ladder_is_deterministic_per_seed():
 def test_short_ladder_read_perfectly_meets_the_targets(seed):
     """Readings equal to the driving weights (a perfect reader): the ladder's known answers come out."""
     ladder = build_ladder(fps=FPS, seed=seed, timing=SHORT)
-    readings = {k: FaceReading(r.track.weights, np.ones(r.track.n_frames, bool), fps=FPS) for k, r in ladder.items()}
+    readings = {k: RungReading(r.track.weights, np.ones(r.track.n_frames, bool), fps=FPS) for k, r in ladder.items()}
     s = score_face(ladder, readings, FacsEmotion(), "facs")
     e = s["edr"]
     assert e["still"] == 0.0 and e["lips"] == 0.0

@@ -9,18 +9,18 @@ from singingbot.errors import InvalidTrackError, MissingResourceError  # noqa: E
 from singingbot.motor_layout import default_layout, load_motor_layout  # noqa: E402
 from singingbot.paths import models_dir  # noqa: E402
 from singingbot.sim import canonical_mesh  # noqa: E402
-from singingbot.sim.hobbs import SimHobbs, load_model, substeps_for  # noqa: E402
+from singingbot.sim.hobbs import SimHobbs, load_mjmodel, substeps_for  # noqa: E402
 from singingbot.sim.model.build import ASSETS, robot_statistic  # noqa: E402
 from singingbot.sim.model.mesh_assets import mesh_assets  # noqa: E402
 from singingbot.sim.model.mjcf import TEXTURE_NAME, build_mjcf  # noqa: E402
-from singingbot.sim.model.parts import build_parts  # noqa: E402
+from singingbot.sim.model.parts import build_model_parts  # noqa: E402
 from singingbot.sim.model.scene import build_scene  # noqa: E402
 from singingbot.sim.texture import paint_skin  # noqa: E402
 
 
 @pytest.fixture(scope="module")
 def parts():
-    return build_parts()
+    return build_model_parts()
 
 
 MODEL_DIR = models_dir() / "hobbs"
@@ -50,7 +50,7 @@ def test_committed_mesh_assets_match_generator(parts):
 def test_mesh_files_compile_to_the_vertices_and_faces_written(parts):
     """MuJoCo keeps an OBJ's vertex order and faces (an STL's merged vertices would be reordered): mesh_vert is
     the file's numbers as float32, in file order."""
-    m = load_model()
+    m = load_mjmodel()
     for mesh in mesh_assets(parts):
         k = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_MESH, mesh.name)
         adr, n = m.mesh_vertadr[k], m.mesh_vertnum[k]
@@ -160,7 +160,7 @@ def test_openings_cut_for_eyes_and_mouth(parts):
 
 
 def test_actuators_are_the_motor_names_with_config_ranges():
-    m = load_model()
+    m = load_mjmodel()
     robot = load_motor_layout()
     assert (
         tuple(mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, i) for i in range(m.nu))
@@ -178,7 +178,7 @@ def test_actuators_are_the_motor_names_with_config_ranges():
 
 
 def test_every_face_motor_moves_skin_through_a_linkage():
-    m = load_model()
+    m = load_mjmodel()
     eq_horns = {mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, m.eq_obj2id[k]) for k in range(m.neq)}
     for name in default_layout().motor_names:
         if name not in default_layout().neck_motors:
@@ -283,7 +283,7 @@ def test_missing_model_file_is_a_clear_error(tmp_path):
     with pytest.raises(
         MissingResourceError, match="Hobbs model not found; regenerate it with python scripts/build_hobbs.py"
     ):
-        load_model(tmp_path / "nope.xml")
+        load_mjmodel(tmp_path / "nope.xml")
 
 
 @pytest.mark.parametrize(

@@ -17,7 +17,7 @@ import scipy.sparse as sp
 from singingbot.avatar3d.face_model import FaceModel
 from singingbot.avatar3d.identity import identity_coefficients
 from singingbot.avatar3d.names import arkit_to_ict_matrix
-from singingbot.avatar3d.parts import EyeGeometry, build_parts
+from singingbot.avatar3d.parts import EyeGeometry, build_render_parts
 from singingbot.vocabulary import ARKIT_INDEX, ARKIT_NAMES
 
 GAZE_YAW_DEG = 30.0
@@ -68,7 +68,7 @@ class FaceBlender:
     def __init__(self, face: FaceModel, identity: int = 0):
         coeffs = identity_coefficients(identity, face.identity_deltas.shape[0])
         base = face.neutral + np.tensordot(coeffs, face.identity_deltas, axes=1) if coeffs.any() else face.neutral
-        render_parts, eyes = build_parts(face, base)
+        render_parts, eyes = build_render_parts(face, base)
         drawn = np.concatenate([p.triangles for p in render_parts])
         used = np.unique(face.triangles[drawn])
         to_local = np.full(face.n_vertices, -1, dtype=np.int64)

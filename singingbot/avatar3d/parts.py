@@ -111,7 +111,7 @@ def _distance_to_polyline(points: np.ndarray, line: np.ndarray) -> np.ndarray:
     return best
 
 
-def build_parts(face: FaceModel, vertices: np.ndarray) -> tuple[list[RenderPart], dict[str, EyeGeometry]]:
+def build_render_parts(face: FaceModel, vertices: np.ndarray) -> tuple[list[RenderPart], dict[str, EyeGeometry]]:
     """Cut the model into render parts, classified on ``vertices`` (the identity's neutral face, cm).
 
     Returns

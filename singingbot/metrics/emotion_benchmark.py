@@ -1,7 +1,7 @@
 """Scores of the known-answer emotion benchmark: one backend's readings of the ladder's rungs on one face.
 
 Used by ``benchmarks/bench_emotion.py`` and its tests. Inputs are the per-frame MediaPipe readings of each
-rung's video (:class:`FaceReading`); outputs: EDR per rung, confusion of the held expressions (category
+rung's video (:class:`RungReading`); outputs: EDR per rung, confusion of the held expressions (category
 and valence-arousal quadrant), Spearman rho of the sweeps.
 """
 
@@ -40,7 +40,7 @@ QUADRANT_NAMES: tuple[str, ...] = (*QUADRANTS, "neutral")
 
 
 @dataclass
-class FaceReading:
+class RungReading:
     """What one MediaPipe pass read on a rung's video.
 
     Attributes
@@ -62,7 +62,7 @@ class FaceReading:
     fps: float = 30.0
 
 
-def backend_frames(reading: FaceReading, backend: Any, name: str) -> tuple[list[EmotionFrame | None], float]:
+def backend_frames(reading: RungReading, backend: Any, name: str) -> tuple[list[EmotionFrame | None], float]:
     """Per-frame estimates of ``backend`` on a reading (None without a face) and the seconds it spent."""
     if not getattr(backend, "reads_blendshapes", False):
         return reading.pixel_frames[name], reading.pixel_seconds.get(name, 0.0)
@@ -94,7 +94,7 @@ def held_segments(labels: np.ndarray) -> list[tuple[str, np.ndarray]]:
     return out
 
 
-def score_face(ladder: dict[str, Rung], readings: dict[str, FaceReading], backend: Any, name: str) -> dict:
+def score_face(ladder: dict[str, Rung], readings: dict[str, RungReading], backend: Any, name: str) -> dict:
     """Every number of one backend on one face: EDR per rung, held-expression confusion, sweep rho, cost."""
     result: dict[str, Any] = {"backend": getattr(backend, "name", name), "edr": {}, "faces_found": {}}
     seconds, frames_seen = 0.0, 0
@@ -156,7 +156,7 @@ FORM_THRESHOLD = 0.1
 """An AU is formed on a face when its held reading exceeds the neutral gaps' by this much."""
 
 
-def au_rise(rung: Rung, reading: FaceReading) -> dict[str, dict[int, float]]:
+def au_rise(rung: Rung, reading: RungReading) -> dict[str, dict[int, float]]:
     """Per held expression, each AU's reading (held mean) minus the neutral frames' mean."""
     from singingbot.metrics.action_units import AU_INDEX, AU_NUMBERS, arkit_to_aus
 
@@ -171,7 +171,7 @@ def au_rise(rung: Rung, reading: FaceReading) -> dict[str, dict[int, float]]:
     return out
 
 
-def robot_formability(robot: dict[str, FaceReading], ladder: dict[str, Rung], avatar: dict[str, FaceReading]) -> dict:
+def robot_formability(robot: dict[str, RungReading], ladder: dict[str, Rung], avatar: dict[str, RungReading]) -> dict:
     """Which expressions the robot forms, and why not: the ARKit shapes the mapping drops, the AUs that do not show.
 
     An expression is *formed* when at least half of the AUs that count for it (prototype, EMFACS variants; see

@@ -33,7 +33,7 @@ def substeps_for(fps: float, *, base_dt: float = BASE_TIMESTEP) -> tuple[int, fl
     return n, 1.0 / (fps * n)
 
 
-def load_model(path: str | Path | None = None) -> mujoco.MjModel:
+def load_mjmodel(path: str | Path | None = None) -> mujoco.MjModel:
     """Compile ``singingbot/data/models/hobbs/scene.xml`` (or ``path``)."""
     path = Path(path) if path is not None else models_dir() / MODEL_FILE
     if not path.is_file():
@@ -117,7 +117,7 @@ class SimHobbs(Robot):
     def connect(self) -> None:
         """Load the model, create the renderer and settle the face at its rest pose."""
         self.robot = self.layout
-        self.model = load_model(self._model_path)
+        self.model = load_mjmodel(self._model_path)
         self.model.opt.timestep = self.timestep
         self.data = mujoco.MjData(self.model)
         m = self.model

@@ -19,7 +19,14 @@ from singingbot.progress import progress
 from singingbot.songs.lyrics import LYRICS
 from singingbot.songs.melody import Melody, Note, split_words
 from singingbot.songs.styles import BENCHMARK_STYLES, get_singing_style
-from singingbot.songs.synth import TAIL_SECONDS, apply_style, check_sample_rate, choose_engine, note_events, synthesize
+from singingbot.songs.synth import (
+    TAIL_SECONDS,
+    apply_style,
+    check_sample_rate,
+    choose_engine,
+    melody_note_events,
+    synthesize,
+)
 
 BASE_BPM = 140.0
 MAJOR = (0, 2, 4, 5, 7, 9, 11)
@@ -118,7 +125,7 @@ def render_clip(spec: ClipSpec, out_dir: Path, sample_rate: int = 16000) -> dict
     starts = played.onsets()
     notes = [
         [None if hz is None else round(hz, 3), round(t0, 4), round(d, 4)]
-        for (hz, d), t0 in zip(note_events(played), starts, strict=True)
+        for (hz, d), t0 in zip(melody_note_events(played), starts, strict=True)
     ]
     return {
         "file": name,

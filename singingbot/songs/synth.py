@@ -25,7 +25,7 @@ def apply_style(melody: Melody, style: SingingStyle) -> Melody:
     return Melody(notes, melody.bpm * style.tempo_scale)
 
 
-def note_events(melody: Melody) -> list[tuple[float | None, float]]:
+def melody_note_events(melody: Melody) -> list[tuple[float | None, float]]:
     """``(hz or None, seconds)`` per note."""
     spb = melody.seconds_per_beat
     return [(None if n.midi is None else midi_to_hz(n.midi), n.beats * spb) for n in melody.notes]
@@ -91,7 +91,7 @@ def synthesize(
     check_alignment(lyrics, melody)
     eng = choose_engine(language, engine)
     played = apply_style(melody, st)
-    events = note_events(played)
+    events = melody_note_events(played)
     if any(hz is not None and not 50.0 <= hz <= 1200.0 for hz, _ in events):
         raise SongInputError("melody: after the style's range/transpose a note lies outside 50-1200 Hz")
     rng = np.random.default_rng(seed)

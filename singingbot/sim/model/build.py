@@ -6,7 +6,7 @@ from pathlib import Path
 from singingbot.motor_layout import load_motor_layout
 from singingbot.sim.model.mesh_assets import mesh_assets
 from singingbot.sim.model.mjcf import TEXTURE_NAME, build_mjcf
-from singingbot.sim.model.parts import build_parts
+from singingbot.sim.model.parts import build_model_parts
 from singingbot.sim.model.scene import build_scene
 from singingbot.sim.texture import write_skin_texture
 
@@ -32,7 +32,7 @@ def _write_text(path: Path, text: str) -> None:
 def write_model(model_dir: Path, *, layout_file: Path | None = None) -> Path:
     """Write ``hobbs.xml``, ``scene.xml``, ``assets/hobbs_skin.png`` and ``assets/*.obj`` into ``model_dir`` for
     the motor layout of ``layout_file`` (default: the default robot YAML); return the path of scene.xml."""
-    parts = build_parts(load_motor_layout(layout_file))
+    parts = build_model_parts(load_motor_layout(layout_file))
     (model_dir / ASSETS).mkdir(parents=True, exist_ok=True)
     write_skin_texture(parts.mesh.uv, model_dir / ASSETS / TEXTURE_NAME)
     for mesh in mesh_assets(parts):

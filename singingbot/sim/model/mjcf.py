@@ -14,7 +14,7 @@ from singingbot.sim.face_regions import FACE_OVAL
 from singingbot.sim.model.linkages import Chain
 from singingbot.sim.model.mesh_assets import MeshAsset, mesh_assets
 from singingbot.sim.model.meshes import HEAD_CENTER, HEAD_RADII
-from singingbot.sim.model.parts import ModelParts, build_parts
+from singingbot.sim.model.parts import ModelParts, build_model_parts
 from singingbot.sim.model.servos import default_class, defaults_xml, servo_class_name
 from singingbot.sim.model.text import fmt, vec
 
@@ -295,9 +295,9 @@ def _header(parts: ModelParts) -> str:
 
 
 def build_mjcf(parts: ModelParts | None = None) -> str:
-    """The MJCF text of the robot, ``hobbs.xml``, for ``parts`` (default: :func:`~.parts.build_parts` of the
+    """The MJCF text of the robot, ``hobbs.xml``, for ``parts`` (default: :func:`~.parts.build_model_parts` of the
     default robot YAML's motor layout, read now). The mesh files it names are :func:`~.mesh_assets.mesh_assets`."""
-    parts = parts if parts is not None else build_parts()
+    parts = parts if parts is not None else build_model_parts()
     head_bodies = [f"      {g}" for g in _head_geoms(parts)] + _horn_bodies(parts)
     linkage_bodies, equality = _linkage_bodies(parts, _carrier_geoms(parts))
     skin_bodies, flex_bodies, flex_local = _skin_bodies(parts)

@@ -35,7 +35,7 @@ class ModelParts:
         return next(c.pos for c in self.chains if c.name == name)
 
 
-def build_parts(
+def build_model_parts(
     motors: MotorLayout | None = None, *, mesh: CanonicalMesh | None = None, linkages: str | Path | None = None
 ) -> ModelParts:
     """The parts for ``motors`` (default: the default robot YAML's layout, read now), ``mesh`` (default: MediaPipe's

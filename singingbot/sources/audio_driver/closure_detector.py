@@ -79,7 +79,7 @@ def descriptors(feat: Features, idx: np.ndarray, peak_db: np.ndarray) -> np.ndar
 
 
 @lru_cache(maxsize=1)
-def load_model() -> dict[str, np.ndarray]:
+def load_closure_model() -> dict[str, np.ndarray]:
     """The fitted discriminant: ``mean``, ``scale``, ``weights`` (64,) and ``bias``."""
     import singingbot.sources.audio_driver.closure_model as raw
 
@@ -88,7 +88,7 @@ def load_model() -> dict[str, np.ndarray]:
 
 def bilabial_scores(x: np.ndarray) -> np.ndarray:
     """Discriminant score per descriptor row (> 0: bilabial-like)."""
-    m = load_model()
+    m = load_closure_model()
     return ((x - m["mean"]) / m["scale"]) @ m["weights"] + float(m["bias"])
 
 

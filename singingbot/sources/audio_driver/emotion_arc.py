@@ -176,7 +176,7 @@ def mode_score(notes: list[tuple[float, float]]) -> float:
     return 4.0 * (float(r[:12].max()) - float(r[12:].max()))
 
 
-def note_events(midi: np.ndarray, voiced: np.ndarray) -> list[tuple[float, float]]:
+def pitch_note_events(midi: np.ndarray, voiced: np.ndarray) -> list[tuple[float, float]]:
     """Sung notes ``(MIDI pitch, seconds)``: voiced stretches of >= 80 ms with a stable pitch (within 0.7 st)."""
     smooth = uniform_filter1d(midi, size=5, mode="nearest")
     out: list[tuple[float, float]] = []
@@ -223,7 +223,7 @@ def phrase_cues(feat: Features, act: np.ndarray, start: int, stop: int, song: di
     bands = feat.bands[sl][voiced] if voiced.sum() >= 5 else feat.bands[sl]
     power = 10.0 ** (bands.astype(np.float64) / 10.0)
     bright = 10 * np.log10((power[:, _HIGH_BANDS].sum() + 1e-12) / (power[:, _LOW_BANDS].sum() + 1e-12))
-    mode_phrase = mode_score(note_events(song["midi"][sl], feat.voiced[sl]))
+    mode_phrase = mode_score(pitch_note_events(song["midi"][sl], feat.voiced[sl]))
     vib = song["vibrato"][sl][voiced]  # median: note steps leak into the 4-8 Hz band at a few frames
     return {
         "loudness": (float(np.median(lv)) + 20.0) / 8.0,
@@ -257,7 +257,7 @@ def song_arc(feat: Features, act: np.ndarray) -> list[Phrase]:
         "median_st": float(np.median(midi[voiced])) - 57.0 if voiced.sum() >= 5 else 0.0,
         "midi": midi,
         "vibrato": vibrato_cents(midi, voiced),
-        "mode": mode_score(note_events(midi, voiced)),
+        "mode": mode_score(pitch_note_events(midi, voiced)),
     }
     out = []
     for a, b in phrases(act, feat.level_db):
