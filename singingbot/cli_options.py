@@ -58,11 +58,10 @@ def add_latency_option(parser: Options, *, help: str) -> None:
     parser.add_argument("--no-latency-compensation", action="store_true", help=help)
 
 
-def add_robot_options(parser: Options) -> None:
-    """Which head a live command drives and how to reach it (``perform``, ``mirror``)."""
-    from singingbot.robots.factory import robot_help
-
-    parser.add_argument("--robot", default="sim", help=f"{robot_help()} (default sim)")
+def add_robot_options(parser: Options, *, robots: str) -> None:
+    """Which head a live command drives and how to reach it (``perform``, ``mirror``); ``robots`` is the
+    ``--robot`` help that lists the backends (:func:`singingbot.robots.robot_help`)."""
+    parser.add_argument("--robot", default="sim", help=f"{robots} (default sim)")
     parser.add_argument("--robot-config", type=Path, default=None, help="robot YAML (default: the bundled hobbs.yaml)")
     parser.add_argument("--port", default=None, help="serial port of --robot maestro (e.g. /dev/ttyACM0)")
     parser.add_argument("--baud", type=int, default=None, help="serial baud rate (default: the channel table's)")

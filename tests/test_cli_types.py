@@ -27,7 +27,8 @@ def test_bounded_accepts_its_closed_range_and_names_it_when_not():
 def test_shared_groups_parse_as_each_command_had_them():
     p = argparse.ArgumentParser()
     add_source_arguments(p, helps={"motors": "motors"})
-    add_robot_options(p)
+    add_robot_options(p, robots="sim, maestro or MODULE:CLASS")
+    assert "sim, maestro or MODULE:CLASS (default sim)" in p.format_help()
     args = p.parse_args(["--track", "t.csv", "--timecode-fps", "60", "--robot", "maestro", "--port", "/dev/x"])
     assert (str(args.track), args.video, args.motors, args.timecode_fps) == ("t.csv", None, None, 60.0)
     assert (args.robot, args.port, args.baud, args.robot_config) == ("maestro", "/dev/x", None, None)

@@ -11,8 +11,8 @@ import pytest
 
 from singingbot.errors import RobotError
 from singingbot.registry import Registry
+from singingbot.robot_interface.robot import Robot
 from singingbot.robots import MaestroConfig, RobotConfig, SimHeadConfig, factory, make_config, make_robot
-from singingbot.robots.base import Robot
 from singingbot.robots.plugin import PluginConfig
 
 
@@ -65,8 +65,8 @@ def test_a_new_backend_is_one_file(tmp_path, monkeypatch):
         from dataclasses import dataclass
 
         from singingbot.robots.backend import RobotBackend
-        from singingbot.robots.base import Robot
-        from singingbot.robots.config import RobotConfig
+        from singingbot.robot_interface.robot import Robot
+        from singingbot.robot_interface.config import RobotConfig
 
 
         @dataclass(kw_only=True)

@@ -163,7 +163,7 @@ def test_motor_csvs_of_both_heads_in_one_process(tmp_path, mini):
 
 
 def test_reports_and_robots_name_their_own_motors(mini):
-    from singingbot.robots.base import Robot
+    from singingbot.robot_interface.robot import Robot
 
     command = np.tile(np.linspace(0, 1, 20)[:, None], (1, 3))
     report = tracking_report(command, command * 0.5, np.zeros_like(command, bool), motor_names=mini.motor_names)

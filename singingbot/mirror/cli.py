@@ -13,14 +13,15 @@ import numpy as np
 from singingbot.cli_options import add_mapping_option, add_robot_options, add_seed_option, add_size_option
 from singingbot.errors import ConfigError
 from singingbot.io.outputs import check_outputs
-from singingbot.robots.base import Robot
+from singingbot.robot_interface.robot import Robot
+from singingbot.robots.factory import robot_help
 from singingbot.robots.sim_head import missed_frames_note
 
 MIRROR_PRIORITY = 5
 """SCHED_FIFO priority of ``--realtime-priority``: below perform's sender (10), which only wakes to send."""
 MIRROR_PHYSICS_NICE = 0
 """Nice value of the ``--robot sim`` physics process in a mirror run: level with the pipeline, not ahead of it
-(see :class:`~singingbot.robots.config_sim_head.SimHeadConfig`); the sim stands in for the head's own controller."""
+(see :class:`~singingbot.sim.head_config.SimHeadConfig`); the sim stands in for the head's own controller."""
 
 
 def _camera(text: str) -> int | str:
@@ -47,7 +48,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     src = p.add_mutually_exclusive_group(required=True)
     src.add_argument("--camera", type=_camera, metavar="N", help="camera index (or device path) for OpenCV")
     src.add_argument("--stream", type=Path, metavar="VIDEO", help="a video file fed at its own frame rate in real time")
-    add_robot_options(p)
+    add_robot_options(p, robots=robot_help())
     p.add_argument(
         "--record", type=Path, metavar="OUT.mp4", help="sim: render what the audience sees, with the stream's audio"
     )

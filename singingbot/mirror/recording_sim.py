@@ -13,8 +13,8 @@ from typing import Any
 
 import numpy as np
 
-from singingbot.robots.base import Robot
-from singingbot.robots.config_sim_head import SimHeadConfig
+from singingbot.robot_interface.robot import Robot
+from singingbot.sim.head_config import SimHeadConfig
 
 
 class RecordingSim(Robot):

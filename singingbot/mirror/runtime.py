@@ -35,7 +35,7 @@ from singingbot.mirror.latency import LatencySummary, summarize
 from singingbot.perform.clocks import Clock, SoftwareClock
 from singingbot.perform.run import GIL_SWITCH_S, gil_switch_interval
 from singingbot.perform.scheduler import sender_priority
-from singingbot.robots.base import Robot
+from singingbot.robot_interface.robot import Robot
 from singingbot.robots.safety import WATCHDOG_S, SafeRobot
 from singingbot.signals import interrupts_ignored, sigterm_as_interrupt
 from singingbot.smoothing.causal import CausalSmoother

@@ -12,6 +12,7 @@ from singingbot.cli_options import (
     add_seed_option,
     add_size_option,
 )
+from singingbot.robots.factory import robot_help
 from singingbot.robots.sim_head import missed_frames_note
 from singingbot.sources.selection import add_source_arguments, source_tracks
 
@@ -29,7 +30,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     )
     p.add_argument("song", type=Path, help="the song (wav, flac, mp3, ...)")
     add_source_arguments(p, helps={"motors": "a MotorTrack CSV to perform as is (slew-limited again at the wire)"})
-    add_robot_options(p)
+    add_robot_options(p, robots=robot_help())
     p.add_argument("--viewer", action="store_true", help="sim: open MuJoCo's viewer window (needs a display)")
     p.add_argument("--record", type=Path, default=None, help="sim: render what the audience saw to this .mp4")
     p.add_argument("--achieved-out", type=Path, default=None, help="sim: write the achieved MotorTrack CSV here")

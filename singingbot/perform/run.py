@@ -17,7 +17,7 @@ from typing import TextIO
 from singingbot.io.audio import audio_info, load_audio
 from singingbot.perform.clocks import Clock, make_clock
 from singingbot.perform.scheduler import ScheduleStats, run_schedule
-from singingbot.robots.base import Robot
+from singingbot.robot_interface.robot import Robot
 from singingbot.robots.safety import WATCHDOG_S, SafeRobot, SafetyCounts
 from singingbot.signals import interrupts_ignored, sigterm_as_interrupt
 from singingbot.tracks import MotorTrack

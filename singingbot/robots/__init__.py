@@ -1,11 +1,11 @@
 """Robots: one interface (LeRobot-shaped), its configs, its backends, the factory and the safety layer.
 
-- :class:`Robot` (``base.py``): ``connect / send_action(command in [0, 1]) -> sent / get_observation /
+- :class:`Robot` (``singingbot/robot_interface/robot.py``): ``connect / send_action(command in [0, 1]) -> sent / get_observation /
   disconnect``, ``action_features``, ``is_connected``, and the runtime hooks ``on_song_start``,
   ``keep_outputs``, ``late_frames``; the motor layout (:class:`~singingbot.motor_layout.MotorLayout`) comes
   from the robot YAML.
-- :class:`RobotConfig` (``config.py``): the config dataclass every backend's own extends: ``SimHeadConfig``
-  (``config_sim_head.py``), ``MaestroConfig`` (``config_maestro.py``), ``PluginConfig`` (``plugin.py``).
+- :class:`RobotConfig` (``singingbot/robot_interface/config.py``): the config dataclass every backend's own extends: ``SimHeadConfig``
+  (``sim/head_config.py``), ``MaestroConfig`` (``config_maestro.py``), ``PluginConfig`` (``plugin.py``).
 - :func:`make_robot` (``factory.py``): a backend of the ``robot`` registry (``backends/``: ``sim``,
   ``maestro``) or ``"MODULE:CLASS"`` -> a robot; :func:`robot_help` is the ``--robot`` help.
 - :class:`SafeRobot` (``safety.py``): clip + slew limit at the wire, ramps, watchdog, rest on stop, dry run.
@@ -19,10 +19,10 @@ import importlib
 from typing import Any
 
 _EXPORTS = {
-    "Robot": "singingbot.robots.base",
-    "RobotConfig": "singingbot.robots.config",
+    "Robot": "singingbot.robot_interface.robot",
+    "RobotConfig": "singingbot.robot_interface.config",
     "MaestroConfig": "singingbot.robots.config_maestro",
-    "SimHeadConfig": "singingbot.robots.config_sim_head",
+    "SimHeadConfig": "singingbot.sim.head_config",
     "ROBOTS": "singingbot.robots.factory",
     "make_config": "singingbot.robots.factory",
     "make_robot": "singingbot.robots.factory",

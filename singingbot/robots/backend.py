@@ -7,8 +7,8 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from singingbot.robots.base import Robot
-    from singingbot.robots.config import RobotConfig
+    from singingbot.robot_interface.config import RobotConfig
+    from singingbot.robot_interface.robot import Robot
 
 
 @dataclass(frozen=True)
@@ -17,7 +17,7 @@ class RobotBackend:
 
     Attributes
     ----------
-    config_class : the :class:`~singingbot.robots.config.RobotConfig` subclass holding its settings
+    config_class : the :class:`~singingbot.robot_interface.config.RobotConfig` subclass holding its settings
     make : ``make(config) -> Robot``, the robot (not yet connected)
     """
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from singingbot.robots.config import RobotConfig
+from singingbot.robot_interface.config import RobotConfig
 
 
 @dataclass(kw_only=True)

@@ -12,11 +12,11 @@ from typing import TYPE_CHECKING, Any
 
 from singingbot.errors import RobotError
 from singingbot.registry import Registry
+from singingbot.robot_interface.config import RobotConfig
 from singingbot.robots.backend import RobotBackend
-from singingbot.robots.config import RobotConfig
 
 if TYPE_CHECKING:
-    from singingbot.robots.base import Robot
+    from singingbot.robot_interface.robot import Robot
 
 ROBOTS: Registry[RobotBackend] = Registry("robot", "singingbot.robots.backends", order=("sim", "maestro"))
 """The ``--robot`` backends."""

@@ -13,8 +13,8 @@ from typing import Any
 import numpy as np
 
 from singingbot.errors import RobotError
+from singingbot.robot_interface.robot import Robot
 from singingbot.robots import pololu
-from singingbot.robots.base import Robot
 from singingbot.robots.channel_table import ChannelTable, load_channel_table
 from singingbot.robots.config_maestro import MaestroConfig
 

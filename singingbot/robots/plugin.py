@@ -27,8 +27,8 @@ from typing import Any
 import numpy as np
 
 from singingbot.errors import RobotError
-from singingbot.robots.base import REQUIRED_METHODS, Robot
-from singingbot.robots.config import RobotConfig
+from singingbot.robot_interface.config import RobotConfig
+from singingbot.robot_interface.robot import REQUIRED_METHODS, Robot
 from singingbot.robots.feature_map import FeatureMap, read_section, robot_norm_modes
 
 

@@ -1,6 +1,6 @@
 """The safety layer: one place, shared by every backend, between whoever computes commands and the wire.
 
-:class:`SafeRobot` wraps any :class:`~singingbot.robots.base.Robot` (sim, maestro, plug-in) and
+:class:`SafeRobot` wraps any :class:`~singingbot.robot_interface.robot.Robot` (sim, maestro, plug-in) and
 
 - clips every command to [0, 1] and to the slew limit of the robot config (``max_slew_per_s / fps``
   per frame, :func:`singingbot.mapping.slew.limit_step`), counting the frames it had to change;
@@ -24,7 +24,7 @@ from typing import Any, TextIO
 import numpy as np
 
 from singingbot.mapping.slew import limit_step
-from singingbot.robots.base import Robot
+from singingbot.robot_interface.robot import Robot
 
 WATCHDOG_S = 0.25
 """Seconds without a command after which the watchdog returns the head to rest."""

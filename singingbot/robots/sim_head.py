@@ -26,10 +26,10 @@ import numpy as np
 
 from singingbot.errors import RobotError
 from singingbot.io.outputs import AtomicFile
-from singingbot.robots.base import Robot
-from singingbot.robots.config import RobotConfig
-from singingbot.robots.config_sim_head import SimHeadConfig
+from singingbot.robot_interface.config import RobotConfig
+from singingbot.robot_interface.robot import Robot
 from singingbot.signals import interrupt_pending, signals_blocked
+from singingbot.sim.head_config import SimHeadConfig
 
 
 def make_sim_head(config: RobotConfig) -> Robot:

@@ -15,8 +15,8 @@ import numpy as np
 from singingbot.errors import InvalidTrackError, MissingResourceError
 from singingbot.motor_layout import MotorLayout
 from singingbot.paths import models_dir
-from singingbot.robots.base import Robot
-from singingbot.robots.config_sim_head import SimHeadConfig
+from singingbot.robot_interface.robot import Robot
+from singingbot.sim.head_config import SimHeadConfig
 
 MODEL_FILE = "hobbs/scene.xml"
 """The default model, relative to :func:`singingbot.paths.models_dir`: the scene (camera, lights) around ``hobbs/hobbs.xml``."""

@@ -5,7 +5,7 @@ import time
 
 import numpy as np
 
-from singingbot.robots.base import Robot
+from singingbot.robot_interface.robot import Robot
 from singingbot.robots.safety import SafeRobot
 
 

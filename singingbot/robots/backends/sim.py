@@ -5,7 +5,7 @@ caller's process with ``SimHeadConfig(realtime=False)`` (``play``, ``calibrate``
 """
 
 from singingbot.robots.backend import RobotBackend
-from singingbot.robots.config_sim_head import SimHeadConfig
 from singingbot.robots.sim_head import make_sim_head
+from singingbot.sim.head_config import SimHeadConfig
 
 PLUGIN = RobotBackend(config_class=SimHeadConfig, make=make_sim_head)

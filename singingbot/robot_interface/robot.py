@@ -16,7 +16,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from singingbot.motor_layout import MotorLayout, load_motor_layout
-from singingbot.robots.config import RobotConfig
+from singingbot.robot_interface.config import RobotConfig
 
 
 class Robot(ABC):
