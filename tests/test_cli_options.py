@@ -32,15 +32,11 @@ def _option(parser: argparse.ArgumentParser, flag: str) -> argparse.Action | Non
 
 OWN_RULES = {"singingbot avatar": {"--size"}}
 """The ICT avatar renders up to 2048 px (its own type); every other --size is the sim's render size."""
-NOT_YET = ("eval", "eval-plot", "baselines")
-"""The metrics and baselines command lines adopt the groups separately."""
 
 
 def test_every_command_types_and_defaults_the_shared_options_alike():
     seen = {"--size": 0, "--fps": 0, "--seed": 0, "--quiet": 0}
     for name, parser in _commands(build_parser()):
-        if name.split()[1:2] and name.split()[1] in NOT_YET:
-            continue
         for flag, kind, default in (("--size", render_size, 256), ("--seed", int, 0), ("--quiet", None, False)):
             action = _option(parser, flag)
             if action is None or flag in OWN_RULES.get(name, ()):

@@ -6,6 +6,7 @@ import sys
 from pathlib import Path
 
 from singingbot.baselines.registry import BASELINES
+from singingbot.cli_options import add_output_option, add_seed_option
 from singingbot.cli_types import frame_rate
 from singingbot.io.outputs import check_outputs, write_text
 
@@ -22,7 +23,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     sub = p.add_subparsers(dest="action", required=True, metavar="ACTION")
     t = sub.add_parser("train", parents=[common], help="fit baselines on a pairs.npz and save them")
     t.add_argument("--pairs", type=Path, required=True, help="paired data from `singingbot dataset`")
-    t.add_argument("-o", "--out", type=Path, required=True, help="folder for <method>.npz models and report.json")
+    add_output_option(t, long="--out", help="folder for <method>.npz models and report.json")
     t.add_argument(
         "--methods",
         type=_csv,
@@ -30,7 +31,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
         metavar="NAME[,NAME...]",
         help=f"baselines to train (default: all): {BASELINES.help_text()}",
     )
-    t.add_argument("--seed", type=int, default=0)
+    add_seed_option(t)
     t.set_defaults(func=run_train)
     m = sub.add_parser("map", parents=[common], help="blendshape CSV -> motor CSV with a saved baseline")
     m.add_argument(
@@ -40,7 +41,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
         help=f"a saved baseline (.npz of `baselines train`: {', '.join(BASELINES)})",
     )
     m.add_argument("track", type=Path, help="blendshape CSV (ours or Live Link Face)")
-    m.add_argument("-o", "--out", type=Path, required=True, help="motor CSV")
+    add_output_option(m, long="--out", help="motor CSV")
     m.add_argument("--no-smooth", action="store_true", help="skip the Gaussian smoothing (ablation)")
     m.add_argument(
         "--timecode-fps", type=frame_rate, default=None, help="Live Link Face timecode rate (default: inferred)"

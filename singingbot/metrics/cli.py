@@ -8,6 +8,7 @@ import argparse
 import json
 from pathlib import Path
 
+from singingbot.cli_options import add_output_option
 from singingbot.errors import ConfigError
 from singingbot.io.outputs import check_outputs, write_text
 from singingbot.metrics.edr_plot import FIGURE_SUFFIXES
@@ -65,7 +66,7 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
         help="plot several eval JSON files' valence-arousal points and EDR hulls in one PNG (paper Fig. 3)",
     )
     c.add_argument("json_files", type=Path, nargs="+", help="outputs of singingbot eval --json")
-    c.add_argument("-o", "--output", type=Path, required=True, help="PNG to write")
+    add_output_option(c, help="PNG to write")
     c.add_argument("--labels", nargs="+", help="one name per JSON file (default: file names)")
     c.set_defaults(func=run_compare)
 
