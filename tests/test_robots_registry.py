@@ -11,7 +11,6 @@ import pytest
 
 from singingbot.errors import RobotError
 from singingbot.registry import Registry
-from singingbot.robot_interface.robot import Robot
 from singingbot.robots import MaestroConfig, RobotConfig, SimHeadConfig, factory, make_config, make_robot
 from singingbot.robots.plugin import PluginConfig
 
@@ -105,22 +104,9 @@ def test_a_new_backend_is_one_file(tmp_path, monkeypatch):
 
 
 def test_the_runtime_hooks_have_defaults_on_the_base():
-    class Quiet(Robot):
-        is_connected = False
+    from robot_stubs import NullRobot
 
-        def connect(self):
-            pass
-
-        def send_action(self, command):
-            return command
-
-        def get_observation(self):
-            return {}
-
-        def disconnect(self):
-            pass
-
-    robot = Quiet()
+    robot = NullRobot()
     assert robot.on_song_start() is None and robot.late_frames == 0 and robot.keep_outputs is True
     assert isinstance(robot.config, RobotConfig)
 

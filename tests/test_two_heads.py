@@ -163,7 +163,6 @@ def test_motor_csvs_of_both_heads_in_one_process(tmp_path, mini):
 
 
 def test_reports_and_robots_name_their_own_motors(mini):
-    from singingbot.robot_interface.robot import Robot
 
     command = np.tile(np.linspace(0, 1, 20)[:, None], (1, 3))
     report = tracking_report(command, command * 0.5, np.zeros_like(command, bool), motor_names=mini.motor_names)
@@ -171,23 +170,10 @@ def test_reports_and_robots_name_their_own_motors(mini):
     assert "(mandible)" in lines[0]  # equal errors: the first column is the worst
     assert [line.split()[0] for line in lines[2:]] == ["mandible", "grin", "pan"]
 
-    class Head(Robot):
-        is_connected = False
+    from robot_stubs import NullRobot
 
-        def connect(self):
-            pass
-
-        def send_action(self, command):
-            return command
-
-        def get_observation(self):
-            return {}
-
-        def disconnect(self):
-            pass
-
-    assert list(Head(layout=mini).action_features) == ["mandible", "grin", "pan"]
-    assert list(Head().action_features) == list(default_layout().motor_names)
+    assert list(NullRobot(layout=mini).action_features) == ["mandible", "grin", "pan"]
+    assert list(NullRobot().action_features) == list(default_layout().motor_names)
 
 
 def test_the_sim_names_what_its_model_lacks_for_another_layout(mini):
