@@ -9,10 +9,11 @@ import pytest
 from singingbot.cli import main
 from singingbot.dataset import build_dataset, load_pairs, save_pairs
 from singingbot.dataset.collect import chunk_commands
-from singingbot.dataset.fake import MIX, FakeRig
+from singingbot.dataset.fake import FakeRig, mixing_matrix
 from singingbot.dataset.pairs import PairedData
 from singingbot.dataset.runner import chunk_dir_for, chunk_path
 from singingbot.errors import ConfigError, TrackFormatError
+from singingbot.motor_layout import default_layout
 
 FAKE = functools.partial(FakeRig)
 
@@ -36,7 +37,9 @@ def test_serial_build_pairs_and_no_face_records(tmp_path):
     no_face = quant[:, 0] > 0.9
     assert no_face.any() and (~no_face).any()
     np.testing.assert_array_equal(data.detected, ~no_face)
-    np.testing.assert_allclose(data.weights[~no_face], np.clip(quant[~no_face] @ MIX, 0, 1))
+    np.testing.assert_allclose(
+        data.weights[~no_face], np.clip(quant[~no_face] @ mixing_matrix(default_layout().n_motors), 0, 1)
+    )
     assert np.all(data.weights[no_face] == 0) and np.all(data.confidence[no_face] == 0)
     np.testing.assert_array_equal(data.achieved, expect_cmd)
     saved = load_pairs(tmp_path / "p.npz")

@@ -1,7 +1,7 @@
 """A tiny deterministic stand-in for SimHobbs + FaceExtractor (tests, dry runs: ``singingbot dataset --fake``).
 
 The fake sim "renders" the command into a 4x8 image (one motor per pixel, 8-bit), the fake extractor decodes it
-and reports blendshapes ``clip(decoded @ MIX, 0, 1)`` with a fixed seeded mixing matrix, head pose from the three
+and reports blendshapes ``clip(decoded @ mixing_matrix(n_motors), 0, 1)`` with a fixed seeded mixing matrix, head pose from the three
 neck motors, and **no face** whenever the first motor's command exceeds ``no_face_above``. It enforces the real
 extractor's rule that timestamps increase strictly, and can be told to crash after a number of samples per
 process (env ``SINGINGBOT_FAKE_FAIL_AFTER``, to test resuming; an env var so the chunk plan stays the same), and
@@ -16,10 +16,12 @@ import numpy as np
 from singingbot.dataset.pairs import N_BLENDSHAPES
 from singingbot.motor_layout import default_layout
 
-MIX = np.random.default_rng(12345).uniform(
-    0.0, 2.0 / default_layout().n_motors * 1.5, size=(default_layout().n_motors, N_BLENDSHAPES)
-)
-_NECK = [default_layout().motor_index[m] for m in default_layout().neck_motors][:3]
+MIX_SEED = 12345
+
+
+def mixing_matrix(n_motors: int) -> np.ndarray:
+    """The fixed seeded (n_motors, 52) matrix that turns decoded motor positions into blendshape weights."""
+    return np.random.default_rng(MIX_SEED).uniform(0.0, 2.0 / n_motors * 1.5, size=(n_motors, N_BLENDSHAPES))
 
 
 class _Face:
@@ -56,6 +58,9 @@ class FakeExtractor:
     def __init__(self, no_face_above: float = 0.9):
         self.no_face_above = no_face_above
         self.last_ms: int | None = None
+        layout = default_layout()
+        self.mix = mixing_matrix(layout.n_motors)
+        self.neck = [layout.motor_index[m] for m in layout.neck_motors][:3]
 
     def detect(self, rgb: np.ndarray, timestamp_ms: int) -> _Face | None:
         if self.last_ms is not None and timestamp_ms <= self.last_ms:
@@ -64,8 +69,8 @@ class FakeExtractor:
         decoded = rgb[..., 0].reshape(-1).astype(np.float64) / 255.0
         if decoded[0] > self.no_face_above:
             return None
-        weights = np.clip(decoded @ MIX, 0.0, 1.0)
-        head = (decoded[_NECK] - 0.5) * 0.6  # +-0.3 rad
+        weights = np.clip(decoded @ self.mix, 0.0, 1.0)
+        head = (decoded[self.neck] - 0.5) * 0.6  # +-0.3 rad
         return _Face(weights, head, 0.99)
 
 

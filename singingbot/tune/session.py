@@ -21,7 +21,6 @@ from singingbot.mapping.bs2action import BS2Action
 from singingbot.mapping.config import MappingConfig, MappingFunction, did_you_mean, load_mapping_config
 from singingbot.mapping.piecewise import PiecewiseLinear
 from singingbot.mapping.writer import mapping_config_text
-from singingbot.motor_layout import default_layout
 from singingbot.tracks.blendshape_track import BlendshapeTrack
 from singingbot.vocabulary import ARKIT_INDEX, ARKIT_NAMES
 
@@ -174,11 +173,11 @@ class TuneSession:
             raise TuneInputError("expected 'value' (with 'motor') or 'intensity'")
         taus, deltas = f.function.intensities.copy(), f.function.deltas.copy()
         if value is not None:
-            if motor not in default_layout().motor_index:
+            if motor not in self.config.robot.motor_index:
                 raise TuneInputError(
-                    f"motor: unknown motor {motor!r}{did_you_mean(str(motor), default_layout().motor_names)}"
+                    f"motor: unknown motor {motor!r}{did_you_mean(str(motor), self.config.robot.motor_names)}"
                 )
-            m = default_layout().motor_index[motor]
+            m = self.config.robot.motor_index[motor]
             self.added_motors.setdefault(f.name, set()).add(motor)
             deltas[anchor, m] = _number(value, f"{f.name}[{anchor}].{motor}") - self.config.rest[m]
         if intensity is not None:
@@ -293,18 +292,18 @@ class TuneSession:
         functions = []
         for f in self.config.functions:
             moved = np.flatnonzero(np.any(np.abs(f.function.deltas) > 1e-9, axis=0))
-            added = [default_layout().motor_index[n] for n in self.added_motors.get(f.name, ())]
+            added = [self.config.robot.motor_index[n] for n in self.added_motors.get(f.name, ())]
             moved = np.array(sorted(set(moved.tolist()) | set(added)), dtype=int)
             functions.append(
                 {
                     "name": f.name,
                     "inputs": list(f.inputs),
-                    "motors": [default_layout().motor_names[m] for m in moved],
+                    "motors": [self.config.robot.motor_names[m] for m in moved],
                     "anchors": [
                         {
                             "intensity": round(float(b), 4),
                             "pose": {
-                                default_layout().motor_names[m]: round(
+                                self.config.robot.motor_names[m]: round(
                                     float(np.clip(self.config.rest[m] + d[m], 0, 1)), 4
                                 )
                                 for m in moved
@@ -317,11 +316,13 @@ class TuneSession:
         return {
             "channels": channels,
             "functions": functions,
-            "motors": list(default_layout().motor_names),
+            "motors": list(self.config.robot.motor_names),
             "rest": {
-                n: round(float(v), 4) for n, v in zip(default_layout().motor_names, self.config.rest, strict=True)
+                n: round(float(v), 4) for n, v in zip(self.config.robot.motor_names, self.config.rest, strict=True)
             },
-            "command": {n: round(float(v), 4) for n, v in zip(default_layout().motor_names, self.command, strict=True)},
+            "command": {
+                n: round(float(v), 4) for n, v in zip(self.config.robot.motor_names, self.command, strict=True)
+            },
             "face_found": weights is not None,
             "image": png_data_url(self.image),
             "can_undo": bool(self.history),
