@@ -73,7 +73,7 @@ def read_frames(
     """Render each (weights, pose) row and return MediaPipe's 52 readings per frame (NaN when no face)."""
     out = np.full((len(weights), len(ARKIT_NAMES)), np.nan)
     with AvatarRenderer(face, 256, identity, samples=msaa) as renderer:
-        for i in progress(range(len(weights)), len(weights), desc, quiet):
+        for i in progress(range(len(weights)), total=len(weights), desc=desc, quiet=quiet):
             img = renderer.render(weights[i], poses[i])
             clock[0] += 1000  # far apart: each frame is judged on its own
             obs = fx.detect(img, clock[0])

@@ -220,10 +220,16 @@ def ensure_corpus(args: argparse.Namespace) -> tuple[Path, list[dict]]:
             executor=args.executor,
             ray_address=args.ray_address,
         )
-        by_index = {r.value["index"]: r.value for r in progress(results, len(chosen), "songs", args.quiet, "clip")}
+        by_index = {
+            r.value["index"]: r.value
+            for r in progress(results, total=len(chosen), desc="songs", quiet=args.quiet, unit="clip")
+        }
         rows = [by_index[spec.index] for spec in chosen]
     else:
-        rows = [render_clip(s, folder) for s in progress(chosen, len(chosen), "songs", args.quiet, "clip")]
+        rows = [
+            render_clip(s, folder)
+            for s in progress(chosen, total=len(chosen), desc="songs", quiet=args.quiet, unit="clip")
+        ]
     write_corpus_manifest(rows, folder)
     return folder, rows
 
@@ -742,7 +748,7 @@ def run_all(
         initargs=(args, baseline_paths),
         ray_address=args.ray_address,
     )
-    for res in progress(results, len(tasks), "table1 runs", args.quiet, "run"):
+    for res in progress(results, total=len(tasks), desc="table1 runs", quiet=args.quiet, unit="run"):
         key, stem, result, computed, seconds, label, status = res.value
         finished.append(res)
         busy += seconds

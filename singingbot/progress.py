@@ -10,7 +10,7 @@ T = TypeVar("T")
 
 
 def progress(
-    items: Iterable[T], total: int | None = None, desc: str = "", quiet: bool = False, unit: str = "frame"
+    items: Iterable[T], *, total: int | None = None, desc: str = "", quiet: bool = False, unit: str = "frame"
 ) -> Iterator[T]:
     """Wrap ``items`` in a progress bar unless quiet."""
     quiet = quiet or os.environ.get("SINGINGBOT_QUIET") == "1"

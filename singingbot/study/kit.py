@@ -72,7 +72,9 @@ def make_study(
     (tmp / MEDIA_DIR).mkdir(parents=True)
     try:
         rows = []
-        for number, item in enumerate(progress(plan, len(plan), "study clips", quiet, "clip"), start=1):
+        for number, item in enumerate(
+            progress(plan, total=len(plan), desc="study clips", quiet=quiet, unit="clip"), start=1
+        ):
             name = f"{secrets.token_hex(16)}.mp4"
             src = runs.video(item.method, item.song)
             length = cut_clip(
