@@ -82,9 +82,9 @@ def write_clip(
                         t_ms += 500
                     frame.time_base = Fraction(1, 1000)
                 for p in vs.encode(frame):
-                    out.mux(p)
+                    out.mux(_step_back(p, pts_back_at))
             for p in vs.encode(None):
-                out.mux(p)
+                out.mux(_step_back(p, pts_back_at))
         if as_ is not None:
             sr = as_.rate
             x = tone(SECONDS, sr)[:, 0]
@@ -97,6 +97,25 @@ def write_clip(
             for p in as_.encode(None):
                 out.mux(p)
     return path
+
+
+BACK_MS = 300
+"""How far the timestamps step back at ``pts_back_at``."""
+
+
+def _step_back(packet: av.Packet, back_at: int | None) -> av.Packet:
+    """Frames from ``back_at + 1`` on stamped ``BACK_MS`` earlier (ms clock): the timestamps go backwards once.
+
+    A muxer refuses decoding times that go backwards, so the decoding time becomes the frame index (ms, always
+    increasing and below the stamps); Matroska stores only the stamp, which is what readers see.
+    """
+    if back_at is None or packet.pts is None:
+        return packet
+    index = int(round(packet.pts * FPS / 1000))
+    if index > back_at:
+        packet.pts -= BACK_MS
+    packet.dts = index
+    return packet
 
 
 def packets(path: Path, kind: str) -> list[tuple[int, int, float]]:
@@ -147,6 +166,7 @@ def make_corpus(folder: Path) -> dict[str, Path]:
     liar.write_bytes(_lie_duration(mkv.read_bytes()))
     c["duration_header_lies"] = liar
     c["timestamps_jump"] = write_clip(folder / "jump.mkv", pts_jump_at=20)
+    c["timestamps_backwards"] = write_clip(folder / "backwards.mkv", pts_back_at=20)
     c["vfr"] = write_clip(folder / "vfr.mkv", vfr=True)
     rotated = folder / "rotated.mp4"
     rotated.write_bytes(_rotate_90(base.read_bytes()))

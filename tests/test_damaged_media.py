@@ -28,6 +28,7 @@ EXPECTED: dict[str, tuple[str, str]] = {
     "truncated_mkv": ("note", "note"),
     "duration_header_lies": ("note", "note"),
     "timestamps_jump": ("ok", "ok"),
+    "timestamps_backwards": ("ok", "note"),
     "vfr": ("ok", "ok"),
     "rotation_90": ("ok", "ok"),
     "odd_size_321x241": ("ok", "ok"),
@@ -114,6 +115,7 @@ def _cases(command: str) -> list:
         return cases
     # the slow commands: every outcome kind, on a few cases each
     keep = ["clean", "audio_packet_mid", "video_packet_mid", "zero_bytes", "wav_size_zero", "stereo_cancelling"]
+    keep.append("timestamps_backwards")
     return [pytest.param(c, marks=pytest.mark.slow) for c in cases if c in keep]
 
 

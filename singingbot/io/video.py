@@ -144,7 +144,9 @@ class _FrameTimeline:
     def __init__(self, report: DamageReport, time_base: Any, period: float) -> None:
         self.report, self.tb, self.period = report, time_base, period
         self.lost: list[float] = []  # times of skipped packets not yet replaced by a held frame
-        self.sent: set[int] = set()  # pts of packets given to the decoder that have not come out as a frame yet
+        # pts -> send order of packets given to the decoder that have not come out as a frame yet
+        self.sent: dict[int, int] = {}
+        self.n_sent = 0
         self.track_sent = True  # off when frames do not carry their packet's pts (then only failed packets count)
         self.last: np.ndarray | None = None
         self.got = 0
@@ -170,12 +172,15 @@ class _FrameTimeline:
         if not end and (pts is None or pts not in self.sent):
             self.track_sent = False
             return
-        for q in sorted(q for q in self.sent if end or q < pts):
-            self.sent.discard(q)
+        # sent before this frame's packet and stamped before it (B-frames are sent before earlier-stamped frames;
+        # after timestamps that go backwards, packets stamped earlier are sent later)
+        order = self.sent.get(pts, 0) if pts is not None else 0
+        for q in sorted(q for q, k in self.sent.items() if end or (q < pts and k < order)):
+            del self.sent[q]
             self.report.skip(float(q * self.tb), self.period)
             self.lost.append(float(q * self.tb))
         if pts is not None:
-            self.sent.discard(pts)
+            self.sent.pop(pts, None)
 
     def frames(self, packets: Iterator[Any], *, until_s: float | None) -> Iterator[tuple[float, np.ndarray]]:
         """``(time, rgb)`` of every frame of ``packets`` and of every lost packet; raises _ReadEnough at ``until_s``."""
@@ -189,11 +194,14 @@ class _FrameTimeline:
                 self.lost.append(t)
                 continue
             if packet.pts is not None and packet.size:
-                self.sent.add(int(packet.pts))
+                self.sent[int(packet.pts)] = self.n_sent
+                self.n_sent += 1
             for frame in frames:
                 self.dropped_before(frame.pts)
                 t_last = self.t_last
                 t = float(frame.time) if frame.time is not None else (t_last + period if t_last is not None else 0.0)
+                if t_last is not None and t < t_last - 1e-9:
+                    self.report.backwards += 1  # kept in file order (read_frames keeps the clock increasing)
                 rgb = frame.to_ndarray(format="rgb24")
                 if self.t_first is None:
                     self.t_first = min([t, *self.lost])
