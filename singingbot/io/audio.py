@@ -478,10 +478,14 @@ def iter_audio_blocks(
                 f.seek(lo)
                 n = min(info.frames, start + block + pad) - lo
                 chunk = to_mono(path, f.read(n, dtype="float32", always_2d=True))
+                if len(chunk) < n:  # the file holds fewer samples than its header says: said as load_audio does
+                    _say_truncated(path, info.duration, (lo + len(chunk)) / sr)
                 res = resample(chunk, sr, sample_rate)
                 a = int(round((start - lo) * out_per_in))
                 b = int(round((min(start + block, info.frames) - lo) * out_per_in))
                 yield _finite(path, res[a:b])
+                if len(chunk) < n:
+                    return
     except (sf.LibsndfileError, RuntimeError, TypeError):
         samples = load_audio(path, sample_rate=sample_rate)
         step = int(block_seconds * sample_rate)

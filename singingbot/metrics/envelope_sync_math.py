@@ -108,15 +108,24 @@ def audio_envelope(samples: np.ndarray, sample_rate: int, n_frames: int, fps: fl
     voicing = np.zeros(n_frames)
     for k in range(n_frames):
         a, b = int(round(k / fps * sample_rate)), int(round((k + 1) / fps * sample_rate))
-        seg = samples[a:b].astype(np.float64)
-        if seg.size == 0:
+        if a >= len(samples):
             continue
-        rms = np.sqrt(np.mean(seg**2))
-        rms_db[k] = 20 * np.log10(rms) if rms > 0 else -np.inf
-        voicing[k] = _voicing(samples, (a + b) // 2, sample_rate)
+        rms_db[k], voicing[k] = frame_level(samples, a, b, (a + b) // 2, sample_rate)
+    return envelope_from_features(rms_db, voicing)
+
+
+def frame_level(samples: np.ndarray, a: int, b: int, centre: int, sample_rate: int) -> tuple[float, float]:
+    """RMS level in dB of ``samples[a:b]`` (non-empty; ``-inf`` for silence) and the voicing degree at ``centre``."""
+    seg = samples[a:b].astype(np.float64)
+    rms = np.sqrt(np.mean(seg**2))
+    return (20 * np.log10(rms) if rms > 0 else -np.inf), _voicing(samples, centre, sample_rate)
+
+
+def envelope_from_features(rms_db: np.ndarray, voicing: np.ndarray) -> np.ndarray:
+    """Loudness (dB mapped from peak - 50 dB .. peak to 0..1) x voicing, per frame."""
     peak = rms_db.max(initial=-np.inf)
     if not np.isfinite(peak):
-        return np.zeros(n_frames)
+        return np.zeros(len(rms_db))
     loud = np.clip((rms_db - (peak - DYNAMIC_RANGE_DB)) / DYNAMIC_RANGE_DB, 0.0, 1.0)
     return loud * voicing
 

@@ -5,7 +5,9 @@ the first frame). Each frame goes through the MediaPipe extractor once; every me
 (:mod:`singingbot.metrics.registry`) then sees ``(t, rgb, observation)`` -- at the video's rate, or
 converted to the rate it asks for (:mod:`~singingbot.metrics.fps_resample`: 25 fps for the lip-sync
 scores). Memory is bounded: frames are decoded one at a time and each metric keeps what it needs (a few
-numbers per frame; 1024 floats per SyncNet window). The video is taken to start with the audio.
+numbers per frame; 1024 floats per SyncNet window); the song is streamed once into what the metrics read of it
+(:class:`~singingbot.metrics.song_audio.SongAudio`: a level and a voicing degree per 25 fps frame, SyncNet's
+MFCCs when LSE runs), never held whole. The video is taken to start with the audio.
 """
 
 from __future__ import annotations
@@ -19,12 +21,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from singingbot.io.audio import load_audio
 from singingbot.io.frames import read_frames
 from singingbot.io.video import video_info
 from singingbot.metrics.fps_resample import FrameRateConverter
 from singingbot.metrics.metric import EvalInputs, Metric, Unavailable
 from singingbot.metrics.registry import OLD_METRIC_NAMES, metric_classes, metric_name, metric_options
+from singingbot.metrics.song_audio import SongAudio
 from singingbot.progress import progress
 from singingbot.tracks import BlendshapeTrack, read_blendshape_csv
 
@@ -176,18 +178,21 @@ def evaluate(
     timer = _Timer()
     video, audio = Path(video), Path(audio)
     info = video_info(video)
-    with timer("audio"):
-        samples = load_audio(audio, sample_rate=AUDIO_RATE)
+    with timer("audio"):  # streamed: what the metrics read of the song, never the whole song
+        song = SongAudio.read(audio)
     driving, track_name = _driving_track(track, quiet=quiet)
     inputs = EvalInputs(video, info.fps, driving, opts)
     result = EvalResult(str(video), str(audio), track_name, info.fps, 0, 0, 0.0)
     running = _open_metrics(classes, wanted, inputs, result)
+    if any(getattr(m, "reads_mfcc", False) for m in running.values()):
+        with timer("audio"):  # LSE runs (SyncNet weights given): its MFCCs, in a second streamed pass
+            song = SongAudio.read(audio, mfcc=True)
     _stream(video, info, _FrameFeed(running.values(), timer), result, timer, quiet=quiet)
     result.duration_s = result.n_frames / info.fps
-    _warn_long_inputs(result, audio, len(samples) / AUDIO_RATE, driving, track_name)
+    _warn_long_inputs(result, audio, song.duration_s, driving, track_name)
     for name, m in running.items():
         with timer(name):
-            result.results[name] = m.finish(samples)
+            result.results[name] = m.finish(song)
     result.results = {name: result.results[name] for name in classes}
     result.timings_s = dict(timer.totals)
     return result

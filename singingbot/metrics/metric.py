@@ -22,6 +22,7 @@ from typing import TYPE_CHECKING, Any, ClassVar, Literal
 import numpy as np
 
 if TYPE_CHECKING:
+    from singingbot.metrics.song_audio import SongAudio
     from singingbot.tracks import BlendshapeTrack
 
 
@@ -199,8 +200,13 @@ class Metric(abc.ABC):
         """One frame: ``t`` seconds after the first frame, ``rgb`` (H, W, 3) uint8 upright, the face or None."""
 
     @abc.abstractmethod
-    def finish(self, audio: np.ndarray) -> Any:
-        """The result, or :class:`Unavailable`; ``audio`` is the song, mono float32 at 16 kHz."""
+    def finish(self, audio: SongAudio | np.ndarray) -> Any:
+        """The result, or :class:`Unavailable`.
+
+        ``audio`` is what the metrics read of the song (:class:`~singingbot.metrics.song_audio.SongAudio`:
+        ``evaluate`` streams it, never holding the whole song; its ``samples()`` decodes the whole song for a
+        metric that needs it), or the song itself, mono float32 at 16 kHz, from a caller that holds it.
+        """
 
     @classmethod
     def result_json(cls, result: Any) -> dict[str, Any]:

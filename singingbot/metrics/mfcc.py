@@ -30,5 +30,9 @@ def syncnet_mfcc(samples: np.ndarray) -> np.ndarray:
     """
     import python_speech_features
 
-    pcm = np.clip(np.round(np.asarray(samples, dtype=np.float64) * 32768.0), -32768, 32767).astype(np.int16)
-    return python_speech_features.mfcc(pcm, SAMPLE_RATE).T
+    return python_speech_features.mfcc(to_pcm(samples), SAMPLE_RATE).T
+
+
+def to_pcm(samples: np.ndarray) -> np.ndarray:
+    """Float samples in [-1, 1] as the int16 a 16-bit WAV holds (what syncnet_python reads)."""
+    return np.clip(np.round(np.asarray(samples, dtype=np.float64) * 32768.0), -32768, 32767).astype(np.int16)

@@ -60,7 +60,10 @@ class SyncNetScorer:
 
     def audio_embeddings(self, samples: np.ndarray, n_windows: int) -> np.ndarray:
         """SyncNet audio embeddings of the first ``n_windows`` windows, shape (n_windows, 1024)."""
-        mfcc = syncnet_mfcc(samples).astype(np.float32)
+        return self.mfcc_embeddings(syncnet_mfcc(samples).astype(np.float32), n_windows)
+
+    def mfcc_embeddings(self, mfcc: np.ndarray, n_windows: int) -> np.ndarray:
+        """The same from the song's MFCCs (:func:`~singingbot.metrics.mfcc.syncnet_mfcc`, float32)."""
         patches = np.stack(
             [mfcc[:, i * MFCC_PER_VIDEO_FRAME : i * MFCC_PER_VIDEO_FRAME + AUDIO_WINDOW] for i in range(n_windows)]
         )
@@ -83,12 +86,22 @@ class SyncNetScorer:
         ValueError
             Fewer than 6 frames (or 6 frames' worth of audio) to score.
         """
+        n = self._windows(len(samples))
+        video = np.concatenate(self._feats, axis=0)[:n]
+        return lse_scores(video, self.audio_embeddings(samples, n), vshift=self.vshift)
+
+    def finish_mfcc(self, mfcc: np.ndarray, n_samples: int) -> LseScores:
+        """:meth:`finish` from the song's MFCCs (float32, as ``syncnet_mfcc`` gives them) and its length."""
+        n = self._windows(n_samples)
+        video = np.concatenate(self._feats, axis=0)[:n]
+        return lse_scores(video, self.mfcc_embeddings(mfcc, n), vshift=self.vshift)
+
+    def _windows(self, n_samples: int) -> int:
         self._run_batch()
-        n = self.n_windows(len(samples))
+        n = self.n_windows(n_samples)
         if n < 1:
             raise ValueError(
                 f"LSE needs at least {WINDOW + 1} frames of video and audio at 25 fps, got {self.n_frames} frames "
-                f"and {len(samples) / SAMPLE_RATE:.2f} s of audio"
+                f"and {n_samples / SAMPLE_RATE:.2f} s of audio"
             )
-        video = np.concatenate(self._feats, axis=0)[:n]
-        return lse_scores(video, self.audio_embeddings(samples, n), vshift=self.vshift)
+        return n

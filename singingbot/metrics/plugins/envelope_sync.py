@@ -8,6 +8,7 @@ import numpy as np
 
 from singingbot.metrics.envelope_sync_math import FPS, EnvelopeSync, audio_envelope, envelope_sync, mouth_opening
 from singingbot.metrics.metric import Column, EvalInputs, Metric, Unavailable, json_path
+from singingbot.metrics.song_audio import SongAudio
 
 AUDIO_RATE = 16000
 DESCRIPTION = "weight-free mouth-opening vs vocal envelope correlation (not LSE)"
@@ -34,8 +35,11 @@ class EnvelopeSyncScore(Metric):
         h, w = rgb.shape[:2]
         self.mouth.append(np.nan if observation is None else mouth_opening(observation.landmarks, w, h))
 
-    def finish(self, audio: np.ndarray) -> EnvelopeSync | Unavailable:
-        env = audio_envelope(audio, AUDIO_RATE, len(self.mouth), FPS)
+    def finish(self, audio: SongAudio | np.ndarray) -> EnvelopeSync | Unavailable:
+        if isinstance(audio, SongAudio):
+            env = audio.envelope(len(self.mouth))
+        else:
+            env = audio_envelope(audio, AUDIO_RATE, len(self.mouth), FPS)
         sync = envelope_sync(np.array(self.mouth), env)
         return Unavailable(sync.reason) if sync.correlation is None else sync
 

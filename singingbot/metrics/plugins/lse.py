@@ -10,6 +10,7 @@ import numpy as np
 from singingbot.errors import MissingResourceError
 from singingbot.metrics.metric import Column, EvalInputs, Metric, MetricOption, Unavailable, json_path, json_reason
 from singingbot.metrics.resources import SYNCNET_ENV, SYNCNET_SOURCE, resolve
+from singingbot.metrics.song_audio import SongAudio
 
 
 @dataclass(frozen=True)
@@ -26,6 +27,7 @@ class Lse(Metric):
     """LSE-D / LSE-C with user-supplied SyncNet weights (option ``syncnet_weights`` or ``$SINGINGBOT_SYNCNET_WEIGHTS``)."""
 
     name = "lse"
+    reads_mfcc = True  # evaluate streams SyncNet's MFCCs of the song (SongAudio.mfcc)
     label = "LSE-D / LSE-C"
     frame_rate = 25.0
     json_when_unavailable = {"lse_d": None, "lse_c": None, "av_offset": None, "lse_windows": 0}
@@ -65,13 +67,16 @@ class Lse(Metric):
         for crop in self.cropper.push(rgb, box):
             self.scorer.add_crop(crop)
 
-    def finish(self, audio: np.ndarray) -> LseResult | Unavailable:
+    def finish(self, audio: SongAudio | np.ndarray) -> LseResult | Unavailable:
         for crop in self.cropper.flush():
             self.scorer.add_crop(crop)
         if self.faces == 0:
             return Unavailable("no face found in the video")
         try:
-            s = self.scorer.finish(audio)
+            if isinstance(audio, SongAudio) and audio.mfcc is not None:
+                s = self.scorer.finish_mfcc(audio.mfcc, audio.n_samples)
+            else:
+                s = self.scorer.finish(audio.samples() if isinstance(audio, SongAudio) else audio)
         except ValueError as exc:
             return Unavailable(str(exc))
         return LseResult(s.lse_d, s.lse_c, s.av_offset, s.n_windows)
