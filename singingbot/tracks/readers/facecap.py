@@ -1,9 +1,12 @@
 """Face Cap (Bannaflak) text export: ``info,...`` / ``bs,<52 names>`` / ``k,<ms>,<head>,<eyes>,<52 weights>`` lines.
 
-The layout, as two open importers read it (no specification is published by Bannaflak): the Diffeomorphic DAZ
-importer's ``ImportFaceCap`` (https://bitbucket.org/Diffeomorphic/import_daz, described at
-https://diffeomorphic.blogspot.com/2021/02/facecap-test.html) and the Faceit add-on's ``FaceCapImporter``.
-Each line starts with a key:
+The layout, as three independent open readers of it take it (Bannaflak publishes no specification): the
+Diffeomorphic DAZ importer's ``ImportFaceCap`` (https://bitbucket.org/Diffeomorphic/import_daz, described at
+https://diffeomorphic.blogspot.com/2021/02/facecap-test.html; its comment: the time is in milliseconds although
+the file's own label says nanoseconds), a three.js player
+(https://gist.github.com/wonglok/f19f81af34fdd1afb00c9428f62c10e2: ``bs,time,head.position.x..z,
+head.rotation.x..z,eyeLeft.rotation.x,y,eyeRight.rotation.x,y,<names>``) and the Faceit Blender add-on's
+``FaceCapImporter`` (rotations in degrees). Each line starts with a key:
 
 - ``info,...``: recording information, ignored;
 - ``bs,name,...``: the blendshape names, in Face Cap's spelling of the ARKit 52 (``eyeBlink_L``,
