@@ -209,3 +209,49 @@ def test_ctrl_c_while_the_physics_child_starts_stops_it_without_a_traceback(tmp_
     assert done.stdout.splitlines() == ["interrupted False", "disconnected"]
     assert "Traceback" not in done.stderr, done.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == ["ctrl_c_at_start.py"]  # no output, no temporary file
+
+
+SIGTERM_WHILE_WAITING = """
+import os, signal, sys
+
+from singingbot.robots import SimHeadConfig, make_robot
+from singingbot.robots.sim_head import RealtimeSim
+from singingbot.signals import sigterm_as_interrupt
+
+receive = RealtimeSim._receive
+
+
+def terminate_then_receive(self, timeout, what):
+    if what == "starting":
+        os.kill(os.getpid(), signal.SIGTERM)  # the child is still importing and unpickling its locks
+    return receive(self, timeout, what)
+
+
+def main():
+    RealtimeSim._receive = terminate_then_receive
+    robot = make_robot("sim", SimHeadConfig(size=64))
+    with sigterm_as_interrupt():
+        try:
+            robot.connect()
+            print("connected")
+        except BaseException as exc:  # the CLI leaves here without disconnect: nothing may be left running
+            print("stopped by", type(exc).__name__, "child left:", robot._process is not None)
+    sys.exit(143)
+
+
+if __name__ == "__main__":
+    main()
+"""
+
+
+def test_a_stop_signal_while_the_child_unpickles_kills_it_before_the_parent_exits(tmp_path):
+    """Was: the parent left connect on SIGTERM, exited and freed its semaphores; the child, still unpickling them,
+    printed a FileNotFoundError traceback."""
+    pytest.importorskip("mujoco")
+    script = tmp_path / "sigterm_while_waiting.py"
+    script.write_text(SIGTERM_WHILE_WAITING)
+    env = dict(os.environ, PYTHONPATH=str(ROOT), MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"))
+    done = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, env=env, timeout=300)
+    assert done.returncode == 143, done.stderr
+    assert done.stdout.splitlines() == ["stopped by Terminated child left: False"], done.stdout
+    assert "Traceback" not in done.stderr, done.stderr

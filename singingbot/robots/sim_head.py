@@ -120,7 +120,11 @@ class RealtimeSim(Robot):
         except BaseException:  # a Ctrl-C or SIGTERM held during the start: the child is only starting
             self._abandon_child()
             raise
-        message = self._receive(self.START_TIMEOUT_S, "starting")
+        try:
+            message = self._receive(self.START_TIMEOUT_S, "starting")
+        except BaseException:  # stopped while the child imports and unpickles: kill it before our locks go
+            self._abandon_child()
+            raise
         if message[0] != "ready":
             self._process.join(timeout=5)
             self._process = None
