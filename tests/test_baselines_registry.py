@@ -1,11 +1,9 @@
 """Baselines as plug-ins: one file each, found by the Registry; row labels and saved ``kind`` from the file."""
 
-import sys
-
 import numpy as np
 import pytest
+from plugin_support import plugin_file
 
-import singingbot.baselines.plugins as baseline_plugins
 from singingbot.baselines import BASELINES, baseline_class, baseline_labels, baseline_names, load_baseline
 from singingbot.baselines.train import check_methods, train_baselines
 from singingbot.dataset.pairs import PairedData
@@ -51,15 +49,8 @@ PLUGIN = MeanMotors
 
 @pytest.fixture
 def mean_baseline(tmp_path):
-    folder = tmp_path / "more_baselines"
-    folder.mkdir()
-    (folder / "mean.py").write_text(MEAN_BASELINE)
-    baseline_plugins.__path__.append(str(folder))
-    BASELINES.refresh()
-    yield "mean"
-    baseline_plugins.__path__.remove(str(folder))
-    sys.modules.pop("singingbot.baselines.plugins.mean", None)
-    BASELINES.refresh()
+    with plugin_file(BASELINES, "mean", MEAN_BASELINE, tmp_path / "more_baselines") as name:
+        yield name
 
 
 def pairs(n=40, seed=0):

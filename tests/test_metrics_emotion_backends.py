@@ -1,10 +1,8 @@
 """Emotion backends as plug-ins: one file each, found by the Registry, listed in ``--emotion-backend``."""
 
-import sys
-
 import pytest
+from plugin_support import plugin_file
 
-import singingbot.metrics.emotion_recognition.backends as backend_plugins
 from singingbot.errors import ConfigError
 from singingbot.metrics.emotion_recognition.recognizer import EmotionFrame
 from singingbot.metrics.emotion_recognition.registry import (
@@ -35,15 +33,8 @@ PLUGIN = EmotionBackend(lambda model: Fixed())
 
 @pytest.fixture
 def fixed_backend(tmp_path):
-    folder = tmp_path / "more_backends"
-    folder.mkdir()
-    (folder / "fixed.py").write_text(FIXED_BACKEND)
-    backend_plugins.__path__.append(str(folder))
-    EMOTION_BACKENDS.refresh()
-    yield "fixed"
-    backend_plugins.__path__.remove(str(folder))
-    sys.modules.pop("singingbot.metrics.emotion_recognition.backends.fixed", None)
-    EMOTION_BACKENDS.refresh()
+    with plugin_file(EMOTION_BACKENDS, "fixed", FIXED_BACKEND, tmp_path / "more_backends") as name:
+        yield name
 
 
 def test_builtin_backends_default_first_with_one_line_help():

@@ -9,8 +9,8 @@ import sys
 
 import numpy as np
 import pytest
+from plugin_support import plugin_distribution, plugin_file
 
-import singingbot.metrics.plugins as metric_plugins
 from singingbot.benchmarking import summarize_row
 from singingbot.benchmarking.tables import markdown_table
 from singingbot.cli import OneLineParser, common_options
@@ -64,41 +64,20 @@ PLUGIN = MeanBrightness
 '''
 
 
-def _forget(prefix: str) -> None:
-    for name in [m for m in sys.modules if m == prefix or m.startswith(prefix + ".")]:
-        del sys.modules[name]
-
-
 @pytest.fixture
 def toy(tmp_path):
     """The toy metric as one new file in the plug-in folder (the folder is extended with a temporary one)."""
-    folder = tmp_path / "more_metric_plugins"
-    folder.mkdir()
-    (folder / "brightness.py").write_text(TOY_METRIC)
-    metric_plugins.__path__.append(str(folder))
-    METRICS.refresh()
-    yield "brightness"
-    metric_plugins.__path__.remove(str(folder))
-    _forget("singingbot.metrics.plugins.brightness")
-    METRICS.refresh()
+    with plugin_file(METRICS, "brightness", TOY_METRIC, tmp_path / "more_metric_plugins") as name:
+        yield name
 
 
 @pytest.fixture
-def outside_toy(tmp_path, monkeypatch):
+def outside_toy(tmp_path):
     """The toy metric from a package outside the repository: an entry point in group ``singingbot.metrics``."""
-    (tmp_path / "toy_metrics_pkg").mkdir()
-    (tmp_path / "toy_metrics_pkg" / "__init__.py").write_text("")
-    (tmp_path / "toy_metrics_pkg" / "brightness.py").write_text(TOY_METRIC)
-    dist = tmp_path / "toy_metrics-1.0.dist-info"
-    dist.mkdir()
-    (dist / "METADATA").write_text("Metadata-Version: 2.1\nName: toy-metrics\nVersion: 1.0\n")
-    (dist / "entry_points.txt").write_text("[singingbot.metrics]\nbrightness = toy_metrics_pkg.brightness:PLUGIN\n")
-    monkeypatch.syspath_prepend(str(tmp_path))
-    METRICS.refresh()
-    yield "brightness"
-    _forget("toy_metrics_pkg")
-    monkeypatch.undo()
-    METRICS.refresh()
+    with plugin_distribution(
+        METRICS, "brightness", TOY_METRIC, tmp_path, module="toy_metrics_pkg.brightness", distribution="toy-metrics"
+    ) as name:
+        yield name
 
 
 def eval_parser() -> argparse.ArgumentParser:

@@ -1,12 +1,10 @@
 """Track readers are plug-ins: one file each in singingbot/tracks/readers/ (or an entry point), found by header."""
 
-import sys
-
 import numpy as np
 import pytest
+from plugin_support import plugin_distribution, plugin_file
 from test_sources_livelink import livelink_csv
 
-import singingbot.tracks.readers as readers_pkg
 from singingbot.errors import TrackFormatError
 from singingbot.tracks import read_blendshape_csv
 from singingbot.tracks.csv_io import BLENDSHAPE_READERS, blendshape_reader_for
@@ -43,15 +41,6 @@ def _toy_csv(path, n=5):
     return path, weights
 
 
-@pytest.fixture
-def fresh_readers():
-    BLENDSHAPE_READERS.refresh()
-    yield BLENDSHAPE_READERS
-    for name in [m for m in sys.modules if m.startswith(("toy_reader", "singingbot.tracks.readers.toy"))]:
-        del sys.modules[name]
-    BLENDSHAPE_READERS.refresh()
-
-
 def test_builtin_readers_are_listed_with_their_help():
     assert BLENDSHAPE_READERS.names()[:1] == ("blendshape_csv",)
     assert "livelink" in BLENDSHAPE_READERS.names()
@@ -66,35 +55,26 @@ def test_each_header_goes_to_its_reader(tmp_path):
     assert blendshape_reader_for(["when", "what"]) is BLENDSHAPE_READERS.load("blendshape_csv")
 
 
-def test_a_new_reader_file_in_the_plugin_folder_is_picked_up(tmp_path, fresh_readers):
-    folder = tmp_path / "more_readers"
-    folder.mkdir()
-    (folder / "toy.py").write_text(TOY_READER)
+def test_a_new_reader_file_in_the_plugin_folder_is_picked_up(tmp_path):
     path, weights = _toy_csv(tmp_path / "t.csv")
     with pytest.raises(TrackFormatError, match="missing column"):
         read_blendshape_csv(path)
-    readers_pkg.__path__.append(str(folder))
-    try:
-        fresh_readers.refresh()
-        assert "toy" in fresh_readers.names()
-        assert fresh_readers.entry("toy").summary == "Toy format: frame number, then the 52 ARKit weights, at 10 fps."
+    with plugin_file(BLENDSHAPE_READERS, "toy", TOY_READER, tmp_path / "more_readers"):
+        assert "toy" in BLENDSHAPE_READERS.names()
+        assert BLENDSHAPE_READERS.entry("toy").summary == (
+            "Toy format: frame number, then the 52 ARKit weights, at 10 fps."
+        )
         track = read_blendshape_csv(path)
-    finally:
-        readers_pkg.__path__.remove(str(folder))
     assert track.metadata["layout"] == "toy" and track.fps == 10.0
     np.testing.assert_allclose(track.weights, weights, atol=1e-6)
 
 
-def test_an_entry_point_reader_is_picked_up(tmp_path, monkeypatch, fresh_readers):
-    (tmp_path / "toy_reader.py").write_text(TOY_READER)
-    dist = tmp_path / "toy_reader-1.0.dist-info"
-    dist.mkdir()
-    (dist / "METADATA").write_text("Metadata-Version: 2.1\nName: toy-reader\nVersion: 1.0\n")
-    (dist / "entry_points.txt").write_text("[singingbot.track_readers]\ntoy = toy_reader:PLUGIN\n")
-    monkeypatch.syspath_prepend(str(tmp_path))
-    fresh_readers.refresh()
-    assert fresh_readers.entry("toy").origin == "toy-reader"
+def test_an_entry_point_reader_is_picked_up(tmp_path):
     path, weights = _toy_csv(tmp_path / "t.csv", n=3)
-    track = read_blendshape_csv(path, fps=20.0)
+    with plugin_distribution(
+        BLENDSHAPE_READERS, "toy", TOY_READER, tmp_path, module="toy_reader", distribution="toy-reader"
+    ):
+        assert BLENDSHAPE_READERS.entry("toy").origin == "toy-reader"
+        track = read_blendshape_csv(path, fps=20.0)
     assert track.metadata["layout"] == "toy" and track.fps == 20.0 and track.n_frames == 3
     np.testing.assert_allclose(track.weights, weights, atol=1e-6)
