@@ -208,14 +208,6 @@ class Registry(Generic[T]):
         """``"name: summary"`` of every plug-in, comma-separated, for an option's ``--help``."""
         return "; ".join(f"{e.name}: {e.summary}" if e.summary else e.name for e in self.entries())
 
-    def describe(self, *, width: int = 14) -> str:
-        """One line per plug-in, ``name  summary  [origin]``, for a ``list`` command or an epilog."""
-        lines = []
-        for e in self.entries():
-            origin = "" if e.origin == "builtin" else f"  [{e.origin}]"
-            lines.append(f"  {e.name:<{width}} {e.summary}{origin}".rstrip())
-        return "\n".join(lines)
-
     def refresh(self) -> None:
         """Forget what was discovered (after installing a package that adds an entry point)."""
         self.__dict__.pop("_entries", None)

@@ -68,7 +68,7 @@ def test_entry_points_add_plugins_but_cannot_replace_builtins(plugin_tree):
     assert reg.load("alpha") == "a"
     assert reg.entry("extra").origin == "outside-pkg"
     assert reg.entry("extra").summary == "From another package."
-    assert "extra" in reg.describe() and "[outside-pkg]" in reg.describe()
+    assert "; extra: From another package.; " in reg.help_text()
 
 
 def test_help_text_and_load_all(plugin_tree):
