@@ -1,12 +1,9 @@
-from pathlib import Path
-
 import numpy as np
 import pytest
-import yaml
+from layout_variants import hobbs_variant
 
 from singingbot.errors import ConfigError
 from singingbot.motor_layout import default_layout, load_motor_layout
-from singingbot.paths import configs_dir
 
 
 def test_hobbs_has_29_face_and_3_neck_motors_in_csv_order():
@@ -28,16 +25,8 @@ def test_rest_and_slew_are_derived_from_servo_specs():
     assert np.all((robot.rest >= 0) & (robot.rest <= 1))
 
 
-def _write_variant(tmp_path: Path, edit) -> Path:
-    doc = yaml.safe_load((configs_dir() / "hobbs.yaml").read_text())
-    edit(doc)
-    path = tmp_path / "robot.yaml"
-    path.write_text(yaml.safe_dump(doc))
-    return path
-
-
 def test_missing_motor_is_named(tmp_path):
-    path = _write_variant(tmp_path, lambda d: d["motors"].pop(3))
+    path = hobbs_variant(tmp_path, lambda d: d["motors"].pop(3))
     with pytest.raises(ConfigError) as err:
         load_motor_layout(path)
     assert (
@@ -47,17 +36,17 @@ def test_missing_motor_is_named(tmp_path):
 
 
 def test_bad_range_and_rest_are_named(tmp_path):
-    path = _write_variant(tmp_path, lambda d: d["motors"][0].update(range_deg=[10, 5]))
+    path = hobbs_variant(tmp_path, lambda d: d["motors"][0].update(range_deg=[10, 5]))
     with pytest.raises(
         ConfigError, match=r"key 'motors.brow_inner_up_l.range_deg': expected min < max, got \[10.0, 5.0\]"
     ):
         load_motor_layout(path)
-    path = _write_variant(tmp_path, lambda d: d["motors"][1].update(rest=1.5))
+    path = hobbs_variant(tmp_path, lambda d: d["motors"][1].update(rest=1.5))
     with pytest.raises(ConfigError, match=r"key 'motors.brow_inner_up_r.rest': expected a value in \[0, 1\], got 1.5"):
         load_motor_layout(path)
 
 
 def test_unknown_motor_is_named(tmp_path):
-    path = _write_variant(tmp_path, lambda d: d["motors"][0].update(name="brow_iner_up_l"))
+    path = hobbs_variant(tmp_path, lambda d: d["motors"][0].update(name="brow_iner_up_l"))
     with pytest.raises(ConfigError, match="unknown motor 'brow_iner_up_l'"):
         load_motor_layout(path)

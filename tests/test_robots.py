@@ -2,11 +2,11 @@
 
 import io
 import time
-from pathlib import Path
 
 import numpy as np
 import pytest
 import yaml
+from layout_variants import hobbs_variant
 
 from singingbot.errors import ConfigError, RobotError
 from singingbot.mapping.slew import limit_slew, limit_step, safe_commands
@@ -47,14 +47,6 @@ class RecordingRobot(Robot):
         self.connected = False
 
 
-def _variant(tmp_path: Path, edit) -> Path:
-    doc = yaml.safe_load((configs_dir() / "hobbs.yaml").read_text())
-    edit(doc)
-    path = tmp_path / "robot.yaml"
-    path.write_text(yaml.safe_dump(doc))
-    return path
-
-
 # ---------------------------------------------------------------------------------------------- layout as data
 def test_default_layout_is_the_default_yaml_read_once():
     doc = yaml.safe_load((configs_dir() / "hobbs.yaml").read_text())
@@ -70,7 +62,7 @@ def test_servo_class_and_latency_group_come_from_the_yaml(tmp_path):
     assert robot.motor("mouth_stretch_l").servo_class == "lips" and robot.motor("jaw_open").servo_class == "jaw"
     assert robot.motor("upper_lid_l").latency_group == "lids" and robot.motor("nose_sneer").latency_group == "lips"
     # moving a motor to another latency group in the YAML moves its lag: no name rule decides it
-    path = _variant(
+    path = hobbs_variant(
         tmp_path, lambda d: d["motors"][default_layout().motor_index["nose_sneer"]].update(latency_group="jaw")
     )
     moved = load_motor_layout(path)
@@ -83,14 +75,14 @@ def test_servo_class_changes_the_generated_model(tmp_path):
 
     robot = load_motor_layout()
     assert servo_class(robot.motor("brow_down_l")) == SERVOS["face"]
-    path = _variant(
+    path = hobbs_variant(
         tmp_path, lambda d: d["motors"][default_layout().motor_index["brow_down_l"]].update(servo_class="neck")
     )
     assert servo_class(load_motor_layout(path).motor("brow_down_l")) == SERVOS["neck"]
 
 
 def test_bad_servo_class_is_named(tmp_path):
-    path = _variant(tmp_path, lambda d: d["motors"][0].update(servo_class="huge"))
+    path = hobbs_variant(tmp_path, lambda d: d["motors"][0].update(servo_class="huge"))
     with pytest.raises(ConfigError) as err:
         load_motor_layout(path)
     assert str(err.value) == (
@@ -102,7 +94,7 @@ def test_another_layout_loads_as_data(tmp_path):
     def three_motors(d):
         d["motors"] = d["motors"][26:29]
 
-    layout = load_motor_layout(_variant(tmp_path, three_motors), expect=())
+    layout = load_motor_layout(hobbs_variant(tmp_path, three_motors), expect=())
     assert layout.motor_names == ("jaw_open", "jaw_lateral", "jaw_forward") and layout.n_motors == 3
     assert layout.rest.tolist() == [0.0, 0.5, 0.0]
     assert layout.neck_motors == ()

@@ -188,17 +188,18 @@ def test_the_sim_names_what_its_model_lacks_for_another_layout(mini):
 def test_two_simulated_heads_in_one_process(tmp_path):
     """Hobbs and a variant whose jaw servo has half the horn range, built and stepped side by side."""
     pytest.importorskip("mujoco")
-    from singingbot.paths import configs_dir
+    from layout_variants import hobbs_variant
+
     from singingbot.sim.hobbs import SimHobbs
     from singingbot.sim.model.build import write_model
 
-    doc = yaml.safe_load((configs_dir() / "hobbs.yaml").read_text())
-    for motor in doc["motors"]:
-        if motor["name"] == "jaw_open":
-            motor["range_deg"] = [0, 45]
-    doc.pop("maestro", None)
-    variant_yaml = tmp_path / "hobbs_short_jaw.yaml"
-    variant_yaml.write_text(yaml.safe_dump(doc))
+    def short_jaw(doc: dict) -> None:
+        for motor in doc["motors"]:
+            if motor["name"] == "jaw_open":
+                motor["range_deg"] = [0, 45]
+        doc.pop("maestro", None)
+
+    variant_yaml = hobbs_variant(tmp_path, short_jaw, name="hobbs_short_jaw.yaml")
     variant_scene = write_model(tmp_path / "short_jaw", layout_file=variant_yaml)
 
     hobbs = SimHobbs(render=False)
