@@ -218,3 +218,56 @@ def test_two_simulated_heads_in_one_process(tmp_path):
     # the same full command turns the short-range horn half as far (radians at the servo)
     assert lengths[1] == pytest.approx(lengths[0] / 2, rel=0.05)
     assert lengths[0] == pytest.approx(np.radians(90), rel=0.05)
+
+
+def _mini_pairs(mini, n: int = 40) -> "PairedData":
+    from singingbot.dataset.pairs import PairedData
+
+    rng = np.random.default_rng(0)
+    motors = rng.uniform(0.0, 1.0, size=(n, mini.n_motors))
+    weights = np.zeros((n, len(ARKIT_NAMES)))
+    weights[:, ARKIT_INDEX["jawOpen"]] = motors[:, 0]  # mandible follows jawOpen exactly
+    return PairedData(motors, weights, np.zeros((n, 3)), np.ones(n, bool), np.ones(n), layout=mini)
+
+
+def test_paired_data_keep_their_heads_columns(tmp_path, mini):
+    from singingbot.dataset.pairs import PairedData, load_pairs, save_pairs
+
+    data = _mini_pairs(mini)
+    save_pairs(data, tmp_path / "mini_pairs.npz")
+    back = load_pairs(tmp_path / "mini_pairs.npz", layout=mini)
+    assert back.layout.motor_names == ("mandible", "grin", "pan")
+    np.testing.assert_array_equal(back.motors, data.motors)
+    assert PairedData.concatenate([back, back]).layout is mini
+    with pytest.raises(TrackFormatError) as err:
+        load_pairs(tmp_path / "mini_pairs.npz")
+    assert str(err.value) == (
+        f"{tmp_path / 'mini_pairs.npz'}: the pairs are for a head with motors mandible, grin, pan (3), not this "
+        "layout's brow_inner_up_l, brow_inner_up_r, brow_outer_up_l ... (32); load them with that head's layout"
+    )
+
+
+@pytest.mark.parametrize("kind", ["rt", "nnr", "zhu"])
+def test_a_baseline_drives_the_head_it_was_trained_on(tmp_path, mini, kind):
+    from singingbot.baselines import baseline_class
+    from singingbot.baselines.saved_model import load_baseline
+    from singingbot.errors import ConfigError
+
+    options = {"epochs": 5} if kind == "zhu" else {}
+    model = baseline_class(kind)(**options)
+    report = model.fit(_mini_pairs(mini))
+    if kind == "zhu":
+        assert sorted(report["val_rmse_per_motor"]) == ["grin", "mandible", "pan"]
+    track = model.map(_blendshapes(), smooth=False)
+    assert track.layout is mini and track.values.shape == (60, 3)
+    # the mini head's own slew limit: mandible 90 deg/s over 30 deg of range = 3 per second, 0.1 a frame at 30 fps
+    assert np.abs(np.diff(track.values[:, 0])).max() <= 0.1 + 1e-9
+    path = model.save(tmp_path / f"{kind}.npz")
+    again = load_baseline(path, layout=mini)
+    np.testing.assert_array_equal(again.map(_blendshapes(), smooth=False).values, track.values)
+    with pytest.raises(ConfigError) as err:
+        load_baseline(path)
+    assert str(err.value) == (
+        f"{path}: the model drives a head with 3 motors (mandible, grin, pan ...), not this layout's 32 "
+        "(brow_inner_up_l, brow_inner_up_r, brow_outer_up_l ...); load it with that head's layout"
+    )

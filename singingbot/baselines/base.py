@@ -18,7 +18,7 @@ from singingbot.dataset.pairs import PairedData, features_of
 from singingbot.errors import ConfigError
 from singingbot.io.outputs import atomic_output
 from singingbot.mapping.slew import safe_commands
-from singingbot.motor_layout import default_layout
+from singingbot.motor_layout import MotorLayout, default_layout
 from singingbot.smoothing import smooth_track
 from singingbot.tracks import BlendshapeTrack, MotorTrack
 
@@ -34,6 +34,9 @@ class Baseline(ABC):
     ----------
     include_head_pose : bool
         Use head pose (radians) next to the 52 ARKit weights as features (55 dims); otherwise 52.
+    layout : MotorLayout, optional
+        The head whose motors it predicts (column order, rest, slew limit). ``fit`` takes it from the paired data;
+        default: the default head.
 
     Class attributes
     ----------------
@@ -46,8 +49,9 @@ class Baseline(ABC):
     kind: ClassVar[str] = ""
     label: ClassVar[str] = ""
 
-    def __init__(self, *, include_head_pose: bool = True):
+    def __init__(self, *, include_head_pose: bool = True, layout: MotorLayout | None = None):
         self.include_head_pose = include_head_pose
+        self.layout = layout or default_layout()
         self.report: dict = {}
 
     # -- to implement -------------------------------------------------------------------------------------------
@@ -57,7 +61,7 @@ class Baseline(ABC):
 
     @abstractmethod
     def predict_values(self, features: np.ndarray, fps: float) -> np.ndarray:
-        """Raw motor vectors (T, 32) for features (T, F), before clip and slew limit."""
+        """Raw motor vectors (T, n_motors) for features (T, F), before clip and slew limit."""
 
     @abstractmethod
     def _arrays(self) -> dict[str, np.ndarray]:
@@ -75,6 +79,7 @@ class Baseline(ABC):
     # -- shared -------------------------------------------------------------------------------------------------
     def _training_set(self, data: PairedData) -> tuple[np.ndarray, np.ndarray]:
         d = data.only_detected()
+        self.layout = data.layout
         if len(d) == 0:
             raise ConfigError("paired data: no sample with a detected face; cannot train a baseline")
         return d.features(self.include_head_pose), d.motors
@@ -84,13 +89,15 @@ class Baseline(ABC):
         src = smooth_track(track, sigmas) if smooth else track
         feats = features_of(src.weights, src.head_pose, self.include_head_pose)
         raw = np.asarray(self.predict_values(feats, src.fps), dtype=np.float64)
-        if raw.shape != (src.n_frames, default_layout().n_motors):
+        layout = self.layout
+        if raw.shape != (src.n_frames, layout.n_motors):
             raise ConfigError(
-                f"{self.kind}: the model predicts motor arrays of shape {raw.shape[1:]}, expected ({default_layout().n_motors},) "
+                f"{self.kind}: the model predicts motor arrays of shape {raw.shape[1:]}, expected ({layout.n_motors},) "
                 "(a model file for another robot?)"
             )
-        values = safe_commands(raw, src.fps, default_layout().max_slew_per_s, default_layout().rest)
-        return MotorTrack(values, src.fps, {"baseline": self.kind, "smooth": smooth, "fps": src.fps})
+        values = safe_commands(raw, src.fps, layout.max_slew_per_s, layout.rest)
+        meta = {"baseline": self.kind, "smooth": smooth, "fps": src.fps}
+        return MotorTrack(values, src.fps, meta, layout=layout)
 
     __call__ = map
 
@@ -99,7 +106,13 @@ class Baseline(ABC):
         path = Path(path)
         if path.suffix != ".npz":
             path = path.with_suffix(".npz")
-        meta = {"kind": self.kind, "format": FORMAT_VERSION, "params": self._params(), "report": self.report}
+        meta = {
+            "kind": self.kind,
+            "format": FORMAT_VERSION,
+            "params": self._params(),
+            "report": self.report,
+            "motor_names": list(self.layout.motor_names),
+        }
         with atomic_output(path) as tmp:
             np.savez(tmp, meta=np.array(json.dumps(meta)), **self._arrays())
         return path

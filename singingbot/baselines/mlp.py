@@ -3,7 +3,7 @@
 Deterministic given a seed (initialization, validation split, mini-batch order). No framework dependency.
 """
 
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
@@ -53,26 +53,50 @@ class MLP:
         return gW, gb, loss
 
 
+@dataclass(frozen=True, kw_only=True)
+class TrainingSettings:
+    """How :func:`train_mlp` trains: layer widths, Adam step ``lr``, L2 ``weight_decay``, early-stopping ``patience``.
+
+    ``epochs`` is the most epochs run; ``seed`` fixes initialization and mini-batch order.
+    """
+
+    hidden: tuple[int, ...] = (128, 128)
+    epochs: int = 300
+    batch_size: int = 128
+    lr: float = 1e-3
+    weight_decay: float = 1e-5
+    patience: int = 25
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "hidden", tuple(int(h) for h in self.hidden))
+        for name in ("epochs", "batch_size", "patience", "seed"):
+            object.__setattr__(self, name, int(getattr(self, name)))
+        object.__setattr__(self, "lr", float(self.lr))
+        object.__setattr__(self, "weight_decay", float(self.weight_decay))
+
+    def as_dict(self) -> dict:
+        """JSON-ready fields (``hidden`` as a list)."""
+        return {**asdict(self), "hidden": list(self.hidden)}
+
+
 def train_mlp(
     x_train: np.ndarray,
     y_train: np.ndarray,
     x_val: np.ndarray,
     y_val: np.ndarray,
     *,
-    hidden: tuple[int, ...] = (128, 128),
-    epochs: int = 300,
-    batch_size: int = 128,
-    lr: float = 1e-3,
-    weight_decay: float = 1e-5,
-    patience: int = 25,
-    seed: int = 0,
+    settings: TrainingSettings | None = None,
 ) -> tuple[MLP, int]:
     """Adam on MSE with early stopping on validation MSE; returns (best model, best epoch).
 
     Inputs are standardized with the training mean and standard deviation (constant columns get scale 1).
-    ``history`` holds (train MSE, validation MSE) per epoch.
+    ``history`` holds (train MSE, validation MSE) per epoch. ``settings`` default: :class:`TrainingSettings()`.
     """
-    rng = np.random.default_rng(seed)
+    cfg = settings or TrainingSettings()
+    hidden, epochs, batch_size, lr = cfg.hidden, cfg.epochs, cfg.batch_size, cfg.lr
+    weight_decay, patience = cfg.weight_decay, cfg.patience
+    rng = np.random.default_rng(cfg.seed)
     mean = x_train.mean(axis=0)
     scale = x_train.std(axis=0)
     scale[scale < 1e-8] = 1.0

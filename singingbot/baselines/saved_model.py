@@ -10,12 +10,18 @@ from singingbot.baselines.base import FORMAT_VERSION, Baseline
 from singingbot.baselines.registry import baseline_class, baseline_names
 from singingbot.errors import ConfigError, MissingResourceError
 from singingbot.io.npz_files import not_npz_reason
+from singingbot.motor_layout import MotorLayout, default_layout
 from singingbot.registry import UnknownPluginError
 
 
-def load_baseline(path: str | Path) -> Baseline:
-    """Load any saved baseline (the class is chosen by the file's ``kind``); no retraining."""
+def load_baseline(path: str | Path, *, layout: MotorLayout | None = None) -> Baseline:
+    """Load any saved baseline (the class is chosen by the file's ``kind``); no retraining.
+
+    ``layout`` is the head the model drives (default: the default head); a file that names its motors (every file
+    :meth:`Baseline.save` writes) must name the same ones.
+    """
     path = Path(path)
+    layout = layout or default_layout()
     if not path.is_file():
         raise MissingResourceError(f"{path}: baseline model not found (train one with `singingbot baselines train`)")
     reason = not_npz_reason(path)
@@ -43,9 +49,16 @@ def load_baseline(path: str | Path) -> Baseline:
         raise ConfigError(f"{path}: key 'kind' is {kind!r}; expected one of {', '.join(baseline_names())}")
     if meta.get("format") != FORMAT_VERSION:
         raise ConfigError(f"{path}: key 'format' is {meta.get('format')!r}; expected {FORMAT_VERSION}")
+    names = meta.get("motor_names")
+    if names is not None and list(names) != list(layout.motor_names):
+        raise ConfigError(
+            f"{path}: the model drives a head with {len(names)} motors ({', '.join(map(str, names[:3]))} ...), "
+            f"not this layout's {layout.n_motors} ({', '.join(layout.motor_names[:3])} ...); load it with that head's layout"
+        )
     try:
         model = cls._restore(meta.get("params", {}), arrays)
     except (KeyError, TypeError, ValueError) as exc:
         raise ConfigError(f"{path}: not a usable {kind} model ({exc.__class__.__name__}: {exc})") from None
     model.report = meta.get("report", {})
+    model.layout = layout
     return model

@@ -15,7 +15,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from singingbot.dataset.pairs import N_BLENDSHAPES, PairedData
-from singingbot.motor_layout import default_layout
+from singingbot.motor_layout import MotorLayout, default_layout
 
 FRAME_GAP_MS = 1000
 
@@ -30,10 +30,14 @@ class ExtractorLike(Protocol):
     def detect(self, rgb: np.ndarray, timestamp_ms: int) -> Any: ...
 
 
-def chunk_commands(seed: int, chunk_index: int, n: int) -> np.ndarray:
-    """The ``n`` commands (n, 32) of chunk ``chunk_index``: uniform in [0, 1], deterministic."""
+def chunk_commands(seed: int, chunk_index: int, n: int, *, layout: MotorLayout | None = None) -> np.ndarray:
+    """The ``n`` commands (n, n_motors) of chunk ``chunk_index``: uniform in [0, 1], deterministic.
+
+    ``layout`` is the head (default: the default head's 32 motors).
+    """
+    n_motors = (layout or default_layout()).n_motors
     rng = np.random.default_rng(np.random.SeedSequence([int(seed), int(chunk_index)]))
-    return rng.uniform(0.0, 1.0, size=(n, default_layout().n_motors))
+    return rng.uniform(0.0, 1.0, size=(n, n_motors))
 
 
 def collect_chunk(
@@ -43,19 +47,23 @@ def collect_chunk(
     settle_s: float | str,
     clock_ms: list[int],
     on_sample: Callable[[], None] | None = None,
+    *,
+    layout: MotorLayout | None = None,
 ) -> PairedData:
     """Settle, render and read every command; ``clock_ms`` ([int]) carries the extractor's last timestamp.
 
     ``settle_s``: ``"still"`` holds each command until the face is still; a number holds it that many seconds.
     Returns pairs with ``detected=False`` and zero weights/pose where the extractor found no face; ``meta``
-    holds the collection time and the seconds of physics held per sample (mean and max).
+    holds the collection time and the seconds of physics held per sample (mean and max). ``layout`` is the head
+    whose motors the commands' columns are (default: the default head).
     """
+    layout = layout or default_layout()
     n = len(commands)
     weights = np.zeros((n, N_BLENDSHAPES))
     head = np.zeros((n, 3))
     detected = np.zeros(n, bool)
     conf = np.zeros(n)
-    achieved = np.zeros((n, default_layout().n_motors))
+    achieved = np.zeros((n, layout.n_motors))
     held = np.zeros(n)
     t0 = time.perf_counter()
     for i, cmd in enumerate(commands):
@@ -73,4 +81,4 @@ def collect_chunk(
         if on_sample is not None:
             on_sample()
     meta = {"seconds": time.perf_counter() - t0, "held_mean_s": float(held.mean()), "held_max_s": float(held.max())}
-    return PairedData(commands, weights, head, detected, conf, meta=meta, achieved=achieved)
+    return PairedData(commands, weights, head, detected, conf, meta=meta, achieved=achieved, layout=layout)

@@ -9,6 +9,8 @@ File layout (``np.savez``, no pickled objects):
 - ``confidence`` (N,) float64 in [0, 1].
 - ``achieved`` (N, 32) float64 in [0, 1], optional: motor positions the sim reached (normalized).
 - ``seed`` () int64 and ``meta`` () str (JSON: sim size, settle seconds, chunking, timings).
+- ``motor_names`` (32,) str, optional: the head's motor columns (older files have none and are read with the layout
+  given to :func:`load_pairs`).
 """
 
 import json
@@ -21,7 +23,7 @@ import numpy as np
 from singingbot.errors import TrackFormatError
 from singingbot.io.npz_files import not_npz_reason
 from singingbot.io.outputs import atomic_output
-from singingbot.motor_layout import default_layout
+from singingbot.motor_layout import MotorLayout, default_layout
 from singingbot.vocabulary import ARKIT_NAMES
 
 N_BLENDSHAPES = len(ARKIT_NAMES)
@@ -40,16 +42,17 @@ class PairedData:
     seed: int = 0
     meta: dict = field(default_factory=dict)
     achieved: np.ndarray | None = None
+    layout: MotorLayout = field(default_factory=default_layout)
 
     def __post_init__(self) -> None:
-        self.motors = np.asarray(self.motors, dtype=np.float64).reshape(-1, default_layout().n_motors)
+        self.motors = np.asarray(self.motors, dtype=np.float64).reshape(-1, self.layout.n_motors)
         n = len(self.motors)
         self.weights = np.asarray(self.weights, dtype=np.float64).reshape(n, N_BLENDSHAPES)
         self.head_pose = np.asarray(self.head_pose, dtype=np.float64).reshape(n, 3)
         self.detected = np.asarray(self.detected, dtype=bool).reshape(n)
         self.confidence = np.asarray(self.confidence, dtype=np.float64).reshape(n)
         if self.achieved is not None:
-            self.achieved = np.asarray(self.achieved, dtype=np.float64).reshape(n, default_layout().n_motors)
+            self.achieved = np.asarray(self.achieved, dtype=np.float64).reshape(n, self.layout.n_motors)
 
     def __len__(self) -> int:
         return len(self.motors)
@@ -75,19 +78,25 @@ class PairedData:
             self.seed,
             dict(self.meta),
             ach,
+            self.layout,
         )
 
     @classmethod
-    def concatenate(cls, parts: list["PairedData"], *, seed: int = 0, meta: dict | None = None) -> "PairedData":
+    def concatenate(
+        cls, parts: list["PairedData"], *, seed: int = 0, meta: dict | None = None, layout: MotorLayout | None = None
+    ) -> "PairedData":
+        """Join chunks in order; ``layout`` (default: the first part's, else the default head's) names the columns."""
+        layout = layout or (parts[0].layout if parts else default_layout())
         if not parts:
             return cls(
-                np.zeros((0, default_layout().n_motors)),
+                np.zeros((0, layout.n_motors)),
                 np.zeros((0, N_BLENDSHAPES)),
                 np.zeros((0, 3)),
                 np.zeros(0, bool),
                 np.zeros(0),
                 seed,
                 meta or {},
+                layout=layout,
             )
         ach = None if any(p.achieved is None for p in parts) else np.concatenate([p.achieved for p in parts])
         return cls(
@@ -99,6 +108,7 @@ class PairedData:
             seed,
             meta or {},
             ach,
+            layout,
         )
 
 
@@ -126,15 +136,21 @@ def _savez(tmp: Path, data: PairedData, extra: dict[str, np.ndarray]) -> None:
         confidence=data.confidence,
         seed=np.int64(data.seed),
         meta=np.array(json.dumps(data.meta)),
+        motor_names=np.array(data.layout.motor_names),
     )
 
 
 _KEYS = ("motors", "weights", "head_pose", "detected", "confidence")
 
 
-def load_pairs(path: str | Path) -> PairedData:
-    """Read a pairs npz written by :func:`save_pairs` (raises TrackFormatError naming the file and key)."""
+def load_pairs(path: str | Path, *, layout: MotorLayout | None = None) -> PairedData:
+    """Read a pairs npz written by :func:`save_pairs` (raises TrackFormatError naming the file and key).
+
+    ``layout`` is the head the pairs were collected on (default: the default head); a file that names its motor
+    columns must name the same ones.
+    """
     path = Path(path)
+    layout = layout or default_layout()
     if not path.is_file():
         raise TrackFormatError(f"{path}: paired-data file not found (make one with `singingbot dataset`)")
     reason = not_npz_reason(path)
@@ -149,11 +165,17 @@ def load_pairs(path: str | Path) -> PairedData:
             achieved = z["achieved"] if "achieved" in z.files else None
             seed = int(z["seed"]) if "seed" in z.files else 0
             meta = json.loads(str(z["meta"])) if "meta" in z.files else {}
+            names = [str(v) for v in z["motor_names"]] if "motor_names" in z.files else None
     except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:
         raise TrackFormatError(f"{path}: not a readable npz pairs file ({exc})") from None
+    if names is not None and names != list(layout.motor_names):
+        raise TrackFormatError(
+            f"{path}: the pairs are for a head with motors {_motor_list(names)}, not this layout's "
+            f"{_motor_list(layout.motor_names)}; load them with that head's layout"
+        )
     n = len(arrays["motors"])
     shapes = {
-        "motors": (n, default_layout().n_motors),
+        "motors": (n, layout.n_motors),
         "weights": (n, N_BLENDSHAPES),
         "head_pose": (n, 3),
         "detected": (n,),
@@ -162,13 +184,17 @@ def load_pairs(path: str | Path) -> PairedData:
     for k, shape in shapes.items():
         if arrays[k].shape != shape:
             raise TrackFormatError(f"{path}: array '{k}' has shape {arrays[k].shape}, expected {shape}")
-    if achieved is not None and achieved.shape != (n, default_layout().n_motors):
-        raise TrackFormatError(
-            f"{path}: array 'achieved' has shape {achieved.shape}, expected {(n, default_layout().n_motors)}"
-        )
+    if achieved is not None and achieved.shape != (n, layout.n_motors):
+        raise TrackFormatError(f"{path}: array 'achieved' has shape {achieved.shape}, expected {(n, layout.n_motors)}")
     for k in ("motors", "weights", "head_pose", "confidence"):
         bad = ~np.isfinite(np.asarray(arrays[k], dtype=np.float64))
         if bad.any():
             row = int(np.argwhere(bad)[0][0])
             raise TrackFormatError(f"{path}: array '{k}' holds {int(bad.sum())} NaN/inf value(s), first in row {row}")
-    return PairedData(**arrays, seed=seed, meta=meta, achieved=achieved)
+    return PairedData(**arrays, seed=seed, meta=meta, achieved=achieved, layout=layout)
+
+
+def _motor_list(names: list[str] | tuple[str, ...]) -> str:
+    """``'a, b, c ... (N)'``: the first three names and the count, short enough for a one-line error."""
+    head = ", ".join(names[:3])
+    return f"{head}{' ...' if len(names) > 3 else ''} ({len(names)})"

@@ -10,13 +10,16 @@ are kept. The validation RMSE/MAE (normalized motor units) is kept in ``report``
 import numpy as np
 
 from singingbot.baselines.base import Baseline
-from singingbot.baselines.mlp import MLP, train_mlp
+from singingbot.baselines.mlp import MLP, TrainingSettings, train_mlp
 from singingbot.dataset.pairs import PairedData
-from singingbot.motor_layout import default_layout
 
 
 class DirectRegression(Baseline):
-    """MLP regressor blendshapes -> motors (see the module docstring for architecture and training)."""
+    """MLP regressor blendshapes -> motors (see the module docstring for architecture and training).
+
+    The training options are :class:`~singingbot.baselines.mlp.TrainingSettings`' fields; ``val_fraction`` of the
+    detected pairs (chosen by ``seed``) is the early-stopping split.
+    """
 
     kind = "zhu"
     label = "Zhu et al."
@@ -35,31 +38,25 @@ class DirectRegression(Baseline):
         include_head_pose: bool = True,
     ):
         super().__init__(include_head_pose=include_head_pose)
-        self.hidden = tuple(int(h) for h in hidden)
-        self.epochs, self.batch_size, self.lr = int(epochs), int(batch_size), float(lr)
-        self.weight_decay, self.patience = float(weight_decay), int(patience)
-        self.val_fraction, self.seed = float(val_fraction), int(seed)
+        self.training = TrainingSettings(
+            hidden=hidden,
+            epochs=epochs,
+            batch_size=batch_size,
+            lr=lr,
+            weight_decay=weight_decay,
+            patience=patience,
+            seed=seed,
+        )
+        self.val_fraction = float(val_fraction)
         self.net: MLP | None = None
 
     def fit(self, data: PairedData) -> dict:
         x, y = self._training_set(data)
-        rng = np.random.default_rng(self.seed)
+        rng = np.random.default_rng(self.training.seed)
         order = rng.permutation(len(x))
         n_val = int(round(self.val_fraction * len(x))) if len(x) >= 10 else 0
         val, tr = order[:n_val], order[n_val:]
-        self.net, best_epoch = train_mlp(
-            x[tr],
-            y[tr],
-            x[val],
-            y[val],
-            hidden=self.hidden,
-            epochs=self.epochs,
-            batch_size=self.batch_size,
-            lr=self.lr,
-            weight_decay=self.weight_decay,
-            patience=self.patience,
-            seed=self.seed,
-        )
+        self.net, best_epoch = train_mlp(x[tr], y[tr], x[val], y[val], settings=self.training)
         err_tr = np.clip(self.net.predict(x[tr]), 0, 1) - y[tr]
         err_val = np.clip(self.net.predict(x[val]), 0, 1) - y[val] if n_val else np.zeros((0, y.shape[1]))
         per_motor = np.sqrt(np.mean(err_val**2, axis=0)) if n_val else np.full(y.shape[1], np.nan)
@@ -71,10 +68,10 @@ class DirectRegression(Baseline):
             "train_rmse": float(np.sqrt(np.mean(err_tr**2))),
             "val_rmse": float(np.sqrt(np.mean(err_val**2))) if n_val else None,
             "val_mae": float(np.mean(np.abs(err_val))) if n_val else None,
-            "val_rmse_per_motor": {
-                name: float(v) for name, v in zip(default_layout().motor_names, per_motor, strict=True)
-            },
-            "architecture": f"{x.shape[1]}-" + "-".join(f"{h}tanh" for h in self.hidden) + f"-{y.shape[1]}linear",
+            "val_rmse_per_motor": {name: float(v) for name, v in zip(self.layout.motor_names, per_motor, strict=True)},
+            "architecture": f"{x.shape[1]}-"
+            + "-".join(f"{h}tanh" for h in self.training.hidden)
+            + f"-{y.shape[1]}linear",
         }
         return self.report
 
@@ -91,21 +88,15 @@ class DirectRegression(Baseline):
 
     def _params(self) -> dict:
         return {
-            "hidden": list(self.hidden),
-            "epochs": self.epochs,
-            "batch_size": self.batch_size,
-            "lr": self.lr,
-            "weight_decay": self.weight_decay,
-            "patience": self.patience,
+            **self.training.as_dict(),
             "val_fraction": self.val_fraction,
-            "seed": self.seed,
             "include_head_pose": self.include_head_pose,
         }
 
     @classmethod
     def _restore(cls, params: dict, arrays: dict[str, np.ndarray]) -> "DirectRegression":
         m = cls(**params)
-        n = len(m.hidden) + 1
+        n = len(m.training.hidden) + 1
         m.net = MLP(
             [arrays[f"W{i}"] for i in range(n)],
             [arrays[f"b{i}"] for i in range(n)],
