@@ -11,7 +11,10 @@ import numpy as np
 import pytest
 import yaml
 
-from singingbot.errors import InvalidTrackError, TrackFormatError
+from singingbot.baselines import baseline_class
+from singingbot.baselines.saved_model import load_baseline
+from singingbot.dataset.pairs import PairedData, load_pairs, save_pairs
+from singingbot.errors import ConfigError, InvalidTrackError, TrackFormatError
 from singingbot.mapping import load_mapping_config
 from singingbot.mapping.bs2action import BS2Action
 from singingbot.mapping.latency import compensate_latency
@@ -220,9 +223,7 @@ def test_two_simulated_heads_in_one_process(tmp_path):
     assert lengths[0] == pytest.approx(np.radians(90), rel=0.05)
 
 
-def _mini_pairs(mini, n: int = 40) -> "PairedData":
-    from singingbot.dataset.pairs import PairedData
-
+def _mini_pairs(mini, n: int = 40) -> PairedData:
     rng = np.random.default_rng(0)
     motors = rng.uniform(0.0, 1.0, size=(n, mini.n_motors))
     weights = np.zeros((n, len(ARKIT_NAMES)))
@@ -231,8 +232,6 @@ def _mini_pairs(mini, n: int = 40) -> "PairedData":
 
 
 def test_paired_data_keep_their_heads_columns(tmp_path, mini):
-    from singingbot.dataset.pairs import PairedData, load_pairs, save_pairs
-
     data = _mini_pairs(mini)
     save_pairs(data, tmp_path / "mini_pairs.npz")
     back = load_pairs(tmp_path / "mini_pairs.npz", layout=mini)
@@ -249,10 +248,6 @@ def test_paired_data_keep_their_heads_columns(tmp_path, mini):
 
 @pytest.mark.parametrize("kind", ["rt", "nnr", "zhu"])
 def test_a_baseline_drives_the_head_it_was_trained_on(tmp_path, mini, kind):
-    from singingbot.baselines import baseline_class
-    from singingbot.baselines.saved_model import load_baseline
-    from singingbot.errors import ConfigError
-
     options = {"epochs": 5} if kind == "zhu" else {}
     model = baseline_class(kind)(**options)
     report = model.fit(_mini_pairs(mini))
