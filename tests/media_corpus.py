@@ -245,3 +245,14 @@ if __name__ == "__main__":
 
     for name, path in make_corpus(Path(sys.argv[1])).items():
         print(f"{name:24s} {os.path.getsize(path):8d} {path}")
+
+
+def faceless_clip(path: Path, *, fps: float = 30.0, seconds: float = 3.5, size: int = 64, seed: int = 0) -> Path:
+    """A video with no face in it: grey noise (values 100-139), ``size`` px square, seeded; returns ``path``."""
+    from singingbot.io.video import Mp4Writer
+
+    rng = np.random.default_rng(seed)
+    with Mp4Writer(path, fps, size, size) as writer:
+        for _ in range(int(seconds * fps)):
+            writer.write(rng.integers(100, 140, (size, size, 3), dtype=np.uint8))
+    return path

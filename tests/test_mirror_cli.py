@@ -6,6 +6,7 @@ import sys
 import numpy as np
 import pytest
 import soundfile as sf
+from media_corpus import faceless_clip
 
 from singingbot.cli import main
 from singingbot.io.video import Mp4Writer, iter_frames, video_info
@@ -146,11 +147,7 @@ def test_unreadable_stream(probe, tmp_path, capfd):
 
 
 def test_stream_without_a_face(probe, tmp_path, capfd):
-    blank = tmp_path / "blank.mp4"
-    rng = np.random.default_rng(0)
-    with Mp4Writer(blank, FPS, 64, 64) as w:
-        for _ in range(int(3.5 * FPS)):
-            w.write(rng.integers(100, 140, (64, 64, 3), dtype=np.uint8))
+    blank = faceless_clip(tmp_path / "blank.mp4", fps=FPS)
     out = tmp_path / "never.mp4"
     rc = main(["mirror", "--stream", str(blank), "--robot", "mirror_probe:Probe", "-q"])
     line = _one_error_line(capfd.readouterr().err)

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from media_corpus import faceless_clip
 from signal_support import default_sigint
 
 from singingbot.cli import main
@@ -64,11 +65,7 @@ def _child(argv: list[str], cwd: Path) -> tuple[subprocess.Popen, Path]:
 @pytest.mark.parametrize("extra", [["--lockstep"], ["--audio-out", "none"]], ids=["lockstep", "realtime"])
 def test_failed_mirror_keeps_the_users_recording(tmp_path, capsys, extra):
     """Was: the real-time run deleted an existing OUT.mp4 when it failed (no face in the stream, exit 2)."""
-    blank = tmp_path / "blank.mp4"
-    rng = np.random.default_rng(0)
-    with Mp4Writer(blank, FPS, 64, 64) as w:
-        for _ in range(int(3.5 * FPS)):
-            w.write(rng.integers(100, 140, (64, 64, 3), dtype=np.uint8))
+    blank = faceless_clip(tmp_path / "blank.mp4", fps=FPS)
     out, trace = tmp_path / "OUT.mp4", tmp_path / "trace.rrd"
     before = _old_video(out)
     trace.write_bytes(b"an older trace")
