@@ -9,6 +9,9 @@ jaw 0.15/0.5/1, ...), and the anchors a calibration moved are read where the map
 
 Run: ``MUJOCO_GL=egl python benchmarks/held_out_holds.py [--config A.yaml --config B.yaml] [--intensities 0.5,1]``
 (default: the hand-made and the calibrated bundled mappings). Prints one table per mapping and the MAE / max.
+With ``--ceiling out/reach_ceiling.json`` (from ``benchmarks/bench_reach_ceiling.py``) it also scores each hold
+against what MediaPipe reads of a human face (the ICT scans) at the same group's full expression: a reading
+between ``min(b, ceiling)`` and ``b`` counts as on target.
 """
 
 import argparse
@@ -68,11 +71,31 @@ def read_holds(configs: list[Path], intensities: list[float], *, size: int = 256
     return out
 
 
-def summary(table: dict) -> tuple[float, float, str]:
-    """(MAE, max error, the hold with the max error) of one mapping's readings (no face = error 1)."""
-    errors = {k: abs((v if v is not None else 0.0) - float(k.rsplit("@", 1)[1])) for k, v in table.items()}
+def hold_error(hold: str, reading: float | None, ceiling: dict[str, float] | None = None) -> float:
+    """Error of one ``"group@b"`` hold's reading (no face = reading 0).
+
+    Without ``ceiling``: ``|reading - b|``. With it (group -> what MediaPipe reads of a human face holding the
+    group at 1, from ``benchmarks/bench_reach_ceiling.py``), any reading in ``[min(b, ceiling), b]`` is on
+    target (error 0): the hold asked for no more than a human face gives MediaPipe and no more than ``b``.
+    """
+    group, b = hold.rsplit("@", 1)
+    target, r = float(b), reading if reading is not None else 0.0
+    low = min(target, ceiling[group]) if ceiling is not None else target
+    return low - r if r < low else max(0.0, r - target)
+
+
+def summary(table: dict, ceiling: dict[str, float] | None = None) -> tuple[float, float, str]:
+    """(MAE, max error, the hold with the max error) of one mapping's readings, see :func:`hold_error`."""
+    errors = {k: hold_error(k, v, ceiling) for k, v in table.items()}
     worst = max(errors, key=errors.get)
     return float(np.mean(list(errors.values()))), errors[worst], worst
+
+
+def human_ceiling(path: Path) -> dict[str, float]:
+    """group -> mean reading at intensity 1 over the identities of a ``bench_reach_ceiling.py --json`` file."""
+    data = json.loads(path.read_text())
+    groups = {k.rsplit("@", 1)[0] for table in data.values() for k in table if k.endswith("@1")}
+    return {g: float(np.mean([t[f"{g}@1"] for t in data.values() if t.get(f"{g}@1") is not None])) for g in groups}
 
 
 def main() -> None:
@@ -81,6 +104,12 @@ def main() -> None:
     parser.add_argument("--intensities", default="0.5,1", help="comma-separated intensities (default 0.5,1)")
     parser.add_argument("--size", type=int, default=256)
     parser.add_argument("--json", type=Path, default=None, help="also write the readings here")
+    parser.add_argument(
+        "--ceiling",
+        type=Path,
+        default=None,
+        help="a bench_reach_ceiling.py --json file: also score against the human face's reading at 1",
+    )
     args = parser.parse_args()
     configs = args.config or [configs_dir() / "bs2action.yaml", configs_dir() / "bs2action_calibrated.yaml"]
     intensities = [float(x) for x in args.intensities.split(",")]
@@ -96,6 +125,12 @@ def main() -> None:
     for c, t in result.items():
         mae, worst, where = summary(t)
         print(f"{Path(c).name}: MAE {mae:.3f}, max error {worst:.3f} ({where})")
+    if args.ceiling:
+        ceiling = human_ceiling(args.ceiling)
+        print("human ceiling (mean reading at 1): " + ", ".join(f"{g} {v:.2f}" for g, v in sorted(ceiling.items())))
+        for c, t in result.items():
+            mae, worst, where = summary(t, ceiling)
+            print(f"{Path(c).name} against min(b, human ceiling): MAE {mae:.3f}, max error {worst:.3f} ({where})")
     if args.json:
         args.json.write_text(json.dumps(result, indent=1))
 
