@@ -66,8 +66,9 @@ def test_a_held_smile_after_a_neutral_second_reads_happy_on_the_happy_ray():
     w = np.zeros((90, 52))
     w[30:, ARKIT_INDEX["mouthSmileLeft"]] = w[30:, ARKIT_INDEX["mouthSmileRight"]] = 0.5
     va = _va(_clip(w))
-    # neutral baseline 0 (10th percentile), evidence 0.5 - 0.05; P(emotional) = 0.45^2 / (0.45^2 + 0.15^2) = 0.9
-    np.testing.assert_allclose(va[60:], np.tile([0.9 * 0.81, 0.9 * 0.51], (30, 1)), atol=1e-9)
+    # resting face 0 (the neutral second), evidence 0.5 - 0.02; P(emotional) = 0.48^2 / (0.48^2 + 0.15^2)
+    p = 0.48**2 / (0.48**2 + 0.15**2)
+    np.testing.assert_allclose(va[60:], np.tile([p * 0.81, p * 0.51], (30, 1)), atol=1e-9)
     np.testing.assert_allclose(va[:15], 0.0, atol=1e-12)
 
 
@@ -75,8 +76,9 @@ def test_a_face_that_never_relaxes_loses_the_capped_baseline():
     w = np.zeros((60, 52))
     w[:, ARKIT_INDEX["mouthSmileLeft"]] = w[:, ARKIT_INDEX["mouthSmileRight"]] = 0.5
     va = _va(_clip(w))
-    # baseline min(0.5, 0.3) = 0.3: evidence 0.15, P(emotional) = 0.5
-    np.testing.assert_allclose(va, np.tile([0.5 * 0.81, 0.5 * 0.51], (60, 1)), atol=1e-9)
+    # resting face min(0.5, 0.3) = 0.3: evidence 0.5 - 0.3 - 0.02 = 0.18
+    p = 0.18**2 / (0.18**2 + 0.15**2)
+    np.testing.assert_allclose(va, np.tile([p * 0.81, p * 0.51], (60, 1)), atol=1e-9)
 
 
 READABLE_DISGUST = {10: 0.8, 17: 0.5}
@@ -114,6 +116,61 @@ def test_steadiness_is_one_for_holds_and_ramps_and_low_for_twitching():
     np.testing.assert_allclose(_steadiness(t, ramp)[8:-8], 1.0, atol=1e-9)
     # on/off every 0.1 s: residual variance 0.45^2 of a mean square 0.405 -> 1 - 0.5 (window edges shift it a little)
     np.testing.assert_allclose(_steadiness(t, twitch)[8:-8], 0.5, atol=0.06)
+
+
+def test_a_constant_droop_or_offset_on_every_frame_leaves_the_reading_unchanged():
+    """The resting face absorbs what a face shows all the time (drooping lids, a brow's build): same VA, same EDR."""
+    w = build_ladder(fps=FPS, seed=0, timing=SHORT)["expressions"].track.weights
+    offset = np.zeros(52)
+    offset[[ARKIT_INDEX["eyeBlinkLeft"], ARKIT_INDEX["eyeBlinkRight"]]] = 0.25  # lids half-way to sleepy
+    offset[ARKIT_INDEX["browInnerUp"]] = 0.15  # the inner-brow raise drooping lids read as on some faces
+    assert (w + offset).max() <= 1.0  # nothing clipped: the offset is exactly constant
+    plain, drooped = _va(_clip(w)), _va(_clip(w + offset))
+    np.testing.assert_allclose(drooped, plain, atol=1e-12)
+    assert emotion_dynamic_range(drooped).area == pytest.approx(emotion_dynamic_range(plain).area, abs=1e-12)
+    assert emotion_dynamic_range(plain).area > 0.4
+
+
+def test_the_resting_face_is_where_the_whole_face_rests_not_each_aus_lowest_frame():
+    # AU A rests at 0.14 and drops to 0 while AU B rises (an antagonist: raised brows lower the brow-lowerer
+    # reading); AU B rests at 0.02. The 20 % least active frames are the 30 resting ones.
+    smooth = np.zeros((150, 2))
+    smooth[:, 0], smooth[:, 1] = 0.14, 0.02
+    smooth[100:, 0], smooth[100:, 1] = 0.0, 0.6
+    smooth[30:100, 0] = 0.3  # A's own expression
+    np.testing.assert_allclose(facs.resting_face(smooth), [0.14, 0.02], atol=1e-12)
+    # each AU's 10th percentile would call A's resting level 0 and read every resting frame as A at 0.14
+    assert np.percentile(smooth[:, 0], 10) == 0.0
+
+
+def test_explained_share_is_summed_over_the_window_around_the_frame():
+    smile, dimple = facs.EVIDENCE_AUS.index(12), facs.EVIDENCE_AUS.index(14)
+    t = np.arange(91) / FPS
+    x = np.zeros((91, facs.N_EVIDENCE))
+    x[:, smile] = 0.4
+    x[:, dimple] = 0.2  # contempt's dimpler: no category or compound pair explains it
+    np.testing.assert_allclose(facs.windowed_explained_share(t, x), 0.16 / (0.16 + 0.04), atol=1e-12)
+    # a pure smile in one frame amid dimpling: the frame alone is fully explained, its 1.5 s window is not
+    x[:, smile] = 0.0
+    x[45, smile], x[45, dimple] = 0.4, 0.0
+    share = facs.windowed_explained_share(t, x)
+    in_window = int(np.sum(np.abs(t - t[45]) <= facs.EXPLAINED_SECONDS / 2 + 1e-9))  # 45 frames
+    assert in_window == 45
+    assert share[45] == pytest.approx(0.16 / (0.16 + (in_window - 1) * 0.04), abs=1e-12)
+    assert facs.windowed_explained_share(t, np.zeros_like(x)).tolist() == [1.0] * 91  # nothing moves: nothing stray
+
+
+@pytest.mark.parametrize("period", [0.3, 0.4])
+def test_twitching_every_third_of_a_second_reads_near_neutral(period):
+    """Readings equal to the driving weights: random twitches with 0.3-0.4 s holds, against the expression cycle."""
+    for seed in (0, 3):
+        ladder = build_ladder(fps=FPS, seed=seed, timing=LadderTiming(twitch=6.0, twitch_period=period))
+        frames = _clip(ladder["twitch"].track.weights)
+        assert {f.label for f in frames} == {"neutral"}, seed
+        assert np.abs(_va(frames)).max() < 0.2, seed
+        twitch = emotion_dynamic_range(_va(frames)).area
+        expressions = emotion_dynamic_range(_va(_clip(ladder["expressions"].track.weights))).area
+        assert twitch < 0.005 and expressions > 0.7, seed
 
 
 def test_backend_costs_well_under_a_millisecond_per_frame_of_arithmetic():

@@ -12,12 +12,17 @@ No pixels and no learned weights: it reads the ARKit weights MediaPipe already p
    2003, *Emotions Revealed*: macro-expressions last 0.5-4 s), so sub-second twitches average out while a
    held expression keeps its pattern. Lid closure (AU 43) counts only as far as it is sustained over
    :data:`DROOP_SECONDS` s (its minimum there): a blink (AU 45) is brief and is not drowsiness.
-3. **This face's neutral**: the :data:`BASELINE_PERCENTILE` th percentile of each AU over the clip, at
-   most :data:`BASELINE_CAP`, is subtracted, plus a dead zone of :data:`DEAD_ZONE` (person-specific
-   normalisation, as in Baltrusaitis, Mahmoud & Robinson 2015, "Cross-dataset learning and person-specific
-   normalisation for automatic action unit detection", FG). Faces read as neutral by MediaPipe with some
-   AUs at 0.1-0.25 (identity, lids, lashes) so need it; a face that never relaxes in the clip loses up to
-   :data:`BASELINE_CAP` of its expression.
+3. **This face's resting face** (:func:`resting_face`): the per-AU median of the :data:`REST_SHARE` of
+   frames whose summed AU reading is lowest, at most :data:`BASELINE_CAP`, is subtracted, plus a dead zone
+   of :data:`DEAD_ZONE` (person-specific normalisation, as in Baltrusaitis, Mahmoud & Robinson 2015,
+   "Cross-dataset learning and person-specific normalisation for automatic action unit detection", FG, who
+   subtract the median over the person's video, assuming most frames neutral; here the median is taken over
+   the least active frames, because a song or a test ladder need not be mostly neutral). Faces read as neutral by
+   MediaPipe with some AUs at 0.1-0.25 (identity, lids, lashes); a resting level taken from the frames where
+   the whole face rests, not from each AU's lowest frames, keeps an antagonist (raised brows lower the
+   brow-lowerer reading below its resting level) from turning the resting face itself into an expression.
+   A constant offset on every frame (a droop, a face's build) cancels exactly. A face that never relaxes
+   in the clip loses up to :data:`BASELINE_CAP` of its expression.
 4. **Coherence with a prototype**: for each emotion of :mod:`~singingbot.metrics.emfacs` (plus ``sleepy``:
    AU 43 alone) the expected reading ``t`` of its prototype (intensities times :data:`READ_GAIN`). For the
    frame's AU vector ``x``: *completeness* ``cos^2(x, t)`` and *explained* share (the share of ``|x|^2`` on
@@ -26,8 +31,13 @@ No pixels and no learned weights: it reads the ARKit weights MediaPipe already p
    times ``exp(-STRAY_PENALTY * (unexplained + unsteady))``: *unexplained* is the share of ``|x|^2`` outside
    the AUs of the category or compound pair (:data:`COMPOUNDS`, Du, Tao & Martinez 2014) that explains most,
    *unsteady* the share of the movement within :data:`STEADY_SECONDS` s that does not evolve smoothly (a
-   straight line through time fits holds and ramps, not twitches). A face that moves a lot but in no prototype's pattern, or
-   twitches, reads near neutral.
+   straight line through time fits holds and ramps, not twitches). *Unexplained* is measured over the
+   :data:`EXPLAINED_SECONDS` s around the frame (:func:`windowed_explained_share`: the largest share of the
+   window's summed activation one category or compound pair explains), so a frame that happens to look
+   like a prototype amid incoherent movement (random twitching: every AU moves, in no prototype's
+   pattern) is not an emotion, while a brief expression on an otherwise quiet face (singing: the rest
+   of the movement is articulation, which is not counted) keeps its weight. A face that moves a lot but
+   in no prototype's pattern, or twitches, reads near neutral.
 5. **Neutral as an outcome**: ``P(emotional) = m^2 / (m^2 + NEUTRAL_LEVEL^2)`` for amount ``m``; the
    (valence, arousal) point is ``sum_k p_k * VA_k`` with :data:`VA_COORDINATES` (neutral at the origin).
 
@@ -49,22 +59,27 @@ from singingbot.metrics.va_table import VA_COORDINATES as RM1977
 from singingbot.vocabulary import ARKIT_INDEX
 
 BACKEND_NAME = "facs-emfacs-blendshapes+RussellMehrabian1977-VA"
-BACKEND_VERSION = 4
+BACKEND_VERSION = 5
 """Bumped whenever a change alters the numbers (benchmarks/table1.py keys its run cache on it)."""
 
 EXPRESSION_SECONDS = 0.5
 """AUs are averaged over this many seconds centred on the frame."""
 DROOP_SECONDS = 0.3
 """Lid closure counts as far as it is held this long (its minimum over the window)."""
-BASELINE_PERCENTILE = 10.0
+REST_SHARE = 0.2
+"""This face's resting face: the per-AU median of this share of its frames, those with the least summed activation."""
 BASELINE_CAP = 0.3
-"""This face's neutral: the 10th percentile of each AU over the clip, at most 0.3."""
-DEAD_ZONE = 0.05
-"""Subtracted after the baseline: reading noise (AU units)."""
+"""The resting level of an AU is at most this (a face that never relaxes keeps the rest of its expression)."""
+DEAD_ZONE = 0.02
+"""Subtracted after the resting face: reading noise (AU units). On rendered still faces MediaPipe's reading, averaged
+over :data:`EXPRESSION_SECONDS`, varies by at most 0.004 (standard deviation) after its first half second; the
+rest is margin for camera video (docs/metrics.md)."""
 SHARPNESS = 20.0
 """How sharply completeness + explained share pick one category (softmax gain)."""
 STRAY_PENALTY = 10.0
 """The amount of emotion is multiplied by exp(-STRAY_PENALTY * (unexplained + unsteady share))."""
+EXPLAINED_SECONDS = 1.5
+"""Window over which the matched category (or compound pair) must explain the face's activation."""
 STEADY_SECONDS = 0.5
 """Window of the steadiness test (a straight line through time per AU)."""
 STEADY_FLOOR = 0.1
@@ -147,10 +162,12 @@ _NORMS = np.sqrt((TEMPLATES**2).sum(axis=1))
 _VA = np.array([VA_COORDINATES[c] for c in CATEGORIES])
 
 
-def category_probabilities(x: np.ndarray, steadiness: float = 1.0) -> np.ndarray:
+def category_probabilities(x: np.ndarray, steadiness: float = 1.0, explained_share: float | None = None) -> np.ndarray:
     """Probabilities over :data:`CATEGORIES` for one frame's AU evidence ``x`` (n_evidence,), baseline removed.
 
-    ``steadiness`` in [0, 1]: the share of the frame's movement that evolves smoothly (:func:`steadiness`).
+    ``steadiness`` in [0, 1]: the share of the frame's movement that evolves smoothly (:func:`_steadiness`).
+    ``explained_share`` in [0, 1]: the share of the activation around the frame that one category or compound
+    pair explains (:func:`windowed_explained_share`); None: that share in this frame alone.
     """
     xx = float(x @ x)
     if xx < 1e-12:
@@ -161,7 +178,9 @@ def category_probabilities(x: np.ndarray, steadiness: float = 1.0) -> np.ndarray
     logit = SHARPNESS * (completeness + explained)
     which = np.exp(logit - logit.max())
     which /= which.sum()
-    unexplained = 1.0 - float((_PAIR_SUPPORT @ (x**2)).max() / xx)
+    if explained_share is None:
+        explained_share = float((_PAIR_SUPPORT @ (x**2)).max() / xx)
+    unexplained = 1.0 - float(explained_share)
     unexplained += 1.0 - float(steadiness)
     amount = float(which @ np.clip(dot / _NORMS, 0.0, 1.0)) * np.exp(-STRAY_PENALTY * unexplained)
     emotional = amount**2 / (amount**2 + NEUTRAL_LEVEL**2)
@@ -200,11 +219,48 @@ def clip_evidence(weights: np.ndarray, times: np.ndarray) -> tuple[np.ndarray, n
     times = np.asarray(times, dtype=np.float64)
     smooth = _window(times, aus, EXPRESSION_SECONDS, "mean")
     smooth[:, _BLINK] = _window(times, aus[:, [_BLINK]], DROOP_SECONDS, "min")[:, 0]
-    baseline = np.minimum(np.percentile(smooth, BASELINE_PERCENTILE, axis=0), BASELINE_CAP)
+    baseline = np.minimum(resting_face(smooth), BASELINE_CAP)
     evidence = np.clip(smooth - baseline - DEAD_ZONE, 0.0, None)
     moving = np.clip(aus - baseline - DEAD_ZONE, 0.0, None)
     moving[:, _BLINK] = 0.0  # blinks are brief by nature
     return evidence, _steadiness(times, moving)
+
+
+def resting_face(smooth: np.ndarray) -> np.ndarray:
+    """This face's resting reading (n,) from its per-frame AU evidence ``smooth`` (T, n).
+
+    The per-AU median of the :data:`REST_SHARE` of frames whose summed reading (each AU above its clip
+    minimum) is lowest: the frames where the whole face rests at once, not each AU's lowest frames.
+    """
+    activation = (smooth - smooth.min(axis=0)).sum(axis=1)
+    n = max(1, int(np.ceil(REST_SHARE * len(smooth))))
+    rest = np.argsort(activation, kind="stable")[:n]
+    return np.median(smooth[rest], axis=0)
+
+
+def windowed_explained_share(times: np.ndarray, evidence: np.ndarray) -> np.ndarray:
+    """Per frame, the largest share of the activation within :data:`EXPLAINED_SECONDS` s centred on it that one
+    category or compound pair explains.
+
+    Parameters
+    ----------
+    times : np.ndarray, shape (T,)
+        Seconds, increasing.
+    evidence : np.ndarray, shape (T, N_EVIDENCE)
+        :func:`clip_evidence`'s AU evidence (resting face removed).
+
+    Returns
+    -------
+    np.ndarray, shape (T,), in [0, 1]
+        ``max_c sum_window(support_c . x^2) / sum_window(|x|^2)``; 1 where the window has no activation.
+    """
+    x2 = evidence**2
+    lo = np.searchsorted(times, times - EXPLAINED_SECONDS / 2 - 1e-9, side="left")
+    hi = np.searchsorted(times, times + EXPLAINED_SECONDS / 2 + 1e-9, side="right")
+    explained = np.vstack([np.zeros((1, len(_PAIR_SUPPORT))), np.cumsum(x2 @ _PAIR_SUPPORT.T, axis=0)])
+    total = np.concatenate([[0.0], np.cumsum(x2.sum(axis=1))])
+    e, t = explained[hi] - explained[lo], total[hi] - total[lo]
+    return np.where(t > 1e-12, e.max(axis=1) / np.maximum(t, 1e-12), 1.0)
 
 
 def _steadiness(times: np.ndarray, x: np.ndarray) -> np.ndarray:
@@ -241,8 +297,9 @@ class FacsEmotion:
         if len(weights) == 0:
             return
         evidence, steady = clip_evidence(weights, times)
-        for x, k in zip(evidence, steady, strict=True):
-            p = category_probabilities(x, k)
+        share = windowed_explained_share(np.asarray(times, dtype=np.float64), evidence)
+        for x, k, e in zip(evidence, steady, share, strict=True):
+            p = category_probabilities(x, k, float(e))
             v, a = p @ _VA
             probs = dict(zip(CATEGORIES, p.tolist(), strict=True))
             yield EmotionFrame(float(v), float(a), CATEGORIES[int(np.argmax(p))], probs)
