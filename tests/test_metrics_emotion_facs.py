@@ -160,6 +160,29 @@ def test_explained_share_is_summed_over_the_window_around_the_frame():
     assert facs.windowed_explained_share(t, np.zeros_like(x)).tolist() == [1.0] * 91  # nothing moves: nothing stray
 
 
+def test_a_face_lost_for_part_of_the_clip_only_joins_frames_close_in_time():
+    """The window is in seconds: movement after a 2 s gap without a face does not discount what came before."""
+    smile, dimple = facs.EVIDENCE_AUS.index(12), facs.EVIDENCE_AUS.index(14)
+    t = np.concatenate([np.arange(30), np.arange(90, 120)]) / FPS  # a face at 0-1 s and 3-4 s
+    x = np.zeros((60, facs.N_EVIDENCE))
+    x[:30, smile] = 0.4
+    x[30:, dimple] = 0.4
+    share = facs.windowed_explained_share(t, x)
+    np.testing.assert_allclose(share[:30], 1.0, atol=1e-12)
+    np.testing.assert_allclose(share[30:], 0.0, atol=1e-12)
+    # the same frames with their indices as times (no gap): the smile's last frames see the dimpling
+    assert facs.windowed_explained_share(np.arange(60) / FPS, x)[29] < 0.6
+
+
+def test_predict_frame_by_frame_says_the_backend_reads_a_whole_clip():
+    with pytest.raises(TypeError) as exc:
+        FacsEmotion().predict(np.zeros((8, 8, 3), np.uint8), np.zeros((478, 3)))
+    assert str(exc.value) == (
+        "facs-emfacs-blendshapes+RussellMehrabian1977-VA reads MediaPipe's blendshapes of a whole clip: "
+        "call predict_clip(weights, times)"
+    )
+
+
 @pytest.mark.parametrize("period", [0.3, 0.4])
 def test_twitching_every_third_of_a_second_reads_near_neutral(period):
     """Readings equal to the driving weights: random twitches with 0.3-0.4 s holds, against the expression cycle."""
