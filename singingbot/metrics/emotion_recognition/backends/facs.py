@@ -2,7 +2,7 @@
 
 No pixels and no learned weights: it reads the ARKit weights MediaPipe already produced for each frame
 (the pass every metric shares), so it costs microseconds per frame. It scores a whole clip at once
-(:meth:`FacsEmotion.predict_clip`), because two of its steps look at more than one frame:
+(:meth:`FacsEmotion.predict_clip`), because steps 2-4 look at more than one frame:
 
 1. **Action units** (:func:`~singingbot.metrics.action_units.arkit_to_aus`), only those MediaPipe reads
    (:data:`READ_GAIN` > 0, measured on the ICT avatar: docs/avatar3d.md, "Perception ground truth"); an AU
