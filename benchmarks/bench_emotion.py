@@ -218,7 +218,9 @@ def main(argv: list[str] | None = None) -> int:
             results["faces"][face_name][name] = scored
             print(format_face_report(face_name, scored))
     if not args.no_robot:
-        formability = robot_formability(readings["robot"], ladder, readings[f"avatar:{args.identities[0]}"])
+        formability = robot_formability(
+            readings["robot"], ladder, [readings[f"avatar:{identity}"] for identity in args.identities]
+        )
         results["robot_formability"] = formability
         print(formability["text"])
     verdict = targets_report(results, backends)

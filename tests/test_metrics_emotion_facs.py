@@ -279,3 +279,35 @@ def test_hsemotion_without_a_model_is_unavailable_with_where_to_get_it(monkeypat
     assert isinstance(why, str) and why.startswith("no emotion model: the hsemotion backend needs an HSEmotion")
     assert why.endswith("pass it with --emotion-model or set SINGINGBOT_HSEMOTION_MODEL")
     assert open_backend("facs").name == "facs-emfacs-blendshapes+RussellMehrabian1977-VA"
+
+
+LABELS = np.array(["neutral"] * 30 + [e for e in EMOTIONS for _ in range(30)])
+
+
+def _held_sad(shapes: dict[str, float]) -> RungReading:
+    """30 neutral frames, then each emotion held 30 frames; only the 'sad' frames move (ARKit name -> weight)."""
+    weights = np.zeros((len(LABELS), len(ARKIT_INDEX)))
+    for name, value in shapes.items():
+        weights[LABELS == "sad", ARKIT_INDEX[name]] = value
+    return RungReading(weights, np.ones(len(LABELS), bool))
+
+
+def test_robot_formability_takes_the_avatars_consensus_not_the_first_identity():
+    from singingbot.metrics.emotion_benchmark import robot_formability
+    from singingbot.metrics.emotion_ladder import Rung
+    from singingbot.tracks import BlendshapeTrack
+
+    n = len(LABELS)
+    rung = Rung("expressions", BlendshapeTrack(np.zeros((n, 52)), np.zeros((n, 3)), FPS), LABELS, np.full(n, np.nan))
+    sad = {"browInnerUp": 0.6, "mouthFrownLeft": 0.6, "mouthFrownRight": 0.6}
+    misread = {"mouthShrugLower": 0.6}  # one identity's sadness read as a chin raise
+    avatars = [{"expressions": _held_sad(misread)}, {"expressions": _held_sad(sad)}, {"expressions": _held_sad(sad)}]
+    robot = {"expressions": _held_sad(sad)}
+    report = robot_formability(robot, {"expressions": rung}, avatars)["expressions"]["sad"]
+    assert report["aus_showing_on_avatar"] == [1, 15]  # shows on 2 of 3 identities; AU17 on 1 of 3 only
+    assert report["formed"] and report["aus_not_showing_on_robot"] == []
+    # a robot that forms only the misreading does not count as forming sadness
+    report = robot_formability({"expressions": _held_sad(misread)}, {"expressions": rung}, avatars)["expressions"][
+        "sad"
+    ]
+    assert not report["formed"] and report["aus_not_showing_on_robot"] == [1, 15]

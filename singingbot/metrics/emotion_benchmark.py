@@ -156,6 +156,12 @@ FORM_THRESHOLD = 0.1
 """An AU is formed on a face when its held reading exceeds the neutral gaps' by this much."""
 
 
+def _shows_on_most(au: int, emotion: str, rises: list[dict[str, dict[int, float]]]) -> bool:
+    """Whether ``au`` rises by :data:`FORM_THRESHOLD` for ``emotion`` on at least half of the faces."""
+    shown = sum(rise.get(emotion, {}).get(au, 0.0) >= FORM_THRESHOLD for rise in rises)
+    return bool(rises) and 2 * shown >= len(rises)
+
+
 def au_rise(rung: Rung, reading: RungReading) -> dict[str, dict[int, float]]:
     """Per held expression, each AU's reading (held mean) minus the neutral frames' mean."""
     from singingbot.metrics.action_units import AU_INDEX, AU_NUMBERS, arkit_to_aus
@@ -171,13 +177,17 @@ def au_rise(rung: Rung, reading: RungReading) -> dict[str, dict[int, float]]:
     return out
 
 
-def robot_formability(robot: dict[str, RungReading], ladder: dict[str, Rung], avatar: dict[str, RungReading]) -> dict:
+def robot_formability(
+    robot: dict[str, RungReading], ladder: dict[str, Rung], avatars: list[dict[str, RungReading]]
+) -> dict:
     """Which expressions the robot forms, and why not: the ARKit shapes the mapping drops, the AUs that do not show.
 
     An expression is *formed* when at least half of the AUs that count for it (prototype, EMFACS variants; see
-    :data:`~singingbot.metrics.emotion_recognition.backends.facs.SUPPORT`) and show for it on the avatar (MediaPipe's reading
-    rises by :data:`FORM_THRESHOLD` over the neutral frames) also show on the robot; when none shows on the
-    avatar, the prototype's readable AUs are the reference.
+    :data:`~singingbot.metrics.emotion_recognition.backends.facs.SUPPORT`) and show for it on the avatars also
+    show on the robot. An AU *shows* when MediaPipe's reading rises by :data:`FORM_THRESHOLD` over the neutral
+    frames; on the avatars it must show on at least half of the identities in ``avatars`` (one identity's
+    misreading does not change the reference). When none shows there, the prototype's readable AUs are the
+    reference.
     """
     from singingbot.mapping import load_mapping_config
     from singingbot.metrics.action_units import AU_ALIASES, AU_SHAPES
@@ -187,7 +197,8 @@ def robot_formability(robot: dict[str, RungReading], ladder: dict[str, Rung], av
     config = load_mapping_config()
     dropped = set(config.excluded)
     rung = ladder["expressions"]
-    on_robot, on_avatar = au_rise(rung, robot["expressions"]), au_rise(rung, avatar["expressions"])
+    on_robot = au_rise(rung, robot["expressions"])
+    on_avatars = [au_rise(rung, avatar["expressions"]) for avatar in avatars]
     report, lines = {}, ["", "What the robot can form (expressions rung; AU rise = held minus neutral reading):"]
     for k, emotion in enumerate(PROTOTYPES):
         shapes = sorted({s for au in PROTOTYPES[emotion] for s in AU_SHAPES[AU_ALIASES.get(au, au)]})
@@ -196,7 +207,7 @@ def robot_formability(robot: dict[str, RungReading], ladder: dict[str, Rung], av
         relevant = [au for au, inside in zip(EVIDENCE_AUS, SUPPORT[k], strict=False) if inside] + [
             au for au in PROTOTYPES[emotion] if au not in EVIDENCE_AUS
         ]
-        shows_avatar = [au for au in relevant if on_avatar[emotion].get(au, 0.0) >= FORM_THRESHOLD]
+        shows_avatar = [au for au in relevant if _shows_on_most(au, emotion, on_avatars)]
         shows_robot = [au for au in relevant if on_robot[emotion].get(au, 0.0) >= FORM_THRESHOLD]
         reference = shows_avatar or [au for au in PROTOTYPES[emotion] if au in EVIDENCE_AUS]
         missing = [au for au in reference if au not in shows_robot]
