@@ -3,6 +3,7 @@
 Usage::
 
     PYTHONPATH=$PWD python benchmarks/bench_emotion_arc.py [--judge] [--face-model PATH] [--out DIR] [--json FILE]
+        [--only soft_low_slow,loud_high_fast]
 
 Festival sings one melody (``MELODY`` / ``LYRICS``) as: soft-low-slow (-28 dBFS, 5 semitones down, 0.7x tempo),
 loud-high-fast (-12 dBFS, 5 up, 1.4x) and the song corpus's four styles (tender, joyful, sad, powerful:
@@ -40,7 +41,7 @@ def performances() -> dict:
     }
 
 
-def sing(out: Path) -> dict[str, Path]:
+def sing(out: Path, only: list[str] | None = None) -> dict[str, Path]:
     from singingbot.io.audio import write_wav
     from singingbot.songs.melody import Melody
     from singingbot.songs.synth import synthesize
@@ -48,6 +49,8 @@ def sing(out: Path) -> dict[str, Path]:
     melody = Melody.parse(MELODY, bpm=100)
     songs = {}
     for name, style in performances().items():
+        if only and name not in only:
+            continue
         x, sr = synthesize(LYRICS, melody, style=style, engine="festival")
         songs[name] = out / f"{name}.wav"
         write_wav(songs[name], x, sr)
@@ -74,6 +77,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--judge", action="store_true", help="also render, extract and judge (needs the ICT face model)")
     ap.add_argument("--face-model", type=Path, default=None)
     ap.add_argument("--json", type=Path)
+    ap.add_argument("--only", default="", help="comma-separated performances to run (default: all)")
     args = ap.parse_args(argv)
     from singingbot.benchmarking.arc_readback import drive_and_read_back
     from singingbot.sources import drive_audio
@@ -86,7 +90,11 @@ def main(argv: list[str] | None = None) -> int:
 
         face = load_face_model(args.face_model or os.environ.get("SINGINGBOT_FACE_MODEL"))
     rows = {}
-    for name, song in sing(out).items():
+    only = [k.strip() for k in args.only.split(",") if k.strip()]
+    unknown = sorted(set(only) - set(performances()))
+    if unknown:
+        ap.error(f"unknown performance(s) {', '.join(unknown)}; choose from {', '.join(performances())}")
+    for name, song in sing(out, only).items():
         got = drive_and_read_back(song)
         row = {
             "logged_va": got["logged_va"],

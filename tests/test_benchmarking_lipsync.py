@@ -95,7 +95,7 @@ def test_fit_discriminant_separates_two_classes():
     score = z @ np.array(m["weights"]) + m["bias"]
     assert ((score > 0) == y).mean() > 0.8
     shipped = cd.load_closure_model()
-    assert shipped["weights"].shape == (len(cd.OFFSETS) * 16,) == shipped["mean"].shape
+    assert shipped["weights"].shape == (cd.N_DESCRIPTOR,) == shipped["mean"].shape
 
 
 @pytest.mark.skipif(shutil.which("festival") is None, reason="Festival is not installed")

@@ -130,7 +130,7 @@ def test_sung_vowels_give_different_mouth_shapes(vowel_song):
 
 def test_high_notes_raise_brows(vowel_song):
     path, spans = vowel_song
-    track = drive_audio(path, quiet=True)
+    track = drive_audio(path, arc=False, quiet=True)  # prosody alone: the arc adds its own brows (sad: AU 1)
     brow = {k: means(track, s, ["browInnerUp"])["browInnerUp"] for k, s in spans.items()}
     assert brow["a3"] > brow["a0"] + 0.2  # 440 Hz vs 220 Hz
 
@@ -466,6 +466,7 @@ def test_dc_offset_is_not_sound(tmp_path, vowel_song):
     assert drive_audio(dc, quiet=True).metadata["silent"] is True
     path, _ = vowel_song
     x, _ = sf.read(str(path), dtype="float32")
+    scaled = write(tmp_path / "scaled.wav", x * 0.8)  # same level: the arc's loudness cue is absolute (dBFS)
     shifted = write(tmp_path / "shifted.wav", x * 0.8 + 0.15)
-    ref, got = drive_audio(path, quiet=True), drive_audio(shifted, quiet=True)
+    ref, got = drive_audio(scaled, quiet=True), drive_audio(shifted, quiet=True)
     np.testing.assert_allclose(got.channel("jawOpen"), ref.channel("jawOpen"), atol=0.03)

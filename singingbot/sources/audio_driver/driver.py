@@ -16,7 +16,14 @@ from singingbot.sources.audio_driver.emotion_arc import STYLE_VA, song_arc, styl
 from singingbot.sources.audio_driver.features import FRAME_RATE, SR, Features, analyze
 from singingbot.sources.audio_driver.head_motion import sway_head
 from singingbot.sources.audio_driver.prosody import upper_face
-from singingbot.sources.audio_driver.style import STYLES, bias_weights, get_style, mixed_bias, mixed_gains
+from singingbot.sources.audio_driver.style import (
+    STYLES,
+    bias_weights,
+    expression_presence,
+    get_style,
+    mixed_bias,
+    mixed_gains,
+)
 from singingbot.sources.audio_driver.visemes import VOWELS, activity, closures, mouth_curves, reference_level
 from singingbot.sources.audio_driver.visemes import vowel_posteriors as acoustic_vowels
 from singingbot.tracks import BlendshapeTrack
@@ -150,11 +157,12 @@ def drive_audio(
     upper, prosody = upper_face(feat, act, brow_gain=brow_gain)
     weights = _output_weights({**curves, **upper}, act, fps, n_out)
     act_out = _to_rate(act, fps, n_out)
+    presence = _to_rate(expression_presence(act, FRAME_RATE), fps, n_out)
     if mix is None:
-        weights += bias_weights(expression, act_out)
+        weights += bias_weights(expression, presence)
     else:
         mix_out = np.stack([_to_rate(mix[:, k], fps, n_out) for k in range(mix.shape[1])], axis=1)
-        weights += mixed_bias(mix_out, act_out)
+        weights += mixed_bias(mix_out, presence)
     n_blinks = _add_blinks(weights, info.duration, act, fps, seed)
     pose = sway_head(
         act_out, _to_rate(prosody["pitch_semitones"], fps, n_out), fps, np.random.default_rng([int(seed), 2])

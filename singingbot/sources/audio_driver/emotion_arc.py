@@ -52,8 +52,13 @@ fitted); loud-and-bright beyond the happy range pulls valence down (anger shares
 
 **Style mix** (:func:`style_weights`): each expression style has a point in the valence-arousal plane
 (:data:`STYLE_VA`; happy and sad from Russell & Mehrabian 1977 as in :mod:`singingbot.metrics.va_table`,
-tender and powerful placed by us in the calm-positive and the high-arousal, slightly negative quadrants);
-a frame's style weights are a Gaussian kernel (sigma 0.45) over the distances to those points, normalized.
+tender and powerful placed by us in the calm-positive and the high-arousal, slightly negative quadrants).
+The plane is read as a circumplex (J. A. Russell 1980, "A circumplex model of affect", *J. Personality and
+Social Psychology* 39:1161; R. Reisenzein 1994, "Pleasure-arousal theory and the intensity of emotions", same
+journal 67:525): the direction of a frame's point picks the emotional styles (a Gaussian kernel, sigma 0.45,
+over the distances to their points, normalized), its distance from the origin sets how strong the expression
+is (full from :data:`FULL_RADIUS` = 0.5 on); the neutral style takes the rest. A song the cues call clearly
+sad thus shows the sad face at full strength instead of half sad, half neutral.
 ``--style`` biases the arc: its point, x 0.8, is added before the mix (``neutral`` adds nothing).
 Phrase values are held over the phrase and cross-faded over 0.8 s, so the face changes between phrases,
 not inside a syllable.
@@ -78,6 +83,8 @@ SILENT_ACTIVITY = 0.05
 CROSSFADE_S = 0.8
 STYLE_SIGMA = 0.45
 STYLE_BIAS = 0.8
+FULL_RADIUS = 0.5
+"""Distance from the neutral origin of the valence-arousal plane at which a style shows at full strength."""
 
 CUES: tuple[str, ...] = ("loudness", "rise", "pitch_height", "pitch_range", "tempo", "vibrato", "brightness", "mode")
 AROUSAL_WEIGHTS: dict[str, float] = {
@@ -280,13 +287,23 @@ def va_curve(arc: list[Phrase], n_frames: int) -> np.ndarray:
 
 
 def style_weights(va: np.ndarray, *, bias_style: str = "neutral") -> np.ndarray:
-    """(T, S) weights over :data:`STYLE_VA`'s styles (rows sum to 1) for (T, 2) valence-arousal, after the bias."""
+    """(T, S) weights over :data:`STYLE_VA`'s styles (rows sum to 1) for (T, 2) valence-arousal, after the bias.
+
+    Read as a circumplex (Russell 1980): the direction of the point says which emotion (Gaussian weights, sigma
+    :data:`STYLE_SIGMA`, over the emotional styles' points), its distance from the neutral origin how strong
+    (``min(1, r / FULL_RADIUS)`` of the expression; the rest is the neutral style).
+    """
     names = list(STYLE_VA)
     anchors = np.array([STYLE_VA[s] for s in names])
     point = np.clip(va + STYLE_BIAS * np.array(STYLE_VA[bias_style]), -1.0, 1.0)
     d2 = ((point[:, None, :] - anchors[None, :, :]) ** 2).sum(axis=2)
-    w = np.exp(-0.5 * d2 / STYLE_SIGMA**2)
-    return w / w.sum(axis=1, keepdims=True)
+    emotional = np.array([s != "neutral" for s in names])
+    w = np.where(emotional[None, :], np.exp(-0.5 * d2 / STYLE_SIGMA**2), 0.0)
+    w /= w.sum(axis=1, keepdims=True)
+    intensity = np.clip(np.hypot(point[:, 0], point[:, 1]) / FULL_RADIUS, 0.0, 1.0)
+    w *= intensity[:, None]
+    w[:, ~emotional] = 1.0 - intensity[:, None]
+    return w
 
 
 def mix_va(weights: np.ndarray) -> np.ndarray:

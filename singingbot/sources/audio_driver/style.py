@@ -1,18 +1,24 @@
 """Expression styles (``drive --style``): a constant expression bias plus gains on the driver's mouth and brow curves.
 
 This plays the role of the paper's text prompt and reference portrait for the audio-only driver.
-Each style adds a resting expression (scaled by how active the singer is, at least 40 % so a held pose
-shows between phrases) and scales the jaw and brow motion:
+Each style's bias is the EMFACS prototype of its emotion at its tabulated intensity (Friesen & Ekman 1983, as
+tabulated by Lucey et al. 2010, CK+, Table 1; the same numbers as :mod:`singingbot.metrics.emfacs`), written as
+ARKit weights (the action-unit shapes of :mod:`singingbot.metrics.action_units`), so the face shows the emotion,
+not a hint of it. AUs that would fight the singing mouth (AU 23/24 lip press, AU 26 jaw) are left to the mouth;
+tender, not an EMFACS emotion, is half of happy with the inner brows a little raised. The bias is held over
+phrases (:func:`expression_presence`) and scales the jaw and brow motion:
 
-=========  ==========================================  ========  =========
-style      bias (ARKit weights)                        jaw gain  brow gain
-=========  ==========================================  ========  =========
-neutral    none                                        1.0       1.0
-happy      smile 0.35, cheekSquint 0.25, eyeSquint 0.1 1.0       1.1
-sad        browInnerUp 0.35, frown 0.3, browDown 0.1   0.8       0.7
-tender     smile 0.15, eyeSquint 0.15, browInnerUp 0.1 0.7       0.8
-powerful   browDown 0.25, noseSneer 0.15, eyeWide 0.1  1.25      1.2
-=========  ==========================================  ========  =========
+=========  ===================================================  ========  =========
+style      bias (ARKit weights; FACS action units)              jaw gain  brow gain
+=========  ===================================================  ========  =========
+neutral    none                                                 1.0       1.0
+happy      smile 0.8, cheekSquint 0.8 (happiness: AU 6 + 12)    1.0       1.1
+sad        browInnerUp 0.8, browDown 0.6, frown 0.8 (sadness:   0.8       0.7
+           AU 1 + 4 + 15)
+tender     smile 0.4, cheekSquint 0.4, browInnerUp 0.15         0.7       0.8
+powerful   browDown 0.9, eyeWide 0.6, eyeSquint 0.7 (anger:     1.25      1.2
+           AU 4 + 5 + 7; its AU 23 is left to the mouth)
+=========  ===================================================  ========  =========
 """
 
 from dataclasses import dataclass, field
@@ -36,15 +42,32 @@ def _pair(prefix: str, value: float) -> dict[str, float]:
 
 STYLES: dict[str, ExpressionStyle] = {  # keys: singingbot.vocabulary.EXPRESSION_STYLES, in that order
     "neutral": ExpressionStyle(),
-    "happy": ExpressionStyle(
-        {**_pair("mouthSmile", 0.35), **_pair("cheekSquint", 0.25), **_pair("eyeSquint", 0.1)}, 1.0, 1.1
-    ),
-    "sad": ExpressionStyle({"browInnerUp": 0.35, **_pair("mouthFrown", 0.3), **_pair("browDown", 0.1)}, 0.8, 0.7),
-    "tender": ExpressionStyle({**_pair("mouthSmile", 0.15), **_pair("eyeSquint", 0.15), "browInnerUp": 0.1}, 0.7, 0.8),
+    "happy": ExpressionStyle({**_pair("mouthSmile", 0.8), **_pair("cheekSquint", 0.8)}, 1.0, 1.1),
+    "sad": ExpressionStyle({"browInnerUp": 0.8, **_pair("browDown", 0.6), **_pair("mouthFrown", 0.8)}, 0.8, 0.7),
+    "tender": ExpressionStyle({**_pair("mouthSmile", 0.4), **_pair("cheekSquint", 0.4), "browInnerUp": 0.15}, 0.7, 0.8),
     "powerful": ExpressionStyle(
-        {**_pair("browDown", 0.25), **_pair("noseSneer", 0.15), **_pair("eyeWide", 0.1)}, 1.25, 1.2
+        {**_pair("browDown", 0.9), **_pair("eyeWide", 0.6), **_pair("eyeSquint", 0.7)}, 1.25, 1.2
     ),
 }
+PRESENCE_ATTACK_S, PRESENCE_RELEASE_S = 0.3, 1.0
+"""The expression comes on over 0.3 s of singing and fades over 1 s of silence (see :func:`expression_presence`)."""
+
+
+def expression_presence(activity: np.ndarray, frame_rate: float) -> np.ndarray:
+    """How present the expression is, in [0, 1] per frame, from the singing activity sampled at ``frame_rate`` Hz.
+
+    An asymmetric one-pole follower (attack :data:`PRESENCE_ATTACK_S`, release :data:`PRESENCE_RELEASE_S`): an
+    emotional expression is held over the phrase, as macro-expressions last 0.5-4 s (Ekman 2003, *Emotions
+    Revealed*), instead of pulsing with every syllable.
+    """
+    a_up = 1 - np.exp(-1 / (PRESENCE_ATTACK_S * frame_rate))
+    a_dn = 1 - np.exp(-1 / (PRESENCE_RELEASE_S * frame_rate))
+    out = np.empty(len(activity))
+    y = 0.0
+    for i, x in enumerate(np.clip(activity, 0.0, 1.0).tolist()):
+        y += (a_up if x > y else a_dn) * (x - y)
+        out[i] = y
+    return out
 
 
 def get_style(name: str) -> ExpressionStyle:

@@ -18,16 +18,21 @@ All functions work on the 100 Hz feature frames of :mod:`.features`.
   cut by up to 90 % on fricative-like frames (power above 4 kHz: s, z, sh, f keep the teeth together).
   Between sung parts (activity >= 0.5 within 200 ms on both sides) the jaw keeps at least 25 % of its local
   maximum (smoothed over 100 ms): only lip closures shut it; t, d, k, s leave the teeth a little apart.
-- **Lip closures**: level dips (>= 4 dB under the peaks on both sides within 200 ms) that the
-  discriminant of :mod:`.closure_detector` scores above 0 (bilabial-sounding release and approach spectra;
-  0 is the lowest threshold that kept the benchmark's dev precision >= 0.62) give a brief 60 ms closure
-  pulse; the jaw is pulled shut with it.
+- **Lip closures**: candidates of :mod:`.closure_detector` (level or oral-contrast dips) that its discriminant
+  scores above :data:`SCORE_THRESHOLD` (0.25: on the benchmark's tuning clips, recall 0.88 at precision 0.66;
+  0 gives 0.92 at 0.62) shut the lips over the closure's span with 60 ms Gaussian edges; the jaw is pulled shut
+  with them.
 """
 
 import numpy as np
 from scipy.ndimage import maximum_filter1d, uniform_filter1d
 
-from singingbot.sources.audio_driver.closure_detector import bilabial_scores, candidate_dips, descriptors
+from singingbot.sources.audio_driver.closure_detector import (
+    bilabial_scores,
+    candidate_dips,
+    closure_spans,
+    descriptors,
+)
 from singingbot.sources.audio_driver.features import FRAME_RATE, Features
 
 VOWELS: tuple[str, ...] = ("a", "e", "i", "o", "u")
@@ -71,7 +76,7 @@ JAW_LEAD_S = 0.02
 FRICATIVE_JAW_CUT = 0.9
 JAW_FLOOR = 0.25
 JAW_SMOOTH_FRAMES = 3
-SCORE_THRESHOLD = 0.0
+SCORE_THRESHOLD = 0.25
 
 
 def reference_level(feat: Features) -> float:
@@ -121,23 +126,25 @@ def follow(target: np.ndarray, *, attack_s: float = ATTACK_S, release_s: float =
 
 
 def closures(feat: Features, act: np.ndarray) -> np.ndarray:
-    """Closure strength per frame in [0, 1]: a 60 ms pulse at each dip the discriminant of
-    :mod:`.closure_detector` calls bilabial (strength rises with its score and the singing around it)."""
+    """Closure strength per frame in [0, 1]: held over each closure the discriminant of :mod:`.closure_detector`
+    calls bilabial (its span, :func:`.closure_detector.closure_spans`), with 60 ms Gaussian edges; the strength
+    rises with its score and the singing around it."""
     n = feat.n_frames
     out = np.zeros(n)
     idx, _, peak, around = candidate_dips(feat, act)
     if len(idx) == 0:
         return out
     score = bilabial_scores(descriptors(feat, idx, peak))
-    strength = np.clip(0.6 + 0.4 * score, 0.0, 1.0) * np.clip(around / 0.4, 0.0, 1.0)
+    keep = score > SCORE_THRESHOLD
+    strength = np.clip(0.6 + 0.4 * (score - SCORE_THRESHOLD), 0.0, 1.0) * np.clip(around / 0.4, 0.0, 1.0)
+    first, last = closure_spans(feat, idx[keep])
     width = CLOSURE_WIDTH_S * FRAME_RATE / 2.355  # Gaussian sigma from the FWHM
     reach = int(np.ceil(3 * width))
-    offsets = np.arange(-reach, reach + 1)
-    kernel = np.exp(-0.5 * (offsets / width) ** 2)
-    keep = score > SCORE_THRESHOLD
-    for p, s in zip(idx[keep], strength[keep], strict=True):
-        lo, hi = max(0, p - reach), min(n, p + reach + 1)
-        out[lo:hi] = np.maximum(out[lo:hi], s * kernel[lo - p + reach : hi - p + reach])
+    frames = np.arange(n)
+    for a, b, s in zip(first, last, strength[keep], strict=True):
+        lo, hi = max(0, a - reach), min(n, b + reach + 1)
+        gap = np.maximum(np.maximum(a - frames[lo:hi], frames[lo:hi] - b), 0)
+        out[lo:hi] = np.maximum(out[lo:hi], s * np.exp(-0.5 * (gap / width) ** 2))
     return out
 
 
