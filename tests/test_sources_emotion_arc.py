@@ -83,6 +83,18 @@ def test_style_weights_are_continuous_and_biased():
     assert np.allclose(ea.mix_va(np.eye(len(names))), [ea.STYLE_VA[n] for n in names])
 
 
+def test_style_strength_is_the_distance_from_neutral():
+    names = list(ea.STYLE_VA)
+    neutral = names.index("neutral")
+    sad = np.array(ea.STYLE_VA["sad"])
+    for r in (0.0, 0.1, 0.25, 0.4):
+        w = ea.style_weights((r * sad / np.linalg.norm(sad))[None, :])[0]
+        assert w[neutral] == pytest.approx(1 - r / ea.FULL_RADIUS)
+        assert int(np.argmax(np.delete(w, neutral))) == names.index("sad") - 1 or r == 0.0
+    full = ea.style_weights(np.array([ea.STYLE_VA["sad"], [0.0, 0.9]]))
+    assert np.all(full[:, neutral] == 0.0) and full[0, names.index("sad")] > 0.8
+
+
 def test_silence_is_still_the_rest_face(tmp_path):
     path = write_wav(tmp_path / "quiet.wav", np.zeros(32000, np.float32), 16000) or tmp_path / "quiet.wav"
     track = drive_audio(path, quiet=True)
