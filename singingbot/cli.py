@@ -15,7 +15,7 @@ try:  # a Ctrl-C while the command starts: the same one line as later, not a tra
     from singingbot.cli_options import add_quiet_option
     from singingbot.errors import SingingBotError
     from singingbot.io.outputs import Terminated, outputs_together
-    from singingbot.signals import sigterm_as_interrupt
+    from singingbot.signals import interrupt_behind, sigterm_as_interrupt
 except KeyboardInterrupt:
     print("singingbot: interrupted; no partial output was left", file=sys.stderr)
     raise SystemExit(130) from None
@@ -72,9 +72,10 @@ def run_guarded(prog: str, func: Callable[[argparse.Namespace], int | None], arg
     except KeyboardInterrupt as exc:
         return interrupted(prog, exc)
     except ImportError as exc:
-        if isinstance(exc.__cause__, KeyboardInterrupt):  # a compiled module's init was interrupted (pybind11)
-            return interrupted(prog, exc.__cause__)
-        raise
+        cause = interrupt_behind(exc)
+        if cause is None:
+            raise
+        return interrupted(prog, cause)
 
 
 DESCRIPTION = "SingingBot: make a robot face sing (song -> blendshapes -> motors -> MuJoCo head -> metrics)."
@@ -105,9 +106,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         except KeyboardInterrupt as exc:
             return interrupted("singingbot", exc)
         except ImportError as exc:
-            if isinstance(exc.__cause__, KeyboardInterrupt):  # a compiled module's init was interrupted (pybind11)
-                return interrupted("singingbot", exc.__cause__)
-            raise
+            cause = interrupt_behind(exc)
+            if cause is None:
+                raise
+            return interrupted("singingbot", cause)
         return run_guarded(f"singingbot {args.command}", args.func, args)
 
 

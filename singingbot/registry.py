@@ -196,7 +196,9 @@ class Registry(Generic[T]):
         try:
             module = importlib.import_module(entry.module)
         except ImportError as exc:
-            if isinstance(exc.__cause__, KeyboardInterrupt):
+            from singingbot.signals import interrupt_behind
+
+            if interrupt_behind(exc) is not None:
                 raise
             raise PluginLoadError(f"{self.kind} {name!r}: cannot import {entry.module}: {exc}") from exc
         try:

@@ -15,6 +15,7 @@ context managers do nothing.
 - :func:`sigint_ignored`: Ctrl-C is ignored. Child processes started inside inherit an ignored SIGINT across
   exec, and Python keeps it ignored (it installs its KeyboardInterrupt handler only over the default): a
   terminal's Ctrl-C, which reaches the whole process group, then stops only the parent, which stops its children.
+- :func:`interrupt_behind`: the Ctrl-C or SIGTERM an ImportError stands for.
 """
 
 from __future__ import annotations
@@ -113,3 +114,15 @@ def signals_blocked() -> Iterator[None]:
 def sigint_ignored() -> AbstractContextManager[None]:
     """Inside, Ctrl-C is ignored, also by child processes started there (see the module docstring)."""
     return signal_handlers({signal.SIGINT: signal.SIG_IGN})
+
+
+def interrupt_behind(exc: BaseException) -> KeyboardInterrupt | None:
+    """The Ctrl-C or SIGTERM an ImportError stands for, if any: a compiled module's init that was interrupted is
+    re-raised as an ImportError (pybind11), sometimes wrapped again by the package importing it (numpy)."""
+    seen: set[int] = set()
+    while exc is not None and id(exc) not in seen:
+        if isinstance(exc, KeyboardInterrupt):
+            return exc
+        seen.add(id(exc))
+        exc = exc.__cause__ or exc.__context__
+    return None

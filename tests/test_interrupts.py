@@ -235,3 +235,37 @@ def test_dataset_removes_temporary_chunks_of_a_killed_worker(tmp_path):
         "chunk_00001.npz",
         "plan.json",
     ]
+
+
+def _wrapped_interrupt(interrupt: KeyboardInterrupt, *, implicit: bool) -> ImportError:
+    """An ImportError standing for ``interrupt``, wrapped twice as pybind11 and then a package's import do."""
+    try:
+        try:
+            try:
+                raise interrupt
+            except KeyboardInterrupt as exc:
+                raise ImportError("initialization failed") from exc
+        except ImportError as exc:
+            if implicit:
+                raise ImportError("the package failed to import")  # noqa: B904 - chained by __context__ only
+            raise ImportError("the package failed to import") from exc
+    except ImportError as exc:
+        return exc
+
+
+@pytest.mark.parametrize("implicit", [False, True], ids=["from", "context"])
+def test_an_interrupted_import_is_an_interrupt_however_deep(monkeypatch, capsys, implicit):
+    from singingbot import cli
+    from singingbot.io.outputs import Terminated
+    from singingbot.signals import interrupt_behind
+
+    ctrl_c = KeyboardInterrupt()
+    assert interrupt_behind(_wrapped_interrupt(ctrl_c, implicit=implicit)) is ctrl_c
+    assert interrupt_behind(ImportError("no module named x")) is None
+
+    def interrupted_import():
+        raise _wrapped_interrupt(Terminated(), implicit=implicit)
+
+    monkeypatch.setattr(cli, "build_parser", interrupted_import)
+    assert cli.main(["drive", "x.wav"]) == 143
+    assert capsys.readouterr().err == "singingbot: terminated (SIGTERM); no partial output was left\n"

@@ -209,9 +209,10 @@ def test_signal_at_any_moment_of_drive(tmp_path, sig, delay):
     proc.wait(timeout=300)
     text = err.read_text()
     assert out.read_text() == "old content\n" and _temps(tmp_path) == []
-    if "Fatal Python error: init_import_site" in text:
-        # the interpreter itself was still starting (importing ``site``, e.g. an editable install's finder): a
-        # Ctrl-C there is Python's own error, exit 1, before any of our code ran; nothing was written
+    if "Fatal Python error: init_" in text:
+        # the interpreter itself was still starting (its codecs, ``site``, an editable install's finder: CPython's
+        # init_fs_encoding / init_import_site stages): a Ctrl-C there is Python's own error, exit 1, before any of
+        # our code ran; nothing was written
         assert sig == signal.SIGINT and proc.returncode == 1, text
         return
     assert proc.returncode in ((130, -signal.SIGINT) if sig == signal.SIGINT else (143, -signal.SIGTERM)), text
