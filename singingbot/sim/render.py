@@ -23,9 +23,12 @@ class OffscreenRenderer:
         Frame width and height in pixels (even, at most the model's ``offwidth``).
     camera : str
         Name of a fixed camera in the model.
+    fill_plain_sky : bool
+        Paint a one-colour skybox as a flat fill instead of MuJoCo's textured cylinder (same pixels, less
+        rasterising; no effect when the skybox has several colours). Settable between frames.
     """
 
-    def __init__(self, model: mujoco.MjModel, size: int, camera: str = "front"):
+    def __init__(self, model: mujoco.MjModel, size: int, camera: str = "front", *, fill_plain_sky: bool = True):
         if size > model.vis.global_.offwidth or size > model.vis.global_.offheight:
             raise RenderBackendError(
                 f"render size {size} exceeds the model's offscreen buffer ({model.vis.global_.offwidth} px)"
@@ -46,6 +49,10 @@ class OffscreenRenderer:
         head_bodies = _subtree(model, mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "head"))
         self._world_geoms = {g for g in range(model.ngeom) if model.geom_bodyid[g] not in head_bodies}
         self._mount = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "head_mount")
+        self._sky_rgb = uniform_skybox_rgb(model)
+        self._sky_list = _background_list(self._sky_rgb) if self._sky_rgb is not None else None
+        self._fill_sky = False
+        self.fill_plain_sky = fill_plain_sky
 
     def render(self, data: mujoco.MjData) -> np.ndarray:
         """Return the current frame, shape (size, size, 3) uint8 (a new array)."""
@@ -54,13 +61,20 @@ class OffscreenRenderer:
 
     def update_scene(self, data: mujoco.MjData) -> None:
         """Copy the visual state out of ``data`` (fast); after this ``data`` may change before :meth:`draw`."""
-        mujoco.mjv_updateScene(self.model, data, self._opt, None, self._cam, mujoco.mjtCatBit.mjCAT_ALL, self._scene)
+        scn = self._scene
+        mujoco.mjv_updateScene(self.model, data, self._opt, None, self._cam, mujoco.mjtCatBit.mjCAT_ALL, scn)
         if self._mount >= 0:
             self._apply_head_pose(data.xmat[self._mount].reshape(3, 3), data.xpos[self._mount])
+        self._fill_sky = self.fill_plain_sky and self._sky_list is not None and _sky_is_last(scn, self._opt)
+        scn.flags[mujoco.mjtRndFlag.mjRND_SKYBOX] = not self._fill_sky
 
     def draw(self) -> np.ndarray:
         """Rasterise the scene captured by :meth:`update_scene`; returns (size, size, 3) uint8 (a new array)."""
         mujoco.mjr_render(self._rect, self._scene, self._con)
+        if self._fill_sky:
+            from OpenGL import GL
+
+            GL.glCallList(self._sky_list)
         mujoco.mjr_readPixels(self._rgb, None, self._rect, self._con)
         return np.flipud(self._rgb).copy()
 
@@ -86,9 +100,110 @@ class OffscreenRenderer:
     def close(self) -> None:
         """Free the GL context."""
         if self._ctx is not None:
+            if self._sky_list is not None:
+                from OpenGL import GL
+
+                GL.glDeleteLists(self._sky_list, 1)
             self._con.free()
             self._ctx.free()
             self._ctx = None
+
+
+def uniform_skybox_rgb(model: mujoco.MjModel) -> tuple[int, int, int] | None:
+    """The colour of the model's skybox if every texel has it, else None.
+
+    None too when haze could be drawn over the skybox (MuJoCo draws it at the horizon of an infinite plane,
+    size 0 x 0).
+
+    Returns
+    -------
+    (r, g, b) in 0-255, or None
+    """
+    sky = [t for t in range(model.ntex) if model.tex_type[t] == mujoco.mjtTexture.mjTEXTURE_SKYBOX]
+    if not sky:
+        return None
+    t = sky[0]  # MuJoCo draws the first skybox only
+    n, ch = int(model.tex_width[t] * model.tex_height[t]), int(model.tex_nchannel[t])
+    if ch < 3:
+        return None
+    texels = np.asarray(model.tex_data[model.tex_adr[t] : model.tex_adr[t] + n * ch]).reshape(n, ch)[:, :3]
+    if not (texels == texels[0]).all():
+        return None
+    planes = model.geom_type == mujoco.mjtGeom.mjGEOM_PLANE
+    if (planes & (model.geom_size[:, 0] == 0) & (model.geom_size[:, 1] == 0)).any():
+        return None
+    return (int(texels[0, 0]), int(texels[0, 1]), int(texels[0, 2]))
+
+
+def _sky_is_last(scn: mujoco.MjvScene, opt: mujoco.MjvOption) -> bool:
+    """True if nothing MuJoCo draws after the skybox reaches the background, so a fill after the scene equals it.
+
+    After the skybox ``mjr_render`` draws transparent geoms (alpha < 0.995, and planes seen from behind), labels
+    and the frame; fog tints the skybox; the segmentation, id-colour and depth modes draw no skybox.
+    """
+    flags = scn.flags
+    rnd = mujoco.mjtRndFlag
+    if flags[rnd.mjRND_FOG] or flags[rnd.mjRND_SEGMENT] or flags[rnd.mjRND_IDCOLOR] or flags[rnd.mjRND_DEPTH]:
+        return False
+    if scn.framewidth or opt.label != mujoco.mjtLabel.mjLABEL_NONE:
+        return False
+    plane = mujoco.mjtGeom.mjGEOM_PLANE
+    for i in range(scn.ngeom):
+        g = scn.geoms[i]
+        if g.rgba[3] < 0.995 or g.type == plane or g.label:
+            return False
+    return True
+
+
+def _background_list(rgb: tuple[int, int, int]) -> int:
+    """A display list that paints ``rgb`` where the depth buffer still holds MuJoCo's clear value.
+
+    MuJoCo clears depth to 0 and tests with GL_GEQUAL (reversed depth), so a full-screen quad forced to depth 0
+    (``glDepthRange(0, 0)``) passes exactly where nothing was drawn; it writes no depth, and every state it
+    touches is restored.
+    """
+    from OpenGL import GL
+
+    lst = GL.glGenLists(1)
+    GL.glNewList(lst, GL.GL_COMPILE)
+    GL.glPushAttrib(GL.GL_ALL_ATTRIB_BITS)
+    for cap in (
+        GL.GL_LIGHTING,
+        GL.GL_TEXTURE_2D,
+        GL.GL_TEXTURE_CUBE_MAP,
+        GL.GL_FOG,
+        GL.GL_BLEND,
+        GL.GL_CULL_FACE,
+        GL.GL_ALPHA_TEST,
+        GL.GL_STENCIL_TEST,
+        GL.GL_SCISSOR_TEST,
+        GL.GL_COLOR_MATERIAL,
+    ):
+        GL.glDisable(cap)
+    GL.glEnable(GL.GL_DEPTH_TEST)
+    GL.glDepthFunc(GL.GL_GEQUAL)
+    GL.glDepthMask(GL.GL_FALSE)
+    GL.glDepthRange(0.0, 0.0)
+    GL.glPolygonMode(GL.GL_FRONT_AND_BACK, GL.GL_FILL)
+    GL.glShadeModel(GL.GL_FLAT)
+    GL.glMatrixMode(GL.GL_PROJECTION)
+    GL.glPushMatrix()
+    GL.glLoadIdentity()
+    GL.glMatrixMode(GL.GL_MODELVIEW)
+    GL.glPushMatrix()
+    GL.glLoadIdentity()
+    GL.glColor3ub(*rgb)
+    GL.glBegin(GL.GL_QUADS)
+    for x, y in ((-1, -1), (1, -1), (1, 1), (-1, 1)):
+        GL.glVertex3f(x, y, 0.0)
+    GL.glEnd()
+    GL.glPopMatrix()
+    GL.glMatrixMode(GL.GL_PROJECTION)
+    GL.glPopMatrix()
+    GL.glMatrixMode(GL.GL_MODELVIEW)
+    GL.glPopAttrib()
+    GL.glEndList()
+    return lst
 
 
 def _subtree(model: mujoco.MjModel, root: int) -> set[int]:
