@@ -19,7 +19,6 @@ from typing import Any
 
 import numpy as np
 import soundfile as sf
-from scipy.signal import resample_poly
 
 from singingbot.errors import AudioInputError
 from singingbot.io.outputs import atomic_output
@@ -400,6 +399,8 @@ def resample(samples: np.ndarray, sr_in: int, sr_out: int) -> np.ndarray:
     """
     if sr_in == sr_out:
         return np.asarray(samples, dtype=np.float32)
+    from scipy.signal import resample_poly  # imported here: scipy.signal costs ~1-4 s of start-up
+
     g = gcd(sr_in, sr_out)
     return resample_poly(np.asarray(samples, dtype=np.float64), sr_out // g, sr_in // g).astype(np.float32)
 

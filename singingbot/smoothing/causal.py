@@ -40,7 +40,6 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 import numpy as np
-from scipy.signal import lfilter
 
 from singingbot.errors import ConfigError
 from singingbot.smoothing.gaussian import DEFAULT_SIGMAS_S, HEAD_POSE_GROUP
@@ -176,6 +175,8 @@ def causal_smooth(values: np.ndarray, a: float) -> np.ndarray:
     if a == 0 or values.shape[0] < 2:
         return values.copy()
     # zi = a * x[0] makes y[0] = (1 - a) x[0] + a x[0] = x[0], the streaming form's start.
+    from scipy.signal import lfilter  # imported here: scipy.signal costs ~1-4 s of start-up
+
     zi = a * values[:1]
     out, _ = lfilter([1.0 - a], [1.0, -a], values, axis=0, zi=zi)
     return out
