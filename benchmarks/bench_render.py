@@ -28,7 +28,7 @@ import numpy as np
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
-RENDER_VARIANTS = ("baseline", "offscreen_at_size", "rgba_readback", "pbo_readback", "no_finish_flip_view")
+RENDER_VARIANTS = ("baseline", "sky_fill", "offscreen_at_size", "rgba_readback", "pbo_readback", "no_finish_flip_view")
 WARMUP = 5  # first frames (shader compilation, first texture upload) are not timed
 THREAD_VARIANTS = {"child_default_threads": None, "lp_threads_1": "1", "lp_threads_4": "4"}
 
@@ -90,7 +90,8 @@ def render_variant(name: str, size: int, states: list[np.ndarray]) -> dict:
     if name == "offscreen_at_size":
         model.vis.global_.offwidth = model.vis.global_.offheight = size
     data = mujoco.MjData(model)
-    r = OffscreenRenderer(model, size)
+    # baseline: MuJoCo's own skybox; sky_fill: the renderer's flat fill of a one-colour skybox (its default)
+    r = OffscreenRenderer(model, size, fill_plain_sky=name == "sky_fill")
     digest = hashlib.sha256()
     rgba = np.empty((size, size, 4), np.uint8)
     pbo = _pack_buffers(size) if name == "pbo_readback" else None
@@ -101,8 +102,11 @@ def render_variant(name: str, size: int, states: list[np.ndarray]) -> dict:
         mujoco.mj_forward(model, data)
         t0, c0 = time.perf_counter(), _cpu()
         r.update_scene(data)
-        mujoco.mjr_render(r._rect, r._scene, r._con)
-        frame = None
+        if name == "sky_fill":
+            frame = r.draw()
+        else:
+            mujoco.mjr_render(r._rect, r._scene, r._con)
+            frame = None
         if name in ("baseline", "offscreen_at_size"):
             mujoco.mjr_readPixels(r._rgb, None, r._rect, r._con)
             frame = np.flipud(r._rgb).copy()

@@ -1,7 +1,7 @@
 """Real-time factor of `play` (physics + render + encode) at 256 and 512 px, per-stage split, peak memory.
 
 Usage: MUJOCO_GL=egl python benchmarks/bench_sim.py [--seconds 30] [--sizes 256 512] [--song SONG.wav]
-       [--before DIR] [--before-mujoco MJDIR] [--repeat 3]
+       [--before DIR] [--before-mujoco MJDIR] [--repeat 3] [--demo]
 
 The command track moves all 32 actuators (smooth random walks within each servo's range and slew
 limit), so the numbers hold for a fully active face. Prints one line per size; nothing is asserted.
@@ -12,21 +12,36 @@ both run as child processes, interleaved (before, after, before, after, ...) ``-
 medians and the after/before ratio per size are printed, so a loaded machine slows both sides alike.
 ``--before-mujoco MJDIR`` puts a folder holding another ``mujoco`` (``pip install --no-deps --target MJDIR
 mujoco==4.0.0 mujoco-core==4.0.0``) first on the before side's ``PYTHONPATH``; without ``--before`` both sides
-run this checkout, so the ratio is the engine's alone.
+run this checkout, so the ratio is the engine's alone. ``--demo`` also times, on each side and interleaved,
+the whole command ``make demo`` runs (``python -m singingbot.sim play`` of the bundled song with ``--motors-out``
+and ``--rrd``, start-up included) and says whether the two sides wrote the same video and motor bytes.
+
+``--sky-fill-ab`` plays the same track in this process with the renderer's flat fill of the one-colour skybox
+on and off in turn (``--repeat`` pairs, order alternating), and says whether the videos were the same bytes:
+the render change alone, measured through the whole pipeline.
+
+Every run prints the machine's speed beside its figures (``benchmarks/machine_speed.py``: a fixed pure-Python
+and numpy job, lower is faster), so figures taken at different hours can be compared.
 """
 
 import argparse
+import hashlib
 import os
 import re
 import resource
+import shutil
 import statistics
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 import mujoco
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from machine_speed import describe, machine_speed  # noqa: E402
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
@@ -55,6 +70,8 @@ def busy_track(seconds: float, fps: float, seed: int = 0) -> MotorTrack:
 
 versions: dict[tuple[str, str], str] = {}
 LINE = re.compile(r"(\d+) px: ([\d.]+)x real time.*physics ([\d.]+) ms .*render ([\d.]+) ms, encode ([\d.]+) ms")
+PLAYED = re.compile(r"played (\d+) frames \(([\d.]+) s at .* in ([\d.]+) s")
+references: dict[str, list[tuple[float, float]]] = {"before": [], "after": []}
 
 
 def _child(src: Path, args: argparse.Namespace, mujoco_dir: Path | None = None) -> dict[int, tuple[float, ...]]:
@@ -68,22 +85,49 @@ def _child(src: Path, args: argparse.Namespace, mujoco_dir: Path | None = None) 
     return {int(m[1]): tuple(float(x) for x in m.groups()[1:]) for m in LINE.finditer(out)}
 
 
+def _demo(src: Path, out_dir: Path, mujoco_dir: Path | None = None) -> tuple[float, float, float]:
+    """Run ``make demo``'s play command of checkout ``src`` once; (whole command s, frame loop s, song s)."""
+    song = src / "singingbot" / "data" / "assets" / "default_song.wav"
+    out_dir.mkdir(parents=True, exist_ok=True)
+    cmd = [sys.executable, "-m", "singingbot.sim", "play", str(song), "-o", str(out_dir / "robot.mp4")]
+    cmd += ["--motors-out", str(out_dir / "motors.csv"), "--rrd", str(out_dir / "trace.rrd")]
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(str(p) for p in (mujoco_dir, src) if p is not None))
+    t0 = time.perf_counter()
+    proc = subprocess.run(cmd, cwd=src, env=env, capture_output=True, text=True, check=True)
+    wall = time.perf_counter() - t0
+    played = PLAYED.search(proc.stdout + proc.stderr)
+    return wall, float(played[3]) if played else float("nan"), float(played[2]) if played else float("nan")
+
+
 def compare(args: argparse.Namespace) -> int:
     """Interleaved before/after runs of two checkouts; medians and ratios per size."""
     after_src = Path(__file__).resolve().parents[1]
     before_src = args.before or after_src
     runs: dict[str, list[dict[int, tuple[float, ...]]]] = {"before": [], "after": []}
     loads = []
+    demos: dict[str, list[tuple[float, float, float]]] = {"before": [], "after": []}
+    tmp = Path(tempfile.mkdtemp(prefix="bench_sim_demo_"))
     for _ in range(args.repeat):
         for side, src, mj in (("before", before_src, args.before_mujoco), ("after", after_src, None)):
             loads.append(os.getloadavg()[0])
-            runs[side].append(_child(Path(src), args, mj))
+            speed = machine_speed()
+            references[side].append((speed["python_ms"], speed["numpy_ms"]))
+            if args.sizes:
+                runs[side].append(_child(Path(src), args, mj))
+            if args.demo:
+                demos[side].append(_demo(Path(src), tmp / side, mj))
     loads.append(os.getloadavg()[0])
     print(
         f"bench_sim --before {before_src} --before-mujoco {args.before_mujoco} (MuJoCo {' / '.join(versions.values())}): "
         f"{args.repeat} interleaved runs per side, {args.seconds:g} s track, "
         f"load average {min(loads):.1f}-{max(loads):.1f}"
     )
+    for side, refs in references.items():
+        if refs:
+            print(
+                f"  machine reference before each {side} run (median of {len(refs)}): python loop "
+                f"{statistics.median(r[0] for r in refs):.1f} ms, numpy {statistics.median(r[1] for r in refs):.1f} ms"
+            )
     for size in args.sizes:
         med = {side: [statistics.median(r[size][k] for r in rs) for k in range(4)] for side, rs in runs.items() if rs}
         for side in ("before", "after"):
@@ -94,7 +138,79 @@ def compare(args: argparse.Namespace) -> int:
             )
         print(
             f"  {size:4d} px after / before: real-time factor x{med['after'][0] / med['before'][0]:.2f}, "
-            f"physics ms/frame x{med['after'][1] / med['before'][1]:.2f}, encode x{med['after'][3] / med['before'][3]:.2f}"
+            f"physics ms/frame x{med['after'][1] / med['before'][1]:.2f}, render x{med['after'][2] / med['before'][2]:.2f}, "
+            f"encode x{med['after'][3] / med['before'][3]:.2f}"
+        )
+    if args.demo:
+        for side, ds in demos.items():
+            wall, loop = statistics.median(d[0] for d in ds), statistics.median(d[1] for d in ds)
+            song = ds[0][2]
+            print(
+                f"  demo {side:6s}: whole command {wall:.2f} s (median of {len(ds)}: "
+                f"{', '.join(f'{d[0]:.2f}' for d in ds)}) = {song / wall:.2f}x real time incl. start-up; "
+                f"frame loop {loop:.2f} s = {song / loop:.2f}x; start-up and the rest {wall - loop:.2f} s"
+            )
+        same = all(
+            (tmp / "before" / f).read_bytes() == (tmp / "after" / f).read_bytes() for f in ("robot.mp4", "motors.csv")
+        )
+        print(f"  demo outputs (robot.mp4, motors.csv) of the last runs: {'byte-identical' if same else 'DIFFERENT'}")
+    shutil.rmtree(tmp, ignore_errors=True)
+    return 0
+
+
+def sky_fill_ab(args: argparse.Namespace) -> int:
+    """The whole play pipeline with the flat sky fill on and off in turn, in this process."""
+    from singingbot.sim import render
+
+    init = render.OffscreenRenderer.__init__
+    fill = {"on": True}
+
+    def patched(self, *a, **kw):
+        init(self, *a, **{**kw, "fill_plain_sky": fill["on"]})
+
+    render.OffscreenRenderer.__init__ = patched
+    results: dict[tuple[int, bool], list[tuple[float, ...]]] = {}
+    digests: dict[tuple[int, bool], set[str]] = {}
+    loads, speeds = [], []
+    with tempfile.TemporaryDirectory() as tmp:
+        sr = 16000
+        t = np.arange(int(args.seconds * sr)) / sr
+        song = Path(tmp) / "tone.wav"
+        write_wav(song, (0.2 * np.sin(2 * np.pi * 220 * t)).astype(np.float32), sr)
+        track = busy_track(args.seconds, args.fps)
+        for r in range(args.repeat):
+            for size in args.sizes:
+                for on in (True, False) if r % 2 == 0 else (False, True):
+                    fill["on"] = on
+                    loads.append(os.getloadavg()[0])
+                    speeds.append(machine_speed())
+                    out = Path(tmp) / f"robot_{size}_{on}.mp4"
+                    cpu0 = resource.getrusage(resource.RUSAGE_SELF)
+                    res = play_song(song, track, out, size=size, quiet=True)
+                    cpu1 = resource.getrusage(resource.RUSAGE_SELF)
+                    cpu = cpu1.ru_utime + cpu1.ru_stime - cpu0.ru_utime - cpu0.ru_stime
+                    s = res.seconds
+                    per = [1000 * s[k] / res.n_frames for k in ("physics", "render", "encode")]
+                    results.setdefault((size, on), []).append((res.realtime_factor, *per, 1000 * cpu / res.n_frames))
+                    digests.setdefault((size, on), set()).add(hashlib.sha256(out.read_bytes()).hexdigest())
+    render.OffscreenRenderer.__init__ = init
+    print(
+        f"bench_sim --sky-fill-ab: {args.repeat} alternating pairs per size in one process, {args.seconds:g} s track, "
+        f"load average {min(loads):.1f}-{max(loads):.1f}; machine reference median: python loop "
+        f"{statistics.median(x['python_ms'] for x in speeds):.1f} ms, numpy {statistics.median(x['numpy_ms'] for x in speeds):.1f} ms"
+    )
+    for size in args.sizes:
+        med = {on: [statistics.median(r[k] for r in results[size, on]) for k in range(5)] for on in (True, False)}
+        for on in (False, True):
+            x, phys, rend, enc, cpu = med[on]
+            print(
+                f"  {size:4d} px sky {'fill   ' if on else 'skybox '}: {x:.2f}x real time (median), physics {phys:.1f} "
+                f"ms/frame, render {rend:.1f}, encode {enc:.1f}; process CPU {cpu:.1f} ms/frame (all threads)"
+            )
+        same = digests[size, True] == digests[size, False] and len(digests[size, True]) == 1
+        print(
+            f"  {size:4d} px fill / skybox: real-time factor x{med[True][0] / med[False][0]:.2f}, render ms/frame "
+            f"x{med[True][2] / med[False][2]:.2f}, process CPU x{med[True][4] / med[False][4]:.2f}; videos {'byte-identical' if same else 'DIFFERENT'}"
         )
     return 0
 
@@ -102,14 +218,18 @@ def compare(args: argparse.Namespace) -> int:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=30.0)
-    parser.add_argument("--sizes", type=int, nargs="+", default=[256, 512])
+    parser.add_argument("--sizes", type=int, nargs="*", default=[256, 512], help="none: with --demo, the demo only")
     parser.add_argument("--fps", type=float, default=30.0)
     parser.add_argument("--song", type=Path, default=None, help="default: a synthetic tone of --seconds")
     parser.add_argument("--before", type=Path, default=None, help="another checkout to compare with (see above)")
     parser.add_argument("--before-mujoco", type=Path, default=None, help="another mujoco for the before side")
     parser.add_argument("--repeat", type=int, default=3, help="interleaved runs per side with --before")
+    parser.add_argument("--demo", action="store_true", help="with --before: also time make demo's play command")
+    parser.add_argument("--sky-fill-ab", action="store_true", help="flat sky fill on / off in turn (see above)")
     args = parser.parse_args()
-    if args.before is not None or args.before_mujoco is not None:
+    if args.sky_fill_ab:
+        return sky_fill_ab(args)
+    if args.before is not None or args.before_mujoco is not None or args.demo:
         return compare(args)
     with tempfile.TemporaryDirectory() as tmp:
         song = args.song
@@ -123,6 +243,7 @@ def main() -> int:
             f"bench_sim: {track.duration:.0f} s track at {args.fps:g} fps, all 32 actuators moving, "
             f"{os.cpu_count()} CPUs, MUJOCO_GL={os.environ['MUJOCO_GL']}, MuJoCo {mujoco.__version__}"
         )
+        print("  " + describe(machine_speed()))
         for size in args.sizes:
             result = play_song(song, track, Path(tmp) / f"robot_{size}.mp4", size=size, quiet=True)
             s = result.seconds
@@ -135,6 +256,7 @@ def main() -> int:
                 f"encode {per['encode']:.1f} ms (physics / render {per['physics'] / max(per['render'], 1e-9):.2f}) | tracking RMS {result.report.rms_error.mean():.3f} | "
                 f"load average {os.getloadavg()[0]:.1f}"
             )
+        print("  " + describe(machine_speed()))
     peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(f"  peak memory (max RSS): {peak_mb:.0f} MB")
     return 0
