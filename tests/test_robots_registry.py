@@ -32,7 +32,8 @@ def test_perform_help_lists_the_registry():
 
 def test_each_backend_config_holds_only_its_fields():
     assert set(SimHeadConfig.field_names()) - set(RobotConfig.field_names()) == {
-        "size", "seed", "realtime", "viewer", "record", "record_audio", "achieved_out", "physics_nice"
+        "size", "seed", "realtime", "viewer", "record", "record_audio", "achieved_out", "physics_nice",
+        "physics_realtime_priority",
     }  # fmt: skip
     assert set(MaestroConfig.field_names()) - set(RobotConfig.field_names()) == {"port", "baud", "timeout_s"}
     fields = {"layout_file": None, "fps": 25.0, "port": "/dev/ttyX", "size": 64, "record": None}

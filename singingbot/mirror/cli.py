@@ -107,6 +107,7 @@ def _robot(args: argparse.Namespace, fps: float, audio: Path | None) -> Robot:
         record=args.record,
         record_audio=audio,
         physics_nice=MIRROR_PHYSICS_NICE,
+        physics_realtime_priority=None,
     )
     if args.robot == "sim" and args.lockstep:
         if args.viewer:

@@ -7,6 +7,7 @@ motor either the old or the new value, both safe), the stop event and the physic
 pipe: ``("ready",)`` or ``("error", text)`` after loading; after stopping, ``("done", log)``.
 """
 
+import contextlib
 import os
 import signal
 import time
@@ -77,7 +78,8 @@ def run_physics(
     if not _send(conn, ("ready",)):
         return
     try:
-        log = _step_until_stopped(sim, viewer, cmd_view, ach_view, stop, t0, period=1.0 / config.fps)
+        with _live_priority(config.physics_realtime_priority):
+            log = _step_until_stopped(sim, viewer, cmd_view, ach_view, stop, t0, period=1.0 / config.fps)
         if log is None:
             return
         if viewer is not None:
@@ -89,6 +91,15 @@ def run_physics(
         _send(conn, ("done", result))
     except Exception as exc:
         _send(conn, ("error", f"{type(exc).__name__}: {exc}\n{traceback.format_exc(limit=3)}"))
+
+
+def _live_priority(priority: int | None) -> Any:
+    """SCHED_FIFO ``priority`` for the live loop (restored after), or nothing when None."""
+    if priority is None:
+        return contextlib.nullcontext()
+    from singingbot.perform.scheduler import sender_priority
+
+    return sender_priority(priority)
 
 
 def _step_until_stopped(

@@ -26,6 +26,11 @@ class SimHeadConfig(RobotConfig):
         where permitted (root), so it keeps real time on a busy machine while ``perform``'s light sender waits;
         ``mirror`` uses 0, so the sim's stepping (~0.7 of a core) does not pre-empt the MediaPipe pipeline whose
         latency it measures (p99 38 vs 56 ms on the 2-core machine)
+    physics_realtime_priority : SCHED_FIFO priority of the real-time physics process while it steps the live
+        run (Linux, where permitted; else the nice value alone), or None. 5 (default) is below ``perform``'s
+        sender (10), which only wakes to send: a nice value still loses frame slots to other processes on a
+        loaded machine (39-81 of 274 at load 9), SCHED_FIFO none (docs/performance.md). The recording is
+        rendered afterwards at the normal policy. ``mirror`` uses None (see ``physics_nice``)
     """
 
     size: int = 256
@@ -36,3 +41,4 @@ class SimHeadConfig(RobotConfig):
     record_audio: Path | None = None
     achieved_out: Path | None = None
     physics_nice: int = -10
+    physics_realtime_priority: int | None = 5
