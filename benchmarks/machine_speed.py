@@ -7,10 +7,12 @@ element-wise float64 work on 2 M values (memory and SIMD on one thread, what MuJ
 whose threads would measure the other jobs instead). Lower is faster; a figure taken
 when the reference was 1.5x its quiet value was taken on a machine 1.5x slower.
 
-Usage: python benchmarks/machine_speed.py
+Usage: python benchmarks/machine_speed.py [--repeat 3]
 """
 
+import argparse
 import os
+import sys
 import time
 
 import numpy as np
@@ -47,5 +49,12 @@ def describe(speed: dict[str, float]) -> str:
     )
 
 
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=3, help="best of this many timings (default 3)")
+    print(describe(machine_speed(repeat=parser.parse_args().repeat)))
+    return 0
+
+
 if __name__ == "__main__":
-    print(describe(machine_speed()))
+    sys.exit(main())
