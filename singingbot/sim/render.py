@@ -147,10 +147,10 @@ def _sky_is_last(scn: mujoco.MjvScene, opt: mujoco.MjvOption) -> bool:
         return False
     if scn.framewidth or opt.label != mujoco.mjtLabel.mjLABEL_NONE:
         return False
-    plane = mujoco.mjtGeom.mjGEOM_PLANE
+    plane = mujoco.mjtGeom.mjGEOM_PLANE  # labels come only from opt.label, checked above
     for i in range(scn.ngeom):
         g = scn.geoms[i]
-        if g.rgba[3] < 0.995 or g.type == plane or g.label:
+        if g.rgba[3] < 0.995 or g.type == plane:
             return False
     return True
 
