@@ -4,6 +4,10 @@ The face (skull + skin) is simulated in a head-fixed frame; the neck chain's ``h
 head's rotation R about the neck pivot p. Rendering the head rotated by R with a world-fixed camera and
 lights is the same picture as rendering it unrotated with camera, lights and world-fixed geoms rotated by
 R^T about p, which is what :meth:`OffscreenRenderer.render` does (no per-vertex work).
+
+A skybox of one colour (the bundled scene's backdrop) is not drawn as MuJoCo's textured cylinder, which llvmpipe
+shades and samples at every background pixel (~2 ms of a 256 px frame): after the scene, one flat quad at the
+cleared depth paints the same bytes where nothing was drawn (docs/performance.md).
 """
 
 import mujoco
