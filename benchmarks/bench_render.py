@@ -182,6 +182,20 @@ def _child(variant: str, env_value: str | None, args: argparse.Namespace) -> dic
     return json.loads(out.strip().splitlines()[-1])
 
 
+def _medians(runs: dict[str, list[dict]], reference: str) -> list[tuple[str, float, float, bool]]:
+    """Per variant: (name, median wall ms, median CPU ms, same output as ``reference``'s first run)."""
+    base = runs[reference][0]["sha256"]
+    return [
+        (
+            name,
+            statistics.median(r["wall_ms"] for r in rs),
+            statistics.median(r["cpu_ms"] for r in rs),
+            rs[0]["sha256"] == base,
+        )
+        for name, rs in runs.items()
+    ]
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--size", type=int, default=256)
@@ -205,12 +219,9 @@ def main() -> int:
         f"bench_render: {args.frames} frames at {args.size} px, {args.repeat} interleaved runs, "
         f"load average {min(loads):.1f}-{max(loads):.1f}; per frame, medians"
     )
-    base = runs["baseline"][0]["sha256"]
-    for name, rs in runs.items():
-        wall = statistics.median(r["wall_ms"] for r in rs)
-        cpu = statistics.median(r["cpu_ms"] for r in rs)
-        same = "byte-identical" if rs[0]["sha256"] == base else "DIFFERENT frames"
-        print(f"  render {name:22s} GL thread {wall:6.2f} ms, process CPU {cpu:6.2f} ms, {same}")
+    for name, wall, cpu, same in _medians(runs, "baseline"):
+        verdict = "byte-identical" if same else "DIFFERENT frames"
+        print(f"  render {name:22s} GL thread {wall:6.2f} ms, process CPU {cpu:6.2f} ms, {verdict}")
     # encoder variants on the baseline frames
     import mujoco
 
@@ -231,12 +242,9 @@ def main() -> int:
         for _ in range(args.repeat):
             for name in ("default_threads", "threads_1", "threads_2"):
                 enc.setdefault(name, []).append(encode_variant(name, frames, Path(tmp)))
-    base = enc["default_threads"][0]["sha256"]
-    for name, rs in enc.items():
-        wall = statistics.median(r["wall_ms"] for r in rs)
-        cpu = statistics.median(r["cpu_ms"] for r in rs)
-        same = "same decoded frames" if rs[0]["sha256"] == base else "DIFFERENT decoded frames"
-        print(f"  encode {name:22s} {wall:6.2f} ms wall, CPU {cpu:6.2f} ms, {rs[0]['kB']:.0f} kB, {same}")
+    for name, wall, cpu, same in _medians(enc, "default_threads"):
+        verdict = "same decoded frames" if same else "DIFFERENT decoded frames"
+        print(f"  encode {name:22s} {wall:6.2f} ms wall, CPU {cpu:6.2f} ms, {enc[name][0]['kB']:.0f} kB, {verdict}")
     return 0
 
 
