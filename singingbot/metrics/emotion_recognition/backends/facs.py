@@ -187,13 +187,21 @@ def category_probabilities(x: np.ndarray, steadiness: float = 1.0, explained_sha
     return np.append(which * emotional, 1.0 - emotional)
 
 
-def _window(times: np.ndarray, values: np.ndarray, seconds: float, reduce: str) -> np.ndarray:
+def _window_bounds(times: np.ndarray, seconds: float) -> tuple[np.ndarray, np.ndarray]:
+    """Per frame, the frames ``[lo, hi)`` within ``seconds`` centred on it (``times`` in seconds, increasing)."""
     lo = np.searchsorted(times, times - seconds / 2 - 1e-9, side="left")
     hi = np.searchsorted(times, times + seconds / 2 + 1e-9, side="right")
-    if reduce == "mean":
-        cum = np.vstack([np.zeros((1, values.shape[1])), np.cumsum(values, axis=0)])
-        return (cum[hi] - cum[lo]) / (hi - lo)[:, None]
-    return np.array([values[a:b].min(axis=0) for a, b in zip(lo, hi, strict=True)])
+    return lo, hi
+
+
+def _window(times: np.ndarray, values: np.ndarray, seconds: float, reduce: str) -> np.ndarray:
+    """``values`` (T, n) summed (``"sum"``), averaged (``"mean"``) or minimised (``"min"``) over each frame's window."""
+    lo, hi = _window_bounds(times, seconds)
+    if reduce == "min":
+        return np.array([values[a:b].min(axis=0) for a, b in zip(lo, hi, strict=True)])
+    cum = np.vstack([np.zeros((1, values.shape[1])), np.cumsum(values, axis=0)])
+    sums = cum[hi] - cum[lo]
+    return sums if reduce == "sum" else sums / (hi - lo)[:, None]
 
 
 def clip_evidence(weights: np.ndarray, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -255,17 +263,13 @@ def windowed_explained_share(times: np.ndarray, evidence: np.ndarray) -> np.ndar
         ``max_c sum_window(support_c . x^2) / sum_window(|x|^2)``; 1 where the window has no activation.
     """
     x2 = evidence**2
-    lo = np.searchsorted(times, times - EXPLAINED_SECONDS / 2 - 1e-9, side="left")
-    hi = np.searchsorted(times, times + EXPLAINED_SECONDS / 2 + 1e-9, side="right")
-    explained = np.vstack([np.zeros((1, len(_PAIR_SUPPORT))), np.cumsum(x2 @ _PAIR_SUPPORT.T, axis=0)])
-    total = np.concatenate([[0.0], np.cumsum(x2.sum(axis=1))])
-    e, t = explained[hi] - explained[lo], total[hi] - total[lo]
+    e = _window(times, x2 @ _PAIR_SUPPORT.T, EXPLAINED_SECONDS, "sum")
+    t = _window(times, x2.sum(axis=1, keepdims=True), EXPLAINED_SECONDS, "sum")[:, 0]
     return np.where(t > 1e-12, e.max(axis=1) / np.maximum(t, 1e-12), 1.0)
 
 
 def _steadiness(times: np.ndarray, x: np.ndarray) -> np.ndarray:
-    lo = np.searchsorted(times, times - STEADY_SECONDS / 2 - 1e-9, side="left")
-    hi = np.searchsorted(times, times + STEADY_SECONDS / 2 + 1e-9, side="right")
+    lo, hi = _window_bounds(times, STEADY_SECONDS)
     out = np.ones(len(times))
     for i, (a, b) in enumerate(zip(lo, hi, strict=True)):
         if b - a < 3:
