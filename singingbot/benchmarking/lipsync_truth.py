@@ -21,6 +21,7 @@ import re
 import subprocess
 import tarfile
 import tempfile
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -331,25 +332,33 @@ def voice_available(voice: str) -> bool:
     return voice in proc.stdout.split("(")[-1].replace(")", " ").split()
 
 
-def build_training_corpus(out_dir: str | Path) -> list[TruthClip]:
-    """The training clips (split "train"): :data:`TRAIN_SENTENCES` in every available voice, :data:`TRAIN_SONGS` and
-    :data:`TRAIN_SONG_LYRICS` sung by ``kal_diphone``."""
+def _said_and_sung(
+    out_dir: str | Path, split: str, sentences: Sequence[str], songs: Sequence[tuple[str, str, float]]
+) -> list[TruthClip]:
+    """``sentences`` said by ``kal_diphone`` and every installed voice of :data:`OTHER_VOICES`, then ``songs``
+    (``(syllables, melody, bpm)``) sung by ``kal_diphone``; clips ``<split>_<voice>_NN`` and ``<split>_song_NN``."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     voices = ["kal_diphone", *[v for v in OTHER_VOICES if voice_available(v)]]
     clips = [
-        say_festival(text, out, f"train_{v.split('_')[0]}_{i:02d}", split="train", voice=v)
+        say_festival(text, out, f"{split}_{v.split('_')[0]}_{i:02d}", split=split, voice=v)
         for v in voices
-        for i, text in enumerate(TRAIN_SENTENCES)
+        for i, text in enumerate(sentences)
     ]
+    for i, (sylls, melody, bpm) in enumerate(songs):
+        syllables, events = parse_song(sylls, melody, bpm)
+        clips.append(sing_festival_with_truth(syllables, events, out, f"{split}_song_{i:02d}", split))
+    return clips
+
+
+def build_training_corpus(out_dir: str | Path) -> list[TruthClip]:
+    """The training clips (split "train"): :data:`TRAIN_SENTENCES` in every available voice, :data:`TRAIN_SONGS` and
+    :data:`TRAIN_SONG_LYRICS` sung by ``kal_diphone``."""
     songs = [
         *TRAIN_SONGS,
         *((ly, walk_melody(len(ly.split()), i), bpm) for i, (ly, bpm) in enumerate(TRAIN_SONG_LYRICS)),
     ]
-    for i, (sylls, melody, bpm) in enumerate(songs):
-        syllables, events = parse_song(sylls, melody, bpm)
-        clips.append(sing_festival_with_truth(syllables, events, out, f"train_song_{i:02d}", "train"))
-    return clips
+    return _said_and_sung(out_dir, "train", TRAIN_SENTENCES, songs)
 
 
 def build_truth_corpus(
@@ -386,16 +395,8 @@ def build_truth_corpus(
 def build_fresh_corpus(out_dir: str | Path) -> list[TruthClip]:
     """The blind clips (split "fresh"): :data:`FRESH_SENTENCES` in every available voice and
     :data:`FRESH_SONG_LYRICS` sung by ``kal_diphone``."""
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    voices = ["kal_diphone", *[v for v in OTHER_VOICES if voice_available(v)]]
-    clips = [
-        say_festival(text, out, f"fresh_{v.split('_')[0]}_{i:02d}", split="fresh", voice=v)
-        for v in voices
-        for i, text in enumerate(FRESH_SENTENCES)
+    songs = [
+        (sylls, walk_melody(len(sylls.split()), FRESH_MELODY_SEED + i), bpm)
+        for i, (sylls, bpm) in enumerate(FRESH_SONG_LYRICS)
     ]
-    for i, (sylls, bpm) in enumerate(FRESH_SONG_LYRICS):
-        melody = walk_melody(len(sylls.split()), FRESH_MELODY_SEED + i)
-        syllables, events = parse_song(sylls, melody, bpm)
-        clips.append(sing_festival_with_truth(syllables, events, out, f"fresh_song_{i:02d}", "fresh"))
-    return clips
+    return _said_and_sung(out_dir, "fresh", FRESH_SENTENCES, songs)
