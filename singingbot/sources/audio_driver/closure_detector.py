@@ -34,6 +34,7 @@ weights live in the generated module :mod:`.closure_model` beside this file. Sco
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
@@ -80,8 +81,18 @@ def oral_contrast(feat: Features) -> np.ndarray:
     return _band_level(feat.bands, ORAL_BANDS) - _band_level(feat.bands, LOW_BANDS)
 
 
-def _dips(curve: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(is local minimum, depth under the lower of the two side peaks, that peak) of a 3-frame mean curve."""
+@dataclass(frozen=True)
+class Dips:
+    """A curve's 3-frame mean (``smooth``), its local minima (``is_min``), and per frame the lower of the two
+    side peaks within 200 ms (``peak``) and the depth under it (``depth``); each (T,)."""
+
+    smooth: np.ndarray
+    is_min: np.ndarray
+    depth: np.ndarray
+    peak: np.ndarray
+
+
+def _dips(curve: np.ndarray) -> Dips:
     smooth = uniform_filter1d(curve, size=3, mode="nearest")
     n = len(smooth)
     left = maximum_filter1d(smooth, size=_HALF + 1, origin=_HALF // 2, mode="nearest")
@@ -89,50 +100,75 @@ def _dips(curve: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     peak = np.minimum(left, right)
     is_min = np.zeros(n, dtype=bool)
     is_min[1:-1] = (smooth[1:-1] <= smooth[:-2]) & (smooth[1:-1] < smooth[2:])
-    return is_min, peak - smooth, peak
+    return Dips(smooth, is_min, peak - smooth, peak)
 
 
-def candidate_dips(feat: Features, act: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Closure candidates: (frame indices, level depth dB, surrounding peak level dB, activity around), each (K,)."""
+@dataclass(frozen=True)
+class ClosureCurves:
+    """What candidates, spans and descriptors read of a song, computed once (:func:`closure_curves`).
+
+    ``level`` and ``contrast``: the :class:`Dips` of the level and of the oral contrast; ``hiss``: the strongest
+    share of power above 4 kHz within 50 ms, (T,).
+    """
+
+    level: Dips
+    contrast: Dips
+    hiss: np.ndarray
+
+
+def closure_curves(feat: Features) -> ClosureCurves:
+    """The level's and the oral contrast's dips and the hiss around each frame of ``feat`` (at least 3 frames)."""
+    hiss = maximum_filter1d(np.nan_to_num(feat.hf_ratio), size=11, mode="nearest")
+    return ClosureCurves(_dips(feat.level_db), _dips(oral_contrast(feat)), hiss)
+
+
+def candidate_dips(
+    feat: Features, act: np.ndarray, *, curves: ClosureCurves | None = None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Closure candidates: (frame indices, level depth dB, surrounding peak level dB, activity around), each (K,).
+
+    ``curves``: :func:`closure_curves` of ``feat`` when the caller has them (computed here otherwise).
+    """
     n = feat.n_frames
     if n < 3:
         empty = np.zeros(0)
         return empty.astype(int), empty, empty, empty
-    is_min, depth, peak = _dips(feat.level_db)
+    curves = curves or closure_curves(feat)
+    level, contrast = curves.level, curves.contrast
     bands = feat.bands.astype(np.float64)
     before = bands - bands[np.clip(np.arange(n) - 3, 0, n - 1)]
     after = bands - bands[np.clip(np.arange(n) + 3, 0, n - 1)]
     shaped = np.maximum(before.std(axis=1), after.std(axis=1)) >= MIN_SHAPE_CHANGE_DB
-    level_dip = is_min & (depth >= CANDIDATE_DIP_DB) & shaped
-    c_min, c_depth, _ = _dips(oral_contrast(feat))
-    contrast_dip = c_min & (c_depth >= CONTRAST_DIP_DB)
+    level_dip = level.is_min & (level.depth >= CANDIDATE_DIP_DB) & shaped
+    contrast_dip = contrast.is_min & (contrast.depth >= CONTRAST_DIP_DB)
     around = np.minimum(
         maximum_filter1d(act, size=_HALF + 1, origin=_HALF // 2, mode="nearest"),
         maximum_filter1d(act, size=_HALF + 1, origin=-(_HALF // 2), mode="nearest"),
     )
-    hiss = maximum_filter1d(np.nan_to_num(feat.hf_ratio), size=11, mode="nearest")
-    idx = np.flatnonzero((level_dip | contrast_dip) & (around > 0.2) & (hiss < MAX_CLOSURE_HF))
+    idx = np.flatnonzero((level_dip | contrast_dip) & (around > 0.2) & (curves.hiss < MAX_CLOSURE_HF))
     if len(idx):
         idx = idx[np.concatenate([[True], np.diff(idx) > _MERGE])]
-    return idx, depth[idx], peak[idx], around[idx]
+    return idx, level.depth[idx], level.peak[idx], around[idx]
 
 
-def closure_spans(feat: Features, idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def closure_spans(
+    feat: Features, idx: np.ndarray, *, curves: ClosureCurves | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """(first, last) frame of each candidate's closure, (K,) each: the frames around the minimum that stay in
     the lowest :data:`SPAN_FRACTION` of its dip (of the oral contrast or of the level, whichever dips deeper for its threshold),
-    at most :data:`MAX_SPAN_FRAMES` on each side. A sung m can hold for 200 ms; the lips stay shut all along."""
+    at most :data:`MAX_SPAN_FRAMES` on each side. A sung m can hold for 200 ms; the lips stay shut all along.
+    ``curves`` as for :func:`candidate_dips`."""
     n = feat.n_frames
     if len(idx) == 0:
         return idx.copy(), idx.copy()
-    curves = []
-    for curve, threshold in ((oral_contrast(feat), CONTRAST_DIP_DB), (feat.level_db, CANDIDATE_DIP_DB)):
-        smooth = uniform_filter1d(curve, size=3, mode="nearest")
-        _, depth, _ = _dips(curve)
-        curves.append((smooth, depth, depth[idx] / threshold))
+    curves = curves or closure_curves(feat)
+    contrast, level = curves.contrast, curves.level
+    contrast_deeper = contrast.depth[idx] / CONTRAST_DIP_DB >= level.depth[idx] / CANDIDATE_DIP_DB
     first, last = idx.copy(), idx.copy()
     for k, p in enumerate(idx.tolist()):
-        smooth, depth, _ = curves[0] if curves[0][2][k] >= curves[1][2][k] else curves[1]
-        limit = smooth[p] + SPAN_FRACTION * depth[p]
+        dips = contrast if contrast_deeper[k] else level
+        smooth = dips.smooth
+        limit = smooth[p] + SPAN_FRACTION * dips.depth[p]
         lo, hi = p, p
         while lo > 0 and p - lo < MAX_SPAN_FRAMES and smooth[lo - 1] < limit:
             lo -= 1
@@ -152,17 +188,21 @@ def _nearest_mean(f2: np.ndarray, idx: np.ndarray, lo: int, hi: int) -> np.ndarr
         return np.where(ok.any(axis=1), np.nansum(vals, axis=1) / np.maximum(ok.sum(axis=1), 1), np.nan)
 
 
-def descriptors(feat: Features, idx: np.ndarray, peak_db: np.ndarray) -> np.ndarray:
-    """(K, :data:`N_DESCRIPTOR`) description of each candidate (module docstring), dB, kHz and shares."""
+def descriptors(
+    feat: Features, idx: np.ndarray, peak_db: np.ndarray, *, curves: ClosureCurves | None = None
+) -> np.ndarray:
+    """(K, :data:`N_DESCRIPTOR`) description of each candidate (module docstring), dB, kHz and shares.
+
+    ``curves`` as for :func:`candidate_dips`.
+    """
     n = feat.n_frames
     if len(idx) == 0:
         return np.zeros((0, N_DESCRIPTOR))
+    curves = curves or closure_curves(feat)
+    contrast = curves.contrast
     at = lambda o: np.clip(idx + o, 0, n - 1)  # noqa: E731
     profile = [feat.bands[at(o)].astype(np.float64) - peak_db[:, None] for o in OFFSETS]
-    contrast = uniform_filter1d(oral_contrast(feat), size=3, mode="nearest")
-    _, c_depth, c_peak = _dips(oral_contrast(feat))
-    _, l_depth, _ = _dips(feat.level_db)
-    shape = np.stack([contrast[at(o)] - c_peak[idx] for o in CONTRAST_OFFSETS], axis=1)
+    shape = np.stack([contrast.smooth[at(o)] - contrast.peak[idx] for o in CONTRAST_OFFSETS], axis=1)
     f2 = feat.f2 / 1000.0
     edge_in, edge_out = _nearest_mean(f2, idx, -8, -1), _nearest_mean(f2, idx, 2, 9)
     vowel_in, vowel_out = _nearest_mean(f2, idx, -15, -8), _nearest_mean(f2, idx, 9, 16)
@@ -177,9 +217,8 @@ def descriptors(feat: Features, idx: np.ndarray, peak_db: np.ndarray) -> np.ndar
         ],
         axis=1,
     )
-    hiss = maximum_filter1d(np.nan_to_num(feat.hf_ratio), size=11, mode="nearest")
-    voice = np.stack([feat.periodicity[idx], hiss[idx]], axis=1)
-    depths = np.stack([l_depth[idx], c_depth[idx]], axis=1)
+    voice = np.stack([feat.periodicity[idx], curves.hiss[idx]], axis=1)
+    depths = np.stack([curves.level.depth[idx], contrast.depth[idx]], axis=1)
     return np.concatenate([*profile, shape, depths, trans, voice], axis=1)
 
 

@@ -30,6 +30,7 @@ from scipy.ndimage import maximum_filter1d, uniform_filter1d
 from singingbot.sources.audio_driver.closure_detector import (
     bilabial_scores,
     candidate_dips,
+    closure_curves,
     closure_spans,
     descriptors,
 )
@@ -131,13 +132,16 @@ def closures(feat: Features, act: np.ndarray) -> np.ndarray:
     rises with its score and the singing around it."""
     n = feat.n_frames
     out = np.zeros(n)
-    idx, _, peak, around = candidate_dips(feat, act)
+    if n < 3:
+        return out
+    curves = closure_curves(feat)
+    idx, _, peak, around = candidate_dips(feat, act, curves=curves)
     if len(idx) == 0:
         return out
-    score = bilabial_scores(descriptors(feat, idx, peak))
+    score = bilabial_scores(descriptors(feat, idx, peak, curves=curves))
     keep = score > SCORE_THRESHOLD
     strength = np.clip(0.6 + 0.4 * (score - SCORE_THRESHOLD), 0.0, 1.0) * np.clip(around / 0.4, 0.0, 1.0)
-    first, last = closure_spans(feat, idx[keep])
+    first, last = closure_spans(feat, idx[keep], curves=curves)
     width = CLOSURE_WIDTH_S * FRAME_RATE / 2.355  # Gaussian sigma from the FWHM
     reach = int(np.ceil(3 * width))
     frames = np.arange(n)
