@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from singingbot.errors import ConfigError
+from singingbot.sources.audio_driver.visemes import follow
 from singingbot.vocabulary import ARKIT_INDEX
 
 
@@ -60,14 +61,8 @@ def expression_presence(activity: np.ndarray, frame_rate: float) -> np.ndarray:
     emotional expression is held over the phrase, as macro-expressions last 0.5-4 s (Ekman 2003, *Emotions
     Revealed*), instead of pulsing with every syllable.
     """
-    a_up = 1 - np.exp(-1 / (PRESENCE_ATTACK_S * frame_rate))
-    a_dn = 1 - np.exp(-1 / (PRESENCE_RELEASE_S * frame_rate))
-    out = np.empty(len(activity))
-    y = 0.0
-    for i, x in enumerate(np.clip(activity, 0.0, 1.0).tolist()):
-        y += (a_up if x > y else a_dn) * (x - y)
-        out[i] = y
-    return out
+    target = np.clip(np.asarray(activity, dtype=np.float64), 0.0, 1.0)
+    return follow(target, attack_s=PRESENCE_ATTACK_S, release_s=PRESENCE_RELEASE_S, frame_rate=frame_rate)
 
 
 def get_style(name: str) -> ExpressionStyle:

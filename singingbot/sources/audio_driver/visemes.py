@@ -114,10 +114,13 @@ def vowel_posteriors(feat: Features) -> np.ndarray:
     return uniform_filter1d(held, size=5, axis=0, mode="nearest")
 
 
-def follow(target: np.ndarray, *, attack_s: float = ATTACK_S, release_s: float = RELEASE_S) -> np.ndarray:
-    """Asymmetric one-pole envelope follower at :data:`FRAME_RATE` (rise with attack, fall with release)."""
-    a_up = 1 - np.exp(-1 / (attack_s * FRAME_RATE))
-    a_dn = 1 - np.exp(-1 / (release_s * FRAME_RATE))
+def follow(
+    target: np.ndarray, *, attack_s: float = ATTACK_S, release_s: float = RELEASE_S, frame_rate: float = FRAME_RATE
+) -> np.ndarray:
+    """Asymmetric one-pole envelope follower of ``target`` sampled at ``frame_rate`` Hz (rise with attack, fall
+    with release, both in seconds)."""
+    a_up = 1 - np.exp(-1 / (attack_s * frame_rate))
+    a_dn = 1 - np.exp(-1 / (release_s * frame_rate))
     out = np.empty_like(target)
     y = 0.0
     for i, x in enumerate(target.tolist()):
