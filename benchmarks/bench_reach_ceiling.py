@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import json
 import os
 import sys
 import time
@@ -31,7 +30,9 @@ import numpy as np  # noqa: E402
 
 from singingbot.avatar3d.face_model import load_face_model  # noqa: E402
 from singingbot.avatar3d.renderer import AvatarRenderer  # noqa: E402
+from singingbot.calibration.perception import ExtractorClock  # noqa: E402
 from singingbot.calibration.targets import CHANNEL_GROUPS  # noqa: E402
+from singingbot.io.json_file import write_json  # noqa: E402
 from singingbot.sources.face_extractor import FaceExtractor  # noqa: E402
 from singingbot.vocabulary import ARKIT_INDEX, ARKIT_NAMES  # noqa: E402
 
@@ -47,14 +48,8 @@ def group_weights(channels: tuple[str, ...], intensity: float) -> np.ndarray:
 def read_ceiling(face, identities: list[int], intensities: list[float], *, size: int = 256, prime: int = 3) -> dict:
     """{identity: {"group@b": mean reading of the group's channels, or None if no face}} for every group and b."""
     out: dict = {}
-    now = [0]
-
-    def read(fx: FaceExtractor, img: np.ndarray):
-        now[0] += 1000
-        obs = fx.detect(img, now[0])
-        return None if obs is None else obs.weights
-
     with FaceExtractor() as fx:
+        clock = ExtractorClock(fx)  # the stamps calibrate's perception feeds the extractor, 1 s apart
         for identity in identities:
             table = {}
             with AvatarRenderer(face, size, identity) as renderer:
@@ -63,10 +58,10 @@ def read_ceiling(face, identities: list[int], intensities: list[float], *, size:
                     cols = [ARKIT_INDEX[c] for c in channels]
                     for b in intensities:
                         for _ in range(prime):
-                            read(fx, rest)
+                            clock.read(rest)
                         img = renderer.render(group_weights(channels, b))
-                        read(fx, img)
-                        weights = read(fx, img)
+                        clock.read(img)
+                        weights = clock.read(img)
                         table[f"{group}@{b:g}"] = None if weights is None else float(weights[cols].mean())
             out[identity] = table
     return out
@@ -112,10 +107,7 @@ def main(argv: list[str] | None = None) -> int:
         stats = f"{np.mean(found):.2f} | {np.min(found):.2f}" if found else "- | -"
         print(f"| {k} | " + " | ".join(cells) + f" | {stats} |")
     if args.json is not None:
-        args.json.parent.mkdir(parents=True, exist_ok=True)
-        tmp = args.json.with_name(args.json.name + ".partial")
-        tmp.write_text(json.dumps({str(i): t for i, t in result.items()}, indent=1))
-        tmp.replace(args.json)
+        write_json(result, args.json, make_parents=True)
     return 0
 
 
