@@ -71,15 +71,27 @@ def busy_track(seconds: float, fps: float, seed: int = 0) -> MotorTrack:
 versions: dict[tuple[str, str], str] = {}
 LINE = re.compile(r"(\d+) px: ([\d.]+)x real time.*physics ([\d.]+) ms .*render ([\d.]+) ms, encode ([\d.]+) ms")
 PLAYED = re.compile(r"played (\d+) frames \(([\d.]+) s at .* in ([\d.]+) s")
-references: dict[str, list[tuple[float, float]]] = {"before": [], "after": []}
+
+
+def _tone(path: Path, seconds: float, sr: int = 16000) -> Path:
+    """A 220 Hz tone of ``seconds`` written to ``path`` (the song when none is given)."""
+    t = np.arange(int(seconds * sr)) / sr
+    write_wav(path, (0.2 * np.sin(2 * np.pi * 220 * t)).astype(np.float32), sr)
+    return path
+
+
+def _child_env(src: Path, mujoco_dir: Path | None) -> dict[str, str]:
+    """The environment of a child run of checkout ``src`` (``mujoco_dir`` first on its path, if given)."""
+    return dict(os.environ, PYTHONPATH=os.pathsep.join(str(p) for p in (mujoco_dir, src) if p is not None))
 
 
 def _child(src: Path, args: argparse.Namespace, mujoco_dir: Path | None = None) -> dict[int, tuple[float, ...]]:
     """Run ``src``'s bench_sim.py once in a child process; {size: (x real time, physics, render, encode ms)}."""
     cmd = [sys.executable, str(src / "benchmarks" / "bench_sim.py"), "--seconds", str(args.seconds), "--sizes"]
     cmd += [str(s) for s in args.sizes]
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join(str(p) for p in (mujoco_dir, src) if p is not None))
-    out = subprocess.run(cmd, cwd=src, env=env, capture_output=True, text=True, check=True).stdout
+    out = subprocess.run(
+        cmd, cwd=src, env=_child_env(src, mujoco_dir), capture_output=True, text=True, check=True
+    ).stdout
     version = re.search(r"MuJoCo (\S+)", out)
     versions[str(src), str(mujoco_dir)] = version[1] if version else "?"
     return {int(m[1]): tuple(float(x) for x in m.groups()[1:]) for m in LINE.finditer(out)}
@@ -91,9 +103,8 @@ def _demo(src: Path, out_dir: Path, mujoco_dir: Path | None = None) -> tuple[flo
     out_dir.mkdir(parents=True, exist_ok=True)
     cmd = [sys.executable, "-m", "singingbot.sim", "play", str(song), "-o", str(out_dir / "robot.mp4")]
     cmd += ["--motors-out", str(out_dir / "motors.csv"), "--rrd", str(out_dir / "trace.rrd")]
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join(str(p) for p in (mujoco_dir, src) if p is not None))
     t0 = time.perf_counter()
-    proc = subprocess.run(cmd, cwd=src, env=env, capture_output=True, text=True, check=True)
+    proc = subprocess.run(cmd, cwd=src, env=_child_env(src, mujoco_dir), capture_output=True, text=True, check=True)
     wall = time.perf_counter() - t0
     played = PLAYED.search(proc.stdout + proc.stderr)
     return wall, float(played[3]) if played else float("nan"), float(played[2]) if played else float("nan")
@@ -106,6 +117,7 @@ def compare(args: argparse.Namespace) -> int:
     runs: dict[str, list[dict[int, tuple[float, ...]]]] = {"before": [], "after": []}
     loads = []
     demos: dict[str, list[tuple[float, float, float]]] = {"before": [], "after": []}
+    references: dict[str, list[tuple[float, float]]] = {"before": [], "after": []}
     tmp = Path(tempfile.mkdtemp(prefix="bench_sim_demo_"))
     for _ in range(args.repeat):
         for side, src, mj in (("before", before_src, args.before_mujoco), ("after", after_src, None)):
@@ -173,10 +185,7 @@ def sky_fill_ab(args: argparse.Namespace) -> int:
     digests: dict[tuple[int, bool], set[str]] = {}
     loads, speeds = [], []
     with tempfile.TemporaryDirectory() as tmp:
-        sr = 16000
-        t = np.arange(int(args.seconds * sr)) / sr
-        song = Path(tmp) / "tone.wav"
-        write_wav(song, (0.2 * np.sin(2 * np.pi * 220 * t)).astype(np.float32), sr)
+        song = _tone(Path(tmp) / "tone.wav", args.seconds)
         track = busy_track(args.seconds, args.fps)
         for r in range(args.repeat):
             for size in args.sizes:
@@ -232,12 +241,7 @@ def main() -> int:
     if args.before is not None or args.before_mujoco is not None or args.demo:
         return compare(args)
     with tempfile.TemporaryDirectory() as tmp:
-        song = args.song
-        if song is None:
-            sr = 16000
-            t = np.arange(int(args.seconds * sr)) / sr
-            song = Path(tmp) / "tone.wav"
-            write_wav(song, (0.2 * np.sin(2 * np.pi * 220 * t)).astype(np.float32), sr)
+        song = args.song or _tone(Path(tmp) / "tone.wav", args.seconds)
         track = busy_track(args.seconds, args.fps)
         print(
             f"bench_sim: {track.duration:.0f} s track at {args.fps:g} fps, all 32 actuators moving, "
