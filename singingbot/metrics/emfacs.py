@@ -34,3 +34,18 @@ VARIANTS: dict[str, frozenset[int]] = {
 """Emotion -> AUs its EMFACS alternatives add (they count neither for nor against it)."""
 
 EMOTIONS: tuple[str, ...] = tuple(PROTOTYPES)
+
+COMBINATIONS: dict[str, tuple[dict[int, float], ...]] = {
+    "happy": (PROTOTYPES["happy"], {12: 0.8}),
+    "sad": (PROTOTYPES["sad"], {1: 0.8, 4: 0.6, 15: 0.4, 17: 0.6}, {11: 0.6, 17: 0.6}),
+    "surprise": (PROTOTYPES["surprise"],),
+    "fear": (PROTOTYPES["fear"], {1: 0.8, 2: 0.6, 4: 0.6, 5: 0.8}, {5: 0.8, 20: 0.8}),
+    "angry": (PROTOTYPES["angry"], {4: 0.9, 5: 0.6, 7: 0.7, 17: 0.6, 23: 0.8}, {4: 0.9, 5: 0.6, 7: 0.7, 10: 0.6, 23: 0.8}),
+    "disgust": (PROTOTYPES["disgust"], {9: 0.8, 17: 0.6}, {10: 0.8, 17: 0.6}, {10: 0.8}),
+}
+"""Emotion -> the EMFACS AU combinations that predict it, prototype first (Ekman, Friesen & Hager 2002, *Facial
+Action Coding System: Investigator's Guide*, the EMFACS emotion-prediction table: happiness 6+12, 12; sadness
+1+4+15, 1+4+15B+17, 11+17; fear 1+2+4+5+20+26, 1+2+4+5, 5+20; anger 4+5+7+23, 4+5+7+17+23, 4+5+7+10+23;
+disgust 9+15+16, 9+17, 10+17, 10). Intensities: the prototype's for its AUs, C (0.6) for an AU a
+combination adds, B (0.4) where the table says B; chosen here, not tabulated. Combinations that differ only in
+AUs with no ARKit shape or in the mouth opening (25/26/27) are not listed twice."""

@@ -52,22 +52,28 @@ from pathlib import Path
 
 import numpy as np
 
-from singingbot.metrics.action_units import AU_NUMBERS, arkit_to_aus, au_column
-from singingbot.metrics.emfacs import EMOTIONS, PROTOTYPES, VARIANTS
+from singingbot.metrics.action_units import AU_ALIASES, AU_INDEX, AU_NUMBERS, arkit_to_aus, au_column
+from singingbot.metrics.emfacs import COMBINATIONS, EMOTIONS, PROTOTYPES, VARIANTS
 from singingbot.metrics.emotion_recognition.recognizer import EmotionBackend, EmotionFrame
 from singingbot.metrics.va_table import VA_COORDINATES as RM1977
 from singingbot.vocabulary import ARKIT_INDEX
 
 BACKEND_NAME = "facs-emfacs-blendshapes+RussellMehrabian1977-VA"
-BACKEND_VERSION = 5
+BACKEND_VERSION = 6
 """Bumped whenever a change alters the numbers (benchmarks/table1.py keys its run cache on it)."""
 
 EXPRESSION_SECONDS = 0.5
 """AUs are averaged over this many seconds centred on the frame."""
 DROOP_SECONDS = 0.3
 """Lid closure counts as far as it is held this long (its minimum over the window)."""
-REST_SHARE = 0.2
-"""This face's resting face: the per-AU median of this share of its frames, those with the least summed activation."""
+REST_CANDIDATES = 0.5
+"""This face's resting face is looked for among this share of its frames, those with the least summed activation."""
+REST_RADIUS = 0.05
+"""Frames within this of a configuration on every AU (AU units) are at it (:func:`resting_face`)."""
+RETURN_SECONDS = 0.5
+"""A face back at a configuration after this long away has returned to it (the shortest macro-expression)."""
+REST_SAMPLES = 300
+"""At most this many candidate configurations are tried (evenly spaced in activation order)."""
 BASELINE_CAP = 0.3
 """The resting level of an AU is at most this (a face that never relaxes keeps the rest of its expression)."""
 DEAD_ZONE = 0.02
@@ -84,8 +90,9 @@ STEADY_SECONDS = 0.5
 """Window of the steadiness test (a straight line through time per AU)."""
 STEADY_FLOOR = 0.1
 """Movement below this level (per frame, in AU units) cannot make a window unsteady (it is reading noise)."""
-NEUTRAL_LEVEL = 0.15
-"""The amount of emotion at which P(emotional) = 0.5 (P = m^2 / (m^2 + NEUTRAL_LEVEL^2))."""
+NEUTRAL_LEVEL = 0.3
+"""The amount of emotion (the share of a combination's expected reading the face shows) at which P(emotional) = 0.5
+(P = m^2 / (m^2 + NEUTRAL_LEVEL^2)): a trace (FACS intensity A, ~0.2) against the combinations' C-D (~0.7)."""
 
 READ_GAIN: dict[int, float] = {
     1: 0.58, 2: 0.22, 4: 0.17, 5: 0.0, 6: 0.0, 7: 0.0, 9: 0.0, 10: 0.48, 12: 0.80, 14: 0.0, 15: 0.0,
@@ -127,6 +134,8 @@ def expected_reading(prototype: dict[int, float]) -> np.ndarray:
     """MediaPipe's expected reading of a prototype ``{AU: intensity}`` over :data:`EVIDENCE_AUS`."""
     t = np.zeros(N_EVIDENCE)
     for au, value in prototype.items():
+        if AU_ALIASES.get(au, au) not in AU_INDEX:
+            continue  # no ARKit shape (AU 11): nothing to read
         col = AU_NUMBERS[au_column(au)]
         for target, share in {col: 1.0, **APPEARANCE.get(col, {})}.items():
             if target in EVIDENCE_AUS and target not in STRAY_AUS:
@@ -141,7 +150,15 @@ def _support(emotion: str | None) -> np.ndarray:
 
 
 TEMPLATES = np.array([expected_reading(PROTOTYPES[e]) for e in EMOTIONS] + [expected_reading(SLEEPY)])
-"""Shape (7, n_evidence): expected readings of the six emotions and sleepy."""
+"""Shape (7, n_evidence): expected readings of the six emotions' prototypes and sleepy."""
+_COMBINED = [(c, expected_reading(combo)) for c, e in enumerate(EMOTIONS) for combo in COMBINATIONS[e]]
+_COMBINED += [(len(EMOTIONS), expected_reading(SLEEPY))]
+_COMBINED = [(c, t) for c, t in _COMBINED if t.any()]
+COMBINATION_TEMPLATES = np.array([t for _, t in _COMBINED])
+"""Shape (n_combinations, n_evidence): expected readings of every EMFACS combination (:data:`COMBINATIONS`) and
+sleepy; combinations MediaPipe cannot read at all are left out."""
+COMBINATION_CATEGORY = np.array([c for c, _ in _COMBINED])
+"""Index in :data:`CATEGORIES` of each row of :data:`COMBINATION_TEMPLATES`."""
 SUPPORT = np.array([_support(e) for e in EMOTIONS] + [_support(None)])
 """Readable AUs each category's prototype or EMFACS variants move (a variant AU counts neither for nor against)."""
 COMPOUNDS: tuple[tuple[str, str], ...] = (
@@ -158,7 +175,7 @@ _PAIR_SUPPORT = np.vstack(
     [SUPPORT] + [np.maximum(SUPPORT[_CATEGORY_INDEX[a]], SUPPORT[_CATEGORY_INDEX[b]]) for a, b in COMPOUNDS]
 )
 """Every category alone and every compound pair: the AUs they move together."""
-_NORMS = np.sqrt((TEMPLATES**2).sum(axis=1))
+_NORMS = np.sqrt((COMBINATION_TEMPLATES**2).sum(axis=1))
 _VA = np.array([VA_COORDINATES[c] for c in CATEGORIES])
 
 
@@ -170,10 +187,17 @@ def category_probabilities(x: np.ndarray, steadiness: float = 1.0, explained_sha
     pair explains (:func:`windowed_explained_share`); None: that share in this frame alone.
     """
     xx = float(x @ x)
+    n_cat = len(TEMPLATES)
     if xx < 1e-12:
-        return np.append(np.zeros(len(TEMPLATES)), 1.0)
-    dot = TEMPLATES @ x
-    completeness = dot**2 / (_NORMS**2 * xx)
+        return np.append(np.zeros(n_cat), 1.0)
+    dot = COMBINATION_TEMPLATES @ x
+    fit = dot**2 / (_NORMS**2 * xx)  # cos^2 against every combination
+    shown = np.clip(dot / _NORMS**2, 0.0, 1.0)  # share of the combination's expected reading the face shows
+    completeness, fraction = np.zeros(n_cat), np.zeros(n_cat)
+    for c in range(n_cat):
+        rows = np.flatnonzero(COMBINATION_CATEGORY == c)
+        best = rows[np.argmax(fit[rows])]
+        completeness[c], fraction[c] = fit[best], shown[best]
     explained = (SUPPORT @ (x**2)) / xx
     logit = SHARPNESS * (completeness + explained)
     which = np.exp(logit - logit.max())
@@ -182,7 +206,7 @@ def category_probabilities(x: np.ndarray, steadiness: float = 1.0, explained_sha
         explained_share = float((_PAIR_SUPPORT @ (x**2)).max() / xx)
     unexplained = 1.0 - float(explained_share)
     unexplained += 1.0 - float(steadiness)
-    amount = float(which @ np.clip(dot / _NORMS, 0.0, 1.0)) * np.exp(-STRAY_PENALTY * unexplained)
+    amount = float(which @ fraction) * np.exp(-STRAY_PENALTY * unexplained)
     emotional = amount**2 / (amount**2 + NEUTRAL_LEVEL**2)
     return np.append(which * emotional, 1.0 - emotional)
 
@@ -227,23 +251,37 @@ def clip_evidence(weights: np.ndarray, times: np.ndarray) -> tuple[np.ndarray, n
     times = np.asarray(times, dtype=np.float64)
     smooth = _window(times, aus, EXPRESSION_SECONDS, "mean")
     smooth[:, _BLINK] = _window(times, aus[:, [_BLINK]], DROOP_SECONDS, "min")[:, 0]
-    baseline = np.minimum(resting_face(smooth), BASELINE_CAP)
+    baseline = np.minimum(resting_face(smooth, times), BASELINE_CAP)
     evidence = np.clip(smooth - baseline - DEAD_ZONE, 0.0, None)
     moving = np.clip(aus - baseline - DEAD_ZONE, 0.0, None)
     moving[:, _BLINK] = 0.0  # blinks are brief by nature
     return evidence, _steadiness(times, moving)
 
 
-def resting_face(smooth: np.ndarray) -> np.ndarray:
-    """This face's resting reading (n,) from its per-frame AU evidence ``smooth`` (T, n).
+def resting_face(smooth: np.ndarray, times: np.ndarray | None = None) -> np.ndarray:
+    """This face's resting reading (n,) from its per-frame AU evidence ``smooth`` (T, n) at ``times`` (T,) seconds.
 
-    The per-AU median of the :data:`REST_SHARE` of frames whose summed reading (each AU above its clip
-    minimum) is lowest: the frames where the whole face rests at once, not each AU's lowest frames.
+    The configuration the face keeps returning to: among the :data:`REST_CANDIDATES` share of frames whose summed
+    reading (each AU above its clip minimum) is lowest, the one the face comes back to most often (visits to
+    within :data:`REST_RADIUS` on every AU, apart by at least :data:`RETURN_SECONDS`; ties: the least active);
+    the per-AU median of the frames within reach of it. Counting returns rather than frames keeps one long held
+    expression from being taken for the rest, and choosing by returns rather than by least activation alone
+    keeps an antagonist's fall (raised brows lower a face's resting brow-lowerer reading) from making a held
+    expression look like rest.
     """
+    smooth = np.asarray(smooth, dtype=np.float64)
+    n_frames = len(smooth)
+    times = np.arange(n_frames, dtype=np.float64) if times is None else np.asarray(times, dtype=np.float64)
     activation = (smooth - smooth.min(axis=0)).sum(axis=1)
-    n = max(1, int(np.ceil(REST_SHARE * len(smooth))))
-    rest = np.argsort(activation, kind="stable")[:n]
-    return np.median(smooth[rest], axis=0)
+    order = np.argsort(activation, kind="stable")[: max(1, int(np.ceil(REST_CANDIDATES * n_frames)))]
+    picks = order[np.unique(np.linspace(0, len(order) - 1, min(len(order), REST_SAMPLES)).astype(int))]
+    near = np.ones((len(picks), n_frames), dtype=bool)
+    for k in range(smooth.shape[1]):
+        near &= np.abs(smooth[picks, k, None] - smooth[None, :, k]) <= REST_RADIUS
+    returns = np.array([1 + int(np.sum(np.diff(times[row]) >= RETURN_SECONDS)) for row in near])
+    dense = near[:, order].sum(axis=1)  # candidate frames within reach
+    best = np.lexsort((-dense, -returns))[0]
+    return np.median(smooth[near[best]], axis=0)
 
 
 def windowed_explained_share(times: np.ndarray, evidence: np.ndarray) -> np.ndarray:
