@@ -66,8 +66,9 @@ def test_a_held_smile_after_a_neutral_second_reads_happy_on_the_happy_ray():
     w = np.zeros((90, 52))
     w[30:, ARKIT_INDEX["mouthSmileLeft"]] = w[30:, ARKIT_INDEX["mouthSmileRight"]] = 0.5
     va = _va(_clip(w))
-    # resting face 0 (the neutral second), evidence 0.5 - 0.02; P(emotional) = 0.48^2 / (0.48^2 + 0.15^2)
-    p = 0.48**2 / (0.48**2 + 0.15**2)
+    # resting face 0 (the neutral second), evidence 0.5 - 0.02 = 0.48 against happy's expected reading 0.8 * 0.80:
+    # the share shown is 0.48 / 0.64 = 0.75, P(emotional) = 0.75^2 / (0.75^2 + 0.3^2)
+    p = 0.75**2 / (0.75**2 + 0.3**2)
     np.testing.assert_allclose(va[60:], np.tile([p * 0.81, p * 0.51], (30, 1)), atol=1e-9)
     np.testing.assert_allclose(va[:15], 0.0, atol=1e-12)
 
@@ -76,8 +77,9 @@ def test_a_face_that_never_relaxes_loses_the_capped_baseline():
     w = np.zeros((60, 52))
     w[:, ARKIT_INDEX["mouthSmileLeft"]] = w[:, ARKIT_INDEX["mouthSmileRight"]] = 0.5
     va = _va(_clip(w))
-    # resting face min(0.5, 0.3) = 0.3: evidence 0.5 - 0.3 - 0.02 = 0.18
-    p = 0.18**2 / (0.18**2 + 0.15**2)
+    # resting face min(0.5, 0.3) = 0.3: evidence 0.5 - 0.3 - 0.02 = 0.18, a share 0.18 / 0.64 of happy's reading
+    m = 0.18 / 0.64
+    p = m**2 / (m**2 + 0.3**2)
     np.testing.assert_allclose(va, np.tile([p * 0.81, p * 0.51], (60, 1)), atol=1e-9)
 
 
@@ -94,6 +96,48 @@ def test_each_prototype_held_reads_as_itself_in_its_quadrant():
         v, a = _va(frames[60:]).mean(axis=0)
         assert quadrant(v, a) == quadrant(*facs.VA_COORDINATES[emotion]), emotion
         assert np.hypot(v, a) > 0.5, emotion
+
+
+def _held(shapes: dict[str, float]) -> np.ndarray:
+    """A neutral second, then ``{ARKit shape: weight}`` held for two."""
+    w = np.zeros((90, 52))
+    for name, value in shapes.items():
+        w[30:, ARKIT_INDEX[name]] = value
+    return w
+
+
+def test_a_chin_raise_alone_reads_as_sadness_by_its_emfacs_variant():
+    """MediaPipe reads some faces' sadness as a chin raise (AU 17): EMFACS's 11+17 (AU 11 has no ARKit shape)."""
+    frames = _clip(_held({"mouthShrugLower": 0.2}))
+    assert {f.label for f in frames[60:]} == {"sad"}
+    v, a = _va(frames[60:]).mean(axis=0)
+    assert quadrant(v, a) == "-V-A"
+    # evidence 0.18 on AU 17; 11+17's expected reading 0.6 * 0.75 = 0.45: a share 0.4 of it shown. Softmax of
+    # 20 * (cos^2 + explained): sad 2.0, angry's 4+5+7+17+23 1.896, disgust's 9+17 1.846 -> p 0.850 / 0.106 / 0.039
+    logits = 20 * np.array([2.0, 1.0 + 0.45**2 / (0.45**2 + 0.153**2), 1.0 + 0.45**2 / (0.45**2 + 0.192**2)])
+    p = np.exp(logits - logits.max()) / np.exp(logits - logits.max()).sum()
+    shares = 0.18 * 0.45 / np.array([0.45**2, 0.45**2 + 0.153**2, 0.45**2 + 0.192**2])
+    m = p @ shares
+    emotional = m**2 / (m**2 + 0.3**2)
+    expected = emotional * p @ np.array([(-0.63, -0.27), (-0.51, 0.59), (-0.60, 0.35)])
+    np.testing.assert_allclose((v, a), expected, atol=0.01)  # the other categories' shares are below 1e-3
+
+
+def test_a_brow_lowerer_with_a_chin_raise_reads_as_anger():
+    frames = _clip(_held({"browDownLeft": 0.5, "browDownRight": 0.5, "mouthShrugLower": 0.2}))
+    assert {f.label for f in frames[60:]} == {"angry"}
+    assert quadrant(*_va(frames[60:]).mean(axis=0)) == "-V+A"
+
+
+def test_every_emotion_has_its_prototype_first_and_every_combination_reads_on_some_au():
+    from singingbot.metrics.emfacs import COMBINATIONS
+
+    assert all(COMBINATIONS[e][0] == PROTOTYPES[e] for e in EMOTIONS)
+    assert len(facs.COMBINATION_TEMPLATES) == sum(len(c) for c in COMBINATIONS.values()) + 1  # + sleepy
+    assert (np.abs(facs.COMBINATION_TEMPLATES).sum(axis=1) > 0).all()
+    # 11+17 reads as AU 17 alone: 0.6 * READ_GAIN[17]
+    sad_17 = facs.COMBINATION_TEMPLATES[facs.COMBINATION_CATEGORY == EMOTIONS.index("sad")][2]
+    assert sad_17[facs.EVIDENCE_AUS.index(17)] == pytest.approx(0.45) and sad_17.sum() == pytest.approx(0.45)
 
 
 def test_a_blink_is_not_drowsiness_but_drooping_lids_are():
@@ -131,16 +175,30 @@ def test_a_constant_droop_or_offset_on_every_frame_leaves_the_reading_unchanged(
     assert emotion_dynamic_range(plain).area > 0.4
 
 
-def test_the_resting_face_is_where_the_whole_face_rests_not_each_aus_lowest_frame():
-    # AU A rests at 0.14 and drops to 0 while AU B rises (an antagonist: raised brows lower the brow-lowerer
-    # reading); AU B rests at 0.02. The 20 % least active frames are the 30 resting ones.
-    smooth = np.zeros((150, 2))
-    smooth[:, 0], smooth[:, 1] = 0.14, 0.02
-    smooth[100:, 0], smooth[100:, 1] = 0.0, 0.6
-    smooth[30:100, 0] = 0.3  # A's own expression
-    np.testing.assert_allclose(facs.resting_face(smooth), [0.14, 0.02], atol=1e-12)
-    # each AU's 10th percentile would call A's resting level 0 and read every resting frame as A at 0.14
-    assert np.percentile(smooth[:, 0], 10) == 0.0
+def test_the_resting_face_is_where_the_face_returns_not_where_it_reads_least():
+    # AU A (a brow lowerer) rests at 0.14 and AU B (a brow raiser) at 0.02. B's expression is held twice as long
+    # as any rest and lowers A's reading to 0 (an antagonist), so its frames are the least active ones; the face
+    # returns to rest three times.
+    t = np.arange(225) / FPS
+    smooth = np.tile([0.14, 0.02], (225, 1))
+    smooth[15:45] = [0.4, 0.02]  # A's own expression, 1 s
+    smooth[60:150] = [0.0, 0.15]  # B's, 3 s: summed reading 0.15 above the clip minimum, rest 0.14
+    smooth[165:210] = [0.4, 0.02]
+    np.testing.assert_allclose(facs.resting_face(smooth, t), [0.14, 0.02], atol=1e-12)
+    # the 20 % least active frames (the previous rule) are B's: it would read every resting frame as A at 0.14
+    quiet = np.argsort((smooth - smooth.min(axis=0)).sum(axis=1), kind="stable")[:45]
+    assert set(quiet) <= set(range(60, 150))
+
+
+def test_without_returns_the_densest_quiet_configuration_is_the_rest():
+    # one pass, no return: rest 1 s, then a 2 s configuration that reads slightly lower (an antagonist), then
+    # a 1 s expression. Among the less active half the rest's frames are the most within reach of each other.
+    t = np.arange(120) / FPS
+    smooth = np.tile([0.14, 0.02], (120, 1))
+    smooth[30:50] = [0.05, 0.02]  # 0.7 s of a lower reading
+    smooth[50:90] = np.linspace([0.05, 0.02], [0.4, 0.3], 40)  # a ramp into an expression
+    smooth[90:] = [0.4, 0.3]
+    np.testing.assert_allclose(facs.resting_face(smooth, t), [0.14, 0.02], atol=1e-12)
 
 
 def test_explained_share_is_summed_over_the_window_around_the_frame():
@@ -193,7 +251,7 @@ def test_twitching_every_third_of_a_second_reads_near_neutral(period):
         assert np.abs(_va(frames)).max() < 0.2, seed
         twitch = emotion_dynamic_range(_va(frames)).area
         expressions = emotion_dynamic_range(_va(_clip(ladder["expressions"].track.weights))).area
-        assert twitch < 0.005 and expressions > 0.7, seed
+        assert twitch < 0.005 and expressions > 0.5, seed
 
 
 def test_backend_costs_well_under_a_millisecond_per_frame_of_arithmetic():

@@ -40,7 +40,11 @@ COMBINATIONS: dict[str, tuple[dict[int, float], ...]] = {
     "sad": (PROTOTYPES["sad"], {1: 0.8, 4: 0.6, 15: 0.4, 17: 0.6}, {11: 0.6, 17: 0.6}),
     "surprise": (PROTOTYPES["surprise"],),
     "fear": (PROTOTYPES["fear"], {1: 0.8, 2: 0.6, 4: 0.6, 5: 0.8}, {5: 0.8, 20: 0.8}),
-    "angry": (PROTOTYPES["angry"], {4: 0.9, 5: 0.6, 7: 0.7, 17: 0.6, 23: 0.8}, {4: 0.9, 5: 0.6, 7: 0.7, 10: 0.6, 23: 0.8}),
+    "angry": (
+        PROTOTYPES["angry"],
+        {4: 0.9, 5: 0.6, 7: 0.7, 17: 0.6, 23: 0.8},
+        {4: 0.9, 5: 0.6, 7: 0.7, 10: 0.6, 23: 0.8},
+    ),
     "disgust": (PROTOTYPES["disgust"], {9: 0.8, 17: 0.6}, {10: 0.8, 17: 0.6}, {10: 0.8}),
 }
 """Emotion -> the EMFACS AU combinations that predict it, prototype first (Ekman, Friesen & Hager 2002, *Facial

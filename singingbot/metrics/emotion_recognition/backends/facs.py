@@ -1,4 +1,4 @@
-"""Offline default: MediaPipe's blendshapes -> FACS action units -> EMFACS prototypes -> VA; no model file
+"""Offline default: MediaPipe's blendshapes -> FACS action units -> EMFACS combinations -> VA; no model file
 
 No pixels and no learned weights: it reads the ARKit weights MediaPipe already produced for each frame
 (the pass every metric shares), so it costs microseconds per frame. It scores a whole clip at once
@@ -12,23 +12,27 @@ No pixels and no learned weights: it reads the ARKit weights MediaPipe already p
    2003, *Emotions Revealed*: macro-expressions last 0.5-4 s), so sub-second twitches average out while a
    held expression keeps its pattern. Lid closure (AU 43) counts only as far as it is sustained over
    :data:`DROOP_SECONDS` s (its minimum there): a blink (AU 45) is brief and is not drowsiness.
-3. **This face's resting face** (:func:`resting_face`): the per-AU median of the :data:`REST_SHARE` of
-   frames whose summed AU reading is lowest, at most :data:`BASELINE_CAP`, is subtracted, plus a dead zone
-   of :data:`DEAD_ZONE` (person-specific normalisation, as in Baltrusaitis, Mahmoud & Robinson 2015,
-   "Cross-dataset learning and person-specific normalisation for automatic action unit detection", FG, who
-   subtract the median over the person's video, assuming most frames neutral; here the median is taken over
-   the least active frames, because a song or a test ladder need not be mostly neutral). Faces read as neutral by
-   MediaPipe with some AUs at 0.1-0.25 (identity, lids, lashes); a resting level taken from the frames where
-   the whole face rests, not from each AU's lowest frames, keeps an antagonist (raised brows lower the
-   brow-lowerer reading below its resting level) from turning the resting face itself into an expression.
-   A constant offset on every frame (a droop, a face's build) cancels exactly. A face that never relaxes
-   in the clip loses up to :data:`BASELINE_CAP` of its expression.
-4. **Coherence with a prototype**: for each emotion of :mod:`~singingbot.metrics.emfacs` (plus ``sleepy``:
-   AU 43 alone) the expected reading ``t`` of its prototype (intensities times :data:`READ_GAIN`). For the
-   frame's AU vector ``x``: *completeness* ``cos^2(x, t)`` and *explained* share (the share of ``|x|^2`` on
-   the AUs the prototype or its EMFACS variants move) pick the category (softmax of ``SHARPNESS *
-   (completeness + explained)``); the amount of emotion is the projection ``<x, t> / |t|`` (at most 1)
-   times ``exp(-STRAY_PENALTY * (unexplained + unsteady))``: *unexplained* is the share of ``|x|^2`` outside
+3. **This face's resting face** (:func:`resting_face`): the configuration the face keeps returning to (among
+   the :data:`REST_CANDIDATES` least active share of its frames, the one visited most often, visits apart by
+   :data:`RETURN_SECONDS`; ties: the one most candidate frames are within :data:`REST_RADIUS` of), at most
+   :data:`BASELINE_CAP`, is subtracted, plus a dead zone of :data:`DEAD_ZONE` (person-specific normalisation,
+   as in Baltrusaitis, Mahmoud & Robinson 2015, "Cross-dataset learning and person-specific normalisation for
+   automatic action unit detection", FG, who subtract the median over the person's video, assuming most frames
+   neutral; a song or a test ladder need not be mostly neutral, but the face returns to its rest between
+   expressions and phrases). Faces read as neutral by MediaPipe with some AUs at 0.1-0.25 (identity, lids,
+   lashes). Returns, not least activation, pick the rest because of antagonists: raised brows lower a face's
+   resting brow-lowerer reading and an opening mouth its chin-raise reading, so a held surprise can be the
+   least active stretch of a clip. A constant offset on every frame (a droop, a face's build) cancels exactly.
+   A face that never relaxes in the clip loses up to :data:`BASELINE_CAP` of its expression.
+4. **Coherence with an EMFACS combination**: for each emotion, the AU combinations that predict it
+   (:data:`~singingbot.metrics.emfacs.COMBINATIONS`: the prototype and EMFACS's alternatives, e.g. sadness
+   1+4+15B+17 and 11+17), plus ``sleepy`` (AU 43 alone); each has an expected reading ``t`` (intensities times
+   :data:`READ_GAIN`). For the frame's AU vector ``x``: *completeness* ``cos^2(x, t)`` of the category's best
+   combination and *explained* share (the share of ``|x|^2`` on the AUs the prototype or its EMFACS variants
+   move) pick the category (softmax of ``SHARPNESS * (completeness + explained)``); the amount of emotion is the
+   share of the best combination's expected reading the frame shows, ``<x, t> / |t|^2`` (at most 1: a weakly
+   read combination, such as sadness, counts as much as a strongly read one at the same share), times
+   ``exp(-STRAY_PENALTY * (unexplained + unsteady))``: *unexplained* is the share of ``|x|^2`` outside
    the AUs of the category or compound pair (:data:`COMPOUNDS`, Du, Tao & Martinez 2014) that explains most,
    *unsteady* the share of the movement within :data:`STEADY_SECONDS` s that does not evolve smoothly (a
    straight line through time fits holds and ramps, not twitches). *Unexplained* is measured over the
