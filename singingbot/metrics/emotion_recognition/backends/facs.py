@@ -267,11 +267,11 @@ def resting_face(smooth: np.ndarray, times: np.ndarray | None = None) -> np.ndar
 
     The configuration the face keeps returning to: among the :data:`REST_CANDIDATES` share of frames whose summed
     reading (each AU above its clip minimum) is lowest, the one the face comes back to most often (visits to
-    within :data:`REST_RADIUS` on every AU, apart by at least :data:`RETURN_SECONDS`; ties: the least active);
-    the per-AU median of the frames within reach of it. Counting returns rather than frames keeps one long held
-    expression from being taken for the rest, and choosing by returns rather than by least activation alone
-    keeps an antagonist's fall (raised brows lower a face's resting brow-lowerer reading) from making a held
-    expression look like rest.
+    within :data:`REST_RADIUS` on every AU, apart by at least :data:`RETURN_SECONDS`; ties: the one with the most
+    candidate frames within reach); the per-AU median of the frames within reach of it. Counting returns rather
+    than frames keeps one long held expression from being taken for the rest, and choosing by returns rather than
+    by least activation alone keeps an antagonist's fall (raised brows lower a face's resting brow-lowerer
+    reading) from making a held expression look like rest.
     """
     smooth = np.asarray(smooth, dtype=np.float64)
     n_frames = len(smooth)
@@ -279,13 +279,25 @@ def resting_face(smooth: np.ndarray, times: np.ndarray | None = None) -> np.ndar
     activation = (smooth - smooth.min(axis=0)).sum(axis=1)
     order = np.argsort(activation, kind="stable")[: max(1, int(np.ceil(REST_CANDIDATES * n_frames)))]
     picks = order[np.unique(np.linspace(0, len(order) - 1, min(len(order), REST_SAMPLES)).astype(int))]
-    near = np.ones((len(picks), n_frames), dtype=bool)
-    for k in range(smooth.shape[1]):
-        near &= np.abs(smooth[picks, k, None] - smooth[None, :, k]) <= REST_RADIUS
-    returns = np.array([1 + int(np.sum(np.diff(times[row]) >= RETURN_SECONDS)) for row in near])
-    dense = near[:, order].sum(axis=1)  # candidate frames within reach
+    returns, dense = np.zeros(len(picks), dtype=int), np.zeros(len(picks), dtype=int)
+    candidate = np.zeros(n_frames, dtype=bool)
+    candidate[order] = True
+    for start in range(0, len(picks), 16):  # 16 configurations at a time: memory stays a few bytes a frame
+        near = _within_reach(smooth, smooth[picks[start : start + 16]])
+        for j, row in enumerate(near, start):
+            returns[j] = 1 + int(np.sum(np.diff(times[row]) >= RETURN_SECONDS))
+            dense[j] = int(np.count_nonzero(row & candidate))  # candidate frames within reach
     best = np.lexsort((-dense, -returns))[0]
-    return np.median(smooth[near[best]], axis=0)
+    near = _within_reach(smooth, smooth[picks[[best]]])[0]
+    return np.median(smooth[near], axis=0)
+
+
+def _within_reach(smooth: np.ndarray, configurations: np.ndarray) -> np.ndarray:
+    """(k, T) bool: frames of ``smooth`` (T, n) within :data:`REST_RADIUS` of each of ``configurations`` (k, n)."""
+    near = np.ones((len(configurations), len(smooth)), dtype=bool)
+    for k in range(smooth.shape[1]):
+        near &= np.abs(configurations[:, k, None] - smooth[None, :, k]) <= REST_RADIUS
+    return near
 
 
 def windowed_explained_share(times: np.ndarray, evidence: np.ndarray) -> np.ndarray:
