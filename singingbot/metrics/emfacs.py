@@ -49,7 +49,7 @@ COMBINATIONS: dict[str, tuple[dict[int, float], ...]] = {
 }
 """Emotion -> the EMFACS AU combinations that predict it, prototype first (Ekman, Friesen & Hager 2002, *Facial
 Action Coding System: Investigator's Guide*, the EMFACS emotion-prediction table: happiness 6+12, 12; sadness
-1+4+15, 1+4+15B+17, 11+17; fear 1+2+4+5+20+26, 1+2+4+5, 5+20; anger 4+5+7+23, 4+5+7+17+23, 4+5+7+10+23;
+1+4+15, 1+4+15B+17, 11+17; fear 1+2+4+5+7+20+26 (CK+), 1+2+4+5, 5+20; anger 4+5+7+23, 4+5+7+17+23, 4+5+7+10+23;
 disgust 9+15+16, 9+17, 10+17, 10). Intensities: the prototype's for its AUs, C (0.6) for an AU a
 combination adds, B (0.4) where the table says B; chosen here, not tabulated. Combinations that differ only in
 AUs with no ARKit shape or in the mouth opening (25/26/27) are not listed twice."""
