@@ -1,4 +1,4 @@
-"""Offline default: MediaPipe's blendshapes -> FACS action units -> EMFACS prototypes -> VA; no model file
+"""Offline default: MediaPipe's blendshapes -> FACS action units -> EMFACS combinations -> VA; no model file
 
 No pixels and no learned weights: it reads the ARKit weights MediaPipe already produced for each frame
 (the pass every metric shares), so it costs microseconds per frame. It scores a whole clip at once
@@ -12,23 +12,27 @@ No pixels and no learned weights: it reads the ARKit weights MediaPipe already p
    2003, *Emotions Revealed*: macro-expressions last 0.5-4 s), so sub-second twitches average out while a
    held expression keeps its pattern. Lid closure (AU 43) counts only as far as it is sustained over
    :data:`DROOP_SECONDS` s (its minimum there): a blink (AU 45) is brief and is not drowsiness.
-3. **This face's resting face** (:func:`resting_face`): the per-AU median of the :data:`REST_SHARE` of
-   frames whose summed AU reading is lowest, at most :data:`BASELINE_CAP`, is subtracted, plus a dead zone
-   of :data:`DEAD_ZONE` (person-specific normalisation, as in Baltrusaitis, Mahmoud & Robinson 2015,
-   "Cross-dataset learning and person-specific normalisation for automatic action unit detection", FG, who
-   subtract the median over the person's video, assuming most frames neutral; here the median is taken over
-   the least active frames, because a song or a test ladder need not be mostly neutral). Faces read as neutral by
-   MediaPipe with some AUs at 0.1-0.25 (identity, lids, lashes); a resting level taken from the frames where
-   the whole face rests, not from each AU's lowest frames, keeps an antagonist (raised brows lower the
-   brow-lowerer reading below its resting level) from turning the resting face itself into an expression.
-   A constant offset on every frame (a droop, a face's build) cancels exactly. A face that never relaxes
-   in the clip loses up to :data:`BASELINE_CAP` of its expression.
-4. **Coherence with a prototype**: for each emotion of :mod:`~singingbot.metrics.emfacs` (plus ``sleepy``:
-   AU 43 alone) the expected reading ``t`` of its prototype (intensities times :data:`READ_GAIN`). For the
-   frame's AU vector ``x``: *completeness* ``cos^2(x, t)`` and *explained* share (the share of ``|x|^2`` on
-   the AUs the prototype or its EMFACS variants move) pick the category (softmax of ``SHARPNESS *
-   (completeness + explained)``); the amount of emotion is the projection ``<x, t> / |t|`` (at most 1)
-   times ``exp(-STRAY_PENALTY * (unexplained + unsteady))``: *unexplained* is the share of ``|x|^2`` outside
+3. **This face's resting face** (:func:`resting_face`): the configuration the face keeps returning to (among
+   the :data:`REST_CANDIDATES` least active share of its frames, the one visited most often, visits apart by
+   :data:`RETURN_SECONDS`; ties: the one most candidate frames are within :data:`REST_RADIUS` of), at most
+   :data:`BASELINE_CAP`, is subtracted, plus a dead zone of :data:`DEAD_ZONE` (person-specific normalisation,
+   as in Baltrusaitis, Mahmoud & Robinson 2015, "Cross-dataset learning and person-specific normalisation for
+   automatic action unit detection", FG, who subtract the median over the person's video, assuming most frames
+   neutral; a song or a test ladder need not be mostly neutral, but the face returns to its rest between
+   expressions and phrases). Faces read as neutral by MediaPipe with some AUs at 0.1-0.25 (identity, lids,
+   lashes). Returns, not least activation, pick the rest because of antagonists: raised brows lower a face's
+   resting brow-lowerer reading and an opening mouth its chin-raise reading, so a held surprise can be the
+   least active stretch of a clip. A constant offset on every frame (a droop, a face's build) cancels exactly.
+   A face that never relaxes in the clip loses up to :data:`BASELINE_CAP` of its expression.
+4. **Coherence with an EMFACS combination**: for each emotion, the AU combinations that predict it
+   (:data:`~singingbot.metrics.emfacs.COMBINATIONS`: the prototype and EMFACS's alternatives, e.g. sadness
+   1+4+15B+17 and 11+17), plus ``sleepy`` (AU 43 alone); each has an expected reading ``t`` (intensities times
+   :data:`READ_GAIN`). For the frame's AU vector ``x``: *completeness* ``cos^2(x, t)`` of the category's best
+   combination and *explained* share (the share of ``|x|^2`` on the AUs the prototype or its EMFACS variants
+   move) pick the category (softmax of ``SHARPNESS * (completeness + explained)``); the amount of emotion is the
+   share of the best combination's expected reading the frame shows, ``<x, t> / |t|^2`` (at most 1: a weakly
+   read combination, such as sadness, counts as much as a strongly read one at the same share), times
+   ``exp(-STRAY_PENALTY * (unexplained + unsteady))``: *unexplained* is the share of ``|x|^2`` outside
    the AUs of the category or compound pair (:data:`COMPOUNDS`, Du, Tao & Martinez 2014) that explains most,
    *unsteady* the share of the movement within :data:`STEADY_SECONDS` s that does not evolve smoothly (a
    straight line through time fits holds and ramps, not twitches). *Unexplained* is measured over the
@@ -52,22 +56,28 @@ from pathlib import Path
 
 import numpy as np
 
-from singingbot.metrics.action_units import AU_NUMBERS, arkit_to_aus, au_column
-from singingbot.metrics.emfacs import EMOTIONS, PROTOTYPES, VARIANTS
+from singingbot.metrics.action_units import AU_ALIASES, AU_INDEX, AU_NUMBERS, arkit_to_aus, au_column
+from singingbot.metrics.emfacs import COMBINATIONS, EMOTIONS, PROTOTYPES, VARIANTS
 from singingbot.metrics.emotion_recognition.recognizer import EmotionBackend, EmotionFrame
 from singingbot.metrics.va_table import VA_COORDINATES as RM1977
 from singingbot.vocabulary import ARKIT_INDEX
 
 BACKEND_NAME = "facs-emfacs-blendshapes+RussellMehrabian1977-VA"
-BACKEND_VERSION = 5
+BACKEND_VERSION = 6
 """Bumped whenever a change alters the numbers (benchmarks/table1.py keys its run cache on it)."""
 
 EXPRESSION_SECONDS = 0.5
 """AUs are averaged over this many seconds centred on the frame."""
 DROOP_SECONDS = 0.3
 """Lid closure counts as far as it is held this long (its minimum over the window)."""
-REST_SHARE = 0.2
-"""This face's resting face: the per-AU median of this share of its frames, those with the least summed activation."""
+REST_CANDIDATES = 0.5
+"""This face's resting face is looked for among this share of its frames, those with the least summed activation."""
+REST_RADIUS = 0.05
+"""Frames within this of a configuration on every AU (AU units) are at it (:func:`resting_face`)."""
+RETURN_SECONDS = 0.5
+"""A face back at a configuration after this long away has returned to it (the shortest macro-expression)."""
+REST_SAMPLES = 300
+"""At most this many candidate configurations are tried (evenly spaced in activation order)."""
 BASELINE_CAP = 0.3
 """The resting level of an AU is at most this (a face that never relaxes keeps the rest of its expression)."""
 DEAD_ZONE = 0.02
@@ -84,8 +94,9 @@ STEADY_SECONDS = 0.5
 """Window of the steadiness test (a straight line through time per AU)."""
 STEADY_FLOOR = 0.1
 """Movement below this level (per frame, in AU units) cannot make a window unsteady (it is reading noise)."""
-NEUTRAL_LEVEL = 0.15
-"""The amount of emotion at which P(emotional) = 0.5 (P = m^2 / (m^2 + NEUTRAL_LEVEL^2))."""
+NEUTRAL_LEVEL = 0.3
+"""The amount of emotion (the share of a combination's expected reading the face shows) at which P(emotional) = 0.5
+(P = m^2 / (m^2 + NEUTRAL_LEVEL^2)): a trace (FACS intensity A, ~0.2) against the combinations' C-D (~0.7)."""
 
 READ_GAIN: dict[int, float] = {
     1: 0.58, 2: 0.22, 4: 0.17, 5: 0.0, 6: 0.0, 7: 0.0, 9: 0.0, 10: 0.48, 12: 0.80, 14: 0.0, 15: 0.0,
@@ -127,6 +138,8 @@ def expected_reading(prototype: dict[int, float]) -> np.ndarray:
     """MediaPipe's expected reading of a prototype ``{AU: intensity}`` over :data:`EVIDENCE_AUS`."""
     t = np.zeros(N_EVIDENCE)
     for au, value in prototype.items():
+        if AU_ALIASES.get(au, au) not in AU_INDEX:
+            continue  # no ARKit shape (AU 11): nothing to read
         col = AU_NUMBERS[au_column(au)]
         for target, share in {col: 1.0, **APPEARANCE.get(col, {})}.items():
             if target in EVIDENCE_AUS and target not in STRAY_AUS:
@@ -141,7 +154,15 @@ def _support(emotion: str | None) -> np.ndarray:
 
 
 TEMPLATES = np.array([expected_reading(PROTOTYPES[e]) for e in EMOTIONS] + [expected_reading(SLEEPY)])
-"""Shape (7, n_evidence): expected readings of the six emotions and sleepy."""
+"""Shape (7, n_evidence): expected readings of the six emotions' prototypes and sleepy."""
+_COMBINED = [(c, expected_reading(combo)) for c, e in enumerate(EMOTIONS) for combo in COMBINATIONS[e]]
+_COMBINED += [(len(EMOTIONS), expected_reading(SLEEPY))]
+_COMBINED = [(c, t) for c, t in _COMBINED if t.any()]
+COMBINATION_TEMPLATES = np.array([t for _, t in _COMBINED])
+"""Shape (n_combinations, n_evidence): expected readings of every EMFACS combination (:data:`COMBINATIONS`) and
+sleepy; combinations MediaPipe cannot read at all are left out."""
+COMBINATION_CATEGORY = np.array([c for c, _ in _COMBINED])
+"""Index in :data:`CATEGORIES` of each row of :data:`COMBINATION_TEMPLATES`."""
 SUPPORT = np.array([_support(e) for e in EMOTIONS] + [_support(None)])
 """Readable AUs each category's prototype or EMFACS variants move (a variant AU counts neither for nor against)."""
 COMPOUNDS: tuple[tuple[str, str], ...] = (
@@ -158,7 +179,7 @@ _PAIR_SUPPORT = np.vstack(
     [SUPPORT] + [np.maximum(SUPPORT[_CATEGORY_INDEX[a]], SUPPORT[_CATEGORY_INDEX[b]]) for a, b in COMPOUNDS]
 )
 """Every category alone and every compound pair: the AUs they move together."""
-_NORMS = np.sqrt((TEMPLATES**2).sum(axis=1))
+_NORMS = np.sqrt((COMBINATION_TEMPLATES**2).sum(axis=1))
 _VA = np.array([VA_COORDINATES[c] for c in CATEGORIES])
 
 
@@ -170,10 +191,17 @@ def category_probabilities(x: np.ndarray, steadiness: float = 1.0, explained_sha
     pair explains (:func:`windowed_explained_share`); None: that share in this frame alone.
     """
     xx = float(x @ x)
+    n_cat = len(TEMPLATES)
     if xx < 1e-12:
-        return np.append(np.zeros(len(TEMPLATES)), 1.0)
-    dot = TEMPLATES @ x
-    completeness = dot**2 / (_NORMS**2 * xx)
+        return np.append(np.zeros(n_cat), 1.0)
+    dot = COMBINATION_TEMPLATES @ x
+    fit = dot**2 / (_NORMS**2 * xx)  # cos^2 against every combination
+    shown = np.clip(dot / _NORMS**2, 0.0, 1.0)  # share of the combination's expected reading the face shows
+    completeness, fraction = np.zeros(n_cat), np.zeros(n_cat)
+    for c in range(n_cat):
+        rows = np.flatnonzero(COMBINATION_CATEGORY == c)
+        best = rows[np.argmax(fit[rows])]
+        completeness[c], fraction[c] = fit[best], shown[best]
     explained = (SUPPORT @ (x**2)) / xx
     logit = SHARPNESS * (completeness + explained)
     which = np.exp(logit - logit.max())
@@ -182,7 +210,7 @@ def category_probabilities(x: np.ndarray, steadiness: float = 1.0, explained_sha
         explained_share = float((_PAIR_SUPPORT @ (x**2)).max() / xx)
     unexplained = 1.0 - float(explained_share)
     unexplained += 1.0 - float(steadiness)
-    amount = float(which @ np.clip(dot / _NORMS, 0.0, 1.0)) * np.exp(-STRAY_PENALTY * unexplained)
+    amount = float(which @ fraction) * np.exp(-STRAY_PENALTY * unexplained)
     emotional = amount**2 / (amount**2 + NEUTRAL_LEVEL**2)
     return np.append(which * emotional, 1.0 - emotional)
 
@@ -227,23 +255,49 @@ def clip_evidence(weights: np.ndarray, times: np.ndarray) -> tuple[np.ndarray, n
     times = np.asarray(times, dtype=np.float64)
     smooth = _window(times, aus, EXPRESSION_SECONDS, "mean")
     smooth[:, _BLINK] = _window(times, aus[:, [_BLINK]], DROOP_SECONDS, "min")[:, 0]
-    baseline = np.minimum(resting_face(smooth), BASELINE_CAP)
+    baseline = np.minimum(resting_face(smooth, times), BASELINE_CAP)
     evidence = np.clip(smooth - baseline - DEAD_ZONE, 0.0, None)
     moving = np.clip(aus - baseline - DEAD_ZONE, 0.0, None)
     moving[:, _BLINK] = 0.0  # blinks are brief by nature
     return evidence, _steadiness(times, moving)
 
 
-def resting_face(smooth: np.ndarray) -> np.ndarray:
-    """This face's resting reading (n,) from its per-frame AU evidence ``smooth`` (T, n).
+def resting_face(smooth: np.ndarray, times: np.ndarray | None = None) -> np.ndarray:
+    """This face's resting reading (n,) from its per-frame AU evidence ``smooth`` (T, n) at ``times`` (T,) seconds.
 
-    The per-AU median of the :data:`REST_SHARE` of frames whose summed reading (each AU above its clip
-    minimum) is lowest: the frames where the whole face rests at once, not each AU's lowest frames.
+    The configuration the face keeps returning to: among the :data:`REST_CANDIDATES` share of frames whose summed
+    reading (each AU above its clip minimum) is lowest, the one the face comes back to most often (visits to
+    within :data:`REST_RADIUS` on every AU, apart by at least :data:`RETURN_SECONDS`; ties: the one with the most
+    candidate frames within reach); the per-AU median of the frames within reach of it. Counting returns rather
+    than frames keeps one long held expression from being taken for the rest, and choosing by returns rather than
+    by least activation alone keeps an antagonist's fall (raised brows lower a face's resting brow-lowerer
+    reading) from making a held expression look like rest.
     """
+    smooth = np.asarray(smooth, dtype=np.float64)
+    n_frames = len(smooth)
+    times = np.arange(n_frames, dtype=np.float64) if times is None else np.asarray(times, dtype=np.float64)
     activation = (smooth - smooth.min(axis=0)).sum(axis=1)
-    n = max(1, int(np.ceil(REST_SHARE * len(smooth))))
-    rest = np.argsort(activation, kind="stable")[:n]
-    return np.median(smooth[rest], axis=0)
+    order = np.argsort(activation, kind="stable")[: max(1, int(np.ceil(REST_CANDIDATES * n_frames)))]
+    picks = order[np.unique(np.linspace(0, len(order) - 1, min(len(order), REST_SAMPLES)).astype(int))]
+    returns, dense = np.zeros(len(picks), dtype=int), np.zeros(len(picks), dtype=int)
+    candidate = np.zeros(n_frames, dtype=bool)
+    candidate[order] = True
+    for start in range(0, len(picks), 16):  # 16 configurations at a time: memory stays a few bytes a frame
+        near = _within_reach(smooth, smooth[picks[start : start + 16]])
+        for j, row in enumerate(near, start):
+            returns[j] = 1 + int(np.sum(np.diff(times[row]) >= RETURN_SECONDS))
+            dense[j] = int(np.count_nonzero(row & candidate))  # candidate frames within reach
+    best = np.lexsort((-dense, -returns))[0]
+    near = _within_reach(smooth, smooth[picks[[best]]])[0]
+    return np.median(smooth[near], axis=0)
+
+
+def _within_reach(smooth: np.ndarray, configurations: np.ndarray) -> np.ndarray:
+    """(k, T) bool: frames of ``smooth`` (T, n) within :data:`REST_RADIUS` of each of ``configurations`` (k, n)."""
+    near = np.ones((len(configurations), len(smooth)), dtype=bool)
+    for k in range(smooth.shape[1]):
+        near &= np.abs(configurations[:, k, None] - smooth[None, :, k]) <= REST_RADIUS
+    return near
 
 
 def windowed_explained_share(times: np.ndarray, evidence: np.ndarray) -> np.ndarray:
