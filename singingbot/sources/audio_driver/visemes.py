@@ -10,9 +10,15 @@ All functions work on the 100 Hz feature frames of :mod:`.features`.
   :data:`VOWELS`; prototypes are textbook adult averages, checked against our own Festival-synthesized
   sung vowels (tests/test_sources_driver.py). Unvoiced frames and frames without formants get the
   previous voiced posterior (lip shape holds through consonants).
-- **Jaw**: ``activity * openness`` through an asymmetric one-pole follower (attack 25 ms, release 70 ms:
-  the jaw closes more slowly than it opens), a 30 ms moving average (no sub-syllable bumps), shifted 20 ms
-  earlier (articulators lead the sound).
+- **Jaw**: ``activity * openness`` through a centred follower (:func:`centred_follow`: an asymmetric
+  one-pole follower, attack 25 ms / release 70 ms, averaged with its time-reversed twin, so the jaw closes
+  more slowly than it opens but every ramp is centred on the sound's edge instead of trailing it), then a
+  30 ms moving average (no sub-syllable bumps). A causal follower puts the jaw's peak at the end of a short
+  vowel (or in the consonant after it); the articulators move ahead of the sound as much as after it (the
+  jaw starts to open during the preceding consonant and to close before the vowel ends: Ohman 1966,
+  "Coarticulation in VCV utterances", JASA 39:151; Fowler 1980, "Coarticulation and theories of extrinsic
+  timing", J. Phonetics 8:113), so the peak belongs in the vowel's middle. The song is analysed offline, so
+  the future is known.
   ``openness`` averages the vowel class's jaw scale (:data:`JAW_SCALE`) and F1 (F1 rises as the jaw
   opens: 250 Hz -> 0.2, 800 Hz -> 1), so sonorant consonants (low F1) open the jaw less than vowels; it is
   cut by up to 90 % on fricative-like frames (power above 4 kHz: s, z, sh, f keep the teeth together).
@@ -20,8 +26,11 @@ All functions work on the 100 Hz feature frames of :mod:`.features`.
   maximum (smoothed over 100 ms): only lip closures shut it; t, d, k, s leave the teeth a little apart.
 - **Lip closures**: candidates of :mod:`.closure_detector` (level or oral-contrast dips) that its discriminant
   scores above :data:`SCORE_THRESHOLD` (0.25: on the benchmark's tuning clips, recall 0.88 at precision 0.66;
-  0 gives 0.92 at 0.62) shut the lips over the closure's span with 60 ms Gaussian edges; the jaw is pulled shut
-  with them.
+  0 gives 0.92 at 0.62) shut the lips over the closure's span with 40 ms Gaussian edges (a bilabial's formant
+  transitions last 20-40 ms: Stevens 1998, *Acoustic Phonetics*, ch. 7; wider edges shut the lips in the
+  middle of a short neighbouring vowel); the jaw is pulled shut with them. A closure also shuts the
+  follower's forward memory, so after a closure the jaw reopens only with new sound (not to its level before
+  the closure, which made a spurious jaw peak after a phrase-final m).
 """
 
 import numpy as np
@@ -72,8 +81,7 @@ CLOSURE_SHAPE: dict[str, float] = {
 LEVEL_RANGE_DB = 36.0
 ATTACK_S, RELEASE_S = 0.025, 0.070
 CLOSURE_DIP_DB = 8.0
-CLOSURE_WIDTH_S = 0.06
-JAW_LEAD_S = 0.02
+CLOSURE_WIDTH_S = 0.04
 FRICATIVE_JAW_CUT = 0.9
 JAW_FLOOR = 0.25
 JAW_SMOOTH_FRAMES = 3
@@ -129,6 +137,30 @@ def follow(
     return out
 
 
+def centred_follow(
+    target: np.ndarray,
+    *,
+    forward_target: np.ndarray | None = None,
+    attack_s: float = ATTACK_S,
+    release_s: float = RELEASE_S,
+    frame_rate: float = FRAME_RATE,
+) -> np.ndarray:
+    """:func:`follow` without its lag: the mean of the forward follower and the time-reversed follower with attack
+    and release swapped. On a long step the output crosses half height at the step's edges (a causal follower
+    crosses it 17 ms after a rise, 49 ms after a fall); a short pulse peaks at its middle.
+
+    Parameters
+    ----------
+    target : (T,) curve sampled at ``frame_rate`` Hz
+    forward_target : (T,), optional
+        What the forward half follows instead of ``target`` (the jaw's: with the lip closures shut in).
+    """
+    fwd = follow(target if forward_target is None else forward_target, attack_s=attack_s, release_s=release_s,
+                 frame_rate=frame_rate)  # fmt: skip
+    bwd = follow(target[::-1], attack_s=release_s, release_s=attack_s, frame_rate=frame_rate)[::-1]
+    return 0.5 * (fwd + bwd)
+
+
 def closures(feat: Features, act: np.ndarray) -> np.ndarray:
     """Closure strength per frame in [0, 1]: held over each closure the discriminant of :mod:`.closure_detector`
     calls bilabial (its span, :func:`.closure_detector.closure_spans`), with 60 ms Gaussian edges; the strength
@@ -163,14 +195,6 @@ def openness_from_f1(f1: np.ndarray, fallback: np.ndarray) -> np.ndarray:
     return np.where(np.isfinite(f1), np.clip(0.2 + 0.8 * (np.nan_to_num(f1) - 250.0) / 550.0, 0.2, 1.0), fallback)
 
 
-def lead(curve: np.ndarray, seconds: float) -> np.ndarray:
-    """Shift a curve earlier by ``seconds`` (articulators move before the sound they make); end held."""
-    k = int(round(seconds * FRAME_RATE))
-    if k <= 0 or len(curve) <= k:
-        return curve
-    return np.concatenate([curve[k:], np.repeat(curve[-1:], k)])
-
-
 def fricative_share(hf_ratio: np.ndarray) -> np.ndarray:
     """How much a frame sounds like a fricative (s, z, sh, f ...), in [0, 1], from its share of power above 4 kHz:
     0 below 0.08, 1 from 0.3 (vowels stay under a few per cent). The jaw is nearly shut on fricatives."""
@@ -193,7 +217,8 @@ def mouth_curves(
         jaw_scale = 0.5 * jaw_scale + 0.5 * openness_from_f1(f1, jaw_scale)
     if hf_ratio is not None:
         jaw_scale = jaw_scale * (1 - FRICATIVE_JAW_CUT * fricative_share(hf_ratio))
-    jaw = follow(np.clip(act * jaw_scale * jaw_gain, 0.0, 1.0))
+    target = np.clip(act * jaw_scale * jaw_gain, 0.0, 1.0)
+    jaw = centred_follow(target, forward_target=target * (1 - 0.9 * closure))
     # inside a phrase the jaw shuts only for lip closures: t, d, k, s keep the teeth a little apart
     half = int(0.2 * FRAME_RATE)
     between = np.minimum(
@@ -205,7 +230,7 @@ def mouth_curves(
     )
     floor = uniform_filter1d(floor, size=int(0.1 * FRAME_RATE), mode="nearest")  # no corners: they would be peaks
     jaw = np.maximum(jaw, floor) * (1 - 0.9 * closure)
-    out["jawOpen"] = lead(uniform_filter1d(jaw, size=JAW_SMOOTH_FRAMES, mode="nearest"), JAW_LEAD_S)
+    out["jawOpen"] = uniform_filter1d(jaw, size=JAW_SMOOTH_FRAMES, mode="nearest")
     shape_amount = follow(np.sqrt(np.clip(act, 0.0, 1.0)), attack_s=0.04, release_s=0.15)
     for k, vowel in enumerate(VOWELS):
         for name, value in LIP_SHAPES[vowel].items():
