@@ -69,8 +69,8 @@ class TruthClip:
         In time order, covering the clip.
     notes : tuple of (hz, start, end)
         Sung notes (singing clips only).
-    split : {"dev", "heldout"}
-        Dev clips may be looked at while tuning; held-out clips only for the report.
+    split : {"dev", "heldout", "fresh", "check"}
+        Which list the clip comes from (all of them have been looked at while tuning; see the lists).
     """
 
     name: str
@@ -202,6 +202,32 @@ FRESH_SONG_LYRICS: tuple[tuple[str, float], ...] = (
 )
 """Sung by ``kal_diphone`` to :func:`walk_melody` melodies of seeds 100, 101, ... (unused elsewhere)."""
 FRESH_MELODY_SEED = 100
+
+
+# A check split ("check"): more dev clips in the blind set's shape, written to see whether a change tuned on the dev
+# clips carries over to sentences, songs and melodies it never saw. Dev data like the rest (it is scored while
+# tuning), never fitted on.
+CHECK_SENTENCES: tuple[str, ...] = (
+    "Benjamin opened the window and played a simple tune.",
+    "The mountain path was damp after the summer storm.",
+    "Pour the warm milk into a big brown cup.",
+    "My mother keeps a photo album in the bottom drawer.",
+    "The puppet show began promptly at nine.",
+    "A humble farmer planted pumpkins by the river.",
+    "Emma borrowed a map from the library before the trip.",
+    "We bumped into Sam at the bakery on Monday morning.",
+)
+"""Said by ``kal_diphone`` and each installed voice of :data:`OTHER_VOICES`."""
+CHECK_SONG_LYRICS: tuple[tuple[str, float], ...] = (
+    ("sum mer rain up on the moun tain", 88.0),
+    ("the boat sails a way from me", 100.0),
+    ("bab bling brook be low the hill", 118.0),
+    ("may the morn ing bring you peace", 78.0),
+    ("lamp light on the win dow pane", 96.0),
+    ("hum a lul la by for me", 110.0),
+)
+"""Sung by ``kal_diphone`` to :func:`walk_melody` melodies of seeds 731, 732, ... (unused elsewhere)."""
+CHECK_MELODY_SEED = 731
 
 
 def arctic_sdist() -> Path | None:
@@ -400,3 +426,13 @@ def build_fresh_corpus(out_dir: str | Path) -> list[TruthClip]:
         for i, (sylls, bpm) in enumerate(FRESH_SONG_LYRICS)
     ]
     return _said_and_sung(out_dir, "fresh", FRESH_SENTENCES, songs)
+
+
+def build_check_corpus(out_dir: str | Path) -> list[TruthClip]:
+    """The check clips (split "check"): :data:`CHECK_SENTENCES` in every available voice and
+    :data:`CHECK_SONG_LYRICS` sung by ``kal_diphone``."""
+    songs = [
+        (sylls, walk_melody(len(sylls.split()), CHECK_MELODY_SEED + i), bpm)
+        for i, (sylls, bpm) in enumerate(CHECK_SONG_LYRICS)
+    ]
+    return _said_and_sung(out_dir, "check", CHECK_SENTENCES, songs)
