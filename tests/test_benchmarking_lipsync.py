@@ -116,3 +116,34 @@ def test_short_benchmark_run(tmp_path):
     p = pool(scores)
     print({k: round(p[k], 2) for k in ("bilabial_recall", "bilabial_precision", "jaw_peaks_in_vowels")})
     assert p["bilabial_recall"] >= 0.8 and p["jaw_peaks_in_vowels"] >= 0.8  # dev clips: measured 1.0 and 0.9
+
+
+def test_check_split_shares_no_sentence_song_or_melody_seed_with_the_other_splits():
+    from singingbot.benchmarking import lipsync_truth as lt
+
+    others = {*lt.SPEECH_SENTENCES, *lt.TRAIN_SENTENCES, *lt.FRESH_SENTENCES}
+    assert not others & set(lt.CHECK_SENTENCES) and len(set(lt.CHECK_SENTENCES)) == 8
+    lyrics = {s for s, *_ in (*lt.SONGS, *lt.TRAIN_SONGS, *lt.TRAIN_SONG_LYRICS, *lt.FRESH_SONG_LYRICS)}
+    assert not lyrics & {s for s, _ in lt.CHECK_SONG_LYRICS}
+    check_seeds = set(range(lt.CHECK_MELODY_SEED, lt.CHECK_MELODY_SEED + len(lt.CHECK_SONG_LYRICS)))
+    used = {*range(len(lt.TRAIN_SONG_LYRICS)), *range(lt.FRESH_MELODY_SEED, lt.FRESH_MELODY_SEED + 6)}
+    assert not check_seeds & used
+
+
+@pytest.mark.skipif(shutil.which("festival") is None, reason="Festival is not installed")
+def test_hts_voice_jaw_peaks_fall_in_vowels(tmp_path):
+    """The female HTS voice's vowels are short and its loudness keeps rising into the next consonant: a lagging
+    jaw peaked after the vowel (14 of 25 peaks in vowels on these two sentences before the jaw was centred)."""
+    from singingbot.benchmarking.lipsync_truth import FRESH_SENTENCES, say_festival, voice_available
+
+    if not voice_available("cmu_us_slt_arctic_hts"):
+        pytest.skip("Festival voice cmu_us_slt_arctic_hts (Debian festvox-us-slt-hts) is not installed")
+    scores = []
+    for i in (3, 4):
+        clip = say_festival(FRESH_SENTENCES[i], tmp_path, f"slt_{i}", voice="cmu_us_slt_arctic_hts")
+        jaw, lip = ours(clip.wav)
+        level = level_db(read_clip(clip.wav))
+        n = min(len(jaw), len(level))
+        scores.append(score_clip(np.arange(n) / RATE, jaw[:n], lip[:n], clip.phones, level[:n]))
+    p = pool(scores)
+    assert p["jaw_peaks"] >= 20 and p["jaw_peaks_in_vowels"] >= 0.7  # measured 18/24 = 0.75

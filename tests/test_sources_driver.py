@@ -12,10 +12,11 @@ import soundfile as sf
 from singingbot.cli import main as cli_main
 from singingbot.errors import AudioInputError, ConfigError
 from singingbot.sources import drive_audio
+from singingbot.sources.audio_driver import visemes
 from singingbot.sources.audio_driver.blinks import blink_curve, blink_profile, blink_times
 from singingbot.sources.audio_driver.features import analyze
 from singingbot.sources.audio_driver.prosody import pitch_semitones, vibrato_extent
-from singingbot.sources.audio_driver.visemes import follow, vowel_posteriors
+from singingbot.sources.audio_driver.visemes import centred_follow, follow, vowel_posteriors
 from singingbot.tracks import read_blendshape_csv
 
 SR = 16000
@@ -98,6 +99,38 @@ def test_follow_attack_and_release():
     # one time constant after the step the follower has covered 1 - 1/e of it (100 Hz frames)
     assert y[10 + 2] == pytest.approx(1 - np.exp(-3 / 2.5), abs=0.01)
     assert y[60 + 6] == pytest.approx(y[59] * np.exp(-7 / 7), abs=0.01)
+
+
+def test_centred_follow_has_no_lag():
+    step = np.r_[np.zeros(100), np.ones(100), np.zeros(100)]
+    y = centred_follow(step)
+    # half height is crossed between the last frame before each edge and the first after it (a causal follower:
+    # attack x ln 2 = 17 ms late on the rise, release x ln 2 = 49 ms late on the fall, in 10 ms frames)
+    assert y[99] < 0.5 < y[100] and y[199] > 0.5 > y[200]
+    assert y[150] == pytest.approx(1.0, abs=0.001)
+    assert y[99] + y[100] == pytest.approx(1.0, abs=0.01) and y[199] + y[200] == pytest.approx(1.0, abs=0.01)
+    causal = follow(step)
+    assert np.flatnonzero(causal >= 0.5)[0] == 101 and np.flatnonzero(causal[200:] < 0.5)[0] == 4
+    pulse = np.r_[np.zeros(100), np.ones(6), np.zeros(100)]  # a 60 ms vowel, frames 100-105
+    assert np.argmax(centred_follow(pulse)) == 103 and np.argmax(follow(pulse)) == 105
+    shut = centred_follow(step, forward_target=np.zeros_like(step))
+    np.testing.assert_allclose(shut, centred_follow(step) - 0.5 * follow(step), atol=1e-12)  # forward half only
+
+
+def test_jaw_does_not_reopen_after_a_phrase_final_closure():
+    """A phrase ending on m: the lips shut over frames 70-80, then silence. Before the closure shut the follower's
+    memory, the jaw popped back open to 0.46 as the closure's edge faded (a peak in the pause)."""
+    n = 140
+    act = np.zeros(n)
+    act[20:80] = 1.0
+    post = np.zeros((n, 5))
+    post[:, 0] = 1.0
+    frames = np.arange(n)
+    sigma = visemes.CLOSURE_WIDTH_S * 100 / 2.355
+    closure = np.exp(-0.5 * (np.maximum(np.maximum(70 - frames, frames - 80), 0) / sigma) ** 2)
+    jaw = visemes.mouth_curves(act, post, closure)["jawOpen"]
+    assert jaw[40:60].min() > 0.9
+    assert jaw[76:].max() < 0.08  # measured 0.061 (the in-phrase floor fading out)
 
 
 def test_blink_process():
