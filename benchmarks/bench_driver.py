@@ -163,6 +163,7 @@ def _score_methods(clips: list, methods: list[str]) -> tuple[dict[str, dict[str,
             per_clip[m][clip.name] = {
                 "split": clip.split,
                 "kind": clip.kind,
+                "voice": clip.voice,
                 **score_clip(times, jaw[:n], lip[:n], clip.phones, level[:n]),
             }
     return per_clip, seconds
@@ -192,6 +193,7 @@ def _print_pooled(clips: list, methods: list[str], per_clip: dict, result: dict)
             print(f"\n### {kind} only\n")
             print(table(rows))
             result["methods"][kind] = rows
+    _print_peaks_per_voice(clips, methods, per_clip, splits, result)
     print("\nper clip (bilabial recall / precision / peaks in vowels):")
     for clip in clips:
         cells = []
@@ -202,6 +204,31 @@ def _print_pooled(clips: list, methods: list[str], per_clip: dict, result: dict)
                     f"{m} {s['bilabial_recall']:.2f}/{s['bilabial_precision']:.2f}/{s['jaw_peaks_in_vowels']:.2f}"
                 )
         print(f"  {clip.name:14s} [{clip.split}] " + "  ".join(cells))
+
+
+def _print_peaks_per_voice(clips: list, methods: list[str], per_clip: dict, splits: list[str], result: dict) -> None:
+    """Jaw peaks in vowels per split and voice (speech per Festival voice, singing, ARCTIC); into ``result``."""
+    groups = list(dict.fromkeys(_voice_group(c.kind, c.voice) for c in clips))
+    print("\n### jaw peaks in vowels per voice\n")
+    print("| split | method | " + " | ".join(groups) + " |")
+    print("|" + " --- |" * (len(groups) + 2))
+    for split in [*splits, "all"]:
+        for m in methods:
+            cells = []
+            for g in groups:
+                chosen = [
+                    s
+                    for s in per_clip[m].values()
+                    if _voice_group(s["kind"], s["voice"]) == g and split in ("all", s["split"])
+                ]
+                rate = pool(chosen)["jaw_peaks_in_vowels"] if chosen else float("nan")
+                result.setdefault("peaks_in_vowels_per_voice", {}).setdefault(split, {}).setdefault(m, {})[g] = rate
+                cells.append(f"{rate:.2f}" if chosen else "-")
+            print(f"| {split} | {m} | " + " | ".join(cells) + " |")
+
+
+def _voice_group(kind: str, voice: str) -> str:
+    return "arctic" if kind == "arctic" else f"{'sung' if kind == 'singing' else 'said'} {voice}"
 
 
 if __name__ == "__main__":

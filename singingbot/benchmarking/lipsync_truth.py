@@ -71,6 +71,8 @@ class TruthClip:
         Sung notes (singing clips only).
     split : {"dev", "heldout", "fresh", "check"}
         Which list the clip comes from (all of them have been looked at while tuning; see the lists).
+    voice : str
+        Who says or sings it: a Festival voice name, or "arctic" for the recorded ARCTIC utterance.
     """
 
     name: str
@@ -80,6 +82,7 @@ class TruthClip:
     phones: tuple[Phone, ...]
     notes: tuple[tuple[float, float, float], ...] = ()
     split: str = "dev"
+    voice: str = "kal_diphone"
 
 
 # Festival speech: the first 6 are the sentences of tests/test_sources_festival_speech.py (dev); the rest are
@@ -276,7 +279,9 @@ def load_arctic(out_dir: Path) -> TruthClip:
     with tarfile.open(sdist) as tar:
         wav.write_bytes(tar.extractfile(ARCTIC_MEMBER + ".wav").read())  # type: ignore[union-attr]
         lab = tar.extractfile(ARCTIC_MEMBER + "_phone.lab").read().decode()  # type: ignore[union-attr]
-    return TruthClip("arctic_a0009", "arctic", wav, ARCTIC_TEXT, tuple(parse_htk_lab(lab)), split="heldout")
+    return TruthClip(
+        "arctic_a0009", "arctic", wav, ARCTIC_TEXT, tuple(parse_htk_lab(lab)), split="heldout", voice="arctic"
+    )
 
 
 def _festival(script: str) -> None:
@@ -300,7 +305,7 @@ def say_festival(text: str, out_dir: Path, name: str, *, split: str = "dev", voi
         f'(begin (voice_{voice}) (set! utt (Utterance Text "{clean}")) (utt.synth utt) '
         f'(utt.save.wave utt "{_scheme_string(wav)}" (quote riff)) (utt.save.segs utt "{_scheme_string(segs)}"))'
     )
-    return TruthClip(name, "speech", wav, text, tuple(parse_festival_segs(segs.read_text())), split=split)
+    return TruthClip(name, "speech", wav, text, tuple(parse_festival_segs(segs.read_text())), split=split, voice=voice)
 
 
 def parse_song(syllables: str, melody: str, bpm: float) -> tuple[list[str], list[tuple[float | None, float]]]:
