@@ -130,6 +130,24 @@ def test_check_split_shares_no_sentence_song_or_melody_seed_with_the_other_split
     assert not check_seeds & used
 
 
+def test_blind_split_shares_no_sentence_song_or_melody_seed_with_the_other_splits():
+    from singingbot.benchmarking import lipsync_truth as lt
+
+    others = {*lt.SPEECH_SENTENCES, *lt.TRAIN_SENTENCES, *lt.FRESH_SENTENCES, *lt.CHECK_SENTENCES}
+    assert not others & set(lt.BLIND_SENTENCES) and len(set(lt.BLIND_SENTENCES)) == 8
+    lyrics = {
+        s for s, *_ in (*lt.SONGS, *lt.TRAIN_SONGS, *lt.TRAIN_SONG_LYRICS, *lt.FRESH_SONG_LYRICS, *lt.CHECK_SONG_LYRICS)
+    }
+    assert not lyrics & {s for s, _ in lt.BLIND_SONG_LYRICS} and len(lt.BLIND_SONG_LYRICS) == 6
+    blind_seeds = set(range(lt.BLIND_MELODY_SEED, lt.BLIND_MELODY_SEED + len(lt.BLIND_SONG_LYRICS)))
+    used = {
+        *range(len(lt.TRAIN_SONG_LYRICS)),
+        *range(lt.FRESH_MELODY_SEED, lt.FRESH_MELODY_SEED + len(lt.FRESH_SONG_LYRICS)),
+        *range(lt.CHECK_MELODY_SEED, lt.CHECK_MELODY_SEED + len(lt.CHECK_SONG_LYRICS)),
+    }
+    assert not blind_seeds & used
+
+
 @pytest.mark.skipif(shutil.which("festival") is None, reason="Festival is not installed")
 def test_hts_voice_jaw_peaks_fall_in_vowels(tmp_path):
     """The female HTS voice's vowels are short and its loudness keeps rising into the next consonant: a lagging
