@@ -71,8 +71,8 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.ndimage import uniform_filter1d
-from scipy.signal import find_peaks
 
+from singingbot.dsp import find_peaks
 from singingbot.sources.audio_driver.features import FRAME_RATE, Features
 from singingbot.sources.audio_driver.prosody import vibrato_extent
 

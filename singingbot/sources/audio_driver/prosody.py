@@ -11,8 +11,8 @@
 
 import numpy as np
 from scipy.ndimage import uniform_filter1d
-from scipy.signal import butter, sosfiltfilt
 
+from singingbot.dsp import butter, sosfiltfilt
 from singingbot.sources.audio_driver.features import FRAME_RATE, Features
 
 _SOS_VIBRATO = butter(2, [4.0, 8.0], btype="bandpass", fs=FRAME_RATE, output="sos")
