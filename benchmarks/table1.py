@@ -466,6 +466,31 @@ class RunTask:
 class _Worker:
     args: argparse.Namespace
     methods: dict[str, Method]
+    sims: _SimCache = field(default_factory=lambda: _SimCache())
+
+
+class _SimCache:
+    """One connected sim head per worker, reused (reset) by every run of the same size, fps, seed, layout and model."""
+
+    def __init__(self) -> None:
+        self.key: tuple | None = None
+        self.robot = None
+
+    def get(self, motors: MotorTrack, *, size: int, seed: int, sim_hash: str):
+        from singingbot.sim.song_video import sim_robot
+
+        key = (size, float(motors.fps), seed, motors.layout, sim_hash)
+        if self.robot is None or self.key != key:
+            self.close()
+            self.robot = sim_robot(size=size, fps=motors.fps, seed=seed, layout=motors.layout)
+            self.robot.connect()
+            self.key = key
+        return self.robot
+
+    def close(self) -> None:
+        if self.robot is not None:
+            self.robot.disconnect()
+        self.robot, self.key = None, None
 
 
 def _init_run_worker(args: argparse.Namespace, baseline_paths: dict[str, Path]) -> _Worker:
@@ -486,12 +511,20 @@ def _run_task(task: RunTask) -> tuple[str, str, dict | None, bool, float, str, s
     track = driving_track(ctx.args, wav, wav.stem, method)
     if track is None:
         return task.method, wav.stem, None, False, 0.0, method.label, method.status
-    result, computed = run_one(ctx.args, method, wav, track, task.common)
+    result, computed = run_one(ctx.args, method, wav, track, task.common, sims=ctx.sims)
     return task.method, wav.stem, result, computed, time.perf_counter() - t0, method.label, method.status
 
 
-def run_one(args: argparse.Namespace, method: Method, wav: Path, track_csv: Path, common: dict) -> tuple[dict, bool]:
-    """Map, play and score one clip; returns (result dict, computed?)."""
+def run_one(
+    args: argparse.Namespace,
+    method: Method,
+    wav: Path,
+    track_csv: Path,
+    common: dict,
+    *,
+    sims: _SimCache | None = None,
+) -> tuple[dict, bool]:
+    """Map, play and score one clip; returns (result dict, computed?). ``sims``: reuse a worker's sim head."""
     from singingbot.metrics import evaluate
     from singingbot.sim import play_song
     from singingbot.tracks import read_blendshape_csv, write_motor_csv
@@ -512,7 +545,8 @@ def run_one(args: argparse.Namespace, method: Method, wav: Path, track_csv: Path
     motors = method.make(read_blendshape_csv(track_csv))
     write_motor_csv(motors, folder / f"{stem}.csv")
     for _ in range(3):  # the sim model may be rewritten while we render: render again on the new one
-        play_song(wav, motors, folder / f"{stem}.mp4", size=args.size, seed=args.seed, quiet=True)
+        robot = sims.get(motors, size=args.size, seed=args.seed, sim_hash=sim_hash) if sims is not None else None
+        play_song(wav, motors, folder / f"{stem}.mp4", size=args.size, seed=args.seed, quiet=True, robot=robot)
         after = file_sha256(SIM_MODEL)
         if after == sim_hash:
             break

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import scipy.signal as ss
 
-from singingbot.dsp import butter, find_peaks, sosfiltfilt
+from singingbot.dsp import butter, find_peaks, resample_poly, sosfiltfilt
 from singingbot.dsp.peaks import PeakPropertyWarning
 
 PEAK_OPTIONS = [
@@ -111,3 +111,28 @@ def test_sosfiltfilt_analytic_and_errors():
     assert np.abs(out[200:-200] - np.sin(2 * np.pi * 5.7 * t[200:-200])).max() < 0.01
     with pytest.raises(ValueError, match="must be greater than padlen, which is 15"):
         sosfiltfilt(sos, np.zeros(15))
+
+
+@pytest.mark.parametrize(
+    "up, down", [(441, 160), (160, 441), (3, 2), (2, 3), (147, 160), (1, 5), (5, 1), (6, 4), (7, 7)]
+)
+def test_resample_poly_equals_scipy(up, down):
+    rng = np.random.default_rng(up * 1000 + down)
+    for n in (1, 2, 5, 100, 1234, 17001):
+        x = rng.normal(size=n)
+        ours, theirs = resample_poly(x, up, down), ss.resample_poly(x, up, down)
+        assert ours.dtype == theirs.dtype and ours.shape == theirs.shape, n
+        assert np.array_equal(ours, theirs), n
+
+
+def test_resample_poly_analytic_and_errors():
+    t_in = np.arange(16000) / 16000
+    out = resample_poly(np.sin(2 * np.pi * 440 * t_in), 44100, 16000)  # reduced to 441 / 160
+    assert out.shape == (44100,)
+    t_out = np.arange(44100) / 44100
+    assert np.abs(out[2000:-2000] - np.sin(2 * np.pi * 440 * t_out[2000:-2000])).max() < 1e-3
+    assert np.array_equal(resample_poly(np.arange(4.0), 3, 3), np.arange(4.0))
+    with pytest.raises(ValueError, match="up and down must be integers >= 1"):
+        resample_poly(np.zeros(4), 0, 1)
+    with pytest.raises(ValueError, match="x must be 1-D"):
+        resample_poly(np.zeros((2, 2)), 2, 1)

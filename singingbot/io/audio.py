@@ -1,8 +1,8 @@
 """Audio reading: any soundfile/FFmpeg-readable file -> mono float32 at a chosen rate.
 
 Stereo and multi-channel files are averaged to mono. Other sample rates are resampled with a
-polyphase filter (``scipy.signal.resample_poly``). Files whose container libsndfile cannot read
-(mp4, m4a, ...) are decoded with PyAV. A silent file is returned as is (all zeros); callers decide
+polyphase filter (``scipy.signal.resample_poly``'s numbers, computed by :mod:`singingbot.dsp.resample`). Files
+whose container libsndfile cannot read (mp4, m4a, ...) are decoded with PyAV. A silent file is returned as is (all zeros); callers decide
 what silence means for them.
 
 A truncated file (a WAV whose header declares more samples than the file holds, or any file that
@@ -399,7 +399,7 @@ def resample(samples: np.ndarray, sr_in: int, sr_out: int) -> np.ndarray:
     """
     if sr_in == sr_out:
         return np.asarray(samples, dtype=np.float32)
-    from scipy.signal import resample_poly  # imported here: scipy.signal costs ~1-4 s of start-up
+    from singingbot.dsp.resample import resample_poly  # scipy.signal's numbers without its 1-4 s import
 
     g = gcd(sr_in, sr_out)
     return resample_poly(np.asarray(samples, dtype=np.float64), sr_out // g, sr_in // g).astype(np.float32)

@@ -156,10 +156,13 @@ class SimHobbs(Robot):
         """Return to the state :meth:`connect` left (rest, settled), without recompiling the model or the renderer.
 
         What follows is bit-identical to a fresh ``disconnect(); connect()``: the integration state (warm-start
-        included), the servo set-points, the frame counter and the read-out noise generator are restored.
+        included), the servo set-points, the frame counter and the read-out noise generator are restored, and
+        the renderer's GL context is made current again (another renderer, e.g. the avatar's, may have taken it).
         """
         if not self.is_connected:
             raise RuntimeError("SimHobbs is not connected; call connect() first")
+        if self.renderer is not None:
+            self.renderer.make_current()
         state, setpoint, target = self._initial
         mujoco.mj_setState(self.model, self.data, state, mujoco.mjtState.mjSTATE_INTEGRATION)
         self._setpoint[:], self._target[:] = setpoint, target

@@ -58,6 +58,10 @@ class OffscreenRenderer:
         self._fill_sky = False
         self.fill_plain_sky = fill_plain_sky
 
+    def make_current(self) -> None:
+        """Make this renderer's GL context the thread's current one again (after another renderer's was made)."""
+        self._ctx.make_current()
+
     def render(self, data: mujoco.MjData) -> np.ndarray:
         """Return the current frame, shape (size, size, 3) uint8 (a new array)."""
         self.update_scene(data)

@@ -74,16 +74,39 @@ def open_trace(rrd: str | Path | None, *, spawn: bool = False) -> Iterator["Reru
 
 
 def play_song(
-    song: str | Path, motors: MotorTrack, out_mp4: str | Path, *, size: int = 256, seed: int = 0, quiet: bool = False
+    song: str | Path,
+    motors: MotorTrack,
+    out_mp4: str | Path,
+    *,
+    size: int = 256,
+    seed: int = 0,
+    quiet: bool = False,
+    robot: SimHobbs | None = None,
 ) -> PlayResult:
     """Play ``motors`` (fitted to the song) on the sim head into ``out_mp4`` with ``song`` as its audio.
 
+    ``robot``: a connected head made by :func:`sim_robot` with this ``size``, ``seed``, the track's fps and
+    layout, to play on instead of a new one (model compile, renderer and rest settle skipped): it is
+    :meth:`~SimHobbs.reset` first, so the frames are those of a new head, and left connected.
     ``seconds["total"]`` is the whole run's wall clock: model loading and the encoder's flush included.
     """
     t_start = time.perf_counter()
     motors = fitted_to_song(song, motors, quiet=quiet)
-    with sim_robot(size=size, fps=motors.fps, seed=seed, layout=motors.layout) as robot:
-        with open_video(out_mp4, song=song, fps=motors.fps, size=size) as writer:
-            result = play(robot, motors, writer, quiet=quiet)
+    if robot is None:
+        with sim_robot(size=size, fps=motors.fps, seed=seed, layout=motors.layout) as robot:
+            result = _play_into(robot, song, motors, out_mp4, size=size, quiet=quiet)
+    else:
+        wanted = (size, float(motors.fps), seed, motors.layout)
+        if not robot.is_connected or (robot.size, robot.fps, robot.seed, robot.layout) != wanted:
+            raise ValueError("play_song: the robot given is not connected or not for this size, fps, seed and layout")
+        robot.reset()
+        result = _play_into(robot, song, motors, out_mp4, size=size, quiet=quiet)
     result.seconds["total"] = time.perf_counter() - t_start
     return result
+
+
+def _play_into(
+    robot: SimHobbs, song: str | Path, motors: MotorTrack, out_mp4: str | Path, *, size: int, quiet: bool
+) -> PlayResult:
+    with open_video(out_mp4, song=song, fps=motors.fps, size=size) as writer:
+        return play(robot, motors, writer, quiet=quiet)
