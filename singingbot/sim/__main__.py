@@ -1,6 +1,7 @@
 """``python -m singingbot.sim play ...``: see :mod:`singingbot.sim.cli`."""
 
 import argparse
+import gc
 import sys
 from collections.abc import Sequence
 
@@ -30,4 +31,8 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    status = main()
+    # Every output is written and closed by now. Freezing the heap spares the interpreter's exit a last
+    # collection of every module's objects (rerun alone is ~720 modules): 0.4-1.2 s of a play's wall time.
+    gc.freeze()
+    sys.exit(status)
