@@ -2,7 +2,10 @@
 
 The robot's renderer keeps its GL context current in the playing thread; the avatar renderer is created
 and used only in one worker thread (EGL contexts are current per thread), so the two never interfere and
-the avatar frame of step i is rendered while the robot's physics and render of step i run.
+the avatar frame of step i is rendered while the robot's physics and render of step i run. The avatar's
+posing (blend shapes, normals, the faces that face the camera: numpy, no GL) runs in a second thread one
+frame ahead, so the GL thread only uploads and rasterises: the avatar's frame takes the longer of the two
+stages instead of their sum. The frames are the same either way.
 """
 
 from __future__ import annotations
@@ -13,7 +16,7 @@ from concurrent.futures import Future, ThreadPoolExecutor
 import numpy as np
 
 from singingbot.avatar3d.face_model import FaceModel
-from singingbot.avatar3d.renderer import AvatarRenderer
+from singingbot.avatar3d.renderer import AvatarRenderer, PosedFrame
 from singingbot.tracks import BlendshapeTrack
 
 
@@ -32,22 +35,43 @@ class AvatarCompanion:
 
     def __init__(self, track: BlendshapeTrack, face: FaceModel, size: int, identity: int = 0):
         self.track = track
-        self.busy_seconds = 0.0
+        self._pose_seconds = 0.0
+        self._draw_seconds = 0.0
         self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="avatar")
+        self._posing = ThreadPoolExecutor(max_workers=1, thread_name_prefix="avatar-pose")
         self._renderer: AvatarRenderer = self._pool.submit(AvatarRenderer, face, size, identity).result()
+        self._ahead: dict[int, Future] = {}  # track frame -> its PosedFrame, started one frame early
 
-    def _frame(self, i: int) -> np.ndarray:
+    @property
+    def busy_seconds(self) -> float:
+        """Seconds spent posing and drawing avatar frames (the two overlap: posing runs a frame ahead)."""
+        return self._pose_seconds + self._draw_seconds
+
+    def _pose(self, k: int) -> PosedFrame:
         t0 = time.perf_counter()
-        k = min(i, self.track.n_frames - 1)
-        frame = self._renderer.render(self.track.weights[k], self.track.head_pose[k])
-        self.busy_seconds += time.perf_counter() - t0
-        return frame
+        posed = self._renderer.pose(self.track.weights[k], self.track.head_pose[k])
+        self._pose_seconds += time.perf_counter() - t0
+        return posed
+
+    def _draw(self, posed: Future) -> np.ndarray:
+        frame = posed.result()
+        t0 = time.perf_counter()
+        self._renderer.upload(frame)
+        rgb = self._renderer.draw()
+        self._draw_seconds += time.perf_counter() - t0
+        return rgb
 
     def submit(self, i: int) -> Future:
         """Start rendering frame ``i`` (the last track frame past its end); ``.result()`` is (size, size, 3) uint8."""
-        return self._pool.submit(self._frame, i)
+        last = self.track.n_frames - 1
+        k = min(i, last)
+        posed = self._ahead.pop(k, None) or self._posing.submit(self._pose, k)
+        if min(i + 1, last) != k:
+            self._ahead[k + 1] = self._posing.submit(self._pose, k + 1)
+        return self._pool.submit(self._draw, posed)
 
     def close(self) -> None:
+        self._posing.shutdown(cancel_futures=True)
         self._pool.submit(self._renderer.close).result()
         self._pool.shutdown()
 
