@@ -224,6 +224,67 @@ def sky_fill_ab(args: argparse.Namespace) -> int:
     return 0
 
 
+def avatar_ab(args: argparse.Namespace) -> int:
+    """``play --side-by-side`` of the bundled song in this process, the avatar posed one frame ahead in its own
+    thread or posed and drawn in turn in one thread (as before), alternating; same frames either way."""
+    from concurrent.futures import Future
+
+    from singingbot.avatar3d.face_model import load_face_model
+    from singingbot.avatar3d.side_by_side import AvatarCompanion
+    from singingbot.sim.__main__ import build_parser
+    from singingbot.sim.cli import _play_to_files, source_tracks
+
+    class OneThread(AvatarCompanion):
+        def submit(self, i: int) -> Future:
+            k = min(i, self.track.n_frames - 1)
+
+            def work() -> object:
+                posed: Future = Future()
+                posed.set_result(self._pose(k))
+                return self._draw(posed)
+
+            return self._pool.submit(work)
+
+    song = Path(__file__).resolve().parents[1] / "singingbot" / "data" / "assets" / "default_song.wav"
+    results: dict[str, list[tuple[float, float, float]]] = {"one thread": [], "posed ahead": []}
+    digests: dict[str, set[str]] = {k: set() for k in results}
+    loads, speeds = [], []
+    face = load_face_model(None)
+    with tempfile.TemporaryDirectory() as tmp:
+        for r in range(args.repeat):
+            for mode in ("one thread", "posed ahead") if r % 2 == 0 else ("posed ahead", "one thread"):
+                out = Path(tmp) / f"sbs_{mode.replace(' ', '_')}.mp4"
+                cli_args = build_parser().parse_args(["play", str(song), "-o", str(out), "--side-by-side", "--quiet"])
+                motors, track = source_tracks(cli_args)
+                loads.append(os.getloadavg()[0])
+                speeds.append(machine_speed())
+                cls = OneThread if mode == "one thread" else AvatarCompanion
+                companion = cls(track, face, cli_args.size, cli_args.identity)
+                cpu0 = resource.getrusage(resource.RUSAGE_SELF)
+                try:
+                    res = _play_to_files(cli_args, motors, track, companion)
+                finally:
+                    companion.close()
+                cpu1 = resource.getrusage(resource.RUSAGE_SELF)
+                cpu = cpu1.ru_utime + cpu1.ru_stime - cpu0.ru_utime - cpu0.ru_stime
+                results[mode].append((res.realtime_factor, res.seconds["avatar"], 1000 * cpu / res.n_frames))
+                digests[mode].add(hashlib.sha256(out.read_bytes()).hexdigest())
+    print(
+        f"bench_sim --avatar-ab: {args.repeat} alternating runs per mode of play --side-by-side (bundled song), "
+        f"load average {min(loads):.1f}-{max(loads):.1f}; machine reference median: python loop "
+        f"{statistics.median(x['python_ms'] for x in speeds):.1f} ms, numpy {statistics.median(x['numpy_ms'] for x in speeds):.1f} ms"
+    )
+    for mode, rs in results.items():
+        print(
+            f"  {mode:12s}: {statistics.median(r[0] for r in rs):.2f}x real time (median; "
+            f"{', '.join(f'{r[0]:.2f}' for r in rs)}), avatar busy {statistics.median(r[1] for r in rs):.1f} s, "
+            f"process CPU {statistics.median(r[2] for r in rs):.1f} ms/frame"
+        )
+    same = len(digests["one thread"] | digests["posed ahead"]) == 1
+    print(f"  videos: {'byte-identical' if same else 'DIFFERENT'}")
+    return 0
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=30.0)
@@ -235,9 +296,12 @@ def main() -> int:
     parser.add_argument("--repeat", type=int, default=3, help="interleaved runs per side with --before")
     parser.add_argument("--demo", action="store_true", help="with --before: also time make demo's play command")
     parser.add_argument("--sky-fill-ab", action="store_true", help="flat sky fill on / off in turn (see above)")
+    parser.add_argument("--avatar-ab", action="store_true", help="side by side: avatar posed ahead / in one thread")
     args = parser.parse_args()
     if args.sky_fill_ab:
         return sky_fill_ab(args)
+    if args.avatar_ab:
+        return avatar_ab(args)
     if args.before is not None or args.before_mujoco is not None or args.demo:
         return compare(args)
     with tempfile.TemporaryDirectory() as tmp:
