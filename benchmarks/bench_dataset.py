@@ -1,11 +1,13 @@
 """Dataset samples: IMAGE running mode vs re-opening the VIDEO-mode extractor per sample, on the same images.
 
-Usage: MUJOCO_GL=egl python benchmarks/bench_dataset.py [--n 200] [--size 256] [--settle 0.5]
+Usage: MUJOCO_GL=egl python benchmarks/bench_dataset.py [--n 200] [--size 256] [--settle 0.5 | --settle still]
 
 For ``--n`` random commands (the dataset's own ``chunk_commands``) the head is settled and rendered once, and
 the one image is read by both methods, so any difference is the extractor's. Prints detection counts, the
 largest and mean |difference| of the 52 weights and of the head pose, seconds per sample of each stage
-(settle, render, read by each method) and the machine's load. Nothing is asserted.
+(settle, render, read by each method) and the machine's load. ``--settle still`` holds each command as
+``singingbot dataset`` does by default (until the face is still) and also prints the physics seconds held and
+the physics steps' cost. Nothing is asserted.
 """
 
 import argparse
@@ -28,9 +30,11 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--n", type=int, default=200)
     parser.add_argument("--size", type=int, default=256)
-    parser.add_argument("--settle", type=float, default=0.5)
+    parser.add_argument("--settle", default="0.5", help='seconds, or "still" (the dataset default)')
     args = parser.parse_args()
+    still = args.settle == "still"
     commands = chunk_commands(0, 0, args.n)
+    held = 0.0
     busy = {"settle": 0.0, "render": 0.0, "reopen": 0.0, "image": 0.0}
     found = {"reopen": [], "image": []}
     with silence_native_stderr():
@@ -39,7 +43,11 @@ def main() -> int:
     with SimHobbs(size=args.size) as sim:
         for i, cmd in enumerate(commands):
             t0 = time.perf_counter()
-            sim.settle(cmd, seconds=args.settle)
+            if still:
+                held += sim.settle_until_still(cmd)
+            else:
+                sim.settle(cmd, seconds=float(args.settle))
+                held += float(args.settle)
             t1 = time.perf_counter()
             rgb = sim.render()
             t2 = time.perf_counter()
@@ -63,7 +71,11 @@ def main() -> int:
     n_a = sum(x is not None for x in found["reopen"])
     n_b = sum(x is not None for x in found["image"])
     per = {k: 1000 * v / args.n for k, v in busy.items()}
-    print(f"bench_dataset: {args.n} samples at {args.size} px, settle {args.settle} s, {os.cpu_count()} CPUs")
+    steps = held * 30.0 * 4  # 30 fps, 4 substeps a frame
+    print(
+        f"bench_dataset: {args.n} samples at {args.size} px, settle {args.settle}, {os.cpu_count()} CPUs; physics "
+        f"held {held / args.n:.3f} s a sample ({steps / args.n:.0f} steps, {1000 * busy['settle'] / max(steps, 1):.2f} ms a step)"
+    )
     print(f"  faces found: re-open {n_a}, IMAGE mode {n_b}, both {len(both)}")
     if both:
         print(
