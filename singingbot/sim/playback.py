@@ -124,7 +124,7 @@ def play(
     timing = {"physics": 0.0, "render": 0.0, "encode": 0.0, "log": 0.0}
     t_start = time.perf_counter()
     robot.settle(motors.values[0], seconds=settle_seconds)
-    busy = {"physics": 0.0, "encode": 0.0, "log": 0.0}
+    busy = {"physics": 0.0, "encode": 0.0}
 
     def timed(stage: str, func: Callable[..., object], *args: object) -> object:
         t0 = time.perf_counter()
@@ -132,16 +132,11 @@ def play(
         busy[stage] += time.perf_counter() - t0
         return out
 
-    def timed_log(func: Callable[..., object], *args: object) -> object:
-        return timed("log", func, *args)
-
     # Three-stage pipeline: while this thread rasterises frame i, a worker steps the physics of frame i + 1
-    # and another encodes frame i - 1 (MuJoCo and libx264 release the GIL). The recorder gets the frames in
-    # order on a thread of its own (its JPEG compression would otherwise sit between two renders).
-    with ThreadPoolExecutor(max_workers=2) as pool, ThreadPoolExecutor(max_workers=1) as log_pool:
+    # and another encodes frame i - 1 (MuJoCo and libx264 release the GIL).
+    with ThreadPoolExecutor(max_workers=2) as pool:
         physics = pool.submit(timed, "physics", robot.send_action, motors.values[0])
         encoding = None
-        logged: Future | None = None
         for i in progress(range(n), total=n, desc="play", quiet=quiet):
             physics.result()
             achieved[i] = robot.motor_positions()
@@ -158,16 +153,14 @@ def play(
             if encoding is not None:
                 encoding.result()
             encoding = pool.submit(timed, "encode", writer.write, frame)
+            t2 = time.perf_counter()
             if recorder is not None:
-                if logged is not None:
-                    logged.result()
-                logged = log_pool.submit(timed_log, recorder.log_frame, i, i / fps, frame)
+                recorder.log_frame(i, i / fps, frame)
             timing["render"] += t1 - t0
+            timing["log"] += time.perf_counter() - t2
         if encoding is not None:
             encoding.result()
-        if logged is not None:
-            logged.result()
-    timing["physics"], timing["encode"], timing["log"] = busy["physics"], busy["encode"], busy["log"]
+    timing["physics"], timing["encode"] = busy["physics"], busy["encode"]
     achieved_track = MotorTrack(achieved, fps, {"source": "SimHobbs achieved positions"}, layout=motors.layout)
     report = tracking_report(motors.values, achieved, saturated, motor_names=motors.layout.motor_names)
     if recorder is not None:
