@@ -15,6 +15,7 @@ import numpy as np
 
 from singingbot.errors import RenderBackendError
 from singingbot.gl_context import gl_context
+from singingbot.sim.gl_direct import check_errors, gl_functions
 
 
 class OffscreenRenderer:
@@ -80,9 +81,7 @@ class OffscreenRenderer:
         """Rasterise the scene captured by :meth:`update_scene`; returns (size, size, 3) uint8 (a new array)."""
         mujoco.mjr_render(self._rect, self._scene, self._con)
         if self._fill_sky:
-            from OpenGL import GL
-
-            GL.glCallList(self._sky_list)
+            gl_functions().glCallList(self._sky_list)
         mujoco.mjr_readPixels(self._rgb, None, self._rect, self._con)
         return np.flipud(self._rgb).copy()
 
@@ -109,9 +108,7 @@ class OffscreenRenderer:
         """Free the GL context."""
         if self._ctx is not None:
             if self._sky_list is not None:
-                from OpenGL import GL
-
-                GL.glDeleteLists(self._sky_list, 1)
+                gl_functions().glDeleteLists(self._sky_list, 1)
             self._con.free()
             self._ctx.free()
             self._ctx = None
@@ -170,8 +167,10 @@ def _background_list(rgb: tuple[int, int, int]) -> int:
     (``glDepthRange(0, 0)``) passes exactly where nothing was drawn; it writes no depth, and every state it
     touches is restored.
     """
-    from OpenGL import GL
-
+    GL = gl_functions()
+    for _ in range(16):  # errors left by earlier calls (not the list's) are not this list's to report
+        if GL.glGetError() == GL.GL_NO_ERROR:
+            break
     lst = GL.glGenLists(1)
     GL.glNewList(lst, GL.GL_COMPILE)
     GL.glPushAttrib(GL.GL_ALL_ATTRIB_BITS)
@@ -211,6 +210,7 @@ def _background_list(rgb: tuple[int, int, int]) -> int:
     GL.glMatrixMode(GL.GL_MODELVIEW)
     GL.glPopAttrib()
     GL.glEndList()
+    check_errors("the flat sky fill's display list")
     return lst
 
 
