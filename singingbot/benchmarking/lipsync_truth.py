@@ -410,7 +410,7 @@ def build_training_corpus(out_dir: str | Path) -> list[TruthClip]:
     :data:`TRAIN_SONG_LYRICS` sung by ``kal_diphone``."""
     songs = [
         *TRAIN_SONGS,
-        *((ly, walk_melody(len(ly.split()), i), bpm) for i, (ly, bpm) in enumerate(TRAIN_SONG_LYRICS)),
+        *_walked_songs(TRAIN_SONG_LYRICS, 0),
     ]
     return _said_and_sung(out_dir, "train", TRAIN_SENTENCES, songs)
 
@@ -446,31 +446,25 @@ def build_truth_corpus(
     return clips
 
 
+def _walked_songs(lyrics: tuple[tuple[str, float], ...], first_seed: int) -> list[tuple[str, str, float]]:
+    """``(syllables, melody, bpm)`` for each of ``lyrics``, sung to :func:`walk_melody` of seeds ``first_seed``,
+    ``first_seed + 1``, ..."""
+    return [(sylls, walk_melody(len(sylls.split()), first_seed + i), bpm) for i, (sylls, bpm) in enumerate(lyrics)]
+
+
 def build_fresh_corpus(out_dir: str | Path) -> list[TruthClip]:
     """The blind clips (split "fresh"): :data:`FRESH_SENTENCES` in every available voice and
     :data:`FRESH_SONG_LYRICS` sung by ``kal_diphone``."""
-    songs = [
-        (sylls, walk_melody(len(sylls.split()), FRESH_MELODY_SEED + i), bpm)
-        for i, (sylls, bpm) in enumerate(FRESH_SONG_LYRICS)
-    ]
-    return _said_and_sung(out_dir, "fresh", FRESH_SENTENCES, songs)
+    return _said_and_sung(out_dir, "fresh", FRESH_SENTENCES, _walked_songs(FRESH_SONG_LYRICS, FRESH_MELODY_SEED))
 
 
 def build_check_corpus(out_dir: str | Path) -> list[TruthClip]:
     """The check clips (split "check"): :data:`CHECK_SENTENCES` in every available voice and
     :data:`CHECK_SONG_LYRICS` sung by ``kal_diphone``."""
-    songs = [
-        (sylls, walk_melody(len(sylls.split()), CHECK_MELODY_SEED + i), bpm)
-        for i, (sylls, bpm) in enumerate(CHECK_SONG_LYRICS)
-    ]
-    return _said_and_sung(out_dir, "check", CHECK_SENTENCES, songs)
+    return _said_and_sung(out_dir, "check", CHECK_SENTENCES, _walked_songs(CHECK_SONG_LYRICS, CHECK_MELODY_SEED))
 
 
 def build_blind_corpus(out_dir: str | Path) -> list[TruthClip]:
     """The second blind clips (split "blind"): :data:`BLIND_SENTENCES` in every available voice and
     :data:`BLIND_SONG_LYRICS` sung by ``kal_diphone``."""
-    songs = [
-        (sylls, walk_melody(len(sylls.split()), BLIND_MELODY_SEED + i), bpm)
-        for i, (sylls, bpm) in enumerate(BLIND_SONG_LYRICS)
-    ]
-    return _said_and_sung(out_dir, "blind", BLIND_SENTENCES, songs)
+    return _said_and_sung(out_dir, "blind", BLIND_SENTENCES, _walked_songs(BLIND_SONG_LYRICS, BLIND_MELODY_SEED))
