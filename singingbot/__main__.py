@@ -1,5 +1,3 @@
-import sys
+from singingbot.cli import entry
 
-from singingbot.cli import main
-
-sys.exit(main())
+entry()

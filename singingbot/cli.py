@@ -8,6 +8,7 @@ import sys
 
 try:  # a Ctrl-C while the command starts: the same one line as later, not a traceback of an import
     import argparse
+    import gc
     import importlib
     from collections.abc import Callable, Sequence
     from typing import NoReturn
@@ -113,5 +114,17 @@ def main(argv: Sequence[str] | None = None) -> int:
         return run_guarded(f"singingbot {args.command}", args.func, args)
 
 
+def entry() -> NoReturn:
+    """The console script and ``python -m singingbot``: :func:`main`, then exit with its status.
+
+    Every output is written and closed when :func:`main` returns. Freezing the heap spares the interpreter's exit a
+    last collection of every module's objects (what ``python -m singingbot.sim`` does too); :func:`main` itself does
+    not, so a program that calls it keeps collecting.
+    """
+    status = main()
+    gc.freeze()
+    sys.exit(status)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    entry()
