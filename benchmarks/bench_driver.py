@@ -122,14 +122,12 @@ def main(argv: list[str] | None = None) -> int:
     methods = [m.strip() for m in args.methods.split(",") if m.strip()]
     out = args.out or Path(tempfile.mkdtemp(prefix="singingbot-bench-driver-"))
     t0 = time.perf_counter()
-    if args.fresh + args.check + args.blind > 1:
+    written = {"fresh": build_fresh_corpus, "check": build_check_corpus, "blind": build_blind_corpus}
+    chosen = [split for split in written if getattr(args, split)]
+    if len(chosen) > 1:
         ap.error("--fresh, --check and --blind choose different clips; give one")
-    if args.fresh:
-        clips = build_fresh_corpus(out)
-    elif args.check:
-        clips = build_check_corpus(out)
-    elif args.blind:
-        clips = build_blind_corpus(out)
+    if chosen:
+        clips = written[chosen[0]](out)
     else:
         clips = build_truth_corpus(out, n_speech=2 if args.quick else None, n_songs=2 if args.quick else None)
     print(f"{len(clips)} clips in {out} ({time.perf_counter() - t0:.1f} s)", file=sys.stderr)

@@ -118,34 +118,31 @@ def test_short_benchmark_run(tmp_path):
     assert p["bilabial_recall"] >= 0.8 and p["jaw_peaks_in_vowels"] >= 0.8  # dev clips: measured 1.0 and 0.9
 
 
-def test_check_split_shares_no_sentence_song_or_melody_seed_with_the_other_splits():
+def test_the_written_splits_share_no_sentence_song_or_melody_seed_with_any_other_list():
+    from itertools import combinations
+
     from singingbot.benchmarking import lipsync_truth as lt
 
-    others = {*lt.SPEECH_SENTENCES, *lt.TRAIN_SENTENCES, *lt.FRESH_SENTENCES}
-    assert not others & set(lt.CHECK_SENTENCES) and len(set(lt.CHECK_SENTENCES)) == 8
-    lyrics = {s for s, *_ in (*lt.SONGS, *lt.TRAIN_SONGS, *lt.TRAIN_SONG_LYRICS, *lt.FRESH_SONG_LYRICS)}
-    assert not lyrics & {s for s, _ in lt.CHECK_SONG_LYRICS}
-    check_seeds = set(range(lt.CHECK_MELODY_SEED, lt.CHECK_MELODY_SEED + len(lt.CHECK_SONG_LYRICS)))
-    used = {*range(len(lt.TRAIN_SONG_LYRICS)), *range(lt.FRESH_MELODY_SEED, lt.FRESH_MELODY_SEED + 6)}
-    assert not check_seeds & used
-
-
-def test_blind_split_shares_no_sentence_song_or_melody_seed_with_the_other_splits():
-    from singingbot.benchmarking import lipsync_truth as lt
-
-    others = {*lt.SPEECH_SENTENCES, *lt.TRAIN_SENTENCES, *lt.FRESH_SENTENCES, *lt.CHECK_SENTENCES}
-    assert not others & set(lt.BLIND_SENTENCES) and len(set(lt.BLIND_SENTENCES)) == 8
+    written = {
+        "fresh": (lt.FRESH_SENTENCES, lt.FRESH_SONG_LYRICS, lt.FRESH_MELODY_SEED),
+        "check": (lt.CHECK_SENTENCES, lt.CHECK_SONG_LYRICS, lt.CHECK_MELODY_SEED),
+        "blind": (lt.BLIND_SENTENCES, lt.BLIND_SONG_LYRICS, lt.BLIND_MELODY_SEED),
+    }
+    for sentences, lyrics, _ in written.values():
+        assert len(set(sentences)) == 8 and len({s for s, _ in lyrics}) == 6
+    sentences = {"speech": lt.SPEECH_SENTENCES, "train": lt.TRAIN_SENTENCES, **{k: v[0] for k, v in written.items()}}
     lyrics = {
-        s for s, *_ in (*lt.SONGS, *lt.TRAIN_SONGS, *lt.TRAIN_SONG_LYRICS, *lt.FRESH_SONG_LYRICS, *lt.CHECK_SONG_LYRICS)
+        "songs": [s for s, *_ in lt.SONGS],
+        "train": [s for s, *_ in (*lt.TRAIN_SONGS, *lt.TRAIN_SONG_LYRICS)],
+        **{k: [s for s, _ in v[1]] for k, v in written.items()},
     }
-    assert not lyrics & {s for s, _ in lt.BLIND_SONG_LYRICS} and len(lt.BLIND_SONG_LYRICS) == 6
-    blind_seeds = set(range(lt.BLIND_MELODY_SEED, lt.BLIND_MELODY_SEED + len(lt.BLIND_SONG_LYRICS)))
-    used = {
-        *range(len(lt.TRAIN_SONG_LYRICS)),
-        *range(lt.FRESH_MELODY_SEED, lt.FRESH_MELODY_SEED + len(lt.FRESH_SONG_LYRICS)),
-        *range(lt.CHECK_MELODY_SEED, lt.CHECK_MELODY_SEED + len(lt.CHECK_SONG_LYRICS)),
+    seeds = {
+        "train": range(len(lt.TRAIN_SONG_LYRICS)),
+        **{k: range(seed, seed + len(songs)) for k, (_, songs, seed) in written.items()},
     }
-    assert not blind_seeds & used
+    for lists in (sentences, lyrics, seeds):
+        for (a, xs), (b, ys) in combinations(lists.items(), 2):
+            assert not set(xs) & set(ys), (a, b)
 
 
 @pytest.mark.skipif(shutil.which("festival") is None, reason="Festival is not installed")

@@ -69,8 +69,9 @@ class TruthClip:
         In time order, covering the clip.
     notes : tuple of (hz, start, end)
         Sung notes (singing clips only).
-    split : {"dev", "heldout", "fresh", "check"}
-        Which list the clip comes from (all of them have been looked at while tuning; see the lists).
+    split : {"dev", "heldout", "fresh", "check", "blind", "train"}
+        Which list the clip comes from (see the lists: "blind" was scored once; the others were looked at while
+        tuning, and "train" only fits the closure discriminant).
     voice : str
         Who says or sings it: a Festival voice name, or "arctic" for the recorded ARCTIC utterance.
     """
