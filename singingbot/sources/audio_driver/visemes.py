@@ -155,16 +155,17 @@ def centred_follow(
     forward_target : (T,), optional
         What the forward half follows instead of ``target`` (the jaw's: with the lip closures shut in).
     """
-    fwd = follow(target if forward_target is None else forward_target, attack_s=attack_s, release_s=release_s,
-                 frame_rate=frame_rate)  # fmt: skip
+    ahead = target if forward_target is None else forward_target
+    fwd = follow(ahead, attack_s=attack_s, release_s=release_s, frame_rate=frame_rate)
     bwd = follow(target[::-1], attack_s=release_s, release_s=attack_s, frame_rate=frame_rate)[::-1]
     return 0.5 * (fwd + bwd)
 
 
 def closures(feat: Features, act: np.ndarray) -> np.ndarray:
     """Closure strength per frame in [0, 1]: held over each closure the discriminant of :mod:`.closure_detector`
-    calls bilabial (its span, :func:`.closure_detector.closure_spans`), with 60 ms Gaussian edges; the strength
-    rises with its score and the singing around it."""
+    calls bilabial (its span, :func:`.closure_detector.closure_spans`), with Gaussian edges of
+    :data:`CLOSURE_WIDTH_S` full width at half maximum; the strength rises with its score and the singing around
+    it."""
     n = feat.n_frames
     out = np.zeros(n)
     if n < 3:
@@ -218,7 +219,8 @@ def mouth_curves(
     if hf_ratio is not None:
         jaw_scale = jaw_scale * (1 - FRICATIVE_JAW_CUT * fricative_share(hf_ratio))
     target = np.clip(act * jaw_scale * jaw_gain, 0.0, 1.0)
-    jaw = centred_follow(target, forward_target=target * (1 - 0.9 * closure))
+    shut = 1 - 0.9 * closure  # what the lip closures leave of the jaw
+    jaw = centred_follow(target, forward_target=target * shut)
     # inside a phrase the jaw shuts only for lip closures: t, d, k, s keep the teeth a little apart
     half = int(0.2 * FRAME_RATE)
     between = np.minimum(
@@ -229,7 +231,7 @@ def mouth_curves(
         JAW_FLOOR * maximum_filter1d(jaw, size=2 * half + 1, mode="nearest") * np.clip((between - 0.2) / 0.3, 0.0, 1.0)
     )
     floor = uniform_filter1d(floor, size=int(0.1 * FRAME_RATE), mode="nearest")  # no corners: they would be peaks
-    jaw = np.maximum(jaw, floor) * (1 - 0.9 * closure)
+    jaw = np.maximum(jaw, floor) * shut
     out["jawOpen"] = uniform_filter1d(jaw, size=JAW_SMOOTH_FRAMES, mode="nearest")
     shape_amount = follow(np.sqrt(np.clip(act, 0.0, 1.0)), attack_s=0.04, release_s=0.15)
     for k, vowel in enumerate(VOWELS):
