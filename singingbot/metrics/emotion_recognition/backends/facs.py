@@ -180,6 +180,8 @@ _PAIR_SUPPORT = np.vstack(
 )
 """Every category alone and every compound pair: the AUs they move together."""
 _NORMS = np.sqrt((COMBINATION_TEMPLATES**2).sum(axis=1))
+_CATEGORY_ROWS = [np.flatnonzero(COMBINATION_CATEGORY == c) for c in range(len(TEMPLATES))]
+"""Per category, its rows of :data:`COMBINATION_TEMPLATES`."""
 _VA = np.array([VA_COORDINATES[c] for c in CATEGORIES])
 
 
@@ -198,8 +200,7 @@ def category_probabilities(x: np.ndarray, steadiness: float = 1.0, explained_sha
     fit = dot**2 / (_NORMS**2 * xx)  # cos^2 against every combination
     shown = np.clip(dot / _NORMS**2, 0.0, 1.0)  # share of the combination's expected reading the face shows
     completeness, fraction = np.zeros(n_cat), np.zeros(n_cat)
-    for c in range(n_cat):
-        rows = np.flatnonzero(COMBINATION_CATEGORY == c)
+    for c, rows in enumerate(_CATEGORY_ROWS):
         best = rows[np.argmax(fit[rows])]
         completeness[c], fraction[c] = fit[best], shown[best]
     explained = (SUPPORT @ (x**2)) / xx
