@@ -60,6 +60,15 @@ def interrupted(prog: str, exc: KeyboardInterrupt) -> int:
     return 130
 
 
+def interrupted_import(prog: str, exc: ImportError) -> int:
+    """:func:`interrupted` for the Ctrl-C or SIGTERM an ImportError stands for (a compiled module's init that was
+    interrupted); any other ImportError is raised again."""
+    cause = interrupt_behind(exc)
+    if cause is None:
+        raise exc
+    return interrupted(prog, cause)
+
+
 def run_guarded(prog: str, func: Callable[[argparse.Namespace], int | None], args: argparse.Namespace) -> int:
     """Run ``func(args)``; report a SingingBotError as one line and return 2, Ctrl-C 130, SIGTERM 143."""
     try:
@@ -73,10 +82,7 @@ def run_guarded(prog: str, func: Callable[[argparse.Namespace], int | None], arg
     except KeyboardInterrupt as exc:
         return interrupted(prog, exc)
     except ImportError as exc:
-        cause = interrupt_behind(exc)
-        if cause is None:
-            raise
-        return interrupted(prog, cause)
+        return interrupted_import(prog, exc)
 
 
 DESCRIPTION = "SingingBot: make a robot face sing (song -> blendshapes -> motors -> MuJoCo head -> metrics)."
@@ -107,23 +113,22 @@ def main(argv: Sequence[str] | None = None) -> int:
         except KeyboardInterrupt as exc:
             return interrupted("singingbot", exc)
         except ImportError as exc:
-            cause = interrupt_behind(exc)
-            if cause is None:
-                raise
-            return interrupted("singingbot", cause)
+            return interrupted_import("singingbot", exc)
         return run_guarded(f"singingbot {args.command}", args.func, args)
 
 
-def entry() -> NoReturn:
-    """The console script and ``python -m singingbot``: :func:`main`, then exit with its status.
-
-    Every output is written and closed when :func:`main` returns. Freezing the heap spares the interpreter's exit a
-    last collection of every module's objects (what ``python -m singingbot.sim`` does too); :func:`main` itself does
-    not, so a program that calls it keeps collecting.
-    """
-    status = main()
+def exit_frozen(status: int) -> NoReturn:
+    """Exit with ``status`` after a command has returned (every output written and closed): the heap is frozen
+    first, which spares the interpreter's exit a last collection of every module's objects (rerun alone is ~720
+    modules: 0.4-1.2 s of a play's wall time). For entry points only; a program that calls a command's ``main``
+    keeps collecting."""
     gc.freeze()
     sys.exit(status)
+
+
+def entry() -> NoReturn:
+    """The console script and ``python -m singingbot``: :func:`main`, then :func:`exit_frozen` with its status."""
+    exit_frozen(main())
 
 
 if __name__ == "__main__":

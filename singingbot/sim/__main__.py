@@ -1,11 +1,9 @@
 """``python -m singingbot.sim play ...``: see :mod:`singingbot.sim.cli`."""
 
 import argparse
-import gc
-import sys
 from collections.abc import Sequence
 
-from singingbot.cli import OneLineParser, common_options, interrupted, run_guarded
+from singingbot.cli import OneLineParser, common_options, exit_frozen, interrupted, run_guarded
 from singingbot.signals import sigterm_as_interrupt
 
 
@@ -31,8 +29,4 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    status = main()
-    # Every output is written and closed by now. Freezing the heap spares the interpreter's exit a last
-    # collection of every module's objects (rerun alone is ~720 modules): 0.4-1.2 s of a play's wall time.
-    gc.freeze()
-    sys.exit(status)
+    exit_frozen(main())
