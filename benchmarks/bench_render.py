@@ -16,7 +16,6 @@ import argparse
 import hashlib
 import json
 import os
-import resource
 import statistics
 import subprocess
 import sys
@@ -26,6 +25,9 @@ from pathlib import Path
 
 import numpy as np
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from machine_speed import process_cpu_seconds  # noqa: E402
+
 os.environ.setdefault("MUJOCO_GL", "egl")
 
 RENDER_VARIANTS = ("baseline", "sky_fill", "offscreen_at_size", "rgba_readback", "pbo_readback", "no_finish_flip_view")
@@ -33,14 +35,8 @@ WARMUP = 5  # first frames (shader compilation, first texture upload) are not ti
 THREAD_VARIANTS = {"child_default_threads": None, "lp_threads_1": "1", "lp_threads_4": "4"}
 
 
-def _cpu() -> float:
-    r = resource.getrusage(resource.RUSAGE_SELF)
-    return r.ru_utime + r.ru_stime
-
-
 def _states(frames: int, seed: int = 0) -> list[np.ndarray]:
     """qpos of ``frames`` frames of a busy face (bench_sim's track)."""
-    sys.path.insert(0, str(Path(__file__).resolve().parent))
     from bench_sim import busy_track
 
     from singingbot.sim.hobbs import SimHobbs
@@ -100,7 +96,7 @@ def render_variant(name: str, size: int, states: list[np.ndarray]) -> dict:
     for i, q in enumerate(states):
         data.qpos[:] = q
         mujoco.mj_forward(model, data)
-        t0, c0 = time.perf_counter(), _cpu()
+        t0, c0 = time.perf_counter(), process_cpu_seconds()
         r.update_scene(data)
         if name == "sky_fill":
             frame = r.draw()
@@ -127,7 +123,7 @@ def render_variant(name: str, size: int, states: list[np.ndarray]) -> dict:
             pending = i % 2
         if i >= WARMUP:
             wall += time.perf_counter() - t0
-            cpu += _cpu() - c0
+            cpu += process_cpu_seconds() - c0
         if frame is not None:
             digest.update(frame.tobytes())
     if pending is not None:  # the last frame
@@ -144,7 +140,7 @@ def encode_variant(name: str, frames: list[np.ndarray], tmp: Path) -> dict:
 
     size = frames[0].shape[0]
     path = tmp / f"{name}.mp4"
-    t0, c0 = time.perf_counter(), _cpu()
+    t0, c0 = time.perf_counter(), process_cpu_seconds()
     with av.open(str(path), "w") as container:
         stream = container.add_stream("libx264", rate=30)
         stream.width = stream.height = size
@@ -159,7 +155,7 @@ def encode_variant(name: str, frames: list[np.ndarray], tmp: Path) -> dict:
                 container.mux(p)
         for p in stream.encode(None):
             container.mux(p)
-    wall, cpu = time.perf_counter() - t0, _cpu() - c0
+    wall, cpu = time.perf_counter() - t0, process_cpu_seconds() - c0
     digest = hashlib.sha256()
     with av.open(str(path)) as c:
         for fr in c.decode(video=0):

@@ -41,7 +41,7 @@ import mujoco
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from machine_speed import describe, machine_speed  # noqa: E402
+from machine_speed import describe, machine_speed, median_reference, process_cpu_seconds  # noqa: E402
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
@@ -117,13 +117,12 @@ def compare(args: argparse.Namespace) -> int:
     runs: dict[str, list[dict[int, tuple[float, ...]]]] = {"before": [], "after": []}
     loads = []
     demos: dict[str, list[tuple[float, float, float]]] = {"before": [], "after": []}
-    references: dict[str, list[tuple[float, float]]] = {"before": [], "after": []}
+    references: dict[str, list[dict[str, float]]] = {"before": [], "after": []}
     tmp = Path(tempfile.mkdtemp(prefix="bench_sim_demo_"))
     for _ in range(args.repeat):
         for side, src, mj in (("before", before_src, args.before_mujoco), ("after", after_src, None)):
             loads.append(os.getloadavg()[0])
-            speed = machine_speed()
-            references[side].append((speed["python_ms"], speed["numpy_ms"]))
+            references[side].append(machine_speed())
             if args.sizes:
                 runs[side].append(_child(Path(src), args, mj))
             if args.demo:
@@ -136,10 +135,7 @@ def compare(args: argparse.Namespace) -> int:
     )
     for side, refs in references.items():
         if refs:
-            print(
-                f"  machine reference before each {side} run (median of {len(refs)}): python loop "
-                f"{statistics.median(r[0] for r in refs):.1f} ms, numpy {statistics.median(r[1] for r in refs):.1f} ms"
-            )
+            print(f"  machine reference before each {side} run (median of {len(refs)}): {median_reference(refs)}")
     for size in args.sizes:
         med = {side: [statistics.median(r[size][k] for r in rs) for k in range(4)] for side, rs in runs.items() if rs}
         for side in ("before", "after"):
@@ -194,10 +190,9 @@ def sky_fill_ab(args: argparse.Namespace) -> int:
                     loads.append(os.getloadavg()[0])
                     speeds.append(machine_speed())
                     out = Path(tmp) / f"robot_{size}_{on}.mp4"
-                    cpu0 = resource.getrusage(resource.RUSAGE_SELF)
+                    cpu0 = process_cpu_seconds()
                     res = play_song(song, track, out, size=size, quiet=True)
-                    cpu1 = resource.getrusage(resource.RUSAGE_SELF)
-                    cpu = cpu1.ru_utime + cpu1.ru_stime - cpu0.ru_utime - cpu0.ru_stime
+                    cpu = process_cpu_seconds() - cpu0
                     s = res.seconds
                     per = [1000 * s[k] / res.n_frames for k in ("physics", "render", "encode")]
                     results.setdefault((size, on), []).append((res.realtime_factor, *per, 1000 * cpu / res.n_frames))
@@ -205,8 +200,8 @@ def sky_fill_ab(args: argparse.Namespace) -> int:
     render.OffscreenRenderer.__init__ = init
     print(
         f"bench_sim --sky-fill-ab: {args.repeat} alternating pairs per size in one process, {args.seconds:g} s track, "
-        f"load average {min(loads):.1f}-{max(loads):.1f}; machine reference median: python loop "
-        f"{statistics.median(x['python_ms'] for x in speeds):.1f} ms, numpy {statistics.median(x['numpy_ms'] for x in speeds):.1f} ms"
+        f"load average {min(loads):.1f}-{max(loads):.1f}; machine reference median: "
+        f"{median_reference(speeds)}"
     )
     for size in args.sizes:
         med = {on: [statistics.median(r[k] for r in results[size, on]) for k in range(5)] for on in (True, False)}
@@ -260,19 +255,18 @@ def avatar_ab(args: argparse.Namespace) -> int:
                 speeds.append(machine_speed())
                 cls = OneThread if mode == "one thread" else AvatarCompanion
                 companion = cls(track, face, cli_args.size, cli_args.identity)
-                cpu0 = resource.getrusage(resource.RUSAGE_SELF)
+                cpu0 = process_cpu_seconds()
                 try:
                     res = _play_to_files(cli_args, motors, track, companion)
                 finally:
                     companion.close()
-                cpu1 = resource.getrusage(resource.RUSAGE_SELF)
-                cpu = cpu1.ru_utime + cpu1.ru_stime - cpu0.ru_utime - cpu0.ru_stime
+                cpu = process_cpu_seconds() - cpu0
                 results[mode].append((res.realtime_factor, res.seconds["avatar"], 1000 * cpu / res.n_frames))
                 digests[mode].add(hashlib.sha256(out.read_bytes()).hexdigest())
     print(
         f"bench_sim --avatar-ab: {args.repeat} alternating runs per mode of play --side-by-side (bundled song), "
-        f"load average {min(loads):.1f}-{max(loads):.1f}; machine reference median: python loop "
-        f"{statistics.median(x['python_ms'] for x in speeds):.1f} ms, numpy {statistics.median(x['numpy_ms'] for x in speeds):.1f} ms"
+        f"load average {min(loads):.1f}-{max(loads):.1f}; machine reference median: "
+        f"{median_reference(speeds)}"
     )
     for mode, rs in results.items():
         print(

@@ -12,6 +12,8 @@ Usage: python benchmarks/machine_speed.py [--repeat 3]
 
 import argparse
 import os
+import resource
+import statistics
 import sys
 import time
 
@@ -47,6 +49,19 @@ def describe(speed: dict[str, float]) -> str:
         f"machine reference: python loop {speed['python_ms']:.1f} ms, numpy 10x 2M sqrt {speed['numpy_ms']:.1f} ms "
         f"(load {speed['load']:.1f})"
     )
+
+
+def median_reference(speeds: list[dict[str, float]]) -> str:
+    """``python loop 61.2 ms, numpy 9.8 ms``: the medians of several :func:`machine_speed` results."""
+    python_ms = statistics.median(x["python_ms"] for x in speeds)
+    numpy_ms = statistics.median(x["numpy_ms"] for x in speeds)
+    return f"python loop {python_ms:.1f} ms, numpy {numpy_ms:.1f} ms"
+
+
+def process_cpu_seconds() -> float:
+    """User + system CPU time of this process so far, all threads, in seconds."""
+    usage = resource.getrusage(resource.RUSAGE_SELF)
+    return usage.ru_utime + usage.ru_stime
 
 
 def main() -> int:
