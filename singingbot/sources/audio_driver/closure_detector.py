@@ -92,12 +92,18 @@ class Dips:
     peak: np.ndarray
 
 
+def lower_side_peak(curve: np.ndarray) -> np.ndarray:
+    """Per frame of ``curve`` (T,), the lower of its maxima over the 200 ms up to and the 200 ms from the frame:
+    high only where the curve is high on both sides (between two syllables, under a dip's shoulders)."""
+    left = maximum_filter1d(curve, size=_HALF + 1, origin=_HALF // 2, mode="nearest")
+    right = maximum_filter1d(curve, size=_HALF + 1, origin=-(_HALF // 2), mode="nearest")
+    return np.minimum(left, right)
+
+
 def _dips(curve: np.ndarray) -> Dips:
     smooth = uniform_filter1d(curve, size=3, mode="nearest")
     n = len(smooth)
-    left = maximum_filter1d(smooth, size=_HALF + 1, origin=_HALF // 2, mode="nearest")
-    right = maximum_filter1d(smooth, size=_HALF + 1, origin=-(_HALF // 2), mode="nearest")
-    peak = np.minimum(left, right)
+    peak = lower_side_peak(smooth)
     is_min = np.zeros(n, dtype=bool)
     is_min[1:-1] = (smooth[1:-1] <= smooth[:-2]) & (smooth[1:-1] < smooth[2:])
     return Dips(smooth, is_min, peak - smooth, peak)
@@ -141,10 +147,7 @@ def candidate_dips(
     shaped = np.maximum(before.std(axis=1), after.std(axis=1)) >= MIN_SHAPE_CHANGE_DB
     level_dip = level.is_min & (level.depth >= CANDIDATE_DIP_DB) & shaped
     contrast_dip = contrast.is_min & (contrast.depth >= CONTRAST_DIP_DB)
-    around = np.minimum(
-        maximum_filter1d(act, size=_HALF + 1, origin=_HALF // 2, mode="nearest"),
-        maximum_filter1d(act, size=_HALF + 1, origin=-(_HALF // 2), mode="nearest"),
-    )
+    around = lower_side_peak(act)
     idx = np.flatnonzero((level_dip | contrast_dip) & (around > 0.2) & (curves.hiss < MAX_CLOSURE_HF))
     if len(idx):
         idx = idx[np.concatenate([[True], np.diff(idx) > _MERGE])]

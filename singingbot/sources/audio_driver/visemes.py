@@ -42,6 +42,7 @@ from singingbot.sources.audio_driver.closure_detector import (
     closure_curves,
     closure_spans,
     descriptors,
+    lower_side_peak,
 )
 from singingbot.sources.audio_driver.features import FRAME_RATE, Features
 
@@ -223,10 +224,7 @@ def mouth_curves(
     jaw = centred_follow(target, forward_target=target * shut)
     # inside a phrase the jaw shuts only for lip closures: t, d, k, s keep the teeth a little apart
     half = int(0.2 * FRAME_RATE)
-    between = np.minimum(
-        maximum_filter1d(act, size=half + 1, origin=half // 2, mode="nearest"),
-        maximum_filter1d(act, size=half + 1, origin=-(half // 2), mode="nearest"),
-    )
+    between = lower_side_peak(act)
     floor = (
         JAW_FLOOR * maximum_filter1d(jaw, size=2 * half + 1, mode="nearest") * np.clip((between - 0.2) / 0.3, 0.0, 1.0)
     )
