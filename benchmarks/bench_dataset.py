@@ -41,6 +41,7 @@ def main() -> int:
         reopen = IndependentFrames(FaceExtractor().open())
         image = FaceExtractor(options=FaceExtractorOptions(running_mode="image")).open()
     with SimHobbs(size=args.size) as sim:
+        timestep = float(sim.model.opt.timestep)
         for i, cmd in enumerate(commands):
             t0 = time.perf_counter()
             if still:
@@ -71,7 +72,7 @@ def main() -> int:
     n_a = sum(x is not None for x in found["reopen"])
     n_b = sum(x is not None for x in found["image"])
     per = {k: 1000 * v / args.n for k, v in busy.items()}
-    steps = held * 30.0 * 4  # 30 fps, 4 substeps a frame
+    steps = held / timestep
     print(
         f"bench_dataset: {args.n} samples at {args.size} px, settle {args.settle}, {os.cpu_count()} CPUs; physics "
         f"held {held / args.n:.3f} s a sample ({steps / args.n:.0f} steps, {1000 * busy['settle'] / max(steps, 1):.2f} ms a step)"
