@@ -45,14 +45,37 @@ def signal_handlers(handlers: Mapping[signal.Signals, Handler]) -> Iterator[None
             signal.signal(sig, handler)
 
 
-def raise_terminated(signum: int, frame: Any) -> None:
-    """A signal handler that raises :class:`~singingbot.io.outputs.Terminated`."""
-    raise Terminated()
+_RECEIVED: list[int] = []
+"""Ctrl-C and SIGTERM received inside the outermost :func:`sigterm_as_interrupt` block, oldest first."""
+_RECORDING = [0]  # nesting of sigterm_as_interrupt blocks
 
 
-def sigterm_as_interrupt() -> AbstractContextManager[None]:
-    """Inside, SIGTERM raises :class:`~singingbot.io.outputs.Terminated` (see the module docstring)."""
-    return signal_handlers({signal.SIGTERM: raise_terminated})
+def _record_and_interrupt(signum: int, frame: Any) -> None:
+    _RECEIVED.append(signum)
+    raise Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
+
+
+@contextmanager
+def sigterm_as_interrupt() -> Iterator[None]:
+    """Inside, SIGTERM raises :class:`~singingbot.io.outputs.Terminated` (see the module docstring).
+
+    Ctrl-C raises KeyboardInterrupt as Python's own handler does (an ignored Ctrl-C stays ignored); both are also
+    recorded, for :func:`interrupt_behind`, until the outermost such block ends.
+    """
+    handlers: dict[signal.Signals, Handler] = {signal.SIGTERM: _record_and_interrupt}
+    if threading.current_thread() is threading.main_thread():
+        if signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+            handlers[signal.SIGINT] = _record_and_interrupt
+    if _RECORDING[0] == 0:
+        _RECEIVED.clear()
+    _RECORDING[0] += 1
+    try:
+        with signal_handlers(handlers):
+            yield
+    finally:
+        _RECORDING[0] -= 1
+        if _RECORDING[0] == 0:
+            _RECEIVED.clear()
 
 
 _HELD: list[int] = []
@@ -117,12 +140,20 @@ def sigint_ignored() -> AbstractContextManager[None]:
 
 
 def interrupt_behind(exc: BaseException) -> KeyboardInterrupt | None:
-    """The Ctrl-C or SIGTERM an ImportError stands for, if any: a compiled module's init that was interrupted is
-    re-raised as an ImportError (pybind11), sometimes wrapped again by the package importing it (numpy)."""
+    """The Ctrl-C or SIGTERM an ImportError stands for, if any.
+
+    A compiled module's init that was interrupted is re-raised as an ImportError (pybind11), sometimes wrapped
+    again by the package importing it (numpy). Some C code drops the interrupt altogether (CPython's
+    ``PyCapsule_Import``: "could not import module", no cause), so inside :func:`sigterm_as_interrupt` an
+    ImportError after a recorded signal also stands for that signal.
+    """
     seen: set[int] = set()
-    while exc is not None and id(exc) not in seen:
-        if isinstance(exc, KeyboardInterrupt):
-            return exc
-        seen.add(id(exc))
-        exc = exc.__cause__ or exc.__context__
+    cause: BaseException | None = exc
+    while cause is not None and id(cause) not in seen:
+        if isinstance(cause, KeyboardInterrupt):
+            return cause
+        seen.add(id(cause))
+        cause = cause.__cause__ or cause.__context__
+    if _RECEIVED:
+        return Terminated() if _RECEIVED[0] == signal.SIGTERM else KeyboardInterrupt()
     return None

@@ -269,3 +269,53 @@ def test_an_interrupted_import_is_an_interrupt_however_deep(monkeypatch, capsys,
     monkeypatch.setattr(cli, "build_parser", interrupted_import)
     assert cli.main(["drive", "x.wav"]) == 143
     assert capsys.readouterr().err == "singingbot: terminated (SIGTERM); no partial output was left\n"
+
+
+@pytest.mark.parametrize(
+    "entry, prog", [("singingbot.cli", "singingbot"), ("singingbot.sim.__main__", "singingbot.sim")]
+)
+@pytest.mark.parametrize("sig, rc", [(signal.SIGINT, 130), (signal.SIGTERM, 143)], ids=["SIGINT", "SIGTERM"])
+def test_an_import_error_that_lost_its_interrupt_is_still_the_interrupt(monkeypatch, capsys, sig, rc, entry, prog):
+    """Was (CI, SIGINT 0.1 s into ``drive``): CPython's PyCapsule_Import turned the Ctrl-C inside numpy's import of
+    ``datetime`` into ``ImportError: PyCapsule_Import could not import module "datetime"`` with no cause; the
+    command died with numpy's traceback and exit 1."""
+    import importlib
+
+    cli = importlib.import_module(entry)
+
+    def import_interrupted_by_a_real_signal():
+        try:
+            os.kill(os.getpid(), sig)
+            time.sleep(5.0)  # the handler raises here
+        except KeyboardInterrupt:
+            pass  # C code clears the error: no __cause__, no __context__
+        else:
+            raise AssertionError("the signal never arrived")
+        raise ImportError('PyCapsule_Import could not import module "datetime"')
+
+    monkeypatch.setattr(cli, "build_parser", import_interrupted_by_a_real_signal)
+    assert cli.main(["play", "x.wav"]) == rc
+    word = "interrupted" if sig == signal.SIGINT else "terminated (SIGTERM)"
+    assert capsys.readouterr().err == f"{prog}: {word}; no partial output was left\n"
+
+    # the record ends with the command: the next command's own ImportError is its own, raised as it is
+    def missing_module():
+        raise ImportError("No module named 'x'")
+
+    monkeypatch.setattr(cli, "build_parser", missing_module)
+    with pytest.raises(ImportError, match="No module named 'x'"):
+        cli.main(["play", "x.wav"])
+
+
+def test_an_ignored_ctrl_c_stays_ignored_inside_sigterm_as_interrupt():
+    """A child started with Ctrl-C ignored (see ``sigint_ignored``) must not start acting on it."""
+    from singingbot.signals import sigterm_as_interrupt
+
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        with sigterm_as_interrupt():
+            assert signal.getsignal(signal.SIGINT) == signal.SIG_IGN
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(0.05)
+    finally:
+        signal.signal(signal.SIGINT, previous)

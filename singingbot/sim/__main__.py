@@ -3,7 +3,14 @@
 import argparse
 from collections.abc import Sequence
 
-from singingbot.cli import OneLineParser, common_options, exit_frozen, interrupted, run_guarded
+from singingbot.cli import (
+    OneLineParser,
+    common_options,
+    exit_frozen,
+    interrupted,
+    interrupted_import,
+    run_guarded,
+)
 from singingbot.signals import sigterm_as_interrupt
 
 
@@ -25,6 +32,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             args = build_parser().parse_args(argv)
         except KeyboardInterrupt as exc:
             return interrupted("singingbot.sim", exc)
+        except ImportError as exc:
+            return interrupted_import("singingbot.sim", exc)
         return run_guarded(f"singingbot.sim {args.command}", args.func, args)
 
 
