@@ -25,10 +25,11 @@ All functions work on the 100 Hz feature frames of :mod:`.features`.
   Between sung parts (activity >= 0.5 within 200 ms on both sides) the jaw keeps at least 25 % of its local
   maximum (smoothed over 100 ms): only lip closures shut it; t, d, k, s leave the teeth a little apart.
 - **Lip closures**: candidates of :mod:`.closure_detector` (level or oral-contrast dips) that its discriminant
-  scores above :data:`SCORE_THRESHOLD` (0.25: on the benchmark's tuning clips, recall 0.88 at precision 0.66;
-  0 gives 0.92 at 0.62) shut the lips over the closure's span with 40 ms Gaussian edges (a bilabial's formant
-  transitions last 20-40 ms: Stevens 1998, *Acoustic Phonetics*, ch. 7; wider edges shut the lips in the
-  middle of a short neighbouring vowel); the jaw is pulled shut with them. A closure also shuts the
+  scores above :data:`SCORE_THRESHOLD` (0, the discriminant's own decision boundary: most missed bilabials had a
+  candidate scored between 0 and 0.25) shut the lips over the closure's span with 30 ms Gaussian edges (a
+  bilabial's formant transitions last 20-40 ms: Stevens 1998, *Acoustic Phonetics*, ch. 7; wider edges shut the
+  lips in the middle of a short neighbouring vowel); the jaw is pulled shut with them (the robot's lips close
+  only by the jaw: no actuator seals the lips over an open jaw). A closure also shuts the
   follower's forward memory, so after a closure the jaw reopens only with new sound (not to its level before
   the closure, which made a spurious jaw peak after a phrase-final m).
 """
@@ -82,11 +83,11 @@ CLOSURE_SHAPE: dict[str, float] = {
 LEVEL_RANGE_DB = 36.0
 ATTACK_S, RELEASE_S = 0.025, 0.070
 CLOSURE_DIP_DB = 8.0
-CLOSURE_WIDTH_S = 0.04
+CLOSURE_WIDTH_S = 0.03
 FRICATIVE_JAW_CUT = 0.9
 JAW_FLOOR = 0.25
 JAW_SMOOTH_FRAMES = 3
-SCORE_THRESHOLD = 0.25
+SCORE_THRESHOLD = 0.0
 
 
 def reference_level(feat: Features) -> float:
