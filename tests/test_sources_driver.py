@@ -133,6 +133,36 @@ def test_jaw_does_not_reopen_after_a_phrase_final_closure():
     assert jaw[76:].max() < 0.08  # measured 0.061 (the in-phrase floor fading out)
 
 
+def _one_candidate_closure(monkeypatch, score: float) -> np.ndarray:
+    """visemes.closures() on 100 frames of steady singing with one closure candidate at frame 50 (span 48-52)
+    whose discriminant score is ``score``; the detector's stages are replaced by those fixed answers."""
+    from singingbot.sources.audio_driver.features import Features
+
+    n = 100
+    feat = Features(*(np.zeros(n) for _ in range(8)), np.zeros((n, 16), np.float32))
+    at = np.array([50])
+    monkeypatch.setattr(visemes, "closure_curves", lambda f: None)
+    monkeypatch.setattr(
+        visemes, "candidate_dips", lambda f, a, curves=None: (at, np.array([6.0]), np.array([-20.0]), np.ones(1))
+    )
+    monkeypatch.setattr(visemes, "descriptors", lambda f, i, p, curves=None: np.zeros((len(i), 1)))
+    monkeypatch.setattr(visemes, "bilabial_scores", lambda x: np.full(len(x), score))
+    monkeypatch.setattr(visemes, "closure_spans", lambda f, i, curves=None: (i - 2, i + 2))
+    return visemes.closures(feat, np.ones(n))
+
+
+def test_a_candidate_the_discriminant_calls_bilabial_shuts_the_lips(monkeypatch):
+    """Score > 0 (the discriminant's boundary) closes the lips: the benchmark counts lips shut from a lip channel
+    of 0.3, i.e. closure strength 0.6 (mouthPress 0.5 x strength). The 30 ms edges leave the lips open again 30 ms
+    past the closure's span (40 ms edges left 0.13 there, enough to shut the middle of a short vowel)."""
+    weak = _one_candidate_closure(monkeypatch, 0.05)
+    assert weak[48:53].min() == pytest.approx(0.62, abs=1e-9)  # 0.6 + 0.4 * 0.05
+    assert 0.5 * weak[48:53].min() >= 0.3
+    assert weak[55] < 0.04 and weak[45] < 0.04  # exp(-0.5 (3 / 1.27)^2) x 0.62 = 0.038
+    assert weak[0] == 0.0 and weak[99] == 0.0
+    assert _one_candidate_closure(monkeypatch, -0.05).max() == 0.0  # under the boundary: no closure
+
+
 def test_blink_process():
     prof = blink_profile(100.0)
     assert prof.max() == pytest.approx(1.0, abs=0.01) and len(prof) == 27
