@@ -16,6 +16,9 @@ context managers do nothing.
   exec, and Python keeps it ignored (it installs its KeyboardInterrupt handler only over the default): a
   terminal's Ctrl-C, which reaches the whole process group, then stops only the parent, which stops its children.
 - :func:`interrupt_behind`: the Ctrl-C or SIGTERM an ImportError stands for.
+- :func:`raise_recorded_interrupt`: the Ctrl-C or SIGTERM that arrived inside :func:`sigterm_as_interrupt` but whose
+  exception was swallowed on the way (C code that drops it, a library's ``except ImportError`` around an import it
+  interrupted): the CLI calls it once its commands are imported, and no output is renamed into place after one.
 """
 
 from __future__ import annotations
@@ -137,6 +140,14 @@ def signals_blocked() -> Iterator[None]:
 def sigint_ignored() -> AbstractContextManager[None]:
     """Inside, Ctrl-C is ignored, also by child processes started there (see the module docstring)."""
     return signal_handlers({signal.SIGINT: signal.SIG_IGN})
+
+
+def raise_recorded_interrupt() -> None:
+    """Raise the Ctrl-C or SIGTERM recorded inside :func:`sigterm_as_interrupt`, if one was (see the module
+    docstring): a signal whose exception some library swallowed (an ``except ImportError`` around an import it
+    interrupted) still ends the command before any output is renamed into place."""
+    if _RECEIVED:
+        raise Terminated() if _RECEIVED[0] == signal.SIGTERM else KeyboardInterrupt()
 
 
 def interrupt_behind(exc: BaseException) -> KeyboardInterrupt | None:

@@ -319,3 +319,54 @@ def test_an_ignored_ctrl_c_stays_ignored_inside_sigterm_as_interrupt():
             time.sleep(0.05)
     finally:
         signal.signal(signal.SIGINT, previous)
+
+
+def _swallowed(sig: signal.Signals) -> None:
+    """Send ``sig`` to this process and swallow the exception its handler raises, as a library's
+    ``except ImportError`` around an import it interrupted does."""
+    try:
+        os.kill(os.getpid(), sig)
+        time.sleep(5.0)  # the handler raises here
+    except KeyboardInterrupt:
+        return
+    raise AssertionError("the signal never arrived")
+
+
+@pytest.mark.parametrize("sig, rc", [(signal.SIGINT, 130), (signal.SIGTERM, 143)], ids=["SIGINT", "SIGTERM"])
+def test_a_swallowed_interrupt_during_the_imports_still_ends_the_command(monkeypatch, capsys, tmp_path, sig, rc):
+    """Was (a stress run, SIGINT 0.3 s into ``drive``): an interrupt swallowed during the imports let the command
+    run on and replace the old output with a complete track."""
+    from singingbot import cli
+
+    real = cli.build_parser
+
+    def parser_after_a_swallowed_interrupt():
+        _swallowed(sig)
+        return real()
+
+    out = tmp_path / "track.csv"
+    out.write_text("old content\n")
+    monkeypatch.setattr(cli, "build_parser", parser_after_a_swallowed_interrupt)
+    assert cli.main(["drive", str(tmp_path / "missing.wav"), "-o", str(out)]) == rc
+    word = "interrupted" if sig == signal.SIGINT else "terminated (SIGTERM)"
+    assert capsys.readouterr().err == f"singingbot: {word}; no partial output was left\n"
+    assert out.read_text() == "old content\n"
+
+
+def test_no_output_is_renamed_into_place_after_a_swallowed_interrupt(tmp_path):
+    from singingbot.io.outputs import outputs_together, write_text
+    from singingbot.signals import sigterm_as_interrupt
+
+    first, second = tmp_path / "a.txt", tmp_path / "b.txt"
+    first.write_text("old a")
+    with pytest.raises(KeyboardInterrupt), sigterm_as_interrupt():
+        _swallowed(signal.SIGINT)
+        write_text(first, "new a")
+    with pytest.raises(KeyboardInterrupt), sigterm_as_interrupt(), outputs_together():
+        write_text(second, "new b")  # queued
+        _swallowed(signal.SIGINT)
+    assert first.read_text() == "old a" and not second.exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.txt"]
+    with sigterm_as_interrupt():  # a new block: the old record is gone
+        write_text(second, "new b")
+    assert second.read_text() == "new b"

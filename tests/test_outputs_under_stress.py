@@ -50,7 +50,7 @@ def _old_video(path: Path) -> str:
 def _child(argv: list[str], cwd: Path) -> tuple[subprocess.Popen, Path]:
     err = cwd / "stderr.txt"
     proc = subprocess.Popen(
-        [sys.executable, "-m", "singingbot.cli", *argv],
+        [sys.executable, "-m", "singingbot", *argv],
         cwd=cwd,
         env=dict(os.environ, PYTHONPATH=str(ROOT), MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl")),
         stdout=subprocess.DEVNULL,
@@ -191,13 +191,27 @@ def test_two_runs_writing_one_file_leave_one_complete_file(tmp_path):
     assert (tmp_path / "same.csv").read_bytes() in refs and _temps(tmp_path) == []
 
 
+def _pythons_own_interrupt(stderr: str) -> bool:
+    """Whether ``stderr`` is a KeyboardInterrupt traceback with only Python's own (``<frozen ...>``) frames."""
+    lines = stderr.strip().splitlines()
+    frames = [line for line in lines if line.lstrip().startswith('File "')]
+    return (
+        bool(lines)
+        and lines[0].startswith("Traceback")
+        and lines[-1] == "KeyboardInterrupt"
+        and bool(frames)
+        and all('File "<frozen ' in line for line in frames)
+    )
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("delay", [0.0, 0.1, 0.3, 0.6, 1.0, 1.6, 2.5, 4.0])
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
 def test_signal_at_any_moment_of_drive(tmp_path, sig, delay):
     """From start-up (imports, parsing) to the last write: 130/143 and one line, or, before Python has started,
     killed by the signal (the shell shows the same 130/143), or, while Python imports ``site``, its own fatal
-    error (exit 1); the old output is untouched in every case."""
+    error (exit 1), or, while runpy finds the module, its own KeyboardInterrupt; the old output is untouched in
+    every case."""
     # 30 minutes of song: the driver runs ~150x real time on a quiet machine, so it is still going at the latest delay
     song = _song(tmp_path / "song.wav", 1800.0)
     out = tmp_path / "track.csv"
@@ -209,6 +223,11 @@ def test_signal_at_any_moment_of_drive(tmp_path, sig, delay):
     proc.wait(timeout=300)
     text = err.read_text()
     assert out.read_text() == "old content\n" and _temps(tmp_path) == []
+    if _pythons_own_interrupt(text):
+        # runpy was still finding or compiling the module to run (every frame is Python's own, frozen): the
+        # default handler's KeyboardInterrupt, before any of our code ran; nothing was written
+        assert sig == signal.SIGINT and proc.returncode in (1, -signal.SIGINT), text
+        return
     if "Fatal Python error: init_" in text:
         # the interpreter itself was still starting (its codecs, ``site``, an editable install's finder: CPython's
         # init_fs_encoding / init_import_site stages): a Ctrl-C there is Python's own error, exit 1, before any of

@@ -10,7 +10,8 @@ Every command writes through this module:
   yields a temporary path in the same folder, with the same suffix (so tools that pick a format from the file
   name still work), and ``os.replace``-s it onto the final name only when the body finished. On any exception,
   ``KeyboardInterrupt`` included (and SIGTERM, which the CLI turns into :class:`Terminated`), the temporary file is
-  removed: the final path holds the old complete file or nothing.
+  removed: the final path holds the old complete file or nothing. A Ctrl-C or SIGTERM that some library swallowed
+  (see :func:`singingbot.signals.raise_recorded_interrupt`) still stops the rename.
 
 All problems raise :class:`OutputPathError`: one line naming the path and the option. A writer that fails
 half-way (a full disk: ``ENOSPC`` from PyAV, a rerun file sink that shut down) is reported through
@@ -204,6 +205,13 @@ class AtomicFile:
         return self._rename()
 
     def _rename(self) -> Path:
+        from singingbot.signals import raise_recorded_interrupt  # signals imports this module
+
+        try:
+            raise_recorded_interrupt()
+        except KeyboardInterrupt:
+            self.discard()
+            raise
         try:
             os.replace(self.tmp, self.path)
         except OSError as exc:
