@@ -127,6 +127,7 @@ def test_the_written_splits_share_no_sentence_song_or_melody_seed_with_any_other
         "fresh": (lt.FRESH_SENTENCES, lt.FRESH_SONG_LYRICS, lt.FRESH_MELODY_SEED),
         "check": (lt.CHECK_SENTENCES, lt.CHECK_SONG_LYRICS, lt.CHECK_MELODY_SEED),
         "blind": (lt.BLIND_SENTENCES, lt.BLIND_SONG_LYRICS, lt.BLIND_MELODY_SEED),
+        "sealed": (lt.SEALED_SENTENCES, lt.SEALED_SONG_LYRICS, lt.SEALED_MELODY_SEED),
     }
     for sentences, lyrics, _ in written.values():
         assert len(set(sentences)) == 8 and len({s for s, _ in lyrics}) == 6

@@ -69,8 +69,8 @@ class TruthClip:
         In time order, covering the clip.
     notes : tuple of (hz, start, end)
         Sung notes (singing clips only).
-    split : {"dev", "heldout", "fresh", "check", "blind", "train"}
-        Which list the clip comes from (see the lists: "blind" was scored once; the others were looked at while
+    split : {"dev", "heldout", "fresh", "check", "blind", "sealed", "train"}
+        Which list the clip comes from (see the lists: "sealed" was scored once; the others were looked at while
         tuning, and "train" only fits the closure discriminant).
     voice : str
         Who says or sings it: a Festival voice name, or "arctic" for the recorded ARCTIC utterance.
@@ -255,6 +255,30 @@ BLIND_SONG_LYRICS: tuple[tuple[str, float], ...] = (
 )
 """Sung by ``kal_diphone`` to :func:`walk_melody` melodies of seeds 300, 301, ... (unused elsewhere)."""
 BLIND_MELODY_SEED = 300
+
+# The third blind set ("sealed"): written and sealed (sha256 recorded) before the driver's next round of tuning,
+# scored once after it.
+SEALED_SENTENCES: tuple[str, ...] = (
+    "Bring the map back before the bus leaves the depot.",
+    "The plumber fixed the pipe beneath the bathroom basin.",
+    "Emily baked a blueberry pie for the picnic by the lake.",
+    "A small boy hummed a melody while he painted the boat.",
+    "Pablo mopped the damp floor of the museum.",
+    "My uncle bought a pumpkin and a bottle of maple syrup.",
+    "The bumblebee buzzed above the primrose bed.",
+    "Please bring me a pencil and some pink paper.",
+)
+"""Said by ``kal_diphone`` and each installed voice of :data:`OTHER_VOICES`."""
+SEALED_SONG_LYRICS: tuple[tuple[str, float], ...] = (
+    ("moon beams on the qui et pond", 92.0),
+    ("my heart is bloom ing in the breeze", 84.0),
+    ("hum ble poems for the morn ing", 104.0),
+    ("a bove the pale pur ple sky", 116.0),
+    ("bab y bird come home to me", 76.0),
+    ("am ber lamps be side the bay", 98.0),
+)
+"""Sung by ``kal_diphone`` to :func:`walk_melody` melodies of seeds 1900, 1901, ... (unused elsewhere)."""
+SEALED_MELODY_SEED = 1900
 
 
 def arctic_sdist() -> Path | None:
@@ -469,3 +493,9 @@ def build_blind_corpus(out_dir: str | Path) -> list[TruthClip]:
     """The second blind clips (split "blind"): :data:`BLIND_SENTENCES` in every available voice and
     :data:`BLIND_SONG_LYRICS` sung by ``kal_diphone``."""
     return _said_and_sung(out_dir, "blind", BLIND_SENTENCES, _walked_songs(BLIND_SONG_LYRICS, BLIND_MELODY_SEED))
+
+
+def build_sealed_corpus(out_dir: str | Path) -> list[TruthClip]:
+    """The third blind clips (split "sealed"): :data:`SEALED_SENTENCES` in every available voice and
+    :data:`SEALED_SONG_LYRICS` sung by ``kal_diphone``."""
+    return _said_and_sung(out_dir, "sealed", SEALED_SENTENCES, _walked_songs(SEALED_SONG_LYRICS, SEALED_MELODY_SEED))
