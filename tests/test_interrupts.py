@@ -370,3 +370,54 @@ def test_no_output_is_renamed_into_place_after_a_swallowed_interrupt(tmp_path):
     with sigterm_as_interrupt():  # a new block: the old record is gone
         write_text(second, "new b")
     assert second.read_text() == "new b"
+
+
+def _module_that_signals_itself(folder: Path, name: str, sig: signal.Signals, *, busy_s: float) -> None:
+    """A module whose import sends ``sig`` to this process, then stays busy in Python for ``busy_s``."""
+    (folder / f"{name}.py").write_text(
+        "import os, signal, time\n"
+        f"os.kill(os.getpid(), {int(sig)})\n"
+        f"end = time.perf_counter() + {busy_s}\n"
+        "while time.perf_counter() < end:\n"
+        "    pass\n"
+        "FINISHED = True\n"
+    )
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_an_interrupt_inside_an_import_is_raised_when_the_import_is_over(tmp_path, monkeypatch, sig):
+    """C code under an import cannot take the exception (numpy's datetime capsule, importlib's callbacks): the
+    interrupt waits for the import to finish, then ends the block as usual."""
+    import importlib
+
+    from singingbot.io.outputs import Terminated
+    from singingbot.signals import sigterm_as_interrupt
+
+    monkeypatch.syspath_prepend(str(tmp_path))
+    name = f"signals_itself_{sig.name.lower()}"
+    _module_that_signals_itself(tmp_path, name, sig, busy_s=0.3)
+    imported = []
+    with pytest.raises(Terminated if sig == signal.SIGTERM else KeyboardInterrupt) as caught:
+        with sigterm_as_interrupt():
+            imported.append(importlib.import_module(name))
+            time.sleep(5.0)  # the deferred interrupt lands here at the latest
+    assert (sig == signal.SIGTERM) == isinstance(caught.value, Terminated)
+    assert sys.modules[name].FINISHED is True  # the import ran to its end
+    assert imported  # ...and returned: raised after it, not inside it
+    assert signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0)
+    assert signal.getsignal(signal.SIGALRM) == signal.SIG_DFL
+    sys.modules.pop(name, None)
+
+
+def test_an_import_that_never_ends_is_interrupted_after_the_retries(tmp_path, monkeypatch):
+    """A program run by an import (every frame under importlib) still stops: after MAX_RETRIES x RETRY_S."""
+    import importlib
+
+    from singingbot import signals
+
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.setattr(signals, "MAX_RETRIES", 5)
+    _module_that_signals_itself(tmp_path, "signals_itself_long", signal.SIGINT, busy_s=30.0)
+    with pytest.raises(KeyboardInterrupt), signals.sigterm_as_interrupt():
+        importlib.import_module("signals_itself_long")
+    assert "signals_itself_long" not in sys.modules  # stopped inside the import, not after its 30 s
