@@ -31,7 +31,8 @@ def test_chunk_commands_seeded_uniform():
 def test_serial_build_pairs_and_no_face_records(tmp_path):
     data = build_dataset(45, tmp_path / "p.npz", FAKE, workers=1, seed=3, chunk_size=10, quiet=True)
     assert len(data) == 45
-    expect_cmd = np.vstack([chunk_commands(3, i, min(10, 45 - 10 * i)) for i in range(5)])
+    # rows are in each chunk's holding order; command_index maps them to the generated commands
+    expect_cmd = np.vstack([chunk_commands(3, i, min(10, 45 - 10 * i)) for i in range(5)])[data.command_index]
     np.testing.assert_array_equal(data.motors, expect_cmd)
     quant = np.round(expect_cmd * 255) / 255
     no_face = quant[:, 0] > 0.9

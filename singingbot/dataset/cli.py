@@ -28,6 +28,13 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
         help="how long each command is held: 'still' (until no skin vertex moves faster than 0.5 mm/s, at most 2 s; "
         "the default) or seconds",
     )
+    p.add_argument(
+        "--order",
+        choices=("chain", "generated"),
+        default="chain",
+        help="the order each chunk's commands are held in: 'chain' (nearest neighbour first, shorter slew ramps; "
+        "the default) or 'generated' (as drawn); rows are stored in that order, command_index maps them back",
+    )
     add_size_option(p)
     p.add_argument("--executor", choices=("process", "ray"), default="process")
     p.add_argument(
@@ -58,6 +65,7 @@ def run(args: argparse.Namespace) -> int:
         resume=args.resume,
         chunk_size=args.chunk_size,
         settle_s=args.settle,
+        order=args.order,
         executor=args.executor,
         quiet=args.quiet,
         ray_address=args.ray_address,

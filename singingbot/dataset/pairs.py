@@ -8,6 +8,10 @@ File layout (``np.savez``, no pickled objects):
 - ``detected`` (N,) bool: whether the extractor found a face.
 - ``confidence`` (N,) float64 in [0, 1].
 - ``achieved`` (N, 32) float64 in [0, 1], optional: motor positions the sim reached (normalized).
+- ``command_index`` (N,) int64, optional: each row's position in the generated command sequence (the chunks'
+  ``chunk_commands`` one after the other). Rows are stored in the order the commands were held; a chunk holds its
+  commands in a nearest-neighbour chain (:mod:`singingbot.dataset.order`), so ``data.motors[argsort(command_index)]``
+  is the generated order. Files without it were held in the generated order.
 - ``seed`` () int64 and ``meta`` () str (JSON: sim size, settle seconds, chunking, timings).
 - ``motor_names`` (32,) str, optional: the head's motor columns (older files have none and are read with the layout
   given to :func:`load_pairs`).
@@ -43,6 +47,7 @@ class PairedData:
     meta: dict = field(default_factory=dict)
     achieved: np.ndarray | None = None
     layout: MotorLayout = field(default_factory=default_layout)
+    command_index: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         self.motors = np.asarray(self.motors, dtype=np.float64).reshape(-1, self.layout.n_motors)
@@ -53,6 +58,8 @@ class PairedData:
         self.confidence = np.asarray(self.confidence, dtype=np.float64).reshape(n)
         if self.achieved is not None:
             self.achieved = np.asarray(self.achieved, dtype=np.float64).reshape(n, self.layout.n_motors)
+        if self.command_index is not None:
+            self.command_index = np.asarray(self.command_index, dtype=np.int64).reshape(n)
 
     def __len__(self) -> int:
         return len(self.motors)
@@ -69,6 +76,7 @@ class PairedData:
         """The pairs where a face was found (what the baselines train on)."""
         d = self.detected
         ach = None if self.achieved is None else self.achieved[d]
+        index = None if self.command_index is None else self.command_index[d]
         return PairedData(
             self.motors[d],
             self.weights[d],
@@ -79,6 +87,7 @@ class PairedData:
             dict(self.meta),
             ach,
             self.layout,
+            index,
         )
 
     @classmethod
@@ -99,6 +108,9 @@ class PairedData:
                 layout=layout,
             )
         ach = None if any(p.achieved is None for p in parts) else np.concatenate([p.achieved for p in parts])
+        index = None
+        if all(p.command_index is not None for p in parts):
+            index = np.concatenate([p.command_index for p in parts])
         return cls(
             np.concatenate([p.motors for p in parts]),
             np.concatenate([p.weights for p in parts]),
@@ -109,6 +121,7 @@ class PairedData:
             meta or {},
             ach,
             layout,
+            index,
         )
 
 
@@ -121,6 +134,8 @@ def features_of(weights: np.ndarray, head_pose: np.ndarray, include_head_pose: b
 def save_pairs(data: PairedData, path: str | Path) -> None:
     """Write ``data`` to ``path`` (npz) atomically: a partial file never replaces a good one."""
     extra = {} if data.achieved is None else {"achieved": data.achieved}
+    if data.command_index is not None:
+        extra["command_index"] = data.command_index
     with atomic_output(path) as tmp:
         _savez(tmp, data, extra)
 
@@ -163,6 +178,7 @@ def load_pairs(path: str | Path, *, layout: MotorLayout | None = None) -> Paired
                 raise TrackFormatError(f"{path}: missing array(s) {', '.join(missing)}; expected {', '.join(_KEYS)}")
             arrays = {k: z[k] for k in _KEYS}
             achieved = z["achieved"] if "achieved" in z.files else None
+            index = z["command_index"] if "command_index" in z.files else None
             seed = int(z["seed"]) if "seed" in z.files else 0
             meta = json.loads(str(z["meta"])) if "meta" in z.files else {}
             names = [str(v) for v in z["motor_names"]] if "motor_names" in z.files else None
@@ -186,12 +202,16 @@ def load_pairs(path: str | Path, *, layout: MotorLayout | None = None) -> Paired
             raise TrackFormatError(f"{path}: array '{k}' has shape {arrays[k].shape}, expected {shape}")
     if achieved is not None and achieved.shape != (n, layout.n_motors):
         raise TrackFormatError(f"{path}: array 'achieved' has shape {achieved.shape}, expected {(n, layout.n_motors)}")
+    if index is not None and (index.shape != (n,) or index.dtype.kind not in "iu"):
+        raise TrackFormatError(
+            f"{path}: array 'command_index' is {index.dtype} of shape {index.shape}, expected int ({n},)"
+        )
     for k in ("motors", "weights", "head_pose", "confidence"):
         bad = ~np.isfinite(np.asarray(arrays[k], dtype=np.float64))
         if bad.any():
             row = int(np.argwhere(bad)[0][0])
             raise TrackFormatError(f"{path}: array '{k}' holds {int(bad.sum())} NaN/inf value(s), first in row {row}")
-    return PairedData(**arrays, seed=seed, meta=meta, achieved=achieved, layout=layout)
+    return PairedData(**arrays, seed=seed, meta=meta, achieved=achieved, layout=layout, command_index=index)
 
 
 def _motor_list(names: list[str] | tuple[str, ...]) -> str:

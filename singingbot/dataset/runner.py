@@ -1,10 +1,12 @@
 """Build a paired dataset in resumable chunks, in parallel (process pool, or Ray as an optional extra).
 
 Layout: the result ``pairs.npz`` plus a folder ``pairs.chunks/`` holding ``plan.json`` (the arguments that fix the
-data: n, seed, chunk size, settle time, rig) and one ``chunk_NNNNN.npz`` per finished chunk, each written to a
+data: n, seed, chunk size, settle time, rig, the order commands are held in) and one ``chunk_NNNNN.npz`` per finished chunk, each written to a
 temporary name and renamed, so an interrupted run never leaves a half chunk. Rerunning with ``resume=True`` skips
 finished chunks; the merge concatenates chunks in index order, so the result does not depend on the number of
-workers or on which worker computed what. Each worker process opens one rig (sim + extractor) once, in the
+workers or on which worker computed what. Within a chunk the rows are in the order the commands were held
+(``order="chain"``: a nearest-neighbour chain, :mod:`singingbot.dataset.order`); ``command_index`` maps each row to
+its command's position in the generated sequence. Each worker process opens one rig (sim + extractor) once, in the
 worker initializer of :func:`singingbot.executor.run_tasks`, and keeps it for all its chunks.
 """
 
@@ -17,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from singingbot.dataset.collect import chunk_commands, collect_chunk
+from singingbot.dataset.order import ORDERS, visiting_order
 from singingbot.dataset.pairs import PairedData, load_pairs, save_pairs
 from singingbot.dataset.rig import describe
 from singingbot.errors import ConfigError
@@ -34,6 +37,7 @@ class Plan:
     chunk_size: int
     settle_s: float | str
     rig: str
+    order: str = "chain"
 
     @property
     def n_chunks(self) -> int:
@@ -50,6 +54,8 @@ class ChunkJob:
     seed: int
     settle_s: float | str
     path: str
+    first: int = 0
+    order: str = "chain"
 
 
 def chunk_dir_for(out: Path) -> Path:
@@ -64,8 +70,10 @@ def _run_chunk(job: ChunkJob) -> tuple[int, int, int, float]:
     """Collect and atomically write one chunk (in a worker holding a rig); returns (index, n, n_detected, seconds)."""
     rig = worker_context()
     commands = chunk_commands(job.seed, job.index, job.n)
+    order = visiting_order(commands, job.order)
     rig.reset()  # same start state for every chunk, whichever worker runs it
-    data = collect_chunk(rig.sim, rig.extractor, commands, job.settle_s, rig.clock_ms)
+    data = collect_chunk(rig.sim, rig.extractor, commands[order], job.settle_s, rig.clock_ms)
+    data.command_index = job.first + order
     data.seed = job.seed
     data.meta = {"chunk": job.index, **data.meta, "pid": os.getpid()}
     save_pairs(data, job.path)
@@ -113,6 +121,7 @@ def build_dataset(
     resume: bool = False,
     chunk_size: int = 100,
     settle_s: float | str = "still",
+    order: str = "chain",
     executor: str = "process",
     quiet: bool = False,
     ray_address: str | None = None,
@@ -137,6 +146,10 @@ def build_dataset(
         How long each command is held before rendering: ``"still"`` (default) until the face is still
         (:meth:`singingbot.sim.hobbs.SimHobbs.settle_until_still`: no skin vertex faster than 0.5 mm/s and no servo
         horn faster than 0.005 rad/s over a frame, at most 2 s), or that many seconds.
+    order : str
+        The order each chunk's commands are held in: ``"chain"`` (default; a nearest-neighbour chain that
+        shortens each slew ramp, :func:`singingbot.dataset.order.chain_order`) or ``"generated"`` (as drawn).
+        Rows are stored in that order; the result's ``command_index`` gives each row's generated position.
     executor : str
         ``process`` (concurrent.futures, spawn) or ``ray`` (see :func:`singingbot.executor.run_tasks`).
     ray_address : str, optional
@@ -149,15 +162,17 @@ def build_dataset(
     """
     if n < 1 or chunk_size < 1 or workers < 1:
         raise ConfigError(f"dataset: --n {n}, chunk size {chunk_size}, --workers {workers}: all must be >= 1")
+    if order not in ORDERS:
+        raise ConfigError(f"dataset --order {order!r}: expected one of {', '.join(ORDERS)}")
     if executor not in EXECUTORS:
         raise ConfigError(f"dataset --executor {executor!r}: expected one of {', '.join(EXECUTORS)}")
     out = Path(out)
     folder = chunk_dir_for(out)
     settle = "still" if settle_s == "still" else float(settle_s)
-    plan = Plan(n, seed, chunk_size, settle, describe(rig_factory))
+    plan = Plan(n, seed, chunk_size, settle, describe(rig_factory), order)
     done = set(_check_plan(folder, plan, resume))
     jobs = [
-        ChunkJob(i, plan.chunk_len(i), seed, plan.settle_s, str(chunk_path(folder, i)))
+        ChunkJob(i, plan.chunk_len(i), seed, plan.settle_s, str(chunk_path(folder, i)), i * chunk_size, order)
         for i in range(plan.n_chunks)
         if i not in done
     ]
