@@ -111,6 +111,22 @@ def test_resume_with_another_order_is_refused(tmp_path):
         build_dataset(20, tmp_path / "q.npz", FAKE, workers=1, order="random", quiet=True)
 
 
+def test_chunks_of_a_plan_without_an_order_were_held_as_drawn(tmp_path):
+    import json
+
+    build_dataset(20, tmp_path / "p.npz", FAKE, workers=1, seed=1, chunk_size=10, order="generated", quiet=True)
+    plan_file = tmp_path / "p.chunks" / "plan.json"
+    plan = json.loads(plan_file.read_text())
+    del plan["order"]  # as written before the order was part of the plan
+    plan_file.write_text(json.dumps(plan))
+    again = build_dataset(
+        20, tmp_path / "p.npz", FAKE, workers=1, seed=1, chunk_size=10, order="generated", resume=True, quiet=True
+    )
+    assert again.meta["chunks_resumed"] == 2
+    with pytest.raises(ConfigError, match=r"different plan \(order 'generated' -> 'chain'\)"):
+        build_dataset(20, tmp_path / "p.npz", FAKE, workers=1, seed=1, chunk_size=10, resume=True, quiet=True)
+
+
 def test_pairs_file_without_or_with_a_bad_command_index(tmp_path):
     d = PairedData(np.zeros((2, 32)), np.zeros((2, 52)), np.zeros((2, 3)), [True, False], [1.0, 0.0])
     save_pairs(d, tmp_path / "old.npz")

@@ -96,6 +96,7 @@ def _check_plan(folder: Path, plan: Plan, resume: bool) -> list[int]:
             old = None
         if not isinstance(old, dict):
             raise ConfigError(f"{plan_file}: not a chunk plan (unreadable JSON); remove the folder to start over")
+        old.setdefault("order", "generated")  # plans written before the order was chosen held commands as drawn
         if old != asdict(plan):
             diff = ", ".join(f"{k} {old.get(k)!r} -> {v!r}" for k, v in asdict(plan).items() if old.get(k) != v)
             raise ConfigError(
