@@ -11,7 +11,7 @@ largest and mean |difference| of the 52 weights and of the head pose, seconds pe
 ``singingbot dataset`` does by default (until the face is still) and also prints the physics seconds held and
 the physics steps' cost. Nothing is asserted.
 
-``--orders`` holds one chunk's commands (``chunk_commands(0, 0, n)``) in each named order
+``--orders`` holds one chunk's commands (``chunk_commands(0, --chunk, n)``) in each named order
 (:func:`singingbot.dataset.order.visiting_order`), as ``singingbot dataset`` does (until still, render, IMAGE-mode
 read), the orders interleaved in one process for ``--repeat`` rounds, and prints per order: the physics held a
 sample, split into the slew ramp (whole frames until every set-point reached its command) and the wait after it
@@ -22,6 +22,7 @@ reference (``machine_speed.py``) before each round. ``--cli`` instead runs the w
 
 import argparse
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -38,6 +39,7 @@ from machine_speed import describe, machine_speed  # noqa: E402
 
 from singingbot.dataset.collect import chunk_commands  # noqa: E402
 from singingbot.dataset.order import ramp_lengths, ramp_seconds, visiting_order  # noqa: E402
+from singingbot.dataset.pairs import load_pairs  # noqa: E402
 from singingbot.dataset.rig import IndependentFrames  # noqa: E402
 from singingbot.motor_layout import default_layout  # noqa: E402
 from singingbot.native_logs import silence_native_stderr  # noqa: E402
@@ -52,13 +54,14 @@ def main() -> int:
     parser.add_argument("--settle", default="0.5", help='seconds, or "still" (the dataset default)')
     parser.add_argument("--orders", nargs="+", choices=("generated", "chain"), help="compare holding orders")
     parser.add_argument("--repeat", type=int, default=2, help="--orders: interleaved rounds")
+    parser.add_argument("--chunk", type=int, default=0, help="--orders: the chunk index (seed 0)")
     parser.add_argument("--cli", action="store_true", help="--orders: time the whole `singingbot dataset` command")
     parser.add_argument("--workers", type=int, default=2, help="--cli: worker processes")
     args = parser.parse_args()
     if args.orders and args.cli:
         return compare_cli(args.orders, n=args.n, workers=args.workers, size=args.size, repeat=args.repeat)
     if args.orders:
-        return compare_orders(args.orders, n=args.n, size=args.size, repeat=args.repeat)
+        return compare_orders(args.orders, n=args.n, size=args.size, repeat=args.repeat, chunk=args.chunk)
     still = args.settle == "still"
     commands = chunk_commands(0, 0, args.n)
     held = 0.0
@@ -121,11 +124,11 @@ def main() -> int:
 def _hold_read(sim: SimHobbs, image: FaceExtractor, commands: np.ndarray) -> dict[str, float]:
     """Hold, render and read ``commands`` in a chain from the sim's reset state; seconds summed over samples."""
     sim.reset()
-    out = {"held": 0.0, "settle": 0.0, "render": 0.0, "read": 0.0, "faces": 0}
+    out = {"held": 0.0, "settle": 0.0, "render": 0.0, "read": 0.0, "faces": 0, "cpu": 0.0}
     for cmd in commands:
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         out["held"] += sim.settle_until_still(cmd)
-        t1 = time.perf_counter()
+        t1, c1 = time.perf_counter(), time.process_time()
         rgb = sim.render()
         t2 = time.perf_counter()
         out["faces"] += image.detect(rgb) is not None
@@ -133,12 +136,13 @@ def _hold_read(sim: SimHobbs, image: FaceExtractor, commands: np.ndarray) -> dic
         out["settle"] += t1 - t0
         out["render"] += t2 - t1
         out["read"] += t3 - t2
+        out["cpu"] += c1 - c0
     return out
 
 
-def compare_orders(orders: list[str], *, n: int, size: int, repeat: int) -> int:
+def compare_orders(orders: list[str], *, n: int, size: int, repeat: int, chunk: int = 0) -> int:
     """Interleaved in one process: each order's hold (ramp + skin), render and read of the same commands."""
-    commands = chunk_commands(0, 0, n)
+    commands = chunk_commands(0, chunk, n)
     rest, ramp = default_layout().rest, ramp_seconds()
     runs: dict[str, list[dict[str, float]]] = {o: [] for o in orders}
     with silence_native_stderr():
@@ -150,7 +154,7 @@ def compare_orders(orders: list[str], *, n: int, size: int, repeat: int) -> int:
                 runs[o].append(_hold_read(sim, image, commands[visiting_order(commands, o)]))
     with silence_native_stderr():
         image.close()
-    print(f"bench_dataset --orders: chunk 0 (seed 0), {n} commands at {size} px, {repeat} interleaved rounds")
+    print(f"bench_dataset --orders: chunk {chunk} (seed 0), {n} commands at {size} px, {repeat} interleaved rounds")
     for o in orders:
         held_commands = commands[visiting_order(commands, o)]
         ramp_frames = np.ceil(ramp_lengths(held_commands, rest, ramp) * sim.fps - 1e-9) / sim.fps
@@ -164,15 +168,24 @@ def compare_orders(orders: list[str], *, n: int, size: int, repeat: int) -> int:
         print(
             f"            ms a sample (median of rounds): hold {med['settle']:.1f} "
             f"({', '.join(f'{x:.1f}' for x in ms['settle'])}), render {med['render']:.1f}, read {med['read']:.1f}; "
-            f"total {sum(med.values()):.1f}"
+            f"total {sum(med.values()):.1f}; hold process CPU "
+            f"{statistics.median(1000 * run['cpu'] / n for run in runs[o]):.1f}"
         )
     print(f"  load average {os.getloadavg()[0]:.1f}")
     return 0
 
 
+def _children_cpu_seconds() -> float:
+    """User + system CPU of the finished child processes (and the workers they waited for), seconds."""
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
 def compare_cli(orders: list[str], *, n: int, workers: int, size: int, repeat: int) -> int:
     """Interleaved: the wall time of the whole ``singingbot dataset`` command for each order."""
     walls: dict[str, list[float]] = {o: [] for o in orders}
+    cpus: dict[str, list[float]] = {o: [] for o in orders}
+    held: dict[str, float] = {}
     with tempfile.TemporaryDirectory() as tmp:
         for r in range(repeat):
             print(f"round {r + 1}: {describe(machine_speed())}", flush=True)
@@ -180,13 +193,22 @@ def compare_cli(orders: list[str], *, n: int, workers: int, size: int, repeat: i
                 out = Path(tmp) / f"{o}_{r}.npz"
                 cmd = [sys.executable, "-m", "singingbot", "dataset", "--n", str(n), "--workers", str(workers)]
                 cmd += ["--size", str(size), "--order", o, "-o", str(out), "-q"]
-                t0 = time.perf_counter()
+                t0, c0 = time.perf_counter(), _children_cpu_seconds()
                 subprocess.run(cmd, check=True)
                 walls[o].append(time.perf_counter() - t0)
-                print(f"  {o:9s} {walls[o][-1]:.1f} s (load {os.getloadavg()[0]:.1f})", flush=True)
+                cpus[o].append(_children_cpu_seconds() - c0)
+                held[o] = load_pairs(out).meta["held_mean_s"]
+                print(
+                    f"  {o:9s} {walls[o][-1]:.1f} s wall, {cpus[o][-1]:.1f} s CPU (load {os.getloadavg()[0]:.1f})",
+                    flush=True,
+                )
     print(f"bench_dataset --cli: `singingbot dataset --n {n} --workers {workers}`, {repeat} interleaved rounds")
     for o in orders:
-        print(f"  {o:9s} wall median {statistics.median(walls[o]):.1f} s ({', '.join(f'{w:.1f}' for w in walls[o])})")
+        print(
+            f"  {o:9s} held {held[o]:.3f} s a sample; wall median {statistics.median(walls[o]):.1f} s "
+            f"({', '.join(f'{w:.1f}' for w in walls[o])}); CPU (all processes) median "
+            f"{statistics.median(cpus[o]):.1f} s ({', '.join(f'{c:.1f}' for c in cpus[o])})"
+        )
     return 0
 
 
