@@ -341,6 +341,7 @@ CASES += [
     pytest.param("extract {video} -o {old.csv} --bogus", "--bogus", id="usage-unknown-option"),
     pytest.param("play {song} --motors {motors} --track {track} -o {kit}/n.mp4", "--track", id="usage-exclusive-sources"),
     pytest.param("dataset --fake --executor spark -o {kit}/d.npz", "--executor", id="usage-bad-choice"),
+    pytest.param("dataset --fake --order nearest -o {kit}/d.npz", "--order", id="usage-bad-order"),
 ]  # fmt: skip
 
 
