@@ -60,8 +60,11 @@ ORDERS = ("chain", "generated")
 
 
 def visiting_order(commands: np.ndarray, order: str = "chain", *, layout: MotorLayout | None = None) -> np.ndarray:
-    """(N,) int64 order a chunk's ``commands`` are held in: ``"chain"`` (:func:`chain_order` from the rest pose of
-    ``layout``, default the default head) or ``"generated"`` (as drawn)."""
+    """The (N,) int64 order a chunk's ``commands`` (N, n_motors) are held in.
+
+    ``order``: ``"chain"`` (:func:`chain_order` from the rest pose of ``layout``, default the default head) or
+    ``"generated"`` (as drawn, ``arange(N)``). Raises ValueError for another name.
+    """
     if order not in ORDERS:
         raise ValueError(f"order {order!r}: expected one of {', '.join(ORDERS)}")
     if order == "generated":

@@ -1,8 +1,8 @@
 """Build a paired dataset in resumable chunks, in parallel (process pool, or Ray as an optional extra).
 
 Layout: the result ``pairs.npz`` plus a folder ``pairs.chunks/`` holding ``plan.json`` (the arguments that fix the
-data: n, seed, chunk size, settle time, rig, the order commands are held in) and one ``chunk_NNNNN.npz`` per finished chunk, each written to a
-temporary name and renamed, so an interrupted run never leaves a half chunk. Rerunning with ``resume=True`` skips
+data: n, seed, chunk size, settle time, rig, the order commands are held in) and one ``chunk_NNNNN.npz`` per
+finished chunk, each written to a temporary name and renamed, so an interrupted run never leaves a half chunk. Rerunning with ``resume=True`` skips
 finished chunks; the merge concatenates chunks in index order, so the result does not depend on the number of
 workers or on which worker computed what. Within a chunk the rows are in the order the commands were held
 (``order="chain"``: a nearest-neighbour chain, :mod:`singingbot.dataset.order`); ``command_index`` maps each row to
