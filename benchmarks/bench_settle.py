@@ -174,7 +174,8 @@ def compare_orders(n: int, chunk: int, *, read: bool) -> int:
     for k, o in orders.items():
         r = res[k]
         print(
-            f"  {k:9s} hold mean {r['held'].mean():.3f} s (median {np.median(r['held']):.3f}, max {r['held'].max():.3f})"
+            f"  {k:9s} hold mean {r['held'].mean():.3f} s (median {np.median(r['held']):.3f}, "
+            f"max {r['held'].max():.3f})"
             f", slew ramp mean {ramp_lengths(commands[o], rest, ramp).mean():.3f} s"
             f" | still vs own 2 s face (mm): {_stats(_mm(r['still'], r['ref']))}"
         )
@@ -190,7 +191,8 @@ def compare_orders(n: int, chunk: int, *, read: bool) -> int:
             dw = np.max(np.abs(c["weights"] - g["weights"]), axis=1)
             mw = np.mean(np.abs(c["weights"] - g["weights"]), axis=1)
             print(
-                f"    blendshapes ({int(np.isfinite(dw).sum())} read in both), largest: {_stats(dw)}; mean: {_stats(mw)}"
+                f"    blendshapes ({int(np.isfinite(dw).sum())} read in both), largest: {_stats(dw)}; "
+                f"mean: {_stats(mw)}"
             )
     print(f"  load {os.getloadavg()[0]:.1f}")
     return 0

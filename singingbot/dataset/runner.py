@@ -2,9 +2,9 @@
 
 Layout: the result ``pairs.npz`` plus a folder ``pairs.chunks/`` holding ``plan.json`` (the arguments that fix the
 data: n, seed, chunk size, settle time, rig, the order commands are held in) and one ``chunk_NNNNN.npz`` per
-finished chunk, each written to a temporary name and renamed, so an interrupted run never leaves a half chunk. Rerunning with ``resume=True`` skips
-finished chunks; the merge concatenates chunks in index order, so the result does not depend on the number of
-workers or on which worker computed what. Within a chunk the rows are in the order the commands were held
+finished chunk, each written to a temporary name and renamed, so an interrupted run never leaves a half chunk.
+Rerunning with ``resume=True`` skips finished chunks; the merge concatenates chunks in index order, so the result
+does not depend on the number of workers or on which worker computed what. Within a chunk the rows are in the order the commands were held
 (``order="chain"``: a nearest-neighbour chain, :mod:`singingbot.dataset.order`); ``command_index`` maps each row to
 its command's position in the generated sequence. Each worker process opens one rig (sim + extractor) once, in the
 worker initializer of :func:`singingbot.executor.run_tasks`, and keeps it for all its chunks.
