@@ -3,6 +3,7 @@
 Usage: MUJOCO_GL=egl python benchmarks/bench_dataset.py [--n 200] [--size 256] [--settle 0.5 | --settle still]
        MUJOCO_GL=egl python benchmarks/bench_dataset.py --orders generated chain [--n 100] [--repeat 2]
        MUJOCO_GL=egl python benchmarks/bench_dataset.py --cli --orders generated chain [--n 200] [--workers 2]
+       MUJOCO_GL=egl python benchmarks/bench_dataset.py --orders generated chain --n 100 --held-only 2 3 4 5
 
 For ``--n`` random commands (the dataset's own ``chunk_commands``) the head is settled and rendered once, and
 the one image is read by both methods, so any difference is the extractor's. Prints detection counts, the
@@ -18,6 +19,7 @@ sample, split into the slew ramp (whole frames until every set-point reached its
 for the skin to be still, then the wall ms a sample of the hold, the render and the read, with the machine
 reference (``machine_speed.py``) before each round. ``--cli`` instead runs the whole command
 ``singingbot dataset --n N --workers W --order O`` for each order, interleaved, and prints its wall time.
+``--held-only CHUNK ...`` prints only the physics held a sample (deterministic: whole frames), chunk by chunk.
 """
 
 import argparse
@@ -55,11 +57,16 @@ def main() -> int:
     parser.add_argument("--orders", nargs="+", choices=("generated", "chain"), help="compare holding orders")
     parser.add_argument("--repeat", type=int, default=2, help="--orders: interleaved rounds")
     parser.add_argument("--chunk", type=int, default=0, help="--orders: the chunk index (seed 0)")
+    parser.add_argument(
+        "--held-only", type=int, nargs="+", metavar="CHUNK", help="--orders: physics held only, over these chunks"
+    )
     parser.add_argument("--cli", action="store_true", help="--orders: time the whole `singingbot dataset` command")
     parser.add_argument("--workers", type=int, default=2, help="--cli: worker processes")
     args = parser.parse_args()
     if args.orders and args.cli:
         return compare_cli(args.orders, n=args.n, workers=args.workers, size=args.size, repeat=args.repeat)
+    if args.orders and args.held_only:
+        return compare_held(args.orders, chunks=args.held_only, n=args.n)
     if args.orders:
         return compare_orders(args.orders, n=args.n, size=args.size, repeat=args.repeat, chunk=args.chunk)
     still = args.settle == "still"
@@ -172,6 +179,22 @@ def compare_orders(orders: list[str], *, n: int, size: int, repeat: int, chunk: 
             f"{statistics.median(1000 * run['cpu'] / n for run in runs[o]):.1f}"
         )
     print(f"  load average {os.getloadavg()[0]:.1f}")
+    return 0
+
+
+def compare_held(orders: list[str], *, chunks: list[int], n: int) -> int:
+    """The physics held a sample (until still; no render, no read) of each chunk in each order, seed 0."""
+    held: dict[str, list[float]] = {o: [] for o in orders}
+    with SimHobbs(render=False) as sim:
+        for chunk in chunks:
+            commands = chunk_commands(0, chunk, n)
+            for o in orders:
+                sim.reset()
+                held[o].append(sum(sim.settle_until_still(c) for c in commands[visiting_order(commands, o)]) / n)
+            print(f"  chunk {chunk}: " + ", ".join(f"{o} {held[o][-1]:.3f} s" for o in orders), flush=True)
+    print(f"bench_dataset --held-only: {len(chunks)} chunks of {n} (seed 0), physics held a sample")
+    for o in orders:
+        print(f"  {o:9s} mean {statistics.mean(held[o]):.3f} s (chunks {min(held[o]):.3f}-{max(held[o]):.3f})")
     return 0
 
 
