@@ -31,9 +31,9 @@ def test_chunk_commands_seeded_uniform():
 def test_serial_build_pairs_and_no_face_records(tmp_path):
     data = build_dataset(45, tmp_path / "p.npz", FAKE, workers=1, seed=3, chunk_size=10, quiet=True)
     assert len(data) == 45
-    # rows are in each chunk's holding order; command_index maps them to the generated commands
-    expect_cmd = np.vstack([chunk_commands(3, i, min(10, 45 - 10 * i)) for i in range(5)])[data.command_index]
+    expect_cmd = np.vstack([chunk_commands(3, i, min(10, 45 - 10 * i)) for i in range(5)])
     np.testing.assert_array_equal(data.motors, expect_cmd)
+    np.testing.assert_array_equal(data.command_index, np.arange(45))  # held as drawn (the default order)
     quant = np.round(expect_cmd * 255) / 255
     no_face = quant[:, 0] > 0.9
     assert no_face.any() and (~no_face).any()

@@ -71,7 +71,7 @@ def test_visiting_order_names_the_choices():
 
 
 def test_pairs_rows_map_back_to_the_generated_commands(tmp_path):
-    data = build_dataset(45, tmp_path / "p.npz", FAKE, workers=1, seed=3, chunk_size=10, quiet=True)
+    data = build_dataset(45, tmp_path / "p.npz", FAKE, workers=1, seed=3, chunk_size=10, order="chain", quiet=True)
     generated = np.vstack([chunk_commands(3, i, min(10, 45 - 10 * i)) for i in range(5)])
     np.testing.assert_array_equal(np.sort(data.command_index), np.arange(45))
     np.testing.assert_array_equal(data.motors, generated[data.command_index])
@@ -91,12 +91,13 @@ def test_pairs_rows_map_back_to_the_generated_commands(tmp_path):
 
 
 def test_generated_order_stores_the_commands_as_drawn(tmp_path):
-    data = build_dataset(25, tmp_path / "p.npz", FAKE, workers=1, seed=3, chunk_size=10, order="generated", quiet=True)
+    data = build_dataset(25, tmp_path / "p.npz", FAKE, workers=1, seed=3, chunk_size=10, quiet=True)  # the default
+    assert data.meta["plan"]["order"] == "generated"
     np.testing.assert_array_equal(data.command_index, np.arange(25))
     np.testing.assert_array_equal(
         data.motors, np.vstack([chunk_commands(3, i, min(10, 25 - 10 * i)) for i in range(3)])
     )
-    chained = build_dataset(25, tmp_path / "c.npz", FAKE, workers=1, seed=3, chunk_size=10, quiet=True)
+    chained = build_dataset(25, tmp_path / "c.npz", FAKE, workers=1, seed=3, chunk_size=10, order="chain", quiet=True)
     # the same pairs, in another order (the fake face depends on the command alone)
     back = np.argsort(chained.command_index)
     np.testing.assert_array_equal(chained.motors[back], data.motors)
@@ -104,8 +105,8 @@ def test_generated_order_stores_the_commands_as_drawn(tmp_path):
 
 
 def test_resume_with_another_order_is_refused(tmp_path):
-    build_dataset(20, tmp_path / "p.npz", FAKE, workers=1, seed=1, chunk_size=10, order="generated", quiet=True)
-    with pytest.raises(ConfigError, match=r"different plan \(order 'generated' -> 'chain'\)"):
+    build_dataset(20, tmp_path / "p.npz", FAKE, workers=1, seed=1, chunk_size=10, order="chain", quiet=True)
+    with pytest.raises(ConfigError, match=r"different plan \(order 'chain' -> 'generated'\)"):
         build_dataset(20, tmp_path / "p.npz", FAKE, workers=1, seed=1, chunk_size=10, resume=True, quiet=True)
     with pytest.raises(ConfigError, match=r"^dataset --order 'random': expected one of chain, generated$"):
         build_dataset(20, tmp_path / "q.npz", FAKE, workers=1, order="random", quiet=True)
@@ -119,12 +120,12 @@ def test_chunks_of_a_plan_without_an_order_were_held_as_drawn(tmp_path):
     plan = json.loads(plan_file.read_text())
     del plan["order"]  # as written before the order was part of the plan
     plan_file.write_text(json.dumps(plan))
-    again = build_dataset(
-        20, tmp_path / "p.npz", FAKE, workers=1, seed=1, chunk_size=10, order="generated", resume=True, quiet=True
-    )
+    again = build_dataset(20, tmp_path / "p.npz", FAKE, workers=1, seed=1, chunk_size=10, resume=True, quiet=True)
     assert again.meta["chunks_resumed"] == 2
     with pytest.raises(ConfigError, match=r"different plan \(order 'generated' -> 'chain'\)"):
-        build_dataset(20, tmp_path / "p.npz", FAKE, workers=1, seed=1, chunk_size=10, resume=True, quiet=True)
+        build_dataset(
+            20, tmp_path / "p.npz", FAKE, workers=1, seed=1, chunk_size=10, order="chain", resume=True, quiet=True
+        )
 
 
 def test_pairs_file_without_or_with_a_bad_command_index(tmp_path):

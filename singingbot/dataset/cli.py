@@ -31,9 +31,10 @@ def register(subparsers: argparse._SubParsersAction, common: argparse.ArgumentPa
     p.add_argument(
         "--order",
         choices=("chain", "generated"),
-        default="chain",
-        help="the order each chunk's commands are held in: 'chain' (nearest neighbour first, shorter slew ramps; "
-        "the default) or 'generated' (as drawn); rows are stored in that order, command_index maps them back",
+        default="generated",
+        help="the order each chunk's commands are held in: 'generated' (as drawn; the default) or 'chain' (nearest "
+        "neighbour first: shorter slew ramps, ~2%% less physics); rows are stored in that order, command_index maps "
+        "them back",
     )
     add_size_option(p)
     p.add_argument("--executor", choices=("process", "ray"), default="process")

@@ -2,7 +2,7 @@
 
 Commands are uniform in [0, 1] per motor (the normalized command spans each motor's full range; neck included),
 drawn from ``SeedSequence([seed, chunk_index])`` so a chunk is the same whoever computes it and whenever.
-:func:`collect_chunk` holds commands in the order given (the runner gives a chunk's commands in its
+:func:`collect_chunk` holds commands in the order given (the runner gives them as drawn, or in the chunk's
 nearest-neighbour chain, :mod:`singingbot.dataset.order`). Each command is held on the sim until the face is still
 (``sim.settle_until_still(cmd)``; or for a fixed time, ``sim.settle(cmd, seconds)``), the face is rendered
 (``sim.get_observation()["image"]``) and read by the extractor. Frames get timestamps 1 s apart, so the extractor's

@@ -4,7 +4,9 @@ The head holds a chunk's commands one after the other, each starting from the fa
 slew at their rated speed, so the ramp into a command lasts ``max_i |c_i - p_i| * ramp_i`` seconds, where ``p`` is
 the previous command and ``ramp_i`` the seconds motor ``i`` takes over its whole range (range / rated speed).
 :func:`chain_order` visits the commands greedily, each time the not yet visited command whose ramp from the current
-one is shortest, starting from the rest pose. The set of commands is unchanged; only their order is.
+one is shortest, starting from the rest pose. The set of commands is unchanged; only their order is. Measured
+(docs/performance.md, "The dataset's order"): the ramp halves, but the skin's own settling takes most of that
+back, 2 % less physics a sample over 17 chunks; ``singingbot dataset`` holds commands as drawn unless asked.
 """
 
 import numpy as np
@@ -59,7 +61,7 @@ def chain_order(commands: np.ndarray, start: np.ndarray, ramp: np.ndarray) -> np
 ORDERS = ("chain", "generated")
 
 
-def visiting_order(commands: np.ndarray, order: str = "chain", *, layout: MotorLayout | None = None) -> np.ndarray:
+def visiting_order(commands: np.ndarray, order: str = "generated", *, layout: MotorLayout | None = None) -> np.ndarray:
     """The (N,) int64 order a chunk's ``commands`` (N, n_motors) are held in.
 
     ``order``: ``"chain"`` (:func:`chain_order` from the rest pose of ``layout``, default the default head) or

@@ -9,9 +9,9 @@ File layout (``np.savez``, no pickled objects):
 - ``confidence`` (N,) float64 in [0, 1].
 - ``achieved`` (N, 32) float64 in [0, 1], optional: motor positions the sim reached (normalized).
 - ``command_index`` (N,) int64, optional: each row's position in the generated command sequence (the chunks'
-  ``chunk_commands`` one after the other). Rows are stored in the order the commands were held; a chunk holds its
-  commands in a nearest-neighbour chain (:mod:`singingbot.dataset.order`), so ``data.motors[argsort(command_index)]``
-  is the generated order. Files without it were held in the generated order.
+  ``chunk_commands`` one after the other). Rows are stored in the order the commands were held: as drawn
+  (``arange(N)``), or in each chunk's nearest-neighbour chain (``--order chain``, :mod:`singingbot.dataset.order`);
+  ``data.motors[argsort(command_index)]`` is the generated order. Files without it were held as drawn.
 - ``seed`` () int64 and ``meta`` () str (JSON: sim size, settle seconds, chunking, timings).
 - ``motor_names`` (32,) str, optional: the head's motor columns (older files have none and are read with the layout
   given to :func:`load_pairs`).

@@ -4,10 +4,11 @@ Layout: the result ``pairs.npz`` plus a folder ``pairs.chunks/`` holding ``plan.
 data: n, seed, chunk size, settle time, rig, the order commands are held in) and one ``chunk_NNNNN.npz`` per
 finished chunk, each written to a temporary name and renamed, so an interrupted run never leaves a half chunk.
 Rerunning with ``resume=True`` skips finished chunks; the merge concatenates chunks in index order, so the result
-does not depend on the number of workers or on which worker computed what. Within a chunk the rows are in the order the commands were held
-(``order="chain"``: a nearest-neighbour chain, :mod:`singingbot.dataset.order`); ``command_index`` maps each row to
-its command's position in the generated sequence. Each worker process opens one rig (sim + extractor) once, in the
-worker initializer of :func:`singingbot.executor.run_tasks`, and keeps it for all its chunks.
+does not depend on the number of workers or on which worker computed what. Within a chunk the rows are in the
+order the commands were held (as drawn, or with ``order="chain"`` a nearest-neighbour chain,
+:mod:`singingbot.dataset.order`); ``command_index`` maps each row to its command's position in the generated
+sequence. Each worker process opens one rig (sim + extractor) once, in the worker initializer of
+:func:`singingbot.executor.run_tasks`, and keeps it for all its chunks.
 """
 
 import json
@@ -37,7 +38,7 @@ class Plan:
     chunk_size: int
     settle_s: float | str
     rig: str
-    order: str = "chain"
+    order: str = "generated"
 
     @property
     def n_chunks(self) -> int:
@@ -55,7 +56,7 @@ class ChunkJob:
     settle_s: float | str
     path: str
     first: int = 0
-    order: str = "chain"
+    order: str = "generated"
 
 
 def chunk_dir_for(out: Path) -> Path:
@@ -122,7 +123,7 @@ def build_dataset(
     resume: bool = False,
     chunk_size: int = 100,
     settle_s: float | str = "still",
-    order: str = "chain",
+    order: str = "generated",
     executor: str = "process",
     quiet: bool = False,
     ray_address: str | None = None,
@@ -148,8 +149,9 @@ def build_dataset(
         (:meth:`singingbot.sim.hobbs.SimHobbs.settle_until_still`: no skin vertex faster than 0.5 mm/s and no servo
         horn faster than 0.005 rad/s over a frame, at most 2 s), or that many seconds.
     order : str
-        The order each chunk's commands are held in: ``"chain"`` (default; a nearest-neighbour chain that
-        shortens each slew ramp, :func:`singingbot.dataset.order.chain_order`) or ``"generated"`` (as drawn).
+        The order each chunk's commands are held in: ``"generated"`` (default; as drawn) or ``"chain"`` (a
+        nearest-neighbour chain that halves each slew ramp, :func:`singingbot.dataset.order.chain_order`; ~2 % less
+        physics a sample, and another history for the skin's folds).
         Rows are stored in that order; the result's ``command_index`` gives each row's generated position.
     executor : str
         ``process`` (concurrent.futures, spawn) or ``ray`` (see :func:`singingbot.executor.run_tasks`).
