@@ -33,6 +33,7 @@ def test_serial_build_pairs_and_no_face_records(tmp_path):
     assert len(data) == 45
     expect_cmd = np.vstack([chunk_commands(3, i, min(10, 45 - 10 * i)) for i in range(5)])
     np.testing.assert_array_equal(data.motors, expect_cmd)
+    np.testing.assert_array_equal(data.command_index, np.arange(45))  # held as drawn (the default order)
     quant = np.round(expect_cmd * 255) / 255
     no_face = quant[:, 0] > 0.9
     assert no_face.any() and (~no_face).any()
