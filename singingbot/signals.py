@@ -29,7 +29,7 @@ from collections.abc import Callable, Iterator, Mapping
 from contextlib import AbstractContextManager, contextmanager
 from typing import Any
 
-from singingbot.io.outputs import Terminated
+from singingbot.io.outputs import RENAME_GUARDS, Terminated
 
 Handler = Callable[[int, Any], Any] | int
 
@@ -194,6 +194,9 @@ def raise_recorded_interrupt() -> None:
     interrupted) still ends the command before any output is renamed into place."""
     if _RECEIVED:
         raise Terminated() if _RECEIVED[0] == signal.SIGTERM else KeyboardInterrupt()
+
+
+RENAME_GUARDS.append(raise_recorded_interrupt)
 
 
 def interrupt_behind(exc: BaseException) -> KeyboardInterrupt | None:

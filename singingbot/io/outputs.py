@@ -31,7 +31,7 @@ from __future__ import annotations
 import errno
 import os
 import secrets
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from contextlib import contextmanager
 from pathlib import Path
 from types import TracebackType
@@ -174,6 +174,11 @@ def check_outputs(
         seen[option] = path
 
 
+RENAME_GUARDS: list[Callable[[], None]] = []
+"""Called before every rename into place; one that raises stops it and the temporary file is removed
+(:mod:`singingbot.signals` adds the interrupt it recorded)."""
+
+
 def temp_path(path: PathLike) -> Path:
     """A fresh temporary name next to ``path``, keeping its suffix: ``dir/.<stem>.tmp-<random><suffix>``."""
     path = Path(path)
@@ -205,11 +210,10 @@ class AtomicFile:
         return self._rename()
 
     def _rename(self) -> Path:
-        from singingbot.signals import raise_recorded_interrupt  # signals imports this module
-
         try:
-            raise_recorded_interrupt()
-        except KeyboardInterrupt:
+            for guard in RENAME_GUARDS:
+                guard()
+        except BaseException:
             self.discard()
             raise
         try:
