@@ -6,7 +6,7 @@ the previous command and ``ramp_i`` the seconds motor ``i`` takes over its whole
 :func:`chain_order` visits the commands greedily, each time the not yet visited command whose ramp from the current
 one is shortest, starting from the rest pose. The set of commands is unchanged; only their order is. Measured
 (docs/performance.md, "The dataset's order"): the ramp halves, but the skin's own settling takes most of that
-back, 2 % less physics a sample over 17 chunks; ``singingbot dataset`` holds commands as drawn unless asked.
+back, 2 % less physics a sample over 18 chunks; ``singingbot dataset`` holds commands as drawn unless asked.
 """
 
 import numpy as np
