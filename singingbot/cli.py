@@ -16,7 +16,12 @@ try:  # a Ctrl-C while the command starts: the same one line as later, not a tra
     from singingbot.cli_options import add_quiet_option
     from singingbot.errors import SingingBotError
     from singingbot.io.outputs import Terminated, outputs_together
-    from singingbot.signals import interrupt_behind, raise_recorded_interrupt, sigterm_as_interrupt
+    from singingbot.signals import (
+        interrupt_behind,
+        interrupts_ignored,
+        raise_recorded_interrupt,
+        sigterm_as_interrupt,
+    )
 except KeyboardInterrupt:
     print("singingbot: interrupted; no partial output was left", file=sys.stderr)
     raise SystemExit(130) from None
@@ -109,8 +114,9 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     with sigterm_as_interrupt():  # temporary outputs are removed on SIGTERM too; from start-up on
         try:
-            args = build_parser().parse_args(argv)  # imports every command: a signal may come here too
-            raise_recorded_interrupt()  # ...and be swallowed by a library's except ImportError
+            with interrupts_ignored():  # imports every command: a signal there waits for them to finish
+                args = build_parser().parse_args(argv)
+            raise_recorded_interrupt()  # one whose exception a library swallowed
         except KeyboardInterrupt as exc:
             return interrupted("singingbot", exc)
         except ImportError as exc:

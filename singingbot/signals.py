@@ -51,80 +51,34 @@ def signal_handlers(handlers: Mapping[signal.Signals, Handler]) -> Iterator[None
 _RECEIVED: list[int] = []
 """Ctrl-C and SIGTERM received inside the outermost :func:`sigterm_as_interrupt` block, oldest first."""
 _RECORDING = [0]  # nesting of sigterm_as_interrupt blocks
-_DEFERRED = [0]  # re-tries of an interrupt that landed inside an import, 0 when none is waiting
-RETRY_S = 0.02
-"""How often (s) an interrupt that landed inside an import looks again whether the import is over."""
-MAX_RETRIES = 100
-"""After this many re-tries (2 s) the interrupt is raised wherever it lands (a program run by an import)."""
-
-
-def _inside_import(frame: Any) -> bool:
-    while frame is not None:
-        if frame.f_code.co_filename.startswith("<frozen importlib"):
-            return True
-        frame = frame.f_back
-    return False
-
-
-def _interrupt_now(signum: int, frame: Any) -> None:
-    """Raise the interrupt for ``signum``, unless it landed inside an import: then look again in
-    :data:`RETRY_S` (SIGALRM), because C code under an import cannot take the exception well (CPython's
-    ``PyCapsule_Import`` turns it into an ImportError without a cause, importlib's weakref callbacks print
-    "Exception ignored" and drop it, a library's ``except ImportError`` carries on)."""
-    if _inside_import(frame) and _DEFERRED[0] < MAX_RETRIES:
-        _DEFERRED[0] += 1
-        signal.setitimer(signal.ITIMER_REAL, RETRY_S)
-        return
-    _DEFERRED[0] = 0
-    if _DEPTH[0] > 0:  # an interrupts_ignored block began meanwhile: it acts on the signal when it ends
-        _HELD.append(signum)
-        return
-    raise Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
 
 
 def _record_and_interrupt(signum: int, frame: Any) -> None:
     _RECEIVED.append(signum)
-    if _DEFERRED[0] == 0:
-        _interrupt_now(signum, frame)
-
-
-def _retry_deferred(signum: int, frame: Any) -> None:
-    if _DEFERRED[0] and _RECEIVED:
-        _interrupt_now(_RECEIVED[0], frame)
+    raise Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
 
 
 @contextmanager
 def sigterm_as_interrupt() -> Iterator[None]:
     """Inside, SIGTERM raises :class:`~singingbot.io.outputs.Terminated` (see the module docstring).
 
-    Ctrl-C raises KeyboardInterrupt as Python's own handler does (an ignored Ctrl-C stays ignored). Both are
-    recorded, for :func:`interrupt_behind` and :func:`raise_recorded_interrupt`, until the outermost such block
-    ends, and one that lands inside an import is raised as soon as the import is over (SIGALRM looks again every
-    :data:`RETRY_S`).
+    Ctrl-C raises KeyboardInterrupt as Python's own handler does (an ignored Ctrl-C stays ignored); both are also
+    recorded, for :func:`interrupt_behind`, until the outermost such block ends.
     """
     handlers: dict[signal.Signals, Handler] = {signal.SIGTERM: _record_and_interrupt}
-    main = threading.current_thread() is threading.main_thread()
-    if main and signal.getsignal(signal.SIGINT) is signal.default_int_handler:
-        handlers[signal.SIGINT] = _record_and_interrupt
-    outermost = _RECORDING[0] == 0
-    if outermost:
+    if threading.current_thread() is threading.main_thread():
+        if signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+            handlers[signal.SIGINT] = _record_and_interrupt
+    if _RECORDING[0] == 0:
         _RECEIVED.clear()
-        _DEFERRED[0] = 0
-        if main:
-            handlers[signal.SIGALRM] = _retry_deferred
     _RECORDING[0] += 1
     try:
         with signal_handlers(handlers):
-            try:
-                yield
-            finally:
-                if outermost and main:
-                    signal.setitimer(signal.ITIMER_REAL, 0.0)
+            yield
     finally:
         _RECORDING[0] -= 1
-        if outermost:
+        if _RECORDING[0] == 0:
             _RECEIVED.clear()
-            _DEFERRED[0] = 0
 
 
 _HELD: list[int] = []

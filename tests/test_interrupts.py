@@ -6,6 +6,7 @@ holds the old complete file or nothing, that no temporary file is left, and that
 long enough that the work cannot finish between the sign and the signal.
 """
 
+import argparse
 import hashlib
 import os
 import signal
@@ -271,19 +272,15 @@ def test_an_interrupted_import_is_an_interrupt_however_deep(monkeypatch, capsys,
     assert capsys.readouterr().err == "singingbot: terminated (SIGTERM); no partial output was left\n"
 
 
-@pytest.mark.parametrize(
-    "entry, prog", [("singingbot.cli", "singingbot"), ("singingbot.sim.__main__", "singingbot.sim")]
-)
 @pytest.mark.parametrize("sig, rc", [(signal.SIGINT, 130), (signal.SIGTERM, 143)], ids=["SIGINT", "SIGTERM"])
-def test_an_import_error_that_lost_its_interrupt_is_still_the_interrupt(monkeypatch, capsys, sig, rc, entry, prog):
+def test_an_import_error_that_lost_its_interrupt_is_still_the_interrupt(capsys, sig, rc):
     """Was (CI, SIGINT 0.1 s into ``drive``): CPython's PyCapsule_Import turned the Ctrl-C inside numpy's import of
     ``datetime`` into ``ImportError: PyCapsule_Import could not import module "datetime"`` with no cause; the
-    command died with numpy's traceback and exit 1."""
-    import importlib
+    command died with numpy's traceback and exit 1. (A command's own lazy imports can meet it too.)"""
+    from singingbot.cli import run_guarded
+    from singingbot.signals import sigterm_as_interrupt
 
-    cli = importlib.import_module(entry)
-
-    def import_interrupted_by_a_real_signal():
+    def import_interrupted_by_a_real_signal(args):
         try:
             os.kill(os.getpid(), sig)
             time.sleep(5.0)  # the handler raises here
@@ -293,18 +290,17 @@ def test_an_import_error_that_lost_its_interrupt_is_still_the_interrupt(monkeypa
             raise AssertionError("the signal never arrived")
         raise ImportError('PyCapsule_Import could not import module "datetime"')
 
-    monkeypatch.setattr(cli, "build_parser", import_interrupted_by_a_real_signal)
-    assert cli.main(["play", "x.wav"]) == rc
+    with sigterm_as_interrupt():
+        assert run_guarded("singingbot drive", import_interrupted_by_a_real_signal, None) == rc
     word = "interrupted" if sig == signal.SIGINT else "terminated (SIGTERM)"
-    assert capsys.readouterr().err == f"{prog}: {word}; no partial output was left\n"
+    assert capsys.readouterr().err == f"singingbot drive: {word}; no partial output was left\n"
 
-    # the record ends with the command: the next command's own ImportError is its own, raised as it is
-    def missing_module():
+    # the record ends with the block: the next command's own ImportError is its own, raised as it is
+    def missing_module(args):
         raise ImportError("No module named 'x'")
 
-    monkeypatch.setattr(cli, "build_parser", missing_module)
-    with pytest.raises(ImportError, match="No module named 'x'"):
-        cli.main(["play", "x.wav"])
+    with sigterm_as_interrupt(), pytest.raises(ImportError, match="No module named 'x'"):
+        run_guarded("singingbot drive", missing_module, None)
 
 
 def test_an_ignored_ctrl_c_stays_ignored_inside_sigterm_as_interrupt():
@@ -332,25 +328,57 @@ def _swallowed(sig: signal.Signals) -> None:
     raise AssertionError("the signal never arrived")
 
 
+@pytest.mark.parametrize(
+    "entry, prog", [("singingbot.cli", "singingbot"), ("singingbot.sim.__main__", "singingbot.sim")]
+)
 @pytest.mark.parametrize("sig, rc", [(signal.SIGINT, 130), (signal.SIGTERM, 143)], ids=["SIGINT", "SIGTERM"])
-def test_a_swallowed_interrupt_during_the_imports_still_ends_the_command(monkeypatch, capsys, tmp_path, sig, rc):
-    """Was (a stress run, SIGINT 0.3 s into ``drive``): an interrupt swallowed during the imports let the command
-    run on and replace the old output with a complete track."""
-    from singingbot import cli
+def test_a_signal_during_the_start_up_imports_waits_for_them(monkeypatch, capsys, sig, rc, entry, prog):
+    """Was (CI and stress runs, SIGINT 0.1-0.3 s into ``drive``): an interrupt raised inside the commands' imports
+    was dropped by C code (numpy's datetime capsule: exit 1 with a traceback) or swallowed (importlib's callbacks,
+    a library's ``except ImportError``: the command ran on). Now it waits for the imports, then ends the command."""
+    import importlib
 
-    real = cli.build_parser
+    cli = importlib.import_module(entry)
+    finished = []
 
-    def parser_after_a_swallowed_interrupt():
-        _swallowed(sig)
-        return real()
+    def parser_built_while_signalled():
+        os.kill(os.getpid(), sig)
+        end = time.perf_counter() + 0.2
+        while time.perf_counter() < end:  # more imports: not cut short
+            pass
+        finished.append(True)
+        parser = argparse.ArgumentParser()
+        parser.add_argument("rest", nargs="*")
+        parser.set_defaults(command="play", func=lambda args: 0)
+        return parser
+
+    monkeypatch.setattr(cli, "build_parser", parser_built_while_signalled)
+    assert cli.main(["play", "x.wav"]) == rc
+    assert finished == [True]
+    word = "interrupted" if sig == signal.SIGINT else "terminated (SIGTERM)"
+    assert capsys.readouterr().err == f"{prog}: {word}; no partial output was left\n"
+
+
+@pytest.mark.parametrize("sig, rc", [(signal.SIGINT, 130), (signal.SIGTERM, 143)], ids=["SIGINT", "SIGTERM"])
+def test_a_swallowed_interrupt_still_ends_the_command_before_its_output(capsys, tmp_path, sig, rc):
+    """An interrupt a library swallowed inside the command: the command runs on, but its output is not renamed
+    into place and it ends as interrupted."""
+    from singingbot.cli import run_guarded
+    from singingbot.io.outputs import write_text
+    from singingbot.signals import sigterm_as_interrupt
 
     out = tmp_path / "track.csv"
     out.write_text("old content\n")
-    monkeypatch.setattr(cli, "build_parser", parser_after_a_swallowed_interrupt)
-    assert cli.main(["drive", str(tmp_path / "missing.wav"), "-o", str(out)]) == rc
+
+    def command(args):
+        _swallowed(sig)
+        write_text(out, "new content\n")
+
+    with sigterm_as_interrupt():
+        assert run_guarded("singingbot drive", command, None) == rc
     word = "interrupted" if sig == signal.SIGINT else "terminated (SIGTERM)"
-    assert capsys.readouterr().err == f"singingbot: {word}; no partial output was left\n"
-    assert out.read_text() == "old content\n"
+    assert capsys.readouterr().err == f"singingbot drive: {word}; no partial output was left\n"
+    assert out.read_text() == "old content\n" and sorted(p.name for p in tmp_path.iterdir()) == ["track.csv"]
 
 
 def test_no_output_is_renamed_into_place_after_a_swallowed_interrupt(tmp_path):
@@ -370,54 +398,3 @@ def test_no_output_is_renamed_into_place_after_a_swallowed_interrupt(tmp_path):
     with sigterm_as_interrupt():  # a new block: the old record is gone
         write_text(second, "new b")
     assert second.read_text() == "new b"
-
-
-def _module_that_signals_itself(folder: Path, name: str, sig: signal.Signals, *, busy_s: float) -> None:
-    """A module whose import sends ``sig`` to this process, then stays busy in Python for ``busy_s``."""
-    (folder / f"{name}.py").write_text(
-        "import os, signal, time\n"
-        f"os.kill(os.getpid(), {int(sig)})\n"
-        f"end = time.perf_counter() + {busy_s}\n"
-        "while time.perf_counter() < end:\n"
-        "    pass\n"
-        "FINISHED = True\n"
-    )
-
-
-@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
-def test_an_interrupt_inside_an_import_is_raised_when_the_import_is_over(tmp_path, monkeypatch, sig):
-    """C code under an import cannot take the exception (numpy's datetime capsule, importlib's callbacks): the
-    interrupt waits for the import to finish, then ends the block as usual."""
-    import importlib
-
-    from singingbot.io.outputs import Terminated
-    from singingbot.signals import sigterm_as_interrupt
-
-    monkeypatch.syspath_prepend(str(tmp_path))
-    name = f"signals_itself_{sig.name.lower()}"
-    _module_that_signals_itself(tmp_path, name, sig, busy_s=0.3)
-    imported = []
-    with pytest.raises(Terminated if sig == signal.SIGTERM else KeyboardInterrupt) as caught:
-        with sigterm_as_interrupt():
-            imported.append(importlib.import_module(name))
-            time.sleep(5.0)  # the deferred interrupt lands here at the latest
-    assert (sig == signal.SIGTERM) == isinstance(caught.value, Terminated)
-    assert sys.modules[name].FINISHED is True  # the import ran to its end
-    assert imported  # ...and returned: raised after it, not inside it
-    assert signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0)
-    assert signal.getsignal(signal.SIGALRM) == signal.SIG_DFL
-    sys.modules.pop(name, None)
-
-
-def test_an_import_that_never_ends_is_interrupted_after_the_retries(tmp_path, monkeypatch):
-    """A program run by an import (every frame under importlib) still stops: after MAX_RETRIES x RETRY_S."""
-    import importlib
-
-    from singingbot import signals
-
-    monkeypatch.syspath_prepend(str(tmp_path))
-    monkeypatch.setattr(signals, "MAX_RETRIES", 5)
-    _module_that_signals_itself(tmp_path, "signals_itself_long", signal.SIGINT, busy_s=30.0)
-    with pytest.raises(KeyboardInterrupt), signals.sigterm_as_interrupt():
-        importlib.import_module("signals_itself_long")
-    assert "signals_itself_long" not in sys.modules  # stopped inside the import, not after its 30 s

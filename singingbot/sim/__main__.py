@@ -11,7 +11,7 @@ from singingbot.cli import (
     interrupted_import,
     run_guarded,
 )
-from singingbot.signals import raise_recorded_interrupt, sigterm_as_interrupt
+from singingbot.signals import interrupts_ignored, raise_recorded_interrupt, sigterm_as_interrupt
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -29,7 +29,8 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     with sigterm_as_interrupt():
         try:
-            args = build_parser().parse_args(argv)
+            with interrupts_ignored():  # imports the command: a signal there waits for it to finish
+                args = build_parser().parse_args(argv)
             raise_recorded_interrupt()
         except KeyboardInterrupt as exc:
             return interrupted("singingbot.sim", exc)

@@ -218,7 +218,11 @@ class FaceExtractor:
         mode = vision.RunningMode.IMAGE if self.running_mode == "image" else vision.RunningMode.VIDEO
         c = self.min_confidence
         with silence_native_stderr():
-            self._open_tasks(vision, BaseOptions, mode, c)
+            try:
+                self._open_tasks(vision, BaseOptions, mode, c)
+            except BaseException:  # a Ctrl-C half-way: stop the graphs already running (their threads log)
+                self._close_tasks()
+                raise
         self._last_ms = None
         self._warmed_up = False
         return self
@@ -251,9 +255,12 @@ class FaceExtractor:
     def close(self) -> None:
         """Release the MediaPipe graphs."""
         with silence_native_stderr():
-            for task in (self._landmarker, self._detector):
-                if task is not None:
-                    task.close()
+            self._close_tasks()
+
+    def _close_tasks(self) -> None:
+        for task in (self._landmarker, self._detector):
+            if task is not None:
+                task.close()
         self._landmarker = self._detector = None
 
     def __enter__(self) -> FaceExtractor:
