@@ -16,12 +16,7 @@ try:  # a Ctrl-C while the command starts: the same one line as later, not a tra
     from singingbot.cli_options import add_quiet_option
     from singingbot.errors import SingingBotError
     from singingbot.io.outputs import Terminated, outputs_together
-    from singingbot.signals import (
-        interrupt_behind,
-        interrupts_ignored,
-        raise_recorded_interrupt,
-        sigterm_as_interrupt,
-    )
+    from singingbot.signals import interrupt_behind, interrupts_ignored, sigterm_as_interrupt
 except KeyboardInterrupt:
     print("singingbot: interrupted; no partial output was left", file=sys.stderr)
     raise SystemExit(130) from None
@@ -111,17 +106,29 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    with sigterm_as_interrupt():  # temporary outputs are removed on SIGTERM too; from start-up on
+def run_command_line(
+    prog: str, parser_factory: Callable[[], argparse.ArgumentParser], argv: Sequence[str] | None
+) -> int:
+    """Build the parser, parse ``argv`` and run the chosen command (:func:`run_guarded`); the exit code.
+
+    SIGTERM removes temporary outputs as Ctrl-C does, from start-up on. Building the parser imports every command:
+    a signal there is held until the imports are done (C code under an import cannot take the exception), then
+    reported as one line with 130 / 143.
+    """
+    with sigterm_as_interrupt():
         try:
-            with interrupts_ignored():  # imports every command: a signal there waits for them to finish
-                args = build_parser().parse_args(argv)
-            raise_recorded_interrupt()  # one whose exception a library swallowed
+            with interrupts_ignored():
+                args = parser_factory().parse_args(argv)
         except KeyboardInterrupt as exc:
-            return interrupted("singingbot", exc)
+            return interrupted(prog, exc)
         except ImportError as exc:
-            return interrupted_import("singingbot", exc)
-        return run_guarded(f"singingbot {args.command}", args.func, args)
+            return interrupted_import(prog, exc)
+        return run_guarded(f"{prog} {args.command}", args.func, args)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """The ``singingbot`` command on ``argv`` (default ``sys.argv[1:]``); the exit code."""
+    return run_command_line("singingbot", build_parser, argv)
 
 
 def exit_frozen(status: int) -> NoReturn:

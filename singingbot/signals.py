@@ -18,7 +18,7 @@ context managers do nothing.
 - :func:`interrupt_behind`: the Ctrl-C or SIGTERM an ImportError stands for.
 - :func:`raise_recorded_interrupt`: the Ctrl-C or SIGTERM that arrived inside :func:`sigterm_as_interrupt` but whose
   exception was swallowed on the way (C code that drops it, a library's ``except ImportError`` around an import it
-  interrupted): the CLI calls it once its commands are imported, and no output is renamed into place after one.
+  interrupted): no output is renamed into place after one (``io.outputs.RENAME_GUARDS``).
 """
 
 from __future__ import annotations
@@ -53,9 +53,15 @@ _RECEIVED: list[int] = []
 _RECORDING = [0]  # nesting of sigterm_as_interrupt blocks
 
 
+def interrupt_for(signum: int) -> KeyboardInterrupt:
+    """The exception a signal raises: :class:`~singingbot.io.outputs.Terminated` for SIGTERM, else
+    KeyboardInterrupt."""
+    return Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
+
+
 def _record_and_interrupt(signum: int, frame: Any) -> None:
     _RECEIVED.append(signum)
-    raise Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
+    raise interrupt_for(signum)
 
 
 @contextmanager
@@ -119,7 +125,7 @@ def interrupts_ignored() -> Iterator[None]:
             first = _HELD[0]
             _HELD.clear()
             if not in_flight:
-                raise Terminated() if first == signal.SIGTERM else KeyboardInterrupt()
+                raise interrupt_for(first)
 
 
 @contextmanager
@@ -142,12 +148,18 @@ def sigint_ignored() -> AbstractContextManager[None]:
     return signal_handlers({signal.SIGINT: signal.SIG_IGN})
 
 
+def recorded_interrupt() -> KeyboardInterrupt | None:
+    """The exception for the first Ctrl-C or SIGTERM recorded inside :func:`sigterm_as_interrupt`, if any."""
+    return interrupt_for(_RECEIVED[0]) if _RECEIVED else None
+
+
 def raise_recorded_interrupt() -> None:
     """Raise the Ctrl-C or SIGTERM recorded inside :func:`sigterm_as_interrupt`, if one was (see the module
     docstring): a signal whose exception some library swallowed (an ``except ImportError`` around an import it
     interrupted) still ends the command before any output is renamed into place."""
-    if _RECEIVED:
-        raise Terminated() if _RECEIVED[0] == signal.SIGTERM else KeyboardInterrupt()
+    interrupt = recorded_interrupt()
+    if interrupt is not None:
+        raise interrupt
 
 
 RENAME_GUARDS.append(raise_recorded_interrupt)
@@ -168,6 +180,4 @@ def interrupt_behind(exc: BaseException) -> KeyboardInterrupt | None:
             return cause
         seen.add(id(cause))
         cause = cause.__cause__ or cause.__context__
-    if _RECEIVED:
-        return Terminated() if _RECEIVED[0] == signal.SIGTERM else KeyboardInterrupt()
-    return None
+    return recorded_interrupt()

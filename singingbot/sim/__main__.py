@@ -3,15 +3,7 @@
 import argparse
 from collections.abc import Sequence
 
-from singingbot.cli import (
-    OneLineParser,
-    common_options,
-    exit_frozen,
-    interrupted,
-    interrupted_import,
-    run_guarded,
-)
-from singingbot.signals import interrupts_ignored, raise_recorded_interrupt, sigterm_as_interrupt
+from singingbot.cli import OneLineParser, common_options, exit_frozen, run_command_line
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -27,16 +19,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    with sigterm_as_interrupt():
-        try:
-            with interrupts_ignored():  # imports the command: a signal there waits for it to finish
-                args = build_parser().parse_args(argv)
-            raise_recorded_interrupt()
-        except KeyboardInterrupt as exc:
-            return interrupted("singingbot.sim", exc)
-        except ImportError as exc:
-            return interrupted_import("singingbot.sim", exc)
-        return run_guarded(f"singingbot.sim {args.command}", args.func, args)
+    """``python -m singingbot.sim`` on ``argv`` (default ``sys.argv[1:]``); the exit code."""
+    return run_command_line("singingbot.sim", build_parser, argv)
 
 
 if __name__ == "__main__":
